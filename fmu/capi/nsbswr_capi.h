@@ -1,0 +1,64 @@
+/* C API of the nsbswr core for offline work from Python (ctypes): the same kernels as
+ * the FMUs, one controller step, one plant step, and a closed-loop point simulation of a
+ * waypoint list vectorised over many runs. All functions return 0 on success and a
+ * negative NSB_E_* code on bad arguments; nsb_strerror() names the problem. */
+#ifndef NSB_CAPI_H
+#define NSB_CAPI_H
+
+#include <stdint.h>
+
+#include "types.h"
+
+#define NSB_API_VERSION 1
+
+enum {
+    NSB_OK = 0,
+    NSB_E_NULL = -1,     /* a required pointer was NULL */
+    NSB_E_RANGE = -2,    /* a parameter is outside its range or not finite */
+    NSB_E_WAYPOINT = -3, /* waypoint list empty, too long, or two coincide */
+};
+
+/* Closed-loop point simulation. Every run starts from start + e0 where each component of
+ * e0 is a truncated Gaussian (sigma = x0_half/2, cut at +-x0_half); every sample draws the
+ * derivative disturbance w (bounds w_bound) and the perception error n (bounds n_bound)
+ * the same way. Run r uses the generator seeded with seed + r, so runs are reproducible
+ * one by one. */
+typedef struct {
+    nsb_gains gains;
+    nsb_limits lim;
+    double dt;
+    double x0_half[3];
+    double w_bound[3];
+    double n_bound[3];
+    int max_steps;
+    int fixed_headings; /* 1: use wp[i].th as given; 0: Eq. 9 headings */
+    uint64_t seed;
+} nsb_sim_spec;
+
+int nsb_api_version(void);
+int nsb_max_waypoints(void);
+/* sizeof the structs, so Python can check its ctypes mirrors. */
+int nsb_sizeof(const char *type_name);
+const char *nsb_strerror(int code);
+
+int nsb_control_step(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                     const nsb_pose *p, nsb_control_out *out);
+int nsb_plant_step_api(const nsb_limits *lim, nsb_pose *p, double V, double gamma,
+                       const double w[3], double h);
+/* Fill Eq. 9 headings into wp (in place). */
+int nsb_headings(nsb_waypoint *wp, int n);
+
+/* Simulate n_runs runs of at most spec->max_steps samples. Per run r and step k in
+ * 0..max_steps (state k is the state before sample k; after the mission ends the last
+ * state is repeated):
+ *   states [(r * (max_steps + 1) + k) * 3 + j]  pose (x, y, theta)      (may be NULL)
+ *   target [r * (max_steps + 1) + k]             target index at sample k, n_wp when done
+ *   vl     [r * (max_steps + 1) + k]             V_L at sample k w.r.t. that target
+ *   sat    [r * (max_steps + 1) + k]             1 when steering saturated at sample k
+ *   finish [r]  sample index at which the last waypoint was switched, -1 if never.
+ * Any of the per-step arrays may be NULL. */
+int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
+                 const nsb_pose *start, int n_runs, double *states, int *target, double *vl,
+                 int *sat, int *finish);
+
+#endif

@@ -1,0 +1,39 @@
+#!/usr/bin/env python3
+"""Write an FMU's documentation/index.html: a variable table from its modelDescription.xml.
+
+Usage: ``gen_doc.py MODEL modelDescription.xml OUT.html`` (standard library only)."""
+
+from __future__ import annotations
+
+import html
+import sys
+import xml.etree.ElementTree as ET
+
+
+def main(argv: list[str]) -> int:
+    model, xml_path, out = argv[1], argv[2], argv[3]
+    root = ET.parse(xml_path).getroot()
+    rows = []
+    for sv in root.iter("ScalarVariable"):
+        name = sv.get("name", "")
+        if "[" in name and not name.split("[", 1)[1].startswith("0]"):
+            continue  # one row per slot field: slot 0 stands for all
+        t = sv[0]
+        rows.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in (
+            name, t.tag, sv.get("causality", ""), t.get("unit", ""), t.get("start", ""),
+            sv.get("description", ""))) + "</tr>")
+    page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>{model}</title></head>
+<body><h1>{model}.fmu</h1><p>{html.escape(root.get("description", ""))}.
+FMI 2.0 Co-Simulation, part of nsbswr-cosim. Slot variables are listed for slot 0.</p>
+<table border="1"><tr><th>name</th><th>type</th><th>causality</th><th>unit</th>
+<th>start</th><th>description</th></tr>
+{chr(10).join(rows)}
+</table></body></html>
+"""
+    with open(out, "w", encoding="ascii", errors="xmlcharrefreplace") as f:
+        f.write(page)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,364 @@
+#!/usr/bin/env python3
+"""Generate ``modelDescription.xml`` and the C variable table of each FMU.
+
+One table per FMU (below) is the source of truth for every FMI variable: its name,
+type, causality, variability, start value, range and unit. From it this script writes
+
+* ``<out>/modelDescription.xml`` (FMI 2.0 Co-Simulation), and
+* ``<out>/vars.h``: value-reference order, typed storage indices and the run-time
+  table (name, causality, range) that the FMI wrapper uses to check every call.
+
+Slot sizes (``NSB_MAX_WP`` ...) are read from ``src/sizes.h`` so that C, XML and Python
+agree by construction. The GUID is a hash of the variable list, so an FMU whose
+interface changes gets a new GUID. Only the standard library is used: this runs inside
+the CMake build.
+
+Usage: ``gen_fmu.py MODEL OUTDIR``.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import sys
+import uuid
+from dataclasses import dataclass
+from pathlib import Path
+from xml.sax.saxutils import quoteattr
+
+HERE = Path(__file__).resolve().parent
+DEG = math.pi / 180.0
+INF = float("inf")
+
+
+def read_sizes() -> dict[str, int]:
+    """Parse ``#define NAME value`` lines of src/sizes.h."""
+    text = (HERE / "src" / "sizes.h").read_text()
+    return {m[1]: int(m[2]) for m in re.finditer(r"#define\s+(\w+)\s+(\d+)", text)}
+
+
+@dataclass
+class Var:
+    """One FMI variable. ``cname`` is the C storage macro (``R_K_d`` ...)."""
+
+    name: str
+    type: str  # Real | Integer | Boolean
+    causality: str  # parameter | input | output
+    description: str
+    start: float | int | bool | None = None
+    unit: str | None = None
+    lo: float = -INF
+    hi: float = INF
+    lo_open: bool = False  # value must be > lo (strict), checked in C
+    display_unit: str | None = None
+    cname: str = ""
+    group: str | None = None  # slot group: cname is then indexed by slot
+
+    @property
+    def variability(self) -> str:
+        if self.causality == "parameter":
+            return "fixed"
+        return "continuous" if self.type == "Real" else "discrete"
+
+
+def real(name: str, caus: str, desc: str, start: float | None = None, unit: str | None = None,
+         lo: float = -INF, hi: float = INF, lo_open: bool = False, deg: bool = False,
+         cname: str | None = None) -> Var:
+    return Var(name, "Real", caus, desc, start, unit, lo, hi, lo_open,
+               "deg" if deg else None, cname or "R_" + c_ident(name))
+
+
+def integer(name: str, caus: str, desc: str, start: int | None = None, lo: float = -INF,
+            hi: float = INF, cname: str | None = None) -> Var:
+    return Var(name, "Integer", caus, desc, start, None, lo, hi, False, None,
+               cname or "I_" + c_ident(name))
+
+
+def boolean(name: str, caus: str, desc: str, start: bool | None = None,
+            cname: str | None = None) -> Var:
+    return Var(name, "Boolean", caus, desc, start, None, -INF, INF, False, None,
+               cname or "B_" + c_ident(name))
+
+
+def c_ident(name: str) -> str:
+    return re.sub(r"[^A-Za-z0-9]", "_", name)
+
+
+def slots(prefix: str, n: int, fields: list[Var]) -> list[Var]:
+    """Expand ``fields`` (names without prefix) into ``prefix[i].field`` for i < n.
+
+    Storage of one field is contiguous over the slots, so C indexes it as
+    ``CNAME(i)`` = ``CNAME_0 + i``."""
+    out: list[Var] = []
+    for f in fields:
+        for i in range(n):
+            v = Var(**{**f.__dict__})
+            v.name = f"{prefix}[{i}].{f.name}"
+            v.description = f"{f.description} (slot {i})"
+            v.cname = f"{f.cname}"
+            v.group = prefix
+            out.append(v)
+    return out
+
+
+def limits_and_gains(v_max: float) -> list[Var]:
+    return [
+        real("l_b", "parameter", "Wheelbase", 2.5, "m", 0.0, INF, True),
+        real("V_max", "parameter", "Speed limit", v_max, "m/s", 0.0, INF, True),
+        real("gamma_max", "parameter", "Steering limit", 20 * DEG, "rad", 0.0, 89 * DEG, True,
+             deg=True),
+        real("dt", "parameter", "Internal sample time; a communication step must be a multiple",
+             0.02, "s", 0.0, 1.0, True),
+    ]
+
+
+def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
+    n_wp = sz["NSB_MAX_WP"]
+    v: list[Var] = [
+        real("K_d", "parameter", "Distance gain", 0.1, None, 0.0, INF, True),
+        real("K_l", "parameter", "Lateral gain", 1.8, None, 0.0, INF, True),
+        real("K_o", "parameter", "Orientation gain", 60.0, None, 0.0, INF, True),
+        real("K_x", "parameter", "Speed gain", 0.4, None, 0.0, INF, True),
+        real("K_VT", "parameter", "Target-angle gain", 0.01, None, 0.0, INF, True),
+        real("K_theta", "parameter", "Heading gain K_theta (> 0 for stability)", 0.19, None,
+             0.0, INF, True),
+        real("eps", "parameter", "Regularisation of 1/sin(e_theta) (ignored by literal_law)",
+             0.05, None, 0.0, 1.0, True),
+        boolean("literal_law", "parameter",
+                "Use the original 1/sin(e_theta) instead of the regularised term", False),
+        *limits_and_gains(10.0),
+        integer("wp.count", "parameter", "Number of waypoints in use", 1, 1, n_wp),
+    ]
+    v += slots("wp", n_wp, [
+        real("x", "parameter", "Waypoint x", 0.0, "m", cname="R_WP_X"),
+        real("y", "parameter", "Waypoint y", 0.0, "m", cname="R_WP_Y"),
+        real("theta", "parameter",
+             "Waypoint heading, used only when fixed_theta (else Eq. 9)", 0.0, "rad",
+             -math.pi, math.pi, deg=True, cname="R_WP_TH"),
+        boolean("fixed_theta", "parameter", "Use theta instead of the Eq. 9 heading", False,
+                cname="B_WP_FIXED"),
+        real("V_T", "parameter", "Set-point speed", 1.0, "m/s", 0.0, INF, True,
+             cname="R_WP_VT"),
+        real("E_d", "parameter", "Error-circle radius", 1.0, "m", 0.0, INF, cname="R_WP_ED"),
+        real("E_angle", "parameter", "Heading tolerance of the error circle", 15 * DEG, "rad",
+             0.0, math.pi, deg=True, cname="R_WP_EA"),
+    ])
+    v += [
+        real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
+        real("pose.y", "input", "Measured pose y", 0.0, "m"),
+        real("pose.theta", "input", "Measured heading", 0.0, "rad", deg=True),
+        real("V", "output", "Speed command (Eq. 5, clipped to [0, V_max])", unit="m/s"),
+        real("gamma", "output", "Steering command (Eq. 6, clipped)", unit="rad", deg=True),
+        integer("target", "output", "Index of the current target (wp.count when done)"),
+        integer("switches", "output", "Number of waypoint switches so far"),
+        boolean("done", "output", "The last waypoint has been switched"),
+        real("target.x", "output", "Current target x", unit="m"),
+        real("target.y", "output", "Current target y", unit="m"),
+        real("target.theta", "output", "Current target heading", unit="rad", deg=True),
+        real("V_L", "output", "Lyapunov function (Eq. 3)"),
+        real("e_d", "output", "Distance to the target", unit="m"),
+        real("e_theta", "output", "Heading error theta_T - theta", unit="rad", deg=True),
+        real("e_VT", "output", "Position-angle error theta_T - theta_VT", unit="rad", deg=True),
+        boolean("steer_saturated", "output", "Curvature command was clipped"),
+    ]
+    return v
+
+
+def vehicle_vars(sz: dict[str, int]) -> list[Var]:
+    del sz
+    return [
+        *limits_and_gains(10.0),
+        real("x0", "parameter", "Initial x", 0.0, "m"),
+        real("y0", "parameter", "Initial y", 0.0, "m"),
+        real("theta0", "parameter", "Initial heading", 0.0, "rad", deg=True),
+        real("w.x", "parameter", "Bound of the x-derivative disturbance", 0.0, "m/s", 0.0),
+        real("w.y", "parameter", "Bound of the y-derivative disturbance", 0.0, "m/s", 0.0),
+        real("w.theta", "parameter", "Bound of the heading-rate disturbance", 0.0, "rad/s", 0.0,
+             deg=True),
+        integer("seed", "parameter", "Seed of the disturbance generator", 1, 0, 2147483647),
+        real("V", "input", "Speed command", 0.0, "m/s"),
+        real("gamma", "input", "Steering command", 0.0, "rad", deg=True),
+        real("pose.x", "output", "True x (rear-axle midpoint)", unit="m"),
+        real("pose.y", "output", "True y", unit="m"),
+        real("pose.theta", "output", "True heading, wrapped to (-pi, pi]", unit="rad", deg=True),
+        real("V_applied", "output", "Speed after saturation", unit="m/s"),
+        real("gamma_applied", "output", "Steering after saturation", unit="rad", deg=True),
+    ]
+
+
+MODELS = {
+    "NSbSWR": (nsbswr_vars, "NSbSWR waypoint controller (Lyapunov law, Algorithm 1)"),
+    "Vehicle": (vehicle_vars, "Tricycle vehicle with bounded, seeded disturbance"),
+}
+
+UNITS = {
+    "m": '<BaseUnit m="1"/>',
+    "m/s": '<BaseUnit m="1" s="-1"/>',
+    "s": '<BaseUnit s="1"/>',
+    "rad": '<BaseUnit rad="1"/>',
+    "rad/s": '<BaseUnit rad="1" s="-1"/>',
+}
+
+
+def fmt(x: float | int | bool) -> str:
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, int):
+        return str(x)
+    return repr(float(x))
+
+
+def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
+    units = sorted({v.unit for v in vars_ if v.unit})
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        '<fmiModelDescription fmiVersion="2.0"',
+        f'  modelName="{model}"',
+        f'  guid="{guid}"',
+        f'  description="{desc}"',
+        '  generationTool="nsbswr-cosim gen_fmu.py"',
+        '  variableNamingConvention="structured"',
+        f'  numberOfEventIndicators="0">',
+        f'  <CoSimulation modelIdentifier="{model}" needsExecutionTool="false"'
+        ' canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false"'
+        ' maxOutputDerivativeOrder="0" canRunAsynchronuously="false"'
+        ' canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="false"'
+        ' canGetAndSetFMUstate="true" canSerializeFMUstate="true"'
+        ' providesDirectionalDerivative="false">',
+        '    <SourceFiles>',
+        '      <File name="all.c"/>',
+        '    </SourceFiles>',
+        '  </CoSimulation>',
+        '  <UnitDefinitions>',
+    ]
+    for u in units:
+        base = UNITS[u]
+        if u.startswith("rad"):
+            factor = 180.0 / math.pi
+            du = "deg" if u == "rad" else "deg/s"
+            lines.append(f'    <Unit name="{u}">{base}<DisplayUnit name="{du}" '
+                         f'factor="{fmt(factor)}"/></Unit>')
+        else:
+            lines.append(f'    <Unit name="{u}">{base}</Unit>')
+    lines += [
+        '  </UnitDefinitions>',
+        '  <LogCategories>',
+        '    <Category name="logStatusError" description="Errors: what was expected and what came"/>',
+        '    <Category name="logStatusWarning" description="Warnings"/>',
+        '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
+        '  </LogCategories>',
+        '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
+        '  <ModelVariables>',
+    ]
+    for vr, v in enumerate(vars_):
+        attrs = [f'name={quoteattr(v.name)}', f'valueReference="{vr}"',
+                 f'causality="{v.causality}"', f'variability="{v.variability}"']
+        if v.causality == "output":
+            attrs.append('initial="calculated"')
+        attrs.append(f'description={quoteattr(v.description)}')
+        lines.append(f'    <ScalarVariable {" ".join(attrs)}>')
+        t = [v.type]
+        if v.unit:
+            t.append(f'unit="{v.unit}"')
+            if v.display_unit and v.type == "Real":
+                du = "deg" if v.unit == "rad" else "deg/s"
+                t.append(f'displayUnit="{du}"')
+        if v.type in ("Real", "Integer"):
+            if math.isfinite(v.lo):
+                t.append(f'min="{fmt(int(v.lo) if v.type == "Integer" else v.lo)}"')
+            if math.isfinite(v.hi):
+                t.append(f'max="{fmt(int(v.hi) if v.type == "Integer" else v.hi)}"')
+        if v.start is not None:
+            t.append(f'start="{fmt(v.start)}"')
+        lines.append(f'      <{" ".join(t)}/>')
+        lines.append('    </ScalarVariable>')
+    lines.append('  </ModelVariables>')
+    lines.append('  <ModelStructure>')
+    outs = [vr for vr, v in enumerate(vars_) if v.causality == "output"]
+    lines.append('    <Outputs>')
+    for vr in outs:
+        lines.append(f'      <Unknown index="{vr + 1}"/>')
+    lines.append('    </Outputs>')
+    lines.append('    <InitialUnknowns>')
+    for vr in outs:
+        lines.append(f'      <Unknown index="{vr + 1}"/>')
+    lines.append('    </InitialUnknowns>')
+    lines.append('  </ModelStructure>')
+    lines.append('</fmiModelDescription>')
+    return "\n".join(lines) + "\n"
+
+
+def c_double(x: float) -> str:
+    if x == INF:
+        return "HUGE_VAL"
+    if x == -INF:
+        return "-HUGE_VAL"
+    return repr(float(x))
+
+
+def build_header(model: str, vars_: list[Var], guid: str) -> str:
+    counts = {"Real": 0, "Integer": 0, "Boolean": 0}
+    index: list[int] = []
+    bases: dict[str, tuple[int, str]] = {}
+    for v in vars_:
+        i = counts[v.type]
+        counts[v.type] += 1
+        index.append(i)
+        if v.group is None:
+            bases[v.cname] = (i, v.name)
+        elif v.cname not in bases:
+            bases[v.cname] = (i, v.name)
+    caus = {"parameter": "NSB_CAUS_PARAMETER", "input": "NSB_CAUS_INPUT",
+            "output": "NSB_CAUS_OUTPUT"}
+    typ = {"Real": "NSB_REAL", "Integer": "NSB_INTEGER", "Boolean": "NSB_BOOLEAN"}
+    out = [
+        f"/* Generated by fmu/gen_fmu.py for {model}: do not edit. */",
+        "#ifndef NSB_VARS_H",
+        "#define NSB_VARS_H",
+        "",
+        '#include "fmu_vars.h"',
+        "",
+        f'#define MODEL_IDENTIFIER "{model}"',
+        f'#define MODEL_GUID "{guid}"',
+        f"#define NSB_NR {max(counts['Real'], 1)}",
+        f"#define NSB_NI {max(counts['Integer'], 1)}",
+        f"#define NSB_NB {max(counts['Boolean'], 1)}",
+        f"#define NSB_NVARS {len(vars_)}",
+        "",
+        "/* Storage index of each variable (slot groups: NAME(i) = base + i). */",
+    ]
+    grouped = {v.cname for v in vars_ if v.group}
+    for cname, (i, _name) in bases.items():
+        if cname in grouped:
+            out.append(f"#define {cname}(i) ({i} + (i))")
+        else:
+            out.append(f"#define {cname} {i}")
+    out += ["", "static const nsb_var_info NSB_VARS[NSB_NVARS] = {"]
+    for v, i in zip(vars_, index):
+        start = 0.0 if v.start is None else float(v.start)
+        out.append(f'    {{"{v.name}", {typ[v.type]}, {caus[v.causality]}, {i}, '
+                   f'{c_double(v.lo)}, {c_double(v.hi)}, {int(v.lo_open)}, {c_double(start)}}},')
+    out += ["};", "", "#endif", ""]
+    return "\n".join(out)
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 3 or argv[1] not in MODELS:
+        print(f"usage: gen_fmu.py {{{'|'.join(MODELS)}}} OUTDIR", file=sys.stderr)
+        return 2
+    model, outdir = argv[1], Path(argv[2])
+    fn, desc = MODELS[model]
+    vars_ = fn(read_sizes())
+    names = [v.name for v in vars_]
+    if len(set(names)) != len(names):
+        raise SystemExit(f"{model}: duplicate variable names")
+    sig = "\n".join(f"{v.name}|{v.type}|{v.causality}|{v.start}|{v.lo}|{v.hi}" for v in vars_)
+    guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"nsbswr-cosim/{model}\n{sig}")) + "}"
+    outdir.mkdir(parents=True, exist_ok=True)
+    (outdir / "modelDescription.xml").write_text(build_xml(model, desc, vars_, guid))
+    (outdir / "vars.h").write_text(build_header(model, vars_, guid))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,5 @@
+/* Single translation unit of Vehicle.fmu (the <SourceFiles> entry of the FMU). */
+#include "plant.c"
+#include "rng.c"
+#include "model.c"
+#include "fmi2_wrapper.c"

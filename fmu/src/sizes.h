@@ -1,0 +1,9 @@
+/* Compile-time sizes of the fixed FMI slots. The single source of truth:
+ * fmu/gen_fmu.py parses these defines to lay out modelDescription.xml, and the
+ * C API reports them so Python can check that XML, C and Python agree. */
+#ifndef NSB_SIZES_H
+#define NSB_SIZES_H
+
+#define NSB_MAX_WP 64 /* waypoint slots wp[0..NSB_MAX_WP-1] */
+
+#endif
