@@ -1,0 +1,115 @@
+"""``nsbswr-cosim``: run scenarios, export the FMUs, show what is installed."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import sys
+from pathlib import Path
+
+from . import __version__
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    import pandas as pd
+
+    from . import cosim, plots, scenario
+
+    if not args.no_sumo:
+        print("nsbswr-cosim run: the SUMO coupling is not in this version yet; "
+              "run with --no-sumo (road and obstacles from the scenario file)", file=sys.stderr)
+        return 2
+    scn = scenario.load(args.scenario, args.set)
+    out = Path(args.out) if args.out else Path("runs") / scn.id / str(
+        args.seed if args.seed is not None else scn.disturbance.seed)
+    res = cosim.run(scn, out, seed=args.seed, progress=not args.no_progress)
+    df = pd.read_parquet(out / "steps.parquet")
+    if not df.empty:
+        (out / "plots").mkdir(exist_ok=True)
+        plots.trajectory(scn, df, out / "plots" / "trajectory.png")
+        plots.errors(scn, df, out / "plots" / "errors.png")
+    print(f"{scn.id}: {res.stop_reason} after {res.sim_time:.2f} s simulated "
+          f"({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")
+    for k, v in res.extra.items():
+        print(f"  {k}: {v}")
+    if res.error:
+        print(f"  error: {res.error}", file=sys.stderr)
+    print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, fmu.log, plots/)")
+    return 0 if res.stop_reason != "fmu_error" else 1
+
+
+def _cmd_build_fmu(args: argparse.Namespace) -> int:
+    from .binaries import fmu_path
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for m in ("NSbSWR", "Vehicle"):
+        dst = out / f"{m}.fmu"
+        shutil.copyfile(fmu_path(m), dst)
+        print(dst)
+    return 0
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    from fmpy import read_model_description
+
+    from . import core
+    from .binaries import bin_dir, fmu_path
+
+    info = {"version": __version__, "bin_dir": str(bin_dir()),
+            "waypoint_slots": core.max_waypoints(), "fmus": {}}
+    for m in ("NSbSWR", "Vehicle"):
+        md = read_model_description(str(fmu_path(m)))
+        info["fmus"][m] = {"path": str(fmu_path(m)), "guid": md.guid,
+                           "variables": len(md.modelVariables)}
+    print(json.dumps(info, indent=1))
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="nsbswr-cosim",
+        description="NSbSWR waypoint navigation (FMI 2.0 FMUs) co-simulated from Python.")
+    p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    r = sub.add_parser("run", help="run a scenario through NSbSWR.fmu and Vehicle.fmu",
+                       description="Run a scenario: writes steps.parquet/.csv, schema.json, "
+                       "summary.json, fmu.log, effective_config.toml and plots/*.png.")
+    r.add_argument("scenario", nargs="?", default="two_bends",
+                   help="scenario id under sumo_nets/, a folder or a scenario.toml "
+                   "(default: two_bends)")
+    r.add_argument("--no-sumo", action="store_true",
+                   help="road and obstacles from the scenario file, no SUMO")
+    r.add_argument("--out", help="output folder (default: runs/<scenario>/<seed>)")
+    r.add_argument("--seed", type=int, help="disturbance seed (default: the scenario's)")
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
+    r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    r.set_defaults(func=_cmd_run)
+
+    b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder",
+                       description="Copy the FMUs compiled at install time, for import into "
+                       "another FMI tool.")
+    b.add_argument("--out", default=".", help="destination folder (default: .)")
+    b.set_defaults(func=_cmd_build_fmu)
+
+    i = sub.add_parser("info", help="show the installed FMUs and the C core")
+    i.set_defaults(func=_cmd_info)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    from .scenario import ScenarioError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ScenarioError as exc:
+        print(f"nsbswr-cosim: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,172 @@
+"""ctypes binding of the C core's API (``libnsbswr_core.so``): the same kernels as the FMUs.
+
+Python never re-implements the control law, the plant or the assignment: it calls them
+here. The ctypes structures mirror ``fmu/capi/nsbswr_capi.h`` and ``fmu/src/types.h``;
+:func:`library` checks their sizes against the C side when it loads.
+"""
+
+from __future__ import annotations
+
+import ctypes as C
+import functools
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .binaries import core_library
+from .scenario import Gains, Scenario, Vehicle, Waypoint
+
+
+class CoreError(ValueError):
+    """The C API refused its arguments (the message says why)."""
+
+
+class CPose(C.Structure):
+    _fields_ = [("x", C.c_double), ("y", C.c_double), ("th", C.c_double)]
+
+
+class CLimits(C.Structure):
+    _fields_ = [("l_b", C.c_double), ("gamma_max", C.c_double), ("V_max", C.c_double)]
+
+
+class CGains(C.Structure):
+    _fields_ = [(n, C.c_double) for n in ("K_d", "K_l", "K_o", "K_x", "K_VT", "K_th", "eps")] + [
+        ("literal", C.c_int)]
+
+
+class CWaypoint(C.Structure):
+    _fields_ = [(n, C.c_double) for n in ("x", "y", "th", "V_T", "c_T", "E_d", "E_angle")]
+
+
+class CControlOut(C.Structure):
+    _fields_ = [(n, C.c_double) for n in ("d", "e_VT", "e_th", "e_x", "e_y", "xP", "V_L", "B",
+                                          "c_c", "V", "gamma")] + [
+        ("steer_sat", C.c_int), ("speed_sat", C.c_int)]
+
+
+class CSimSpec(C.Structure):
+    _fields_ = [("gains", CGains), ("lim", CLimits), ("dt", C.c_double),
+                ("x0_half", C.c_double * 3), ("w_bound", C.c_double * 3),
+                ("n_bound", C.c_double * 3), ("max_steps", C.c_int),
+                ("fixed_headings", C.c_int), ("seed", C.c_uint64)]
+
+
+_STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,
+            "nsb_waypoint": CWaypoint, "nsb_control_out": CControlOut, "nsb_sim_spec": CSimSpec}
+_dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
+_ip = np.ctypeslib.ndpointer(dtype=np.int32, flags="C_CONTIGUOUS")
+
+
+@functools.cache
+def library() -> C.CDLL:
+    """Load the C API once and check the struct layouts."""
+    lib = C.CDLL(str(core_library()))
+    lib.nsb_sizeof.argtypes = [C.c_char_p]
+    lib.nsb_strerror.restype = C.c_char_p
+    for name, cls in _STRUCTS.items():
+        n = lib.nsb_sizeof(name.encode())
+        if n != C.sizeof(cls):
+            raise ImportError(f"{name}: C has {n} bytes, the ctypes mirror {C.sizeof(cls)}")
+    lib.nsb_control_step.argtypes = [C.POINTER(CGains), C.POINTER(CLimits),
+                                     C.POINTER(CWaypoint), C.POINTER(CPose),
+                                     C.POINTER(CControlOut)]
+    lib.nsb_plant_step_api.argtypes = [C.POINTER(CLimits), C.POINTER(CPose), C.c_double,
+                                       C.c_double, C.POINTER(C.c_double), C.c_double]
+    lib.nsb_headings.argtypes = [C.POINTER(CWaypoint), C.c_int]
+    lib.nsb_simulate.argtypes = [C.POINTER(CSimSpec), C.POINTER(CWaypoint), C.c_int,
+                                 C.POINTER(CPose), C.c_int, _dp, _ip, _dp, _ip, _ip]
+    return lib
+
+
+def _check(rc: int) -> None:
+    if rc != 0:
+        raise CoreError(library().nsb_strerror(rc).decode())
+
+
+def max_waypoints() -> int:
+    """Number of waypoint slots compiled into the core (and the FMU)."""
+    return int(library().nsb_max_waypoints())
+
+
+def gains_struct(g: Gains) -> CGains:
+    return CGains(g.K_d, g.K_l, g.K_o, g.K_x, g.K_VT, g.K_theta, g.eps, int(g.literal_law))
+
+
+def limits_struct(v: Vehicle) -> CLimits:
+    return CLimits(v.wheelbase, v.gamma_max, v.V_max)
+
+
+def waypoint_array(wps: Sequence[Waypoint | tuple[float, ...]]) -> C.Array[CWaypoint]:
+    """Waypoints as a C array; a tuple is ``(x, y, th, V_T, E_d, E_angle)``."""
+    arr = (CWaypoint * len(wps))()
+    for i, w in enumerate(wps):
+        if isinstance(w, Waypoint):
+            arr[i] = CWaypoint(w.x, w.y, 0.0, w.V_T, 0.0, w.E_d, w.E_angle)
+        else:
+            x, y, th, vt, ed, ea = w
+            arr[i] = CWaypoint(x, y, th, vt, 0.0, ed, ea)
+    return arr
+
+
+def control(g: CGains, lim: CLimits, target: CWaypoint, pose: Sequence[float]) -> CControlOut:
+    """One evaluation of the control law (errors, V_L, B, c_c, V, gamma)."""
+    out = CControlOut()
+    _check(library().nsb_control_step(C.byref(g), C.byref(lim), C.byref(target),
+                                      C.byref(CPose(*pose)), C.byref(out)))
+    return out
+
+
+def plant_step(lim: CLimits, pose: Sequence[float], V: float, gamma: float,
+               w: Sequence[float] = (0.0, 0.0, 0.0), h: float = 0.02) -> tuple[float, ...]:
+    """One exact-arc plant step; returns the new (x, y, theta)."""
+    p = CPose(*pose)
+    _check(library().nsb_plant_step_api(C.byref(lim), C.byref(p), V, gamma,
+                                        (C.c_double * 3)(*w), h))
+    return (p.x, p.y, p.th)
+
+
+def headings(wps: C.Array[CWaypoint]) -> np.ndarray:
+    """Eq. 9 headings of a waypoint array (filled in place, also returned)."""
+    _check(library().nsb_headings(wps, len(wps)))
+    return np.array([w.th for w in wps])
+
+
+@dataclass
+class SimResult:
+    """Closed-loop runs: arrays indexed [run, step]; ``finish`` is the step at which the
+    last waypoint was switched (-1 if never)."""
+
+    states: np.ndarray  # (runs, steps + 1, 3)
+    target: np.ndarray  # (runs, steps + 1)
+    V_L: np.ndarray  # (runs, steps + 1)
+    steer_sat: np.ndarray  # (runs, steps + 1)
+    finish: np.ndarray  # (runs,)
+
+
+def simulate(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], start: Sequence[float],
+             runs: int = 1, max_steps: int = 1000, dt: float = 0.02,
+             x0_half: Sequence[float] = (0, 0, 0), w_bound: Sequence[float] = (0, 0, 0),
+             n_bound: Sequence[float] = (0, 0, 0), seed: int = 1,
+             fixed_headings: bool = False) -> SimResult:
+    """Closed-loop point simulation of ``runs`` noisy runs in C (see nsb_simulate)."""
+    spec = CSimSpec(g, lim, dt, (C.c_double * 3)(*x0_half), (C.c_double * 3)(*w_bound),
+                    (C.c_double * 3)(*n_bound), max_steps, int(fixed_headings), seed)
+    n = max_steps + 1
+    states = np.zeros((runs, n, 3))
+    target = np.zeros((runs, n), dtype=np.int32)
+    vl = np.zeros((runs, n))
+    sat = np.zeros((runs, n), dtype=np.int32)
+    finish = np.zeros(runs, dtype=np.int32)
+    _check(library().nsb_simulate(C.byref(spec), wps, len(wps), C.byref(CPose(*start)), runs,
+                                  states, target, vl, sat, finish))
+    return SimResult(states, target, vl, sat, finish)
+
+
+def scenario_sim(scn: Scenario, runs: int = 1, max_steps: int | None = None,
+                 **kw: object) -> SimResult:
+    """:func:`simulate` on a scenario's gains, vehicle, waypoints and start."""
+    steps = max_steps if max_steps is not None else int(round(scn.duration / scn.dt))
+    return simulate(gains_struct(scn.gains), limits_struct(scn.vehicle),
+                    waypoint_array(scn.waypoints), (scn.start.x, scn.start.y, scn.start.theta),
+                    runs=runs, max_steps=steps, dt=scn.dt, **kw)  # type: ignore[arg-type]

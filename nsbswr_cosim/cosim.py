@@ -1,0 +1,184 @@
+"""The co-simulation master: NSbSWR.fmu and Vehicle.fmu stepped together.
+
+Coupling order per sample k (Gauss-Seidel, no delay inside the loop):
+
+1. the measured pose of time t_k (the vehicle's output; perfect sensing for now) is set
+   as NSbSWR's input;
+2. ``NSbSWR.doStep(t_k, dt)`` samples it: target assignment, then the control law;
+   its outputs V, gamma are the commands held over [t_k, t_k + dt);
+3. V, gamma are set as Vehicle's inputs and ``Vehicle.doStep(t_k, dt)`` integrates the
+   exact arc (with its seeded disturbance) to the pose of t_{k+1};
+4. one log row for sample k is streamed to disk.
+
+The run stops with reason ``done`` (last waypoint switched), ``timeout`` (scenario
+duration reached) or ``fmu_error`` (an FMI call failed; the message is kept). Whatever
+happens, the rows logged so far, ``summary.json``, ``fmu.log`` and
+``effective_config.toml`` are written.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import tomli_w
+from tqdm import tqdm
+
+from .binaries import fmu_path
+from .fmu import FMU, FMUError, LogRecord
+from .logs import StepLog
+from .scenario import Scenario
+
+CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT"]
+CTRL_OUT_INT = ["target", "switches"]
+CTRL_OUT_BOOL = ["done", "steer_saturated"]
+POSE = ["pose.x", "pose.y", "pose.theta"]
+
+
+def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
+    """Start values of NSbSWR.fmu for a scenario (by variable name)."""
+    g, v = scn.gains, scn.vehicle
+    p: dict[str, Any] = {
+        "K_d": g.K_d, "K_l": g.K_l, "K_o": g.K_o, "K_x": g.K_x, "K_VT": g.K_VT,
+        "K_theta": g.K_theta, "eps": g.eps, "literal_law": g.literal_law,
+        "l_b": v.wheelbase, "V_max": v.V_max, "gamma_max": v.gamma_max, "dt": scn.dt,
+        "wp.count": len(scn.waypoints),
+    }
+    for i, w in enumerate(scn.waypoints):
+        p.update({f"wp[{i}].x": w.x, f"wp[{i}].y": w.y, f"wp[{i}].V_T": w.V_T,
+                  f"wp[{i}].E_d": w.E_d, f"wp[{i}].E_angle": w.E_angle})
+    return p
+
+
+def vehicle_parameters(scn: Scenario, seed: int | None = None) -> dict[str, Any]:
+    """Start values of Vehicle.fmu for a scenario."""
+    v, d = scn.vehicle, scn.disturbance
+    return {"l_b": v.wheelbase, "V_max": v.V_max, "gamma_max": v.gamma_max, "dt": scn.dt,
+            "x0": scn.start.x, "y0": scn.start.y, "theta0": scn.start.theta,
+            "w.x": d.w_x, "w.y": d.w_y, "w.theta": d.w_theta,
+            "seed": d.seed if seed is None else seed}
+
+
+@dataclass
+class RunResult:
+    """What a run did; also written as summary.json."""
+
+    scenario: str
+    out_dir: str
+    stop_reason: str
+    steps: int
+    sim_time: float
+    waypoints: int
+    switches: int
+    finish_time: float | None
+    wall_time: float
+    error: str | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def reached_all(self) -> bool:
+        return self.stop_reason == "done" and self.switches == self.waypoints
+
+
+class _LogFile:
+    """fmu.log: every FMU logger message, one line each, written as it arrives."""
+
+    def __init__(self, path: Path):
+        self.f = open(path, "w")
+
+    def __call__(self, r: LogRecord) -> None:
+        self.f.write(f"[{r.status}] {r.instance} {r.category}: {r.message}\n")
+        self.f.flush()
+
+    def close(self) -> None:
+        self.f.close()
+
+
+def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = True,
+        max_steps: int | None = None) -> RunResult:
+    """Run a scenario without SUMO and write its outputs to ``out_dir``."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "effective_config.toml").write_text(tomli_w.dumps(scn.raw))
+    t_wall = time.perf_counter()
+    n_steps = int(round(scn.duration / scn.dt)) if max_steps is None else max_steps
+    sink = _LogFile(out_dir / "fmu.log")
+    log = StepLog(out_dir)
+    ctrl = veh = None
+    reason, error, k, t = "timeout", None, 0, 0.0
+    switches, finish = 0, None
+    try:
+        ctrl = FMU(fmu_path("NSbSWR"), "nsbswr", sink, debug_logging=True)
+        veh = FMU(fmu_path("Vehicle"), "vehicle", sink)
+        veh.initialize(0.0, vehicle_parameters(scn, seed))
+        pose_out = veh.channel(POSE)
+        pose = pose_out.get()
+        ctrl.initialize(0.0, nsbswr_parameters(scn), dict(zip(POSE, pose)))
+        pose_in = ctrl.channel(POSE)
+        c_real, c_int, c_bool = (ctrl.channel(CTRL_OUT_REAL), ctrl.channel(CTRL_OUT_INT),
+                                 ctrl.channel(CTRL_OUT_BOOL))
+        cmd_in = veh.channel(["V", "gamma"])
+        bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
+        for k in range(n_steps + 1):
+            t = k * scn.dt
+            meas = pose  # perfect sensing (the EKF comes with the validation work)
+            pose_in.set(meas)
+            ctrl.do_step(t, scn.dt)
+            V, gamma, V_L, e_d, e_th, e_VT = c_real.get()
+            target, switches = c_int.get()
+            done, sat = c_bool.get()
+            log.append({
+                "step": k, "t": t, "x": pose[0], "y": pose[1], "theta": pose[2],
+                "meas_x": meas[0], "meas_y": meas[1], "meas_theta": meas[2],
+                "target": target, "switches": switches, "done": bool(done), "V": V,
+                "gamma": gamma, "V_L": V_L, "e_d": e_d, "e_theta": e_th, "e_VT": e_VT,
+                "steer_saturated": bool(sat)})
+            if done:
+                reason, finish = "done", t
+                break
+            if k == n_steps:
+                break
+            cmd_in.set([V, gamma])
+            veh.do_step(t, scn.dt)
+            pose = pose_out.get()
+            bar.update(1)
+        bar.close()
+    except FMUError as exc:
+        reason, error = "fmu_error", str(exc)
+    finally:
+        log.close()
+        for f in (ctrl, veh):
+            if f is not None:
+                f.close()
+        sink.close()
+    result = RunResult(scn.id, str(out_dir), reason, k, t, len(scn.waypoints), switches, finish,
+                       time.perf_counter() - t_wall, error)
+    result.extra = _clearances(scn, out_dir)
+    (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
+    return result
+
+
+def _clearances(scn: Scenario, out_dir: Path) -> dict[str, Any]:
+    """Post-run figures of the driven trajectory: clearance to the road and obstacles."""
+    import pandas as pd
+
+    from . import road
+
+    df = pd.read_parquet(out_dir / "steps.parquet")
+    if df.empty:
+        return {}
+    out: dict[str, Any] = {}
+    polys = [road.footprint(scn.vehicle, x, y, th)
+             for x, y, th in zip(df.x, df.y, df.theta)]
+    if scn.road is not None:
+        geom = road.geometry(scn.road)
+        out["min_road_clearance"] = min(road.clearance(p, geom) for p in polys)
+    if scn.obstacles:
+        obs = [road.obstacle_polygon(o) for o in scn.obstacles]
+        out["min_obstacle_clearance"] = min(p.distance(o) for p in polys for o in obs)
+    return {k: (round(v, 4) if isinstance(v, float) and math.isfinite(v) else v)
+            for k, v in out.items()}

@@ -1,0 +1,248 @@
+"""The only module that calls fmpy: one FMI 2.0 Co-Simulation instance with names, not numbers.
+
+An :class:`FMU` extracts its archive once, looks every value reference up by name once,
+instantiates with a logger that keeps the FMU's messages (and forwards them to a sink,
+e.g. ``fmu.log``), and turns every failing FMI call into an :class:`FMUError` that
+carries the function, the status and what the FMU said.
+"""
+
+from __future__ import annotations
+
+import shutil
+from collections.abc import Callable, Iterable, Sequence
+from ctypes import byref
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    defaultCallbacks,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+STATUS = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
+
+
+class FMUError(RuntimeError):
+    """An FMI call failed. ``messages`` holds what the FMU logged during that call."""
+
+    def __init__(self, instance: str, function: str, status: int, messages: list[str]):
+        said = "; ".join(messages) if messages else "no message from the FMU"
+        label = STATUS[status] if 0 <= status < len(STATUS) else str(status)
+        super().__init__(f"{instance}: {function} returned {label}: {said}")
+        self.instance, self.function, self.status, self.messages = (
+            instance, function, status, messages)
+
+
+class UnknownVariableError(KeyError):
+    """A variable name that the FMU does not have."""
+
+
+@dataclass(frozen=True)
+class LogRecord:
+    """One message of the FMU logger."""
+
+    instance: str
+    status: str
+    category: str
+    message: str
+
+
+@dataclass(frozen=True)
+class _Var:
+    vr: int
+    type: str
+    causality: str
+
+
+class Channel:
+    """A fixed list of variables of one type, resolved once, for the hot loop."""
+
+    def __init__(self, fmu: FMU, names: Sequence[str]):
+        vars_ = [fmu.variable(n) for n in names]
+        types = {v.type for v in vars_}
+        if len(types) > 1:
+            raise TypeError(f"a Channel holds one type, got {sorted(types)} for {list(names)}")
+        self.names = list(names)
+        self.type = types.pop() if types else "Real"
+        self.vrs = [v.vr for v in vars_]
+        self._fmu = fmu
+
+    def get(self) -> list[Any]:
+        return self._fmu._call(f"fmi2Get{self.type}", self.vrs)
+
+    def set(self, values: Sequence[Any]) -> None:
+        self._fmu._call(f"fmi2Set{self.type}", self.vrs, list(values))
+
+
+class FMU:
+    """An instance of an FMI 2.0 Co-Simulation FMU.
+
+    Parameters
+    ----------
+    path : Path
+        The ``.fmu`` archive.
+    instance_name : str
+        Name given to ``fmi2Instantiate`` (appears in every log message).
+    log_sink : callable, optional
+        Called with every :class:`LogRecord` as it arrives.
+    debug_logging : bool
+        Turn the FMU's event messages on (errors and warnings are always reported).
+    """
+
+    def __init__(self, path: Path | str, instance_name: str,
+                 log_sink: Callable[[LogRecord], None] | None = None,
+                 debug_logging: bool = False):
+        self.path = Path(path)
+        self.name = instance_name
+        self.model = read_model_description(str(self.path))
+        self._unzipdir = extract(str(self.path))
+        self._vars: dict[str, _Var] = {
+            v.name: _Var(v.valueReference, v.type, v.causality)
+            for v in self.model.modelVariables
+        }
+        self.records: list[LogRecord] = []
+        self._pending: list[str] = []
+        self._sink = log_sink
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._on_log)
+        self._callbacks.allocateMemory = defaultCallbacks.allocateMemory
+        self._callbacks.freeMemory = defaultCallbacks.freeMemory
+        from fmpy.logging import addLoggerProxy
+
+        addLoggerProxy(byref(self._callbacks))
+        self._slave = FMU2Slave(guid=self.model.guid, unzipDirectory=self._unzipdir,
+                                modelIdentifier=self.model.coSimulation.modelIdentifier,
+                                instanceName=instance_name)
+        self._instantiated = False
+        self._call("fmi2Instantiate", callbacks=self._callbacks, loggingOn=debug_logging)
+        self._instantiated = True
+        if debug_logging:
+            self._call("fmi2SetDebugLogging", True,
+                       ["logStatusError", "logStatusWarning", "logEvents"])
+
+    # ---------------------------------------------------------------- plumbing
+    def _on_log(self, env: Any, instance: bytes, status: int, category: bytes,
+                message: bytes) -> None:
+        rec = LogRecord(instance.decode(errors="replace") if instance else self.name,
+                        STATUS[status] if 0 <= status < len(STATUS) else str(status),
+                        category.decode(errors="replace") if category else "",
+                        message.decode(errors="replace") if message else "")
+        self.records.append(rec)
+        if status >= 1:
+            self._pending.append(rec.message)
+        if self._sink:
+            self._sink(rec)
+
+    _METHODS = {
+        "fmi2Instantiate": "instantiate",
+        "fmi2SetDebugLogging": "setDebugLogging",
+        "fmi2SetupExperiment": "setupExperiment",
+        "fmi2EnterInitializationMode": "enterInitializationMode",
+        "fmi2ExitInitializationMode": "exitInitializationMode",
+        "fmi2DoStep": "doStep",
+        "fmi2Terminate": "terminate",
+        "fmi2Reset": "reset",
+        "fmi2GetReal": "getReal",
+        "fmi2GetInteger": "getInteger",
+        "fmi2GetBoolean": "getBoolean",
+        "fmi2SetReal": "setReal",
+        "fmi2SetInteger": "setInteger",
+        "fmi2SetBoolean": "setBoolean",
+        "fmi2GetFMUstate": "getFMUState",
+        "fmi2SetFMUstate": "setFMUState",
+        "fmi2FreeFMUstate": "freeFMUState",
+    }
+
+    def _call(self, function: str, *args: Any, **kwargs: Any) -> Any:
+        """The one choke point: every FMI call goes through here."""
+        self._pending = []
+        try:
+            out = getattr(self._slave, self._METHODS[function])(*args, **kwargs)
+        except FMICallException as exc:
+            raise FMUError(self.name, function, exc.status, list(self._pending)) from None
+        except Exception as exc:  # fmpy raises plain Exceptions for a NULL instance
+            if function == "fmi2Instantiate":
+                raise FMUError(self.name, function, 3, list(self._pending) or [str(exc)]) from None
+            raise
+        return out
+
+    # ---------------------------------------------------------------- variables
+    def variable(self, name: str) -> _Var:
+        try:
+            return self._vars[name]
+        except KeyError:
+            raise UnknownVariableError(f"{self.path.name} has no variable {name!r}") from None
+
+    @property
+    def variable_names(self) -> list[str]:
+        return list(self._vars)
+
+    def set(self, values: dict[str, Any]) -> None:
+        """Set variables by name (grouped by type, one FMI call per type)."""
+        by_type: dict[str, tuple[list[int], list[Any]]] = {}
+        for name, value in values.items():
+            v = self.variable(name)
+            vrs, vals = by_type.setdefault(v.type, ([], []))
+            vrs.append(v.vr)
+            vals.append(bool(value) if v.type == "Boolean" else value)
+        for typ, (vrs, vals) in by_type.items():
+            self._call(f"fmi2Set{typ}", vrs, vals)
+
+    def get(self, names: Iterable[str]) -> dict[str, Any]:
+        """Get variables by name."""
+        names = list(names)
+        out: dict[str, Any] = {}
+        by_type: dict[str, list[str]] = {}
+        for n in names:
+            by_type.setdefault(self.variable(n).type, []).append(n)
+        for typ, ns in by_type.items():
+            vals = self._call(f"fmi2Get{typ}", [self._vars[n].vr for n in ns])
+            out.update(zip(ns, vals))
+        return {n: out[n] for n in names}
+
+    def channel(self, names: Sequence[str]) -> Channel:
+        return Channel(self, names)
+
+    # ---------------------------------------------------------------- life cycle
+    def initialize(self, start_time: float = 0.0, parameters: dict[str, Any] | None = None,
+                   inputs: dict[str, Any] | None = None) -> None:
+        """setupExperiment, parameters and inputs, enter and exit initialization mode."""
+        self._call("fmi2SetupExperiment", startTime=start_time)
+        if parameters:
+            self.set(parameters)
+        self._call("fmi2EnterInitializationMode")
+        if inputs:
+            self.set(inputs)
+        self._call("fmi2ExitInitializationMode")
+
+    def do_step(self, t: float, h: float) -> None:
+        self._call("fmi2DoStep", currentCommunicationPoint=t, communicationStepSize=h)
+
+    def reset(self) -> None:
+        self._call("fmi2Reset")
+
+    def terminate(self) -> None:
+        self._call("fmi2Terminate")
+
+    def close(self) -> None:
+        """Free the instance and remove the extracted files (safe to call twice)."""
+        if self._instantiated:
+            self._instantiated = False
+            try:
+                self._slave.freeInstance()
+            finally:
+                self._slave.freeLibrary()
+        if self._unzipdir:
+            shutil.rmtree(self._unzipdir, ignore_errors=True)
+            self._unzipdir = ""
+
+    def __enter__(self) -> FMU:
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()

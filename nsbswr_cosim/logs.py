@@ -1,0 +1,101 @@
+"""Per-step log: a schema (name, dtype, unit, meaning) and a streaming writer.
+
+Rows go to ``steps.csv`` (flushed every ``flush_every`` rows) and to ``steps.parquet``
+(one row group per flush) while the run goes on, so a run that fails half-way keeps every
+row written before the failure: :meth:`StepLog.close` runs from the master's ``finally``.
+The schema is written once beside them as ``schema.json``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+
+@dataclass(frozen=True)
+class Column:
+    name: str
+    dtype: str  # float64 | int32 | bool
+    unit: str
+    meaning: str
+
+
+SCHEMA: tuple[Column, ...] = (
+    Column("step", "int32", "", "sample index k"),
+    Column("t", "float64", "s", "time of sample k"),
+    Column("x", "float64", "m", "true pose x (rear-axle midpoint) at t"),
+    Column("y", "float64", "m", "true pose y at t"),
+    Column("theta", "float64", "rad", "true heading at t"),
+    Column("meas_x", "float64", "m", "pose x fed to NSbSWR.fmu"),
+    Column("meas_y", "float64", "m", "pose y fed to NSbSWR.fmu"),
+    Column("meas_theta", "float64", "rad", "heading fed to NSbSWR.fmu"),
+    Column("target", "int32", "", "current target index (count of waypoints when done)"),
+    Column("switches", "int32", "", "waypoint switches so far"),
+    Column("done", "bool", "", "the last waypoint has been switched"),
+    Column("V", "float64", "m/s", "speed command held over [t, t + dt)"),
+    Column("gamma", "float64", "rad", "steering command held over [t, t + dt)"),
+    Column("V_L", "float64", "", "Lyapunov function w.r.t. the current target"),
+    Column("e_d", "float64", "m", "distance to the current target"),
+    Column("e_theta", "float64", "rad", "heading error to the current target"),
+    Column("e_VT", "float64", "rad", "position-angle error to the current target"),
+    Column("steer_saturated", "bool", "", "curvature command clipped at gamma_max"),
+)
+
+_PA = {"float64": pa.float64(), "int32": pa.int32(), "bool": pa.bool_()}
+
+
+def arrow_schema() -> pa.Schema:
+    return pa.schema([pa.field(c.name, _PA[c.dtype]) for c in SCHEMA])
+
+
+class StepLog:
+    """Streaming writer of the per-step log in ``out_dir``."""
+
+    def __init__(self, out_dir: Path, flush_every: int = 250):
+        self.out_dir = Path(out_dir)
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        (self.out_dir / "schema.json").write_text(
+            json.dumps([asdict(c) for c in SCHEMA], indent=1) + "\n")
+        self.names = [c.name for c in SCHEMA]
+        self._csv_file = open(self.out_dir / "steps.csv", "w", newline="")
+        self._csv = csv.writer(self._csv_file)
+        self._csv.writerow(self.names)
+        self._pq = pq.ParquetWriter(self.out_dir / "steps.parquet", arrow_schema())
+        self._buf: list[dict[str, Any]] = []
+        self.flush_every = flush_every
+        self.rows = 0
+        self._closed = False
+
+    def append(self, row: dict[str, Any]) -> None:
+        """Add one row (a dict with every schema column)."""
+        self._buf.append(row)
+        if len(self._buf) >= self.flush_every:
+            self.flush()
+
+    def flush(self) -> None:
+        if not self._buf:
+            return
+        for r in self._buf:
+            self._csv.writerow([r[n] for n in self.names])
+        self._csv_file.flush()
+        cols = {n: [r[n] for r in self._buf] for n in self.names}
+        self._pq.write_table(pa.table(cols, schema=arrow_schema()))
+        self.rows += len(self._buf)
+        self._buf = []
+
+    def close(self) -> None:
+        """Flush what is buffered and close both files (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self.flush()
+        finally:
+            self._csv_file.close()
+            self._pq.close()

@@ -1,0 +1,98 @@
+"""Road geometry of a scenario's ``[road]`` table: centreline, borders, LD lines (shapely).
+
+Used without SUMO (the SUMO adapter reads the same geometry from the network). The
+pieces are integrated exactly: straights and circular arcs sampled every ``step`` metres
+along the centreline, borders offset along the exact normal.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from shapely.geometry import LineString, Polygon
+
+from .scenario import Obstacle, Road, Vehicle
+
+
+@dataclass(frozen=True)
+class RoadGeometry:
+    """Polylines as (N, 2) arrays: centre, left and right borders, and the LD lines."""
+
+    centre: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    left_LD: np.ndarray
+    right_LD: np.ndarray
+
+    @property
+    def area(self) -> Polygon:
+        """The drivable carriageway."""
+        return Polygon(np.vstack([self.left, self.right[::-1]]))
+
+    @property
+    def safe_area(self) -> Polygon:
+        """The carriageway shrunk by LD on both sides."""
+        return Polygon(np.vstack([self.left_LD, self.right_LD[::-1]]))
+
+
+def centreline(road: Road, step: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2) and headings (N,) of the centreline."""
+    x, y, h = road.start.x, road.start.y, road.start.theta
+    pts, hs = [(x, y)], [h]
+    for p in road.pieces:
+        n = max(1, math.ceil(p.length / step))
+        if p.type == "straight":
+            for k in range(1, n + 1):
+                s = p.length * k / n
+                pts.append((x + s * math.cos(h), y + s * math.sin(h)))
+                hs.append(h)
+            x, y = pts[-1]
+        else:
+            sign = 1.0 if p.angle > 0 else -1.0
+            cx, cy = x - sign * p.radius * math.sin(h), y + sign * p.radius * math.cos(h)
+            for k in range(1, n + 1):
+                hk = h + p.angle * k / n
+                pts.append((cx + sign * p.radius * math.sin(hk),
+                            cy - sign * p.radius * math.cos(hk)))
+                hs.append(hk)
+            x, y = pts[-1]
+            h += p.angle
+    return np.array(pts), np.array(hs)
+
+
+def geometry(road: Road, step: float = 0.25) -> RoadGeometry:
+    """Centreline, borders at +-half width and LD lines of a road."""
+    c, h = centreline(road, step)
+    nrm = np.column_stack([-np.sin(h), np.cos(h)])  # left normal
+    hw = road.half_width
+    return RoadGeometry(c, c + hw * nrm, c - hw * nrm, c + (hw - road.LD) * nrm,
+                        c - (hw - road.LD) * nrm)
+
+
+def rectangle(cx: float, cy: float, heading: float, length: float, width: float,
+              back: float | None = None) -> Polygon:
+    """A rectangle of ``length`` x ``width`` at heading; ``back`` is the distance from the
+    reference point (cx, cy) to the rear edge (None: the reference point is the centre)."""
+    b = 0.5 * length if back is None else back
+    f = length - b
+    hw = 0.5 * width
+    c, s = math.cos(heading), math.sin(heading)
+    corners = [(-b, -hw), (f, -hw), (f, hw), (-b, hw)]
+    return Polygon([(cx + c * u - s * v, cy + s * u + c * v) for u, v in corners])
+
+
+def footprint(v: Vehicle, x: float, y: float, theta: float) -> Polygon:
+    """The vehicle rectangle at a rear-axle pose."""
+    return rectangle(x, y, theta, v.length, v.width, back=v.rear_overhang)
+
+
+def obstacle_polygon(o: Obstacle) -> Polygon:
+    return rectangle(o.x, o.y, o.heading, o.length, o.width)
+
+
+def clearance(poly: Polygon, geom: RoadGeometry) -> float:
+    """Smallest distance from a polygon to either road border [m] (negative when outside)."""
+    d = min(poly.distance(LineString(geom.left)), poly.distance(LineString(geom.right)))
+    return d if geom.area.contains(poly) else -d

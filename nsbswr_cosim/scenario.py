@@ -1,0 +1,375 @@
+"""Scenario files: ``sumo_nets/<id>/scenario.toml`` read into typed dataclasses.
+
+A scenario is layered: the file, then ``--set key=value`` overrides (dotted keys, TOML
+values). Every malformed file fails with a :class:`ScenarioError` that names the file,
+the key and the reason, before anything runs. The folder name is the scenario id.
+Units in the file are m, s and deg; the dataclasses hold SI with angles in radians.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+DEG = math.pi / 180.0
+
+
+class ScenarioError(ValueError):
+    """A scenario file (or an override) is malformed: the message names file, key, reason."""
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """Vehicle geometry and limits: ``wheelbase`` [m], footprint [m], ``gamma_max`` [rad]."""
+
+    wheelbase: float
+    length: float
+    width: float
+    rear_overhang: float
+    gamma_max: float
+    V_max: float
+
+
+@dataclass(frozen=True)
+class Gains:
+    """Control-law gains (SPEC section 3)."""
+
+    K_d: float
+    K_l: float
+    K_o: float
+    K_x: float
+    K_VT: float
+    K_theta: float
+    eps: float
+    literal_law: bool
+
+
+@dataclass(frozen=True)
+class Pose:
+    """Pose of the rear-axle midpoint [m, m, rad]."""
+
+    x: float
+    y: float
+    theta: float
+
+
+@dataclass(frozen=True)
+class Waypoint:
+    """A waypoint: position [m], set-point speed [m/s], error circle [m, rad]."""
+
+    name: str
+    x: float
+    y: float
+    V_T: float
+    E_d: float
+    E_angle: float
+
+
+@dataclass(frozen=True)
+class Piece:
+    """A centreline piece: ``straight`` of ``length`` [m] or ``arc`` of ``radius`` [m] and
+    signed ``angle`` [rad] (+ = left turn)."""
+
+    type: str
+    length: float = 0.0
+    radius: float = 0.0
+    angle: float = 0.0
+
+
+@dataclass(frozen=True)
+class Road:
+    """A road described by centreline pieces from a start pose; carriageway centred."""
+
+    lanes: int
+    lane_width: float
+    LD: float
+    start: Pose
+    pieces: tuple[Piece, ...]
+
+    @property
+    def half_width(self) -> float:
+        return 0.5 * self.lanes * self.lane_width
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """An obstacle footprint: centre pose [m, m, rad] and size [m]."""
+
+    kind: str
+    x: float
+    y: float
+    heading: float
+    length: float
+    width: float
+
+
+@dataclass(frozen=True)
+class Disturbance:
+    """Bounds of the derivative disturbance injected by Vehicle.fmu [m/s, m/s, rad/s]."""
+
+    w_x: float
+    w_y: float
+    w_theta: float
+    seed: int
+
+
+@dataclass(frozen=True)
+class Expected:
+    """Regression outcome of the run (None: not checked)."""
+
+    waypoints_reached: int | None
+    time_min: float | None
+    time_max: float | None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete scenario; ``raw`` is the merged TOML data (for effective_config.toml)."""
+
+    id: str
+    path: Path
+    description: str
+    duration: float
+    dt: float
+    vehicle: Vehicle
+    gains: Gains
+    start: Pose
+    road: Road | None
+    obstacles: tuple[Obstacle, ...]
+    waypoints: tuple[Waypoint, ...]
+    uncertainty: tuple[tuple[float, float, float], ...]
+    disturbance: Disturbance
+    expected: Expected
+    raw: dict[str, Any] = field(repr=False, compare=False)
+
+
+class _Table:
+    """Typed access to one TOML table; errors name the file and the dotted key."""
+
+    def __init__(self, path: Path, key: str, data: Any):
+        if not isinstance(data, dict):
+            raise ScenarioError(f"{path}: [{key}]: expected a table, got {type(data).__name__}")
+        self.path, self.key, self.data = path, key, data
+
+    def _name(self, k: str) -> str:
+        return f"{self.key}.{k}" if self.key else k
+
+    def fail(self, k: str, reason: str) -> ScenarioError:
+        return ScenarioError(f"{self.path}: {self._name(k)}: {reason}")
+
+    def table(self, k: str, optional: bool = False) -> _Table | None:
+        if k not in self.data:
+            if optional:
+                return None
+            raise self.fail(k, "missing table")
+        return _Table(self.path, self._name(k), self.data[k])
+
+    def num(self, k: str, default: float | None = None, lo: float | None = None,
+            hi: float | None = None, strict: bool = False) -> float:
+        if k not in self.data:
+            if default is None:
+                raise self.fail(k, "missing number")
+            return default
+        v = self.data[k]
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise self.fail(k, f"expected a number, got {v!r}")
+        v = float(v)
+        if not math.isfinite(v):
+            raise self.fail(k, f"expected a finite number, got {v}")
+        if lo is not None and (v < lo or (strict and v <= lo)):
+            raise self.fail(k, f"expected a value {'>' if strict else '>='} {lo}, got {v}")
+        if hi is not None and v > hi:
+            raise self.fail(k, f"expected a value <= {hi}, got {v}")
+        return v
+
+    def opt_num(self, k: str) -> float | None:
+        return self.num(k) if k in self.data else None
+
+    def integer(self, k: str, default: int | None = None, lo: int | None = None) -> int:
+        if k not in self.data:
+            if default is None:
+                raise self.fail(k, "missing integer")
+            return default
+        v = self.data[k]
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise self.fail(k, f"expected an integer, got {v!r}")
+        if lo is not None and v < lo:
+            raise self.fail(k, f"expected an integer >= {lo}, got {v}")
+        return v
+
+    def boolean(self, k: str, default: bool) -> bool:
+        v = self.data.get(k, default)
+        if not isinstance(v, bool):
+            raise self.fail(k, f"expected true or false, got {v!r}")
+        return v
+
+    def string(self, k: str, default: str | None = None) -> str:
+        v = self.data.get(k, default)
+        if not isinstance(v, str):
+            raise self.fail(k, f"expected a string, got {v!r}")
+        return v
+
+    def array(self, k: str, optional: bool = False) -> list[Any]:
+        if k not in self.data:
+            if optional:
+                return []
+            raise self.fail(k, "missing array")
+        v = self.data[k]
+        if not isinstance(v, list):
+            raise self.fail(k, f"expected an array, got {type(v).__name__}")
+        return v
+
+
+def _pose(t: _Table, heading_key: str = "theta_deg") -> Pose:
+    return Pose(t.num("x"), t.num("y"), t.num(heading_key) * DEG)
+
+
+def _road(t: _Table) -> Road:
+    start = _Table(t.path, f"{t.key}.start", t.data.get("start"))
+    pieces = []
+    for i, item in enumerate(t.array("pieces")):
+        p = _Table(t.path, f"{t.key}.pieces[{i}]", item)
+        kind = p.string("type")
+        if kind == "straight":
+            pieces.append(Piece("straight", length=p.num("length", lo=0.0, strict=True)))
+        elif kind == "arc":
+            r = p.num("radius", lo=0.0, strict=True)
+            a = p.num("angle_deg") * DEG
+            if a == 0.0:
+                raise p.fail("angle_deg", "expected a non-zero angle")
+            pieces.append(Piece("arc", length=r * abs(a), radius=r, angle=a))
+        else:
+            raise p.fail("type", f"expected 'straight' or 'arc', got {kind!r}")
+    if not pieces:
+        raise t.fail("pieces", "expected at least one piece")
+    road = Road(t.integer("lanes", lo=1), t.num("lane_width", lo=0.0, strict=True),
+                t.num("LD", 1.0, lo=0.0), _pose(start, "heading_deg"), tuple(pieces))
+    for i, p in enumerate(road.pieces):
+        if p.type == "arc" and p.radius <= road.half_width:
+            raise t.fail(f"pieces[{i}].radius",
+                         f"expected a radius > half the carriageway ({road.half_width} m)")
+    return road
+
+
+def _waypoints(t: _Table) -> tuple[Waypoint, ...]:
+    V_T = t.num("V_T", lo=0.0, strict=True)
+    E_d = t.num("E_d", 1.0, lo=0.0)
+    E_a = t.num("E_angle_deg", 15.0, lo=0.0, hi=180.0)
+    pts = t.array("points")
+    if not pts:
+        raise t.fail("points", "expected at least one waypoint")
+    out = []
+    for i, item in enumerate(pts):
+        p = _Table(t.path, f"{t.key}.points[{i}]", item)
+        out.append(Waypoint(p.string("name", f"P{i + 1}"), p.num("x"), p.num("y"),
+                            p.num("V_T", V_T, lo=0.0, strict=True), p.num("E_d", E_d, lo=0.0),
+                            p.num("E_angle_deg", E_a, lo=0.0, hi=180.0) * DEG))
+    for i in range(len(out) - 1):
+        a, b = out[i], out[i + 1]
+        if math.hypot(b.x - a.x, b.y - a.y) <= 1e-9:
+            raise t.fail(f"points[{i + 1}]", f"coincides with points[{i}]: Eq. 9 heading undefined")
+    return tuple(out)
+
+
+def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
+    """Build a :class:`Scenario` from TOML data; raise ScenarioError on any problem."""
+    top = _Table(path, "", data)
+    s = top.table("scenario")
+    v = top.table("vehicle")
+    vehicle = Vehicle(v.num("wheelbase", lo=0.0, strict=True), v.num("length", lo=0.0, strict=True),
+                      v.num("width", lo=0.0, strict=True), v.num("rear_overhang", lo=0.0),
+                      v.num("gamma_max_deg", lo=0.0, hi=89.0, strict=True) * DEG,
+                      v.num("V_max", lo=0.0, strict=True))
+    if vehicle.rear_overhang >= vehicle.length:
+        raise v.fail("rear_overhang", f"expected less than length = {vehicle.length}")
+    g = top.table("gains")
+    gains = Gains(*(g.num(k, lo=0.0, strict=True) for k in ("K_d", "K_l", "K_o", "K_x", "K_VT",
+                                                            "K_theta")),
+                  g.num("eps", 0.05, lo=0.0, hi=1.0), g.boolean("literal_law", False))
+    road_t = top.table("road", optional=True)
+    obstacles = []
+    for i, item in enumerate(top.array("obstacles", optional=True)):
+        o = _Table(path, f"obstacles[{i}]", item)
+        obstacles.append(Obstacle(o.string("kind", "parked"), o.num("x"), o.num("y"),
+                                  o.num("heading_deg") * DEG, o.num("length", lo=0.0, strict=True),
+                                  o.num("width", lo=0.0, strict=True)))
+    waypoints = _waypoints(top.table("waypoints"))
+    unc_t = top.table("uncertainty", optional=True)
+    periods = []
+    for i, item in enumerate(unc_t.array("periods", optional=True) if unc_t else []):
+        if (not isinstance(item, list) or len(item) != 3
+                or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                           and math.isfinite(x) and x >= 0 for x in item)):
+            raise ScenarioError(f"{path}: uncertainty.periods[{i}]: expected [x m, y m, "
+                                f"theta deg] of non-negative numbers, got {item!r}")
+        periods.append((float(item[0]), float(item[1]), float(item[2]) * DEG))
+    if periods and len(periods) != len(waypoints):
+        raise ScenarioError(f"{path}: uncertainty.periods: expected one entry per period "
+                            f"({len(waypoints)}), got {len(periods)}")
+    d = top.table("disturbance", optional=True) or _Table(path, "disturbance", {})
+    dist = Disturbance(d.num("w_x", 0.0, lo=0.0), d.num("w_y", 0.0, lo=0.0),
+                       d.num("w_theta_deg", 0.0, lo=0.0) * DEG, d.integer("seed", 1, lo=0))
+    e = top.table("expected", optional=True) or _Table(path, "expected", {})
+    expected = Expected(e.integer("waypoints_reached") if "waypoints_reached" in e.data else None,
+                        e.opt_num("time_min"), e.opt_num("time_max"))
+    return Scenario(
+        id=scenario_id, path=path, description=s.string("description", ""),
+        duration=s.num("duration", lo=0.0, strict=True), dt=s.num("dt", 0.02, lo=0.0, strict=True),
+        vehicle=vehicle, gains=gains, start=_pose(top.table("start")),
+        road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
+        waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
+        raw=data)
+
+
+def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:
+    """Return a copy of ``data`` with ``key.sub=value`` overrides (TOML values) applied."""
+    out = copy.deepcopy(data)
+    for item in overrides:
+        if "=" not in item:
+            raise ScenarioError(f"{path}: --set {item!r}: expected key=value")
+        key, text = (x.strip() for x in item.split("=", 1))
+        try:
+            value = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = text  # a bare word is a string
+        node = out
+        parts = key.split(".")
+        for p in parts[:-1]:
+            node = node.setdefault(p, {})
+            if not isinstance(node, dict):
+                raise ScenarioError(f"{path}: --set {key}: {p} is not a table")
+        node[parts[-1]] = value
+    return out
+
+
+def resolve(name_or_path: str) -> Path:
+    """Find a scenario: a ``scenario.toml`` path, a scenario folder, or an id looked up in
+    ``./sumo_nets/`` and then in the scenarios installed with the package."""
+    p = Path(name_or_path)
+    if p.is_file():
+        return p
+    if p.is_dir() and (p / "scenario.toml").is_file():
+        return p / "scenario.toml"
+    for base in (Path("sumo_nets"), Path(str(resources.files("nsbswr_cosim") / "sumo_nets"))):
+        cand = base / name_or_path / "scenario.toml"
+        if cand.is_file():
+            return cand
+    raise ScenarioError(f"{name_or_path}: no such scenario (expected a scenario.toml, a folder "
+                        "holding one, or the id of a folder under sumo_nets/)")
+
+
+def load(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
+    """Load a scenario by id or path, apply overrides, validate."""
+    path = resolve(name_or_path)
+    try:
+        with open(path, "rb") as f:
+            data = tomllib.load(f)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
+    data = apply_overrides(data, overrides or [], path)
+    return parse(data, path, path.parent.name)
