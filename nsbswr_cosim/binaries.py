@@ -8,7 +8,7 @@ development.
 from __future__ import annotations
 
 import os
-from importlib import resources
+from importlib import metadata, resources
 from pathlib import Path
 
 
@@ -17,10 +17,23 @@ class BinaryNotFoundError(FileNotFoundError):
 
 
 def bin_dir() -> Path:
+    """The folder of the built products.
+
+    Order: ``NSBSWR_BIN_DIR``; ``_bin/`` beside the imported package; the ``_bin/`` of the
+    installed distribution (so that code imported from a source checkout, e.g. by
+    ``python -m pytest`` in the repository, still finds what ``pip install .`` built)."""
     env = os.environ.get("NSBSWR_BIN_DIR")
     if env:
         return Path(env)
-    return Path(str(resources.files("nsbswr_cosim") / "_bin"))
+    here = Path(str(resources.files("nsbswr_cosim") / "_bin"))
+    if here.is_dir():
+        return here
+    try:
+        installed = Path(str(metadata.distribution("nsbswr-cosim").locate_file(
+            "nsbswr_cosim/_bin")))
+    except metadata.PackageNotFoundError:
+        return here
+    return installed if installed.is_dir() else here
 
 
 def _find(name: str) -> Path:

@@ -220,6 +220,20 @@ class FMU:
             self.set(inputs)
         self._call("fmi2ExitInitializationMode")
 
+    def exit_initialization(self) -> None:
+        """Leave initialization mode (again, after a refused attempt was corrected)."""
+        self._call("fmi2ExitInitializationMode")
+
+    def get_state(self) -> Any:
+        """A copy of the FMU's whole state (fmi2GetFMUstate); free it with free_state."""
+        return self._call("fmi2GetFMUstate")
+
+    def set_state(self, state: Any) -> None:
+        self._call("fmi2SetFMUstate", state)
+
+    def free_state(self, state: Any) -> None:
+        self._call("fmi2FreeFMUstate", state)
+
     def do_step(self, t: float, h: float) -> None:
         self._call("fmi2DoStep", currentCommunicationPoint=t, communicationStepSize=h)
 

@@ -1,0 +1,124 @@
+/* FMI wrapper self-test, compiled together with one FMU's sources/all.c (so it runs the
+ * exact code the FMU ships) under AddressSanitizer and UndefinedBehaviorSanitizer.
+ * It drives the call sequence, the bad-input paths and the FMU-state functions. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "vars.h" /* the FMU's generated variable table */
+
+static int failures = 0, errors_logged = 0;
+#define CHECK(cond)                                                   \
+    do {                                                              \
+        if (!(cond)) {                                                \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+            failures++;                                               \
+        }                                                             \
+    } while (0)
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...)
+{
+    (void)env;
+    char buf[1024];
+    va_list ap;
+    va_start(ap, message);
+    vsnprintf(buf, sizeof buf, message, ap);
+    va_end(ap);
+    if (status >= fmi2Error) {
+        errors_logged++;
+        CHECK(strlen(buf) > 10); /* a message that says something */
+    }
+    (void)name;
+    (void)category;
+}
+
+static fmi2ValueReference vr_of(const char *name)
+{
+    for (int k = 0; k < NSB_NVARS; k++) {
+        if (strcmp(NSB_VARS[k].name, name) == 0) {
+            return (fmi2ValueReference)k;
+        }
+    }
+    fprintf(stderr, "no variable %s\n", name);
+    exit(2);
+}
+
+int main(void)
+{
+    const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    CHECK(fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", "", &cb, 0, 0) == NULL);
+    CHECK(fmi2Instantiate("x", fmi2ModelExchange, MODEL_GUID, "", &cb, 0, 0) == NULL);
+    CHECK(fmi2Instantiate("", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 0) == NULL);
+    fmi2Component a = fmi2Instantiate("a", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+    fmi2Component b = fmi2Instantiate("b", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+    CHECK(a && b && a != b);
+
+    const fmi2ValueReference dt_vr = vr_of("dt");
+    double dt = 0.0;
+    CHECK(fmi2DoStep(a, 0.0, 0.02, fmi2True) == fmi2Error); /* before initialization */
+    CHECK(fmi2GetReal(a, &dt_vr, 1, &dt) == fmi2Error);      /* not yet readable */
+    const double nan_v = NAN, inf_v = INFINITY, neg = -1.0;
+    CHECK(fmi2SetReal(a, &dt_vr, 1, &nan_v) == fmi2Error);
+    CHECK(fmi2SetReal(a, &dt_vr, 1, &inf_v) == fmi2Error);
+    CHECK(fmi2SetReal(a, &dt_vr, 1, &neg) == fmi2Error);
+    fmi2ValueReference big = 100000;
+    CHECK(fmi2SetReal(a, &big, 1, &neg) == fmi2Error);
+    CHECK(fmi2SetReal(a, NULL, 1, &neg) == fmi2Error);
+    CHECK(fmi2SetReal(a, NULL, 0, NULL) == fmi2OK);
+    CHECK(fmi2SetString(a, NULL, 0, NULL) == fmi2OK);
+    CHECK(fmi2SetDebugLogging(a, fmi2True, 1, (const fmi2String[]){"nope"}) == fmi2Error);
+    CHECK(fmi2SetDebugLogging(a, fmi2True, 0, NULL) == fmi2OK);
+
+    CHECK(fmi2SetupExperiment(a, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK);
+    CHECK(fmi2EnterInitializationMode(a) == fmi2OK);
+    CHECK(fmi2ExitInitializationMode(a) <= fmi2Warning);
+    CHECK(fmi2SetReal(a, &dt_vr, 1, &dt) == fmi2Error); /* fixed parameter after init */
+    CHECK(fmi2DoStep(a, 0.0, 0.03, fmi2True) == fmi2Error); /* not a multiple of dt */
+    CHECK(fmi2DoStep(a, 1.0, 0.02, fmi2True) == fmi2Error); /* wrong communication point */
+    CHECK(fmi2DoStep(a, 0.0, -0.02, fmi2True) == fmi2Error);
+    fmi2FMUstate st = NULL;
+    CHECK(fmi2GetFMUstate(a, &st) == fmi2OK);
+    for (int k = 0; k < 50; k++) {
+        CHECK(fmi2DoStep(a, k * 0.02, 0.02, fmi2True) == fmi2OK);
+    }
+    CHECK(fmi2DoStep(a, 1.0, 0.1, fmi2True) == fmi2OK); /* 5 samples at once */
+    size_t size = 0;
+    CHECK(fmi2SerializedFMUstateSize(a, st, &size) == fmi2OK && size > 0);
+    fmi2Byte *bytes = malloc(size);
+    CHECK(fmi2SerializeFMUstate(a, st, bytes, size) == fmi2OK);
+    fmi2FMUstate st2 = NULL;
+    CHECK(fmi2DeSerializeFMUstate(a, bytes, size, &st2) == fmi2OK);
+    CHECK(fmi2DeSerializeFMUstate(a, bytes, size - 1, &st2) == fmi2Error);
+    CHECK(fmi2SetFMUstate(a, st2) == fmi2OK);
+    CHECK(fmi2DoStep(a, 0.0, 0.02, fmi2True) == fmi2OK); /* back at t = 0 */
+    CHECK(fmi2FreeFMUstate(a, &st) == fmi2OK && st == NULL);
+    CHECK(fmi2FreeFMUstate(a, &st2) == fmi2OK);
+    free(bytes);
+    fmi2Real tl = -1.0;
+    CHECK(fmi2GetRealStatus(a, fmi2LastSuccessfulTime, &tl) == fmi2OK && fabs(tl - 0.02) < 1e-12);
+    CHECK(fmi2Terminate(a) == fmi2OK);
+    CHECK(fmi2DoStep(a, 0.02, 0.02, fmi2True) == fmi2Error);
+    CHECK(fmi2Reset(a) == fmi2OK);
+    CHECK(fmi2EnterInitializationMode(a) == fmi2OK);
+
+    /* b is untouched by everything done to a. */
+    CHECK(fmi2EnterInitializationMode(b) == fmi2OK);
+    CHECK(fmi2ExitInitializationMode(b) <= fmi2Warning);
+    CHECK(fmi2DoStep(b, 0.0, 0.02, fmi2True) == fmi2OK);
+
+    fmi2FreeInstance(a);
+    fmi2FreeInstance(b);
+    fmi2FreeInstance(NULL);
+    CHECK(errors_logged >= 12);
+    if (failures) {
+        fprintf(stderr, "%d check(s) failed\n", failures);
+        return 1;
+    }
+    printf("selftest_fmi(%s): all checks passed, %d errors logged as expected\n",
+           MODEL_IDENTIFIER, errors_logged);
+    return 0;
+}

@@ -1,0 +1,91 @@
+/* Kernel self-test, built by tests/test_sanitizers.py with AddressSanitizer and
+ * UndefinedBehaviorSanitizer (-fno-sanitize-recover): any memory or UB error aborts.
+ * It also checks a few facts of SPEC sections 1-4, so it cannot pass vacuously. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "nsbswr_capi.h"
+
+static int failures = 0;
+#define CHECK(cond)                                                   \
+    do {                                                              \
+        if (!(cond)) {                                                \
+            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
+            failures++;                                               \
+        }                                                             \
+    } while (0)
+
+int main(void)
+{
+    const double D = 3.14159265358979323846 / 180.0;
+    nsb_gains g = {0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0};
+    nsb_limits lim = {2.5, 20 * D, 3.0};
+    nsb_waypoint t = {20.0, 0.0, 0.0, 1.0, 0.0, 1.0, 15 * D};
+    nsb_pose p = {0.0, 0.0, 0.0};
+    nsb_control_out o;
+
+    /* The literal law at e_th = e_VT = 0 must not produce NaN. */
+    g.literal = 1;
+    CHECK(nsb_control_step(&g, &lim, &t, &p, &o) == NSB_OK);
+    CHECK(isfinite(o.V) && isfinite(o.gamma) && isfinite(o.c_c));
+    g.literal = 0;
+    CHECK(nsb_control_step(&g, &lim, &t, &p, &o) == NSB_OK);
+    CHECK(fabs(o.gamma) < 1e-12 && o.V > 0.0);
+
+    /* Bad arguments are refused with a code, never a crash. */
+    CHECK(nsb_control_step(NULL, &lim, &t, &p, &o) == NSB_E_NULL);
+    nsb_pose bad = {NAN, 0.0, 0.0};
+    CHECK(nsb_control_step(&g, &lim, &t, &bad, &o) == NSB_E_RANGE);
+    nsb_gains neg = g;
+    neg.K_th = -1.0;
+    CHECK(nsb_control_step(&neg, &lim, &t, &p, &o) == NSB_E_RANGE);
+    CHECK(nsb_sizeof("nsb_pose") == (int)sizeof(nsb_pose));
+    CHECK(nsb_sizeof("nope") == -1);
+
+    /* Exact arc: a full circle at constant curvature comes back to the start. */
+    nsb_pose c = {0.0, 0.0, 0.0};
+    const double gam = 10 * D, V = 2.0;
+    const double period = 2.0 * 3.14159265358979323846 * lim.l_b / tan(gam) / V;
+    const int n = 1000;
+    for (int k = 0; k < n; k++) {
+        CHECK(nsb_plant_step_api(&lim, &c, V, gam, NULL, period / n) == NSB_OK);
+    }
+    CHECK(hypot(c.x, c.y) < 1e-9);
+
+    /* Closed loop over several runs with every kind of noise; outputs all filled. */
+    nsb_waypoint wp[3] = {{10, 0, 0, 1, 0, 1, 15 * D}, {20, 5, 0, 1, 0, 1, 15 * D},
+                          {30, 5, 0, 1, 0, 1, 15 * D}};
+    nsb_sim_spec spec = {g, lim, 0.02, {0.05, 0.05, 0.5 * D}, {0.05, 0.05, 0.5 * D},
+                         {0.01, 0.01, 0.1 * D}, 3000, 0, 42};
+    enum { RUNS = 4 };
+    const size_t per = (size_t)spec.max_steps + 1;
+    double *states = calloc(RUNS * per * 3, sizeof *states);
+    double *vl = calloc(RUNS * per, sizeof *vl);
+    int *target = calloc(RUNS * per, sizeof *target);
+    int *sat = calloc(RUNS * per, sizeof *sat);
+    int finish[RUNS];
+    CHECK(states && vl && target && sat);
+    CHECK(nsb_simulate(&spec, wp, 3, &p, RUNS, states, target, vl, sat, finish) == NSB_OK);
+    for (int r = 0; r < RUNS; r++) {
+        CHECK(finish[r] > 0);
+        CHECK(target[r * per + per - 1] == 3);
+    }
+    /* NULL per-step arrays are allowed; a NULL finish array is not. */
+    CHECK(nsb_simulate(&spec, wp, 3, &p, RUNS, NULL, NULL, NULL, NULL, finish) == NSB_OK);
+    CHECK(nsb_simulate(&spec, wp, 3, &p, RUNS, NULL, NULL, NULL, NULL, NULL) == NSB_E_NULL);
+    CHECK(nsb_simulate(&spec, wp, 0, &p, RUNS, NULL, NULL, NULL, NULL, finish) == NSB_E_WAYPOINT);
+    nsb_waypoint dup[2] = {wp[0], wp[0]};
+    CHECK(nsb_simulate(&spec, dup, 2, &p, 1, NULL, NULL, NULL, NULL, finish) == NSB_E_WAYPOINT);
+    free(states);
+    free(vl);
+    free(target);
+    free(sat);
+
+    if (failures) {
+        fprintf(stderr, "%d check(s) failed\n", failures);
+        return 1;
+    }
+    printf("selftest_kernels: all checks passed\n");
+    return 0;
+}

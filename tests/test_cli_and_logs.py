@@ -1,0 +1,117 @@
+"""The command line, the run outputs, and what survives a failure half-way."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from nsbswr_cosim import cli, cosim, logs, scenario
+from nsbswr_cosim.fmu import FMU, FMUError
+
+from conftest import REPO
+
+
+def test_help_lists_the_commands() -> None:
+    out = subprocess.run([sys.executable, "-m", "nsbswr_cosim.cli", "--help"],
+                         capture_output=True, text=True, check=True).stdout
+    for cmd in ("run", "build-fmu", "info"):
+        assert cmd in out
+
+
+def test_run_no_sumo_writes_every_output(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    rc = cli.main(["run", "--no-sumo", "--no-progress", "--out", str(out),
+                   str(REPO / "sumo_nets" / "two_bends")])
+    assert rc == 0
+    for f in ("steps.parquet", "steps.csv", "schema.json", "summary.json", "fmu.log",
+              "effective_config.toml", "plots/trajectory.png", "plots/errors.png"):
+        assert (out / f).is_file(), f
+    df = pd.read_parquet(out / "steps.parquet")
+    csv = pd.read_csv(out / "steps.csv")
+    assert len(df) == len(csv) == 641
+    assert list(df.columns) == [c.name for c in logs.SCHEMA]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stop_reason"] == "done" and summary["switches"] == 12
+    assert "switched from wp[0] to wp[1]" in (out / "fmu.log").read_text()
+    eff = tomllib.loads((out / "effective_config.toml").read_text())
+    assert eff["gains"]["K_theta"] == 0.19
+    assert (out / "plots" / "trajectory.png").stat().st_size > 20_000
+
+
+def test_set_override_reaches_the_fmu(tmp_path: Path) -> None:
+    out = tmp_path / "r"
+    rc = cli.main(["run", "--no-sumo", "--no-progress", "--out", str(out), "--set",
+                   "gains.K_theta=0.3", "--set", "scenario.duration=2.0",
+                   str(REPO / "sumo_nets" / "two_bends")])
+    assert rc == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["stop_reason"] == "timeout" and summary["sim_time"] == pytest.approx(2.0)
+    eff = tomllib.loads((out / "effective_config.toml").read_text())
+    assert eff["gains"]["K_theta"] == 0.3
+
+
+def test_without_sumo_flag_says_what_to_do(capsys) -> None:
+    assert cli.main(["run", str(REPO / "sumo_nets" / "two_bends")]) == 2
+    assert "--no-sumo" in capsys.readouterr().err
+
+
+BROKEN = [
+    ('K_theta = 0.19', 'K_theta = -0.19', "gains.K_theta: expected a value > 0.0"),
+    ('K_d = 0.1', 'K_d = "fast"', "gains.K_d: expected a number"),
+    ('V_T = 5.0', '', "waypoints.V_T: missing number"),
+    ('{ name = "P3", x = 17.599, y = 2.011 }', '{ name = "P3", y = 2.011 }',
+     "waypoints.points[2].x: missing number"),
+    ('{ type = "straight", length = 12.0 }', '{ type = "spiral", length = 12.0 }',
+     "road.pieces[0].type: expected 'straight' or 'arc'"),
+    ('[0.1, 0.1, 1.0],  # P2|P3', '[0.1, 0.1],  # P2|P3', "uncertainty.periods[2]"),
+    ('[scenario]', '[scenario', "not valid TOML"),
+]
+
+
+@pytest.mark.parametrize(("old", "new", "message"), BROKEN)
+def test_malformed_scenario_names_file_and_key(tmp_path: Path, old: str, new: str,
+                                               message: str, capsys) -> None:
+    text = (REPO / "sumo_nets" / "two_bends" / "scenario.toml").read_text()
+    assert old in text
+    bad = tmp_path / "broken" / "scenario.toml"
+    bad.parent.mkdir()
+    bad.write_text(text.replace(old, new, 1))
+    with pytest.raises(scenario.ScenarioError) as e:
+        scenario.load(str(bad))
+    assert str(bad) in str(e.value) and message in str(e.value)
+    assert cli.main(["run", "--no-sumo", str(bad)]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_unknown_scenario() -> None:
+    with pytest.raises(scenario.ScenarioError, match="no such scenario"):
+        scenario.load("does_not_exist")
+
+
+def test_failure_half_way_keeps_the_rows(two_bends, tmp_path: Path, monkeypatch) -> None:
+    """An FMU error at step 300 ends the run with reason fmu_error; the 300 rows before it
+    (and the one of the failing step) are in both log files, and summary.json says why."""
+    real = FMU.do_step
+    calls = {"n": 0}
+
+    def failing(self: FMU, t: float, h: float) -> None:
+        if self.name == "vehicle":
+            calls["n"] += 1
+            if calls["n"] == 301:
+                self.set({"V": 1.0})
+                raise FMUError(self.name, "fmi2DoStep", 3, ["injected fault"])
+        real(self, t, h)
+
+    monkeypatch.setattr(FMU, "do_step", failing)
+    res = cosim.run(two_bends, tmp_path, progress=False)
+    assert res.stop_reason == "fmu_error" and "injected fault" in res.error
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    assert len(df) == 301 and df.step.iloc[-1] == 300
+    assert len(pd.read_csv(tmp_path / "steps.csv")) == 301
+    assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "fmu_error"

@@ -1,0 +1,51 @@
+"""The C core under AddressSanitizer and UndefinedBehaviorSanitizer: the kernels with the
+C API, and each FMU's shipped sources with the FMI wrapper, driven by C self-tests."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO
+
+CC = shutil.which("cc") or shutil.which("gcc")
+FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g", "-O1",
+         "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"]
+ENV = {"ASAN_OPTIONS": "detect_leaks=1:abort_on_error=0:halt_on_error=1",
+       "UBSAN_OPTIONS": "print_stacktrace=1:halt_on_error=1", "PATH": "/usr/bin:/bin"}
+
+pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
+
+
+def build_and_run(sources: list[Path], includes: list[Path], exe: Path) -> str:
+    cmd = [CC, *FLAGS, *(f"-I{i}" for i in includes), *map(str, sources), "-lm", "-o", str(exe)]
+    subprocess.run(cmd, check=True, capture_output=True, text=True)
+    res = subprocess.run([str(exe)], capture_output=True, text=True, env=ENV, timeout=300)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert "Sanitizer" not in res.stderr, res.stderr
+    return res.stdout
+
+
+def test_kernels_and_c_api_are_clean(tmp_path: Path) -> None:
+    src = REPO / "fmu" / "src"
+    kernels = [p for p in sorted(src.glob("*.c")) if p.name != "fmi2_wrapper.c"]
+    out = build_and_run([REPO / "fmu" / "tests" / "selftest_kernels.c",
+                         REPO / "fmu" / "capi" / "nsbswr_capi.c", *kernels],
+                        [src, REPO / "fmu" / "capi"], tmp_path / "kernels")
+    assert "all checks passed" in out
+
+
+@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
+def test_fmu_sources_and_wrapper_are_clean(model: str, tmp_path: Path, nsbswr_fmu: Path,
+                                           vehicle_fmu: Path) -> None:
+    fmu = nsbswr_fmu if model == "NSbSWR" else vehicle_fmu
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(tmp_path / model)
+    sources = tmp_path / model / "sources"
+    out = build_and_run([REPO / "fmu" / "tests" / "selftest_fmi.c", sources / "all.c"],
+                        [sources], tmp_path / f"fmi_{model}")
+    assert f"selftest_fmi({model}): all checks passed" in out
