@@ -72,7 +72,7 @@ def main() -> None:
             ("C API, 200 runs with noise", t_c200, 200 * steps)]
     print(f"two_bends, {steps} samples of {scn.dt} s ({sim_s:.2f} s simulated); "
           f"{platform.machine()}, Python {platform.python_version()}, best of {args.repeat}")
-    print(f"| loop | wall [ms] | steps/s | real-time factor | vs master |")
+    print("| loop | wall [ms] | steps/s | real-time factor | vs master |")
     print("|---|---:|---:|---:|---:|")
     for name, t, n in rows:
         print(f"| {name} | {t * 1e3:.2f} | {n / t:,.0f} | {n * scn.dt / t:,.0f}x | "

@@ -218,7 +218,7 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
         f'  description="{desc}"',
         '  generationTool="nsbswr-cosim gen_fmu.py"',
         '  variableNamingConvention="structured"',
-        f'  numberOfEventIndicators="0">',
+        '  numberOfEventIndicators="0">',
         f'  <CoSimulation modelIdentifier="{model}" needsExecutionTool="false"'
         ' canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false"'
         ' maxOutputDerivativeOrder="0" canRunAsynchronuously="false"'
@@ -243,7 +243,7 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
     lines += [
         '  </UnitDefinitions>',
         '  <LogCategories>',
-        '    <Category name="logStatusError" description="Errors: what was expected and what came"/>',
+        '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
         '    <Category name="logStatusWarning" description="Warnings"/>',
         '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
         '  </LogCategories>',

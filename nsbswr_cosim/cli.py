@@ -52,17 +52,13 @@ def _cmd_build_fmu(args: argparse.Namespace) -> int:
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
-    from fmpy import read_model_description
-
     from . import core
     from .binaries import bin_dir, fmu_path
+    from .fmu import describe
 
     info = {"version": __version__, "bin_dir": str(bin_dir()),
-            "waypoint_slots": core.max_waypoints(), "fmus": {}}
-    for m in ("NSbSWR", "Vehicle"):
-        md = read_model_description(str(fmu_path(m)))
-        info["fmus"][m] = {"path": str(fmu_path(m)), "guid": md.guid,
-                           "variables": len(md.modelVariables)}
+            "waypoint_slots": core.max_waypoints(),
+            "fmus": {m: describe(fmu_path(m)) for m in ("NSbSWR", "Vehicle")}}
     print(json.dumps(info, indent=1))
     return 0
 

@@ -79,6 +79,16 @@ class Channel:
         self._fmu._call(f"fmi2Set{self.type}", self.vrs, list(values))
 
 
+def describe(path: Path | str) -> dict[str, Any]:
+    """Identity of an FMU file without instantiating it: model, GUID, variable counts."""
+    md = read_model_description(str(path))
+    counts: dict[str, int] = {}
+    for v in md.modelVariables:
+        counts[v.causality] = counts.get(v.causality, 0) + 1
+    return {"path": str(path), "model": md.modelName, "fmi": md.fmiVersion, "guid": md.guid,
+            "variables": len(md.modelVariables), "by_causality": counts}
+
+
 class FMU:
     """An instance of an FMI 2.0 Co-Simulation FMU.
 

@@ -5,16 +5,15 @@ from __future__ import annotations
 import json
 import subprocess
 import sys
-import tomllib
 from pathlib import Path
 
 import pandas as pd
 import pytest
+import tomllib
+from conftest import REPO
 
 from nsbswr_cosim import cli, cosim, logs, scenario
 from nsbswr_cosim.fmu import FMU, FMUError
-
-from conftest import REPO
 
 
 def test_help_lists_the_commands() -> None:

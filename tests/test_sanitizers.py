@@ -9,7 +9,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-
 from conftest import REPO
 
 CC = shutil.which("cc") or shutil.which("gcc")

@@ -10,14 +10,9 @@
 #include "fmi2Functions.h"
 #include "vars.h" /* the FMU's generated variable table */
 
-static int failures = 0, errors_logged = 0;
-#define CHECK(cond)                                                   \
-    do {                                                              \
-        if (!(cond)) {                                                \
-            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-            failures++;                                               \
-        }                                                             \
-    } while (0)
+#include "check.h"
+
+static int errors_logged = 0;
 
 static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
                    fmi2String category, fmi2String message, ...)

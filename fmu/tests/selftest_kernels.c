@@ -7,14 +7,8 @@
 
 #include "nsbswr_capi.h"
 
-static int failures = 0;
-#define CHECK(cond)                                                   \
-    do {                                                              \
-        if (!(cond)) {                                                \
-            fprintf(stderr, "%s:%d: CHECK failed: %s\n", __FILE__, __LINE__, #cond); \
-            failures++;                                               \
-        }                                                             \
-    } while (0)
+#include "check.h"
+
 
 int main(void)
 {
