@@ -31,7 +31,7 @@ set(FMI2_HEADERS fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h)
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 file(GLOB KERNEL_SOURCES ${SRC}/*.c)
 list(REMOVE_ITEM KERNEL_SOURCES ${SRC}/fmi2_wrapper.c)
-file(GLOB KERNEL_HEADERS ${SRC}/*.h)
+file(GLOB KERNEL_HEADERS ${SRC}/*.h ${SRC}/*.inc)
 
 # ---------------------------------------------------------------- C API library
 add_library(nsbswr_core SHARED capi/nsbswr_capi.c ${KERNEL_SOURCES})

@@ -1,5 +1,5 @@
 /* Single translation unit of Vehicle.fmu (the <SourceFiles> entry of the FMU). */
-#include "plant.c"
+#include "law.c"
 #include "rng.c"
 #include "model.c"
 #include "fmi2_wrapper.c"

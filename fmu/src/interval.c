@@ -1,0 +1,359 @@
+#include "interval.h"
+
+#ifndef NSB_INTERVAL_NO_ROUNDING
+#define PHI (0x1p-53 * (1.0 + 0x1p-52))
+#define PHI_LIB (0x1p-51)
+#define ETA 0x1p-1074
+#else
+#define PHI 0.0
+#define PHI_LIB 0.0
+#define ETA 0.0
+#endif
+
+#define PI_LO 3.141592653589793116  /* the double nearest pi is below pi */
+#define PI_HI 3.141592653589793560  /* the next double, above pi */
+
+static inline double dn(double x)
+{
+    return x - (fabs(x) * PHI + ETA);
+}
+
+static inline double up(double x)
+{
+    return x + (fabs(x) * PHI + ETA);
+}
+
+static inline double dn_lib(double x)
+{
+    return x - (fabs(x) * PHI_LIB + ETA);
+}
+
+static inline double up_lib(double x)
+{
+    return x + (fabs(x) * PHI_LIB + ETA);
+}
+
+/* a + b rounded outward; an exact zero stays zero (a sum that rounds to 0 is exact). */
+static inline nsb_iv sum_out(double lo, double hi)
+{
+    nsb_iv r = {lo == 0.0 ? 0.0 : dn(lo), hi == 0.0 ? 0.0 : up(hi)};
+    return r;
+}
+
+nsb_iv iv(double lo, double hi)
+{
+    nsb_iv r = {lo, hi};
+    return r;
+}
+
+nsb_iv iv_pt(double x)
+{
+    return iv(x, x);
+}
+
+nsb_iv iv_entire(void)
+{
+    return iv(-INFINITY, INFINITY);
+}
+
+int iv_is_empty(nsb_iv a)
+{
+    return !(a.lo <= a.hi);
+}
+
+int iv_is_finite(nsb_iv a)
+{
+    return isfinite(a.lo) && isfinite(a.hi) && a.lo <= a.hi;
+}
+
+double iv_mid(nsb_iv a)
+{
+    if (a.lo == -INFINITY || a.hi == INFINITY) {
+        return a.lo == -INFINITY ? (a.hi == INFINITY ? 0.0 : a.hi) : a.lo;
+    }
+    double m = 0.5 * a.lo + 0.5 * a.hi;
+    return m < a.lo ? a.lo : (m > a.hi ? a.hi : m);
+}
+
+double iv_rad(nsb_iv a)
+{
+    const double m = iv_mid(a);
+    const double r1 = up(a.hi - m), r2 = up(m - a.lo);
+    return r1 > r2 ? r1 : r2;
+}
+
+double iv_width(nsb_iv a)
+{
+    return up(a.hi - a.lo);
+}
+
+double iv_mag(nsb_iv a)
+{
+    const double x = fabs(a.lo), y = fabs(a.hi);
+    return x > y ? x : y;
+}
+
+int iv_contains(nsb_iv a, double x)
+{
+    return a.lo <= x && x <= a.hi;
+}
+
+int iv_subset(nsb_iv a, nsb_iv b)
+{
+    return b.lo <= a.lo && a.hi <= b.hi;
+}
+
+nsb_iv iv_hull(nsb_iv a, nsb_iv b)
+{
+    return iv(a.lo < b.lo ? a.lo : b.lo, a.hi > b.hi ? a.hi : b.hi);
+}
+
+nsb_iv iv_meet(nsb_iv a, nsb_iv b)
+{
+    return iv(a.lo > b.lo ? a.lo : b.lo, a.hi < b.hi ? a.hi : b.hi);
+}
+
+nsb_iv iv_add(nsb_iv a, nsb_iv b)
+{
+    return sum_out(a.lo + b.lo, a.hi + b.hi);
+}
+
+nsb_iv iv_sub(nsb_iv a, nsb_iv b)
+{
+    return sum_out(a.lo - b.hi, a.hi - b.lo);
+}
+
+nsb_iv iv_neg(nsb_iv a)
+{
+    return iv(-a.hi, -a.lo);
+}
+
+/* Product of two floats, rounded outward; exact when a factor is zero. */
+static inline void prod(double a, double b, double *lo, double *hi)
+{
+    if (a == 0.0 || b == 0.0) {
+        *lo = *hi = 0.0;
+        return;
+    }
+    const double p = a * b;
+    *lo = dn(p);
+    *hi = up(p);
+}
+
+nsb_iv iv_mul(nsb_iv a, nsb_iv b)
+{
+    double l[4], h[4];
+    prod(a.lo, b.lo, &l[0], &h[0]);
+    prod(a.lo, b.hi, &l[1], &h[1]);
+    prod(a.hi, b.lo, &l[2], &h[2]);
+    prod(a.hi, b.hi, &l[3], &h[3]);
+    double lo = l[0], hi = h[0];
+    for (int k = 1; k < 4; k++) {
+        lo = l[k] < lo ? l[k] : lo;
+        hi = h[k] > hi ? h[k] : hi;
+    }
+    if (isnan(lo) || isnan(hi)) { /* 0 * inf */
+        return iv_entire();
+    }
+    return iv(lo, hi);
+}
+
+nsb_iv iv_scale(nsb_iv a, double c)
+{
+    return iv_mul(a, iv_pt(c));
+}
+
+nsb_iv iv_div(nsb_iv a, nsb_iv b)
+{
+    if (b.lo <= 0.0 && b.hi >= 0.0) {
+        return iv_entire();
+    }
+    double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
+    double lo = q[0], hi = q[0];
+    for (int k = 1; k < 4; k++) {
+        lo = q[k] < lo ? q[k] : lo;
+        hi = q[k] > hi ? q[k] : hi;
+    }
+    if (isnan(lo) || isnan(hi)) {
+        return iv_entire();
+    }
+    return iv(lo == 0.0 && (a.lo == 0.0 || a.hi == 0.0) ? 0.0 : dn(lo),
+              hi == 0.0 && (a.lo == 0.0 || a.hi == 0.0) ? 0.0 : up(hi));
+}
+
+nsb_iv iv_sqr(nsb_iv a)
+{
+    double lo, hi, l2, h2;
+    prod(a.lo, a.lo, &lo, &hi);
+    prod(a.hi, a.hi, &l2, &h2);
+    if (a.lo <= 0.0 && a.hi >= 0.0) {
+        return iv(0.0, hi > h2 ? hi : h2);
+    }
+    return a.lo > 0.0 ? iv(lo < 0.0 ? 0.0 : lo, h2) : iv(l2 < 0.0 ? 0.0 : l2, hi);
+}
+
+nsb_iv iv_sqrt(nsb_iv a)
+{
+    const double lo = a.lo > 0.0 ? a.lo : 0.0;
+    const double hi = a.hi > 0.0 ? a.hi : 0.0;
+    const double sl = sqrt(lo), sh = sqrt(hi);
+    return iv(sl == 0.0 ? 0.0 : dn(sl), sh == 0.0 ? 0.0 : up(sh));
+}
+
+/* Does [a, b] contain phase + 2 k pi for some integer k? Errs towards yes (sound). */
+static int hits(double a, double b, double phase)
+{
+    const double two_pi = 2.0 * PI_LO;
+    const double k = ceil((a - phase) / two_pi - 1e-9);
+    return phase + k * two_pi <= b + 1e-9 * (1.0 + fabs(b));
+}
+
+nsb_iv iv_sin(nsb_iv a)
+{
+    if (!iv_is_finite(a) || a.hi - a.lo >= 2.0 * PI_LO) {
+        return iv(-1.0, 1.0);
+    }
+    const double s1 = sin(a.lo), s2 = sin(a.hi);
+    double lo = dn_lib(s1 < s2 ? s1 : s2), hi = up_lib(s1 > s2 ? s1 : s2);
+    if (hits(a.lo, a.hi, 0.5 * PI_LO)) {
+        hi = 1.0;
+    }
+    if (hits(a.lo, a.hi, -0.5 * PI_LO)) {
+        lo = -1.0;
+    }
+    return iv(lo < -1.0 ? -1.0 : lo, hi > 1.0 ? 1.0 : hi);
+}
+
+nsb_iv iv_cos(nsb_iv a)
+{
+    if (!iv_is_finite(a) || a.hi - a.lo >= 2.0 * PI_LO) {
+        return iv(-1.0, 1.0);
+    }
+    const double c1 = cos(a.lo), c2 = cos(a.hi);
+    double lo = dn_lib(c1 < c2 ? c1 : c2), hi = up_lib(c1 > c2 ? c1 : c2);
+    if (hits(a.lo, a.hi, 0.0)) {
+        hi = 1.0;
+    }
+    if (hits(a.lo, a.hi, PI_LO)) {
+        lo = -1.0;
+    }
+    return iv(lo < -1.0 ? -1.0 : lo, hi > 1.0 ? 1.0 : hi);
+}
+
+nsb_iv iv_tan(nsb_iv a)
+{
+    if (!iv_is_finite(a) || a.hi - a.lo >= PI_LO || hits(a.lo, a.hi, 0.5 * PI_LO) ||
+        hits(a.lo, a.hi, -0.5 * PI_LO)) {
+        return iv_entire();
+    }
+    const double t1 = tan(a.lo), t2 = tan(a.hi);
+    if (!(t1 <= t2)) { /* a pole in between that the test missed */
+        return iv_entire();
+    }
+    return iv(dn_lib(t1), up_lib(t2));
+}
+
+nsb_iv iv_atan(nsb_iv a)
+{
+    return iv(dn_lib(atan(a.lo)), up_lib(atan(a.hi)));
+}
+
+nsb_iv iv_atan2(nsb_iv y, nsb_iv x)
+{
+    if (iv_is_empty(x) || iv_is_empty(y)) {
+        return iv_entire();
+    }
+    if (x.lo <= 0.0 && x.hi >= 0.0 && y.lo <= 0.0 && y.hi >= 0.0) {
+        return iv(-PI_HI, PI_HI); /* contains the origin: every angle */
+    }
+    /* The box does not contain the origin, so the angle over it spans less than pi and
+     * its extremes are at corners. Across the branch cut (x < 0, y straddling 0) the
+     * angles are taken in (0, 2 pi). */
+    const int cut = x.hi < 0.0 && y.lo < 0.0 && y.hi >= 0.0;
+    const double cx[4] = {x.lo, x.lo, x.hi, x.hi}, cy[4] = {y.lo, y.hi, y.lo, y.hi};
+    double lo = INFINITY, hi = -INFINITY;
+    for (int k = 0; k < 4; k++) {
+        double t = atan2(cy[k], cx[k]);
+        if (cut && t < 0.0) {
+            t += 2.0 * PI_LO;
+            t = dn_lib(t); /* the shift itself was rounded */
+            lo = t < lo ? t : lo;
+            t = up_lib(atan2(cy[k], cx[k]) + 2.0 * PI_HI);
+            hi = t > hi ? t : hi;
+            continue;
+        }
+        lo = t < lo ? t : lo;
+        hi = t > hi ? t : hi;
+    }
+    return iv(dn_lib(lo), up_lib(hi));
+}
+
+nsb_iv iv_wrap(nsb_iv a)
+{
+    if (!iv_is_finite(a)) {
+        return a;
+    }
+    const double m = iv_mid(a);
+    if (m > -PI_LO && m <= PI_LO) {
+        return a;
+    }
+    const double k = floor((m + PI_LO) / (2.0 * PI_LO));
+    /* subtract k * [2 pi] with [2 pi] = [2 PI_LO, 2 PI_HI] */
+    return iv_sub(a, iv_scale(iv(2.0 * PI_LO, 2.0 * PI_HI), k));
+}
+
+nsb_iv iv_sinc(nsb_iv a)
+{
+    if (!(iv_mag(a) <= 1.0)) {
+        return iv_entire();
+    }
+    /* alternating series with decreasing terms on |u| <= 1:
+     * 1 - u^2/6 <= sinc(u) <= 1 - u^2/6 + u^4/120 */
+    const nsb_iv u2 = iv_sqr(a);
+    const nsb_iv base = iv_sub(iv_pt(1.0), iv_div(u2, iv_pt(6.0)));
+    const nsb_iv u4 = iv_sqr(u2);
+    const nsb_iv tail = iv_div(u4, iv_pt(120.0));
+    return iv(base.lo, iv_add(base, tail).hi);
+}
+
+nsb_iv iv_dsinc(nsb_iv a)
+{
+    if (!(iv_mag(a) <= 1.0)) {
+        return iv_entire();
+    }
+    /* sinc'(u) = -u/3 + u^3/30 - ..., alternating: between -u/3 and -u/3 + u^3/30 (u >= 0),
+     * odd in u; enclose the tail by [-|u|^3/30, |u|^3/30]. */
+    const nsb_iv lin = iv_div(iv_neg(a), iv_pt(3.0));
+    const double m = iv_mag(a);
+    const double t = up(up(up(m * m) * m) / 30.0);
+    return iv_add(lin, iv(-t, t));
+}
+
+nsb_iv iv_clip(nsb_iv a, double lo, double hi)
+{
+    return iv(a.lo < lo ? lo : (a.lo > hi ? hi : a.lo), a.hi > hi ? hi : (a.hi < lo ? lo : a.hi));
+}
+
+nsb_iv iv_dclip(nsb_iv a, double lo, double hi)
+{
+    if (a.lo >= lo && a.hi <= hi) {
+        return iv_pt(1.0);
+    }
+    if (a.hi < lo || a.lo > hi) {
+        return iv_pt(0.0);
+    }
+    return iv(0.0, 1.0);
+}
+
+double iv_add_up(double a, double b)
+{
+    const double s = a + b;
+    return s == 0.0 ? 0.0 : up(s);
+}
+
+double iv_mul_up(double a, double b)
+{
+    double lo, hi;
+    prod(a, b, &lo, &hi);
+    return hi;
+}

@@ -1,0 +1,64 @@
+/* Interval arithmetic with outward rounding: the only code in the project that knows
+ * about rounding. Every operation returns an interval that contains the exact result
+ * for all real arguments in its input intervals.
+ *
+ * Rounding: results are computed in round-to-nearest and then widened by
+ * x -/+ (|x| phi + eta), phi = 2^-53 (1 + 2^-52), eta = 2^-1074 (Rump, Zimmermann, Boldo,
+ * Melquiond 2009): this reaches at least the neighbouring float, which bounds the exact
+ * value. Exact zeros (0 * x, a + b == 0) are not widened (subnormals are slow). libm's
+ * sin, cos, tan, atan, atan2 are trusted to 1 ulp and widened by 4 units of 2^-53 |x|.
+ * Compiling with -DNSB_INTERVAL_NO_ROUNDING turns the widening off: the test suite builds
+ * that variant to show that its inclusion tests then fail (a mutation check).
+ * Never compile with -ffast-math; FMA contraction must be off (the default for -std=c11). */
+#ifndef NSB_INTERVAL_H
+#define NSB_INTERVAL_H
+
+#include <math.h>
+
+typedef struct {
+    double lo, hi;
+} nsb_iv;
+
+nsb_iv iv(double lo, double hi);
+nsb_iv iv_pt(double x);
+nsb_iv iv_entire(void);
+int iv_is_empty(nsb_iv a);   /* NaN bound or lo > hi */
+int iv_is_finite(nsb_iv a);
+double iv_mid(nsb_iv a);     /* a float inside a (not necessarily the exact midpoint) */
+double iv_rad(nsb_iv a);     /* an upper bound of max(hi - mid, mid - lo) */
+double iv_width(nsb_iv a);   /* an upper bound of hi - lo */
+double iv_mag(nsb_iv a);     /* max |x| over a */
+int iv_contains(nsb_iv a, double x);
+int iv_subset(nsb_iv a, nsb_iv b); /* a inside b */
+nsb_iv iv_hull(nsb_iv a, nsb_iv b);
+nsb_iv iv_meet(nsb_iv a, nsb_iv b); /* intersection (may be empty) */
+
+nsb_iv iv_add(nsb_iv a, nsb_iv b);
+nsb_iv iv_sub(nsb_iv a, nsb_iv b);
+nsb_iv iv_neg(nsb_iv a);
+nsb_iv iv_mul(nsb_iv a, nsb_iv b);
+nsb_iv iv_scale(nsb_iv a, double c);
+nsb_iv iv_div(nsb_iv a, nsb_iv b); /* entire when b contains 0 */
+nsb_iv iv_sqr(nsb_iv a);
+nsb_iv iv_sqrt(nsb_iv a);          /* of a clipped to [0, inf) */
+nsb_iv iv_sin(nsb_iv a);
+nsb_iv iv_cos(nsb_iv a);
+nsb_iv iv_tan(nsb_iv a);           /* entire when a reaches a pole */
+nsb_iv iv_atan(nsb_iv a);
+/* Angle of the box x * y seen from the origin, as an interval that may extend beyond
+ * (-pi, pi] (it is continuous over the box); [-pi, pi]-wide entire circle when the box
+ * contains the origin. */
+nsb_iv iv_atan2(nsb_iv y, nsb_iv x);
+/* Shift an angle interval by a multiple of 2 pi so that its midpoint is in (-pi, pi]. */
+nsb_iv iv_wrap(nsb_iv a);
+/* sin(u)/u and its derivative, for |u| <= 1 (entire beyond). */
+nsb_iv iv_sinc(nsb_iv a);
+nsb_iv iv_dsinc(nsb_iv a);
+/* Clip to [lo, hi], and the derivative of the clip ([0, 1] while a straddles a limit). */
+nsb_iv iv_clip(nsb_iv a, double lo, double hi);
+nsb_iv iv_dclip(nsb_iv a, double lo, double hi);
+/* Rounded-up helpers for bounds computed outside intervals. */
+double iv_add_up(double a, double b);
+double iv_mul_up(double a, double b);
+
+#endif
