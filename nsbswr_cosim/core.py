@@ -52,8 +52,37 @@ class CSimSpec(C.Structure):
                 ("fixed_headings", C.c_int), ("seed", C.c_uint64)]
 
 
+NSB_MAX_HULL = 32
+
+
+class CFootprint(C.Structure):
+    _fields_ = [("length", C.c_double), ("width", C.c_double), ("rear", C.c_double)]
+
+
+class CReachSpec(C.Structure):
+    _fields_ = [("gains", CGains), ("lim", CLimits), ("dt", C.c_double), ("mode", C.c_int),
+                ("order", C.c_int), ("generators", C.c_int), ("horizon", C.c_int),
+                ("w_bound", C.c_double * 3), ("n_bound", C.c_double * 3), ("fp", CFootprint)]
+
+
+class CIv(C.Structure):
+    _fields_ = [("lo", C.c_double), ("hi", C.c_double)]
+
+
+class CPt(C.Structure):
+    _fields_ = [("x", C.c_double), ("y", C.c_double)]
+
+
+class CReachResult(C.Structure):
+    _fields_ = [("status", C.c_int), ("reason", C.c_int), ("steps", C.c_int), ("t_f", C.c_int),
+                ("fail_step", C.c_int), ("exit_box", CIv * 3), ("last_box", CIv * 3),
+                ("hull_n", C.c_int), ("hull", CPt * NSB_MAX_HULL), ("cpu_us", C.c_double),
+                ("message", C.c_char * 200)]
+
+
 _STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,
-            "nsb_waypoint": CWaypoint, "nsb_control_out": CControlOut, "nsb_sim_spec": CSimSpec}
+            "nsb_waypoint": CWaypoint, "nsb_control_out": CControlOut, "nsb_sim_spec": CSimSpec,
+            "nsb_reach_spec": CReachSpec, "nsb_reach_result": CReachResult}
 _dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 _ip = np.ctypeslib.ndpointer(dtype=np.int32, flags="C_CONTIGUOUS")
 
@@ -76,6 +105,14 @@ def library() -> C.CDLL:
     lib.nsb_headings.argtypes = [C.POINTER(CWaypoint), C.c_int]
     lib.nsb_simulate.argtypes = [C.POINTER(CSimSpec), C.POINTER(CWaypoint), C.c_int,
                                  C.POINTER(CPose), C.c_int, _dp, _ip, _dp, _ip, _ip]
+    lib.nsb_reach_segment.argtypes = [C.POINTER(CReachSpec), C.POINTER(CWaypoint),
+                                      C.POINTER(C.c_double), C.POINTER(CReachResult),
+                                      C.c_void_p, C.c_void_p]
+    lib.nsb_adversarial.argtypes = [C.POINTER(CSimSpec), C.POINTER(CWaypoint), C.POINTER(CPose),
+                                    C.c_int, C.POINTER(C.c_double), C.c_int, C.c_void_p,
+                                    C.POINTER(C.c_double)]
+    lib.nsb_iv_eval.argtypes = [C.c_int, C.POINTER(C.c_double), C.POINTER(C.c_double),
+                                C.POINTER(C.c_double)]
     return lib
 
 
@@ -170,3 +207,90 @@ def scenario_sim(scn: Scenario, runs: int = 1, max_steps: int | None = None,
     return simulate(gains_struct(scn.gains), limits_struct(scn.vehicle),
                     waypoint_array(scn.waypoints), (scn.start.x, scn.start.y, scn.start.theta),
                     runs=runs, max_steps=steps, dt=scn.dt, **kw)  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------- reachability
+
+MODES = {"paper": 1, "enhanced": 2}
+STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
+
+
+@dataclass
+class ReachResult:
+    """One segment's analysis: status, t_f [steps], per-step boxes (steps + 1, 3, 2),
+    inter-sample boxes (steps, 3, 2), the reachable-space hull (n, 2), CPU time [us]."""
+
+    status: str
+    reason: int
+    message: str
+    steps: int
+    t_f: int
+    boxes: np.ndarray
+    apriori: np.ndarray
+    exit_box: np.ndarray
+    hull: np.ndarray
+    cpu_us: float
+
+    @property
+    def verified(self) -> bool:
+        return self.status == "VERIFIED"
+
+
+def reach_spec(g: CGains, lim: CLimits, dt: float = 0.02, mode: str = "enhanced",
+               order: int = 2, generators: int = 20, horizon: int = 750,
+               w_bound: Sequence[float] = (0, 0, 0), n_bound: Sequence[float] = (0, 0, 0),
+               footprint: tuple[float, float, float] = (4.0, 1.8, 0.7)) -> CReachSpec:
+    """A reachability specification (footprint = length, width, rear overhang [m])."""
+    if mode not in MODES:
+        raise CoreError(f"mode: expected one of {sorted(MODES)}, got {mode!r}")
+    return CReachSpec(g, lim, dt, MODES[mode], order, generators, horizon,
+                      (C.c_double * 3)(*w_bound), (C.c_double * 3)(*n_bound),
+                      CFootprint(*footprint))
+
+
+def reach(spec: CReachSpec, target: CWaypoint, x0: Sequence[Sequence[float]]) -> ReachResult:
+    """Analyse one segment from the initial box x0 = [[x_lo, x_hi], [y..], [th..]]."""
+    res = CReachResult()
+    h = max(int(spec.horizon), 1)
+    boxes = np.full((h + 1, 3, 2), np.nan)
+    apri = np.full((h, 3, 2), np.nan)
+    flat = (C.c_double * 6)(*[float(v) for pair in x0 for v in pair])
+    _check(library().nsb_reach_segment(C.byref(spec), C.byref(target), flat, C.byref(res),
+                                       boxes.ctypes.data, apri.ctypes.data))
+    n = res.steps
+    return ReachResult(STATUS.get(res.status, str(res.status)), res.reason,
+                       res.message.decode(errors="replace"), n, res.t_f, boxes[: n + 1],
+                       apri[:n], np.array([[b.lo, b.hi] for b in res.exit_box]),
+                       np.array([[p.x, p.y] for p in res.hull[: res.hull_n]]), res.cpu_us)
+
+
+def adversarial(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[float], K: int,
+                direction: Sequence[float], x0_half: Sequence[float], w_bound: Sequence[float],
+                n_bound: Sequence[float] = (0, 0, 0), dt: float = 0.02,
+                max_iter: int = 30) -> tuple[np.ndarray, float, int]:
+    """Bang-bang adversarial trajectory maximising direction . x_K (an inner bound).
+    Returns the trajectory (K + 1, 3), the objective and the iterations used."""
+    spec = CSimSpec(g, lim, dt, (C.c_double * 3)(*x0_half), (C.c_double * 3)(*w_bound),
+                    (C.c_double * 3)(*n_bound), K, 1, 0)
+    traj = np.zeros((K + 1, 3))
+    value = C.c_double()
+    it = library().nsb_adversarial(C.byref(spec), C.byref(target), C.byref(CPose(*start)), K,
+                                   (C.c_double * 3)(*direction), max_iter, traj.ctypes.data,
+                                   C.byref(value))
+    if it < 0:
+        _check(it)
+    return traj, value.value, it
+
+
+IV_OPS = ["add", "sub", "mul", "div", "sqr", "sqrt", "sin", "cos", "tan", "atan", "atan2",
+          "sinc", "dsinc", "wrap"]
+
+
+def iv_eval(op: str, a: Sequence[float], b: Sequence[float] = (0.0, 0.0),
+            lib: C.CDLL | None = None) -> tuple[float, float]:
+    """One outward-rounded interval operation of the C core (for property tests)."""
+    lib = lib or library()
+    out = (C.c_double * 2)()
+    rc = lib.nsb_iv_eval(IV_OPS.index(op), (C.c_double * 2)(*a), (C.c_double * 2)(*b), out)
+    _check(rc)
+    return out[0], out[1]

@@ -3,7 +3,11 @@
 #include <math.h>
 #include <string.h>
 
+#include <stdlib.h>
+
 #include "assign.h"
+#include "nsb_math.h"
+#include "reach_law.h"
 #include "controller.h"
 #include "plant.h"
 #include "rng.h"
@@ -33,6 +37,8 @@ API int nsb_sizeof(const char *type_name)
         {"nsb_waypoint", (int)sizeof(nsb_waypoint)},
         {"nsb_control_out", (int)sizeof(nsb_control_out)},
         {"nsb_sim_spec", (int)sizeof(nsb_sim_spec)},
+        {"nsb_reach_spec", (int)sizeof(nsb_reach_spec)},
+        {"nsb_reach_result", (int)sizeof(nsb_reach_result)},
     };
     for (size_t k = 0; type_name && k < sizeof T / sizeof T[0]; k++) {
         if (strcmp(type_name, T[k].name) == 0) {
@@ -202,5 +208,168 @@ API int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
             }
         }
     }
+    return NSB_OK;
+}
+
+API int nsb_reach_segment(const nsb_reach_spec *spec, const nsb_waypoint *t, const double x0[6],
+                          nsb_reach_result *res, double *boxes, double *apriori)
+{
+    if (!res) {
+        return NSB_E_NULL;
+    }
+    nsb_hull_acc *acc = malloc(sizeof *acc);
+    if (!acc) {
+        return NSB_E_NULL;
+    }
+    nsb_iv box[3] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+    if (x0) {
+        for (int i = 0; i < 3; i++) {
+            box[i] = iv(x0[2 * i], x0[2 * i + 1]);
+        }
+    }
+    nsb_reach(spec, t, x0 ? box : NULL, acc, res, boxes, apriori);
+    free(acc);
+    return NSB_OK;
+}
+
+/* One sample of the closed loop at a point, with its Jacobians (mid of the point AD). */
+static void point_step(const nsb_sim_spec *sp, const nsb_waypoint *t, const double x[3],
+                       const double w[3], const double n[3], double out[3], double J[3][9])
+{
+    nsb_iv X[3], W[3], N[3];
+    for (int i = 0; i < 3; i++) {
+        X[i] = iv_pt(x[i]);
+        W[i] = iv_pt(w[i]);
+        N[i] = iv_pt(n[i]);
+    }
+    nsb_step_ad s;
+    rl_step_ad(&sp->gains, &sp->lim, t, X, W, N, sp->dt, NULL, 1, &s);
+    nsb_step_ad2 q;
+    rl_step_ad2(&sp->gains, &sp->lim, t, X, sp->dt, NULL, &q);
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            J[i][j] = iv_mid(q.F[i].d[j]);
+        }
+        for (int j = 0; j < 3; j++) {
+            J[i][3 + j] = iv_mid(s.F[i].d[j]);     /* w */
+            J[i][6 + j] = iv_mid(s.F[i].d[5 + j]); /* n */
+        }
+    }
+    /* the state itself from the double law, exactly as the controller and plant run */
+    nsb_pose p = {x[0], x[1], x[2]};
+    const nsb_pose seen = {x[0] + n[0], x[1] + n[1], x[2] + n[2]};
+    nsb_control_out o;
+    nsb_control(&sp->gains, &sp->lim, t, &seen, &o);
+    nsb_plant_step(&sp->lim, &p, o.V, o.gamma, w, sp->dt, NULL, NULL);
+    out[0] = p.x;
+    out[1] = p.y;
+    out[2] = x[2] + nsb_wrap(p.th - x[2]); /* heading kept continuous */
+}
+
+static double sgn(double v)
+{
+    return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+}
+
+API int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_pose *start,
+                        int K, const double dir[3], int max_iter, double *traj, double *value)
+{
+    if (!spec || !t || !start || !dir || !value) {
+        return NSB_E_NULL;
+    }
+    if (K < 1 || max_iter < 1 || check_gains(&spec->gains, &spec->lim) || !positive(spec->dt)) {
+        return NSB_E_RANGE;
+    }
+    double *x = malloc(sizeof *x * 3 * (size_t)(K + 1));
+    double *w = calloc(3 * (size_t)K, sizeof *w);
+    double *n = calloc(3 * (size_t)K, sizeof *n);
+    double (*J)[3][9] = malloc(sizeof *J * (size_t)K);
+    if (!x || !w || !n || !J) {
+        free(x), free(w), free(n), free(J);
+        return NSB_E_NULL;
+    }
+    double e0[3];
+    for (int i = 0; i < 3; i++) {
+        e0[i] = spec->x0_half[i] * sgn(dir[i]);
+    }
+    double best = -INFINITY;
+    int it = 0;
+    for (; it < max_iter; it++) {
+        x[0] = start->x + e0[0];
+        x[1] = start->y + e0[1];
+        x[2] = start->th + e0[2];
+        for (int k = 0; k < K; k++) {
+            point_step(spec, t, &x[3 * k], &w[3 * k], &n[3 * k], &x[3 * (k + 1)], J[k]);
+        }
+        const double v = dir[0] * x[3 * K] + dir[1] * x[3 * K + 1] + dir[2] * x[3 * K + 2];
+        if (v > best) {
+            best = v;
+            if (traj) {
+                memcpy(traj, x, sizeof *x * 3 * (size_t)(K + 1));
+            }
+        }
+        /* costate backwards; bang-bang choices where the costate gradient points */
+        double p[3] = {dir[0], dir[1], dir[2]};
+        int changed = 0;
+        for (int k = K - 1; k >= 0; k--) {
+            for (int l = 0; l < 3; l++) {
+                double gw = 0.0, gn = 0.0;
+                for (int i = 0; i < 3; i++) {
+                    gw += J[k][i][3 + l] * p[i];
+                    gn += J[k][i][6 + l] * p[i];
+                }
+                const double nw = spec->w_bound[l] * sgn(gw), nn = spec->n_bound[l] * sgn(gn);
+                changed |= nw != w[3 * k + l] || nn != n[3 * k + l];
+                w[3 * k + l] = nw;
+                n[3 * k + l] = nn;
+            }
+            double q[3];
+            for (int j = 0; j < 3; j++) {
+                q[j] = J[k][0][j] * p[0] + J[k][1][j] * p[1] + J[k][2][j] * p[2];
+            }
+            memcpy(p, q, sizeof p);
+        }
+        for (int i = 0; i < 3; i++) {
+            const double ne = spec->x0_half[i] * sgn(p[i]);
+            changed |= ne != e0[i];
+            e0[i] = ne;
+        }
+        if (!changed) {
+            it++;
+            break;
+        }
+    }
+    *value = best;
+    free(x), free(w), free(n), free(J);
+    return it;
+}
+
+API int nsb_iv_eval(int op, const double a[2], const double b[2], double out[2])
+{
+    if (!a || !out) {
+        return NSB_E_NULL;
+    }
+    const nsb_iv A = iv(a[0], a[1]);
+    const nsb_iv Bv = b ? iv(b[0], b[1]) : iv_pt(0.0);
+    nsb_iv r;
+    switch (op) {
+    case NSB_OP_ADD: r = iv_add(A, Bv); break;
+    case NSB_OP_SUB: r = iv_sub(A, Bv); break;
+    case NSB_OP_MUL: r = iv_mul(A, Bv); break;
+    case NSB_OP_DIV: r = iv_div(A, Bv); break;
+    case NSB_OP_SQR: r = iv_sqr(A); break;
+    case NSB_OP_SQRT: r = iv_sqrt(A); break;
+    case NSB_OP_SIN: r = iv_sin(A); break;
+    case NSB_OP_COS: r = iv_cos(A); break;
+    case NSB_OP_TAN: r = iv_tan(A); break;
+    case NSB_OP_ATAN: r = iv_atan(A); break;
+    case NSB_OP_ATAN2: r = iv_atan2(A, Bv); break; /* atan2(y = a, x = b) */
+    case NSB_OP_SINC: r = iv_sinc(A); break;
+    case NSB_OP_DSINC: r = iv_dsinc(A); break;
+    case NSB_OP_WRAP: r = iv_wrap(A); break;
+    default: return NSB_E_RANGE;
+    }
+    out[0] = r.lo;
+    out[1] = r.hi;
     return NSB_OK;
 }

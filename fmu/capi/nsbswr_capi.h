@@ -7,6 +7,7 @@
 
 #include <stdint.h>
 
+#include "reach.h"
 #include "types.h"
 
 #define NSB_API_VERSION 1
@@ -60,5 +61,28 @@ int nsb_headings(nsb_waypoint *wp, int n);
 int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
                  const nsb_pose *start, int n_runs, double *states, int *target, double *vl,
                  int *sat, int *finish);
+
+/* ---------------------------------------------------------------- reachability */
+
+/* One segment's reachability analysis (see fmu/src/reach.h); x0 is the initial box as
+ * [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi]. boxes / apriori as in nsb_reach. */
+int nsb_reach_segment(const nsb_reach_spec *spec, const nsb_waypoint *t, const double x0[6],
+                      nsb_reach_result *res, double *boxes, double *apriori);
+
+/* Adversarial inner bound (SPEC section 6): maximise dir . x_K over the initial box
+ * (start +- spec->x0_half) and bang-bang disturbance and perception sequences, by a
+ * discrete costate (Pontryagin) iteration under target t without switching. Every point
+ * found is reachable. traj (optional) receives the (K + 1) x 3 states of the best run;
+ * *value its objective. Returns the number of iterations used, or a negative error. */
+int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_pose *start,
+                    int K, const double dir[3], int max_iter, double *traj, double *value);
+
+/* Interval operations for the inclusion property tests: op code (see NSB_OP_*), operands
+ * a = [lo, hi], b = [lo, hi] (ignored by unary operations), result out = [lo, hi]. */
+enum {
+    NSB_OP_ADD, NSB_OP_SUB, NSB_OP_MUL, NSB_OP_DIV, NSB_OP_SQR, NSB_OP_SQRT, NSB_OP_SIN,
+    NSB_OP_COS, NSB_OP_TAN, NSB_OP_ATAN, NSB_OP_ATAN2, NSB_OP_SINC, NSB_OP_DSINC, NSB_OP_WRAP
+};
+int nsb_iv_eval(int op, const double a[2], const double b[2], double out[2]);
 
 #endif

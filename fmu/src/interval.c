@@ -128,31 +128,56 @@ nsb_iv iv_neg(nsb_iv a)
     return iv(-a.hi, -a.lo);
 }
 
-/* Product of two floats, rounded outward; exact when a factor is zero. */
+/* Products of two floats rounded down / up; exact (no widening) when a factor is zero. */
+static inline double mul_dn(double a, double b)
+{
+    return (a == 0.0 || b == 0.0) ? 0.0 : dn(a * b);
+}
+
+static inline double mul_up(double a, double b)
+{
+    return (a == 0.0 || b == 0.0) ? 0.0 : up(a * b);
+}
+
 static inline void prod(double a, double b, double *lo, double *hi)
 {
-    if (a == 0.0 || b == 0.0) {
-        *lo = *hi = 0.0;
-        return;
-    }
-    const double p = a * b;
-    *lo = dn(p);
-    *hi = up(p);
+    *lo = mul_dn(a, b);
+    *hi = mul_up(a, b);
 }
 
 nsb_iv iv_mul(nsb_iv a, nsb_iv b)
 {
-    double l[4], h[4];
-    prod(a.lo, b.lo, &l[0], &h[0]);
-    prod(a.lo, b.hi, &l[1], &h[1]);
-    prod(a.hi, b.lo, &l[2], &h[2]);
-    prod(a.hi, b.hi, &l[3], &h[3]);
-    double lo = l[0], hi = h[0];
-    for (int k = 1; k < 4; k++) {
-        lo = l[k] < lo ? l[k] : lo;
-        hi = h[k] > hi ? h[k] : hi;
+    double lo, hi;
+    /* the nine sign cases: two products except when both straddle zero */
+    if (a.lo >= 0.0) {
+        if (b.lo >= 0.0) {
+            lo = mul_dn(a.lo, b.lo), hi = mul_up(a.hi, b.hi);
+        } else if (b.hi <= 0.0) {
+            lo = mul_dn(a.hi, b.lo), hi = mul_up(a.lo, b.hi);
+        } else {
+            lo = mul_dn(a.hi, b.lo), hi = mul_up(a.hi, b.hi);
+        }
+    } else if (a.hi <= 0.0) {
+        if (b.lo >= 0.0) {
+            lo = mul_dn(a.lo, b.hi), hi = mul_up(a.hi, b.lo);
+        } else if (b.hi <= 0.0) {
+            lo = mul_dn(a.hi, b.hi), hi = mul_up(a.lo, b.lo);
+        } else {
+            lo = mul_dn(a.lo, b.hi), hi = mul_up(a.lo, b.lo);
+        }
+    } else {
+        if (b.lo >= 0.0) {
+            lo = mul_dn(a.lo, b.hi), hi = mul_up(a.hi, b.hi);
+        } else if (b.hi <= 0.0) {
+            lo = mul_dn(a.hi, b.lo), hi = mul_up(a.lo, b.lo);
+        } else {
+            const double l1 = mul_dn(a.lo, b.hi), l2 = mul_dn(a.hi, b.lo);
+            const double h1 = mul_up(a.lo, b.lo), h2 = mul_up(a.hi, b.hi);
+            lo = l1 < l2 ? l1 : l2;
+            hi = h1 > h2 ? h1 : h2;
+        }
     }
-    if (isnan(lo) || isnan(hi)) { /* 0 * inf */
+    if (isnan(lo) || isnan(hi)) { /* 0 * inf, or a NaN operand */
         return iv_entire();
     }
     return iv(lo, hi);
@@ -356,4 +381,43 @@ double iv_mul_up(double a, double b)
     double lo, hi;
     prod(a, b, &lo, &hi);
     return hi;
+}
+
+static nsb_iv reg_at(nsb_iv u, double e2)
+{
+    return iv_div(u, iv_add(iv_sqr(u), iv_pt(e2)));
+}
+
+nsb_iv iv_reg_inv(nsb_iv a, double e2)
+{
+    if (!iv_is_finite(a)) {
+        return iv_entire();
+    }
+    const nsb_iv e = iv_sqrt(iv_pt(e2));
+    nsb_iv r = iv_hull(reg_at(iv_pt(a.lo), e2), reg_at(iv_pt(a.hi), e2));
+    if (a.lo <= e.hi && a.hi >= e.lo) { /* the maximum 1/(2 sqrt(e2)) at u = sqrt(e2) */
+        r = iv_hull(r, reg_at(e, e2));
+    }
+    if (a.lo <= -e.lo && a.hi >= -e.hi) {
+        r = iv_hull(r, reg_at(iv_neg(e), e2));
+    }
+    return r;
+}
+
+nsb_iv iv_dreg_inv(nsb_iv a, double e2)
+{
+    const nsb_iv u2 = iv_sqr(a);
+    return iv_div(iv_sub(iv_pt(e2), u2), iv_sqr(iv_add(u2, iv_pt(e2))));
+}
+
+nsb_iv iv_reg_sg(nsb_iv a, double e2)
+{
+    const nsb_iv r = iv_sub(iv_pt(1.0), iv_div(iv_pt(e2), iv_add(iv_sqr(a), iv_pt(e2))));
+    return iv(r.lo < 0.0 ? 0.0 : r.lo, r.hi > 1.0 ? 1.0 : r.hi);
+}
+
+nsb_iv iv_dreg_sg(nsb_iv a, double e2)
+{
+    const nsb_iv den = iv_add(iv_sqr(a), iv_pt(e2));
+    return iv_div(iv_scale(iv_mul(a, iv_pt(e2)), 2.0), iv_sqr(den));
 }

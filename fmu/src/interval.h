@@ -54,6 +54,14 @@ nsb_iv iv_wrap(nsb_iv a);
 /* sin(u)/u and its derivative, for |u| <= 1 (entire beyond). */
 nsb_iv iv_sinc(nsb_iv a);
 nsb_iv iv_dsinc(nsb_iv a);
+/* u / (u^2 + e2), e2 > 0, tight (increasing on |u| <= sqrt(e2), decreasing beyond), and
+ * its derivative (e2 - u^2) / (u^2 + e2)^2. */
+nsb_iv iv_reg_inv(nsb_iv a, double e2);
+nsb_iv iv_dreg_inv(nsb_iv a, double e2);
+/* u^2 / (u^2 + e2) = 1 - e2 / (u^2 + e2) (tight: one occurrence of u^2) and its derivative
+ * 2 u e2 / (u^2 + e2)^2. */
+nsb_iv iv_reg_sg(nsb_iv a, double e2);
+nsb_iv iv_dreg_sg(nsb_iv a, double e2);
 /* Clip to [lo, hi], and the derivative of the clip ([0, 1] while a straddles a limit). */
 nsb_iv iv_clip(nsb_iv a, double lo, double hi);
 nsb_iv iv_dclip(nsb_iv a, double lo, double hi);

@@ -3,6 +3,8 @@
 #include "controller.h"
 #include "plant.h"
 
+#include <stddef.h>
+
 #include "nsb_math.h"
 
 /* |sin e_th| below this is taken as this, with its sign, by the literal 1/sin law. */
@@ -30,6 +32,11 @@ static inline double e_vt(double thT, double dy, double dx, double d)
     return d <= 1e-9 ? 0.0 : nsb_wrap(thT - atan2(dy, dx));
 }
 
+static inline double sin2_vt(double a, double d2)
+{
+    return d2 <= 1e-18 ? 0.0 : a * a / d2;
+}
+
 #define NUM double
 #define LAW(name) law_##name##_d
 #define LAW_OUT law_out_d
@@ -53,6 +60,8 @@ static inline double e_vt(double thT, double dy, double dx, double d)
 #define SINC(a) nsb_sinc(a)
 #define FLOOR_COS(a) floor_cos(a)
 #define RECIP_SIN(s) recip_sin(s)
+#define REG(s, e2, k) ((k) == 0 ? (s) / ((s) * (s) + (e2)) : (s) * (s) / ((s) * (s) + (e2)))
+#define SIN2_VT(a, d2) sin2_vt((a), (d2))
 #include "law.inc"
 #undef NUM
 #undef LAW
@@ -77,12 +86,14 @@ static inline double e_vt(double thT, double dy, double dx, double d)
 #undef SINC
 #undef FLOOR_COS
 #undef RECIP_SIN
+#undef REG
+#undef SIN2_VT
 
 void nsb_control(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                  const nsb_pose *p, nsb_control_out *out)
 {
     law_out_d o;
-    law_control_d(g, lim, t, p->x, p->y, p->th, &o);
+    law_control_d(g, lim, t, p->x, p->y, p->th, &o, NULL);
     out->d = o.d;
     out->e_VT = o.e_VT;
     out->e_th = o.e_th;

@@ -14,55 +14,76 @@
  *   SINC(a)           sin(a)/a
  *   FLOOR_COS(a)      keep |cos e_theta| away from 0 (doubles); identity otherwise
  *   RECIP_SIN(s)      the literal 1/sin guard (doubles), plain 1/s otherwise
+ *   REG(s, e2, k)     k = 0: s / (s^2 + e2) (the regularised 1/sin), k = 1: s^2 / (s^2 + e2);
+ *                     the reachability may replace them by a linear relaxation with a
+ *                     bounded error (described by rx, which the law passes through)
+ *   SIN2_VT(a, d2)    a^2 / d2 = sin^2 e_VT (0 at d = 0 for doubles)
  */
 
 /* Errors, Lyapunov function and controls of one evaluation of the law at pose
- * (x, y, th) for target t. */
+ * (x, y, th) for target t.
+ *
+ * Eqs. 3, 5-8 are evaluated through exact identities that let each variable appear as
+ * few times as possible (interval evaluation then loses little to dependency):
+ *   a = d sin e_VT = sin(th_T) dx - cos(th_T) dy,  b = d cos e_VT = -x^P   (linear)
+ *   sin^2 e_VT = a^2 / d^2,  e_y / cos e_th = tan(e_th) b - a
+ *   s g = s^2 / (s^2 + eps^2) = 1 - eps^2 / (s^2 + eps^2)
+ * so that, for example, Eq. 8 becomes
+ *   c_c = tan(e_th) (K_th + K_d b / K_o) - a (K_d + K_l) / K_o + K_VT (a/d)^2 g / cos e_th
+ *         + c_T [1 / cos e_th + K_l a b g / (K_o cos e_th)]. */
 static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
-                         NUM x, NUM y, NUM th, LAW_OUT *o)
+                         NUM x, NUM y, NUM th, LAW_OUT *o, const void *rx)
 {
+    (void)rx;
     const NUM dx = SUB(KON(t->x), x);
     const NUM dy = SUB(KON(t->y), y);
     const NUM d2 = ADD(SQR(dx), SQR(dy));
     const NUM d = SQRT(d2);
     const NUM cth = COS(th), sth = SIN(th);
+    const NUM a = SUB(MUL(KSIN(t->th), dx), MUL(KCOS(t->th), dy)); /* d sin e_VT */
+    const NUM b = ADD(MUL(KCOS(t->th), dx), MUL(KSIN(t->th), dy)); /* d cos e_VT */
     o->d = d;
     o->e_VT = E_VT(t->th, dy, dx, d);
     o->e_th = WRAP(SUB(KON(t->th), th));
     o->e_x = ADD(MUL(cth, dx), MUL(sth, dy));
     o->e_y = SUB(MUL(cth, dy), MUL(sth, dx));
-    o->xP = NEG(ADD(MUL(KCOS(t->th), dx), MUL(KSIN(t->th), dy)));
+    o->xP = NEG(b);
 
     const NUM s = SIN(o->e_th);
     const NUM co = FLOOR_COS(COS(o->e_th));
-    const NUM sv = SIN(o->e_VT), cv = COS(o->e_VT);
-    const NUM sv2 = SQR(sv);
-    const NUM Kd = KON(g->K_d), Kl = KON(g->K_l), Ko = KON(g->K_o);
-    const NUM Kth = KON(g->K_th), KVT = KON(g->K_VT), cT = KON(t->c_T);
+    const NUM ta = DIV(s, co); /* tan e_th (the floored cos for doubles) */
+    const NUM sv2 = SIN2_VT(a, d2);
+    const double Kd = g->K_d, Kl = g->K_l, Ko = g->K_o, Kth = g->K_th, KVT = g->K_VT;
+    const double e2 = g->eps * g->eps;
 
-    o->V_L = ADD(MUL(MUL(KON(0.5), d2), ADD(Kd, MUL(Kl, sv2))),
-                 MUL(Ko, SUB(KON(1.0), COS(o->e_th))));
+    o->V_L = ADD(ADD(MUL(KON(0.5 * Kd), d2), MUL(KON(0.5 * Kl), SQR(a))),
+                 MUL(KON(Ko), SUB(KON(1.0), COS(o->e_th))));
 
-    /* gs: the regularised 1/sin(e_th) = s / (s^2 + eps^2), or the literal 1/s */
-    const NUM gs = g->literal ? RECIP_SIN(s)
-                              : DIV(s, ADD(SQR(s), KON(g->eps * g->eps)));
-    const NUM sg = MUL(s, gs);
-    const NUM svcv = MUL(sv, cv);
+    /* gs: the regularised 1/sin(e_th) = s / (s^2 + eps^2), or the literal 1/s; sg = s gs */
+    const NUM gs = g->literal ? RECIP_SIN(s) : REG(s, e2, 0);
+    const NUM sg = g->literal ? MUL(s, gs) : REG(s, e2, 1);
 
     /* Eq. 8 */
-    NUM c_c = DIV(cT, co);
-    c_c = ADD(c_c, DIV(MUL(MUL(MUL(Kl, d2), MUL(cT, svcv)), gs), MUL(Ko, co)));
-    c_c = ADD(c_c, MUL(Kth, DIV(s, co)));
-    c_c = ADD(c_c, DIV(SUB(MUL(Kd, o->e_y), MUL(MUL(Kl, d), MUL(sv, co))), MUL(Ko, co)));
-    c_c = ADD(c_c, DIV(MUL(MUL(KVT, sv2), gs), co));
+    NUM c_c = MUL(ta, ADD(KON(Kth), MUL(KON(Kd / Ko), b)));
+    c_c = SUB(c_c, MUL(KON((Kd + Kl) / Ko), a));
+    c_c = ADD(c_c, DIV(MUL(MUL(KON(KVT), sv2), gs), co));
+    if (t->c_T != 0.0) {
+        const NUM cT = KON(t->c_T);
+        c_c = ADD(c_c, DIV(cT, co));
+        c_c = ADD(c_c, DIV(MUL(MUL(KON(Kl / Ko), MUL(cT, MUL(a, b))), gs), co));
+    }
     o->c_c = c_c;
 
-    /* Eq. 7, closed form */
-    NUM num = MUL(MUL(Kd, d), cv);
-    num = ADD(num, MUL(MUL(Ko, Kth), SQR(s)));
-    num = ADD(num, MUL(MUL(Ko, KVT), MUL(sv2, sg)));
-    num = ADD(num, MUL(MUL(Ko, cT), s));
-    num = ADD(num, MUL(MUL(MUL(Kl, cT), d2), MUL(svcv, sg)));
+    /* Eq. 7, closed form: B = [K_d b + K_o K_th s^2 + K_o K_VT sin^2(e_VT) s g
+     *                         + K_o c_T s + K_l c_T a b s g] / cos e_th */
+    NUM num = MUL(KON(Kd), b);
+    num = ADD(num, MUL(KON(Ko * Kth), SQR(s)));
+    num = ADD(num, MUL(KON(Ko * KVT), MUL(sv2, sg)));
+    if (t->c_T != 0.0) {
+        const NUM cT = KON(t->c_T);
+        num = ADD(num, MUL(KON(Ko), MUL(cT, s)));
+        num = ADD(num, MUL(KON(Kl), MUL(cT, MUL(MUL(a, b), sg))));
+    }
     o->B = DIV(num, co);
 
     /* Eqs. 5-6 */

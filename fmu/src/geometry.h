@@ -1,0 +1,50 @@
+/* Planar geometry of the monitor: convex hulls, their enclosing simplification, and the
+ * vehicle footprint swept over a pose box (SPEC section 6, space domain). */
+#ifndef NSB_GEOMETRY_H
+#define NSB_GEOMETRY_H
+
+#include "interval.h"
+
+#define NSB_HULL_BUF 4096 /* points held before an intermediate hull is taken */
+
+typedef struct {
+    double x, y;
+} nsb_pt;
+
+/* Andrew's monotone chain: the convex hull of n points, counter-clockwise, written over
+ * pts (first n entries); returns its vertex count (collinear points dropped; 1 or 2 for
+ * degenerate input). tmp must hold 2 n points. */
+int geo_convex_hull(nsb_pt *pts, int n, nsb_pt *tmp);
+
+/* Reduce a counter-clockwise convex polygon to at most max_n vertices (>= 3) by removing
+ * the edge whose removal (extending its neighbours to meet) adds the least area: the
+ * result encloses the input. Returns the new count. */
+int geo_hull_reduce(nsb_pt *poly, int n, int max_n);
+
+/* Vehicle rectangle relative to the reference point: [-rear, length - rear] x
+ * [-width/2, width/2]. */
+typedef struct {
+    double length, width, rear;
+} nsb_footprint;
+
+/* Points whose convex hull encloses every placement of the footprint with the reference
+ * point in box x * y and heading in th (width < pi): both heading bounds, the corner-arc
+ * bulge r (1 - cos(dth/2)) and a 1e-6 m margin. Writes 32 points; returns 32, or 0 when
+ * the box is not finite or th is too wide. */
+int geo_footprint_points(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out);
+
+/* Streaming convex hull of many points in a fixed buffer. */
+typedef struct {
+    nsb_pt pts[NSB_HULL_BUF];
+    nsb_pt tmp[2 * NSB_HULL_BUF];
+    int n;
+} nsb_hull_acc;
+
+void geo_acc_reset(nsb_hull_acc *acc);
+/* Add k points (k <= 64). */
+void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k);
+/* Final hull of everything added, reduced to at most max_n vertices, into out (room for
+ * max_n points). */
+int geo_acc_hull(nsb_hull_acc *acc, nsb_pt *out, int max_n);
+
+#endif

@@ -1,0 +1,475 @@
+#include "reach.h"
+
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+
+#include "reach_law.h"
+#include "zonotope.h"
+
+#define HALF_PI 1.5707963267948966
+#define SLACK 1e-12 /* per step, covers the double controller's own rounding (~1e-15) */
+
+typedef struct {
+    const nsb_reach_spec *sp;
+    const nsb_waypoint *t;
+    nsb_iv W[3], N[3];
+} ctx_t;
+
+static int fail(nsb_reach_result *res, int status, int reason, int step, const char *what)
+{
+    res->status = status;
+    res->reason = reason;
+    res->fail_step = step;
+    snprintf(res->message, sizeof res->message, "%s at step %d: %s",
+             status == NSB_RS_ERROR ? "ERROR" : "UNVERIFIED", step, what);
+    return status;
+}
+
+static int box_finite(const nsb_iv b[3])
+{
+    return iv_is_finite(b[0]) && iv_is_finite(b[1]) && iv_is_finite(b[2]);
+}
+
+static double mig(nsb_iv a)
+{
+    if (a.lo <= 0.0 && a.hi >= 0.0) {
+        return 0.0;
+    }
+    return a.lo > 0.0 ? a.lo : -a.hi;
+}
+
+/* The inter-sample (a priori) box of the arc from box X with controls V, gamma:
+ * theta(t) = theta + t om and x(t) = x + int (V cos theta + w1), for t in [0, h]. */
+static void apriori_box(const ctx_t *c, const nsb_iv X[3], nsb_iv V, nsb_iv gamma,
+                        nsb_iv A[3])
+{
+    const nsb_limits *lim = &c->sp->lim;
+    const nsb_iv T = iv(0.0, c->sp->dt);
+    const nsb_iv Vc = iv_clip(V, 0.0, lim->V_max);
+    const nsb_iv gc = iv_clip(gamma, -lim->gamma_max, lim->gamma_max);
+    const nsb_iv om = iv_add(iv_div(iv_mul(Vc, iv_tan(gc)), iv_pt(lim->l_b)), c->W[2]);
+    A[2] = iv_add(X[2], iv_mul(T, om));
+    A[0] = iv_add(X[0], iv_mul(T, iv_add(iv_mul(Vc, iv_cos(A[2])), c->W[0])));
+    A[1] = iv_add(X[1], iv_mul(T, iv_add(iv_mul(Vc, iv_sin(A[2])), c->W[1])));
+}
+
+/* ---------------------------------------------------------------- enhanced mode */
+
+/* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
+ *   F(x, w, n) = F(x, 0, 0) + [F(x, w, n) - F(x, 0, 0)]
+ *   F(x, 0, 0) in F(c) + J(c) (x - c) + 1/2 (x - c)' H(X) (x - c)   (Lagrange remainder)
+ *   [...] in J_wn(X, W, N) (w, n)                                   (mean value)
+ * so the state generators go through the point Jacobian J(c), the fresh noise enters as
+ * new generators, and every interval radius and the remainder go into an axis box. When a
+ * clip straddles a limit over X (no second derivative), the first-order mean-value form
+ * F(c) + J(X) (x - c) is used instead. The box is intersected with the natural extension. */
+static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
+{
+    const nsb_reach_spec *sp = c->sp;
+    nsb_iv H[3], X[3];
+    zono_hull(z, H);
+    int centre_in = 1;
+    for (int i = 0; i < 3; i++) {
+        X[i] = iv_meet(H[i], B[i]);
+        centre_in = centre_in && iv_contains(X[i], z->c[i]);
+    }
+    if (!centre_in) { /* the expansions need the centre inside X */
+        memcpy(X, H, sizeof X);
+    }
+    /* the regularisation terms relaxed over the seen headings of this step */
+    nsb_relax relax;
+    const nsb_relax *rx = NULL;
+    if (!sp->gains.literal) {
+        const nsb_iv u = iv_sin(iv_wrap(iv_sub(iv_pt(c->t->th), iv_add(X[2], c->N[2]))));
+        rl_relax(&u, sp->gains.eps * sp->gains.eps, &relax);
+        rx = &relax;
+    }
+    nsb_step_ad s; /* natural extension over X, W, N and J_wn */
+    rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &s);
+    nsb_step_ad2 q; /* J_x and H over X */
+    rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, &q);
+    nsb_ad p[3]; /* F(c) and J(c) */
+    rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
+
+    double rz[3] = {0.0, 0.0, 0.0}; /* Z - c lies in [-rz, rz] */
+    for (int j = 0; j < z->m; j++) {
+        for (int i = 0; i < 3; i++) {
+            rz[i] = iv_add_up(rz[i], fabs(z->g[j][i]));
+        }
+    }
+    const nsb_iv dl[3] = {iv(-rz[0], rz[0]), iv(-rz[1], rz[1]), iv(-rz[2], rz[2])};
+
+    double Jm[3][3], Jr[3][3], r[3];
+    nsb_zono out;
+    out.m = 0;
+    for (int i = 0; i < 3; i++) {
+        nsb_iv base = p[i].v;
+        const nsb_iv *lin = q.kink ? q.F[i].d : p[i].d;
+        if (!q.kink) {
+            nsb_iv R = iv_pt(0.0);
+            for (int j = 0; j < 3; j++) {
+                const nsb_iv sq = iv(0.0, iv_mul_up(rz[j], rz[j]));
+                R = iv_add(R, iv_mul(iv_scale(q.F[i].h[AD2_H[j][j]], 0.5), sq));
+                for (int k = j + 1; k < 3; k++) {
+                    R = iv_add(R, iv_mul(q.F[i].h[AD2_H[j][k]], iv_mul(dl[j], dl[k])));
+                }
+            }
+            base = iv_add(base, R);
+#ifdef NSB_REACH_DEBUG
+            fprintf(stderr, "i=%d R=[%.3e %.3e] ", i, R.lo, R.hi);
+#endif
+        }
+        out.c[i] = iv_mid(base);
+        const double a = iv_add_up(base.hi, -out.c[i]), b = iv_add_up(out.c[i], -base.lo);
+        r[i] = iv_add_up(a > b ? a : b, SLACK * (1.0 + fabs(out.c[i])));
+        for (int j = 0; j < 3; j++) {
+            Jm[i][j] = iv_mid(lin[j]);
+            Jr[i][j] = iv_rad(lin[j]);
+        }
+    }
+#ifdef NSB_REACH_DEBUG
+    fprintf(stderr, "kink=%d rz=%.3e %.3e %.3e r0=%.2e %.2e %.2e dgs=%.2e dsg=%.2e\n", q.kink,
+            rz[0], rz[1], rz[2], r[0], r[1], r[2], rx ? rx->f[0].delta : 0.0,
+            rx ? rx->f[1].delta : 0.0);
+#endif
+    /* the state generators through mid(J); rad(J) |g| and the rounding into the box */
+    for (int j = 0; j < z->m; j++) {
+        const double *g = z->g[j];
+        double ng[3];
+        for (int i = 0; i < 3; i++) {
+            ng[i] = Jm[i][0] * g[0] + Jm[i][1] * g[1] + Jm[i][2] * g[2];
+            double e = 0.0, a = 0.0;
+            for (int k = 0; k < 3; k++) {
+                e = iv_add_up(e, iv_mul_up(Jr[i][k], fabs(g[k])));
+                a = iv_add_up(a, iv_mul_up(fabs(Jm[i][k]), fabs(g[k])));
+            }
+            r[i] = iv_add_up(r[i], iv_add_up(e, iv_mul_up(a, 4e-15)));
+        }
+        zono_push(&out, ng[0], ng[1], ng[2]);
+    }
+    /* fresh noise: w (AD columns 0-2), the relaxation errors (3-4) and n (5-7) */
+    const double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi,
+                                  rx ? rx->f[0].delta : 0.0, rx ? rx->f[1].delta : 0.0,
+                                  c->N[0].hi, c->N[1].hi, c->N[2].hi};
+    for (int l = 0; l < NSB_AD_N; l++) {
+        if (bnd[l] == 0.0) {
+            continue;
+        }
+        double ng[3];
+        for (int i = 0; i < 3; i++) {
+            ng[i] = iv_mid(s.F[i].d[l]) * bnd[l];
+            const double e = iv_add_up(iv_mul_up(iv_rad(s.F[i].d[l]), bnd[l]),
+                                       iv_mul_up(fabs(ng[i]), 4e-15));
+            r[i] = iv_add_up(r[i], e);
+        }
+        zono_push(&out, ng[0], ng[1], ng[2]);
+    }
+#ifdef NSB_REACH_DEBUG
+    fprintf(stderr, "   rtot=%.2e %.2e %.2e\n", r[0], r[1], r[2]);
+#endif
+    zono_push(&out, r[0], 0.0, 0.0);
+    zono_push(&out, 0.0, r[1], 0.0);
+    zono_push(&out, 0.0, 0.0, r[2]);
+    zono_reduce(&out, sp->generators);
+    *z = out;
+
+    nsb_iv Z[3];
+    zono_hull(z, Z);
+    for (int i = 0; i < 3; i++) {
+        const nsb_iv m = iv_meet(Z[i], s.F[i].v);
+        B[i] = iv_is_empty(m) ? Z[i] : m;
+    }
+    apriori_box(c, X, s.V, s.gamma, A);
+}
+
+/* ---------------------------------------------------------------- paper mode */
+
+static void field(const ctx_t *c, const nsb_iv X[3], nsb_iv Vc, nsb_iv om, nsb_iv f[3])
+{
+    f[0] = iv_add(iv_mul(Vc, iv_cos(X[2])), c->W[0]);
+    f[1] = iv_add(iv_mul(Vc, iv_sin(X[2])), c->W[1]);
+    f[2] = om;
+}
+
+/* Taylor coefficient j >= 1 of the solution at box X (constant controls over the step):
+ * x_[j] = V om^(j-1) cos(theta + (j-1) pi/2) / j! (+ w1 for j = 1), y likewise with sin,
+ * theta_[1] = om, theta_[j >= 2] = 0. */
+static void taylor_coeff(const ctx_t *c, const nsb_iv X[3], nsb_iv Vc, nsb_iv om, int j,
+                         nsb_iv out[3])
+{
+    nsb_iv p = Vc;
+    double fact = 1.0;
+    for (int q = 1; q < j; q++) {
+        p = iv_mul(p, om);
+    }
+    for (int q = 2; q <= j; q++) {
+        fact *= q; /* exact for j <= 18 */
+    }
+    const nsb_iv cs = iv_cos(X[2]), sn = iv_sin(X[2]);
+    nsb_iv tx, ty;
+    switch ((j - 1) % 4) {
+    case 0: tx = cs; ty = sn; break;
+    case 1: tx = iv_neg(sn); ty = cs; break;
+    case 2: tx = iv_neg(cs); ty = iv_neg(sn); break;
+    default: tx = sn; ty = iv_neg(cs); break;
+    }
+    out[0] = iv_div(iv_mul(p, tx), iv_pt(fact));
+    out[1] = iv_div(iv_mul(p, ty), iv_pt(fact));
+    out[2] = j == 1 ? om : iv_pt(0.0);
+    if (j == 1) {
+        out[0] = iv_add(out[0], c->W[0]);
+        out[1] = iv_add(out[1], c->W[1]);
+    }
+}
+
+static int step_paper(const ctx_t *c, nsb_iv B[3], nsb_iv A[3])
+{
+    const nsb_reach_spec *sp = c->sp;
+    const nsb_limits *lim = &sp->lim;
+    nsb_iv seen[3];
+    for (int i = 0; i < 3; i++) {
+        seen[i] = iv_add(B[i], c->N[i]);
+    }
+    nsb_law_iv law;
+    rl_control_iv(&sp->gains, lim, c->t, seen, &law); /* Eq. 13: controls from the box */
+    const nsb_iv Vc = iv_clip(law.V, 0.0, lim->V_max);
+    const nsb_iv gc = iv_clip(law.gamma, -lim->gamma_max, lim->gamma_max);
+    const nsb_iv om = iv_add(iv_div(iv_mul(Vc, iv_tan(gc)), iv_pt(lim->l_b)), c->W[2]);
+    const nsb_iv T = iv(0.0, sp->dt);
+
+    /* Eqs. 17-18: a priori enclosure by Picard iteration with inflation */
+    nsb_iv f[3], Xh[3], Xn[3];
+    field(c, B, Vc, om, f);
+    for (int i = 0; i < 3; i++) {
+        Xh[i] = iv_add(B[i], iv_mul(T, f[i]));
+    }
+    int ok = 0;
+    for (int it = 0; it < 30 && !ok; it++) {
+        field(c, Xh, Vc, om, f);
+        ok = 1;
+        for (int i = 0; i < 3; i++) {
+            Xn[i] = iv_add(B[i], iv_mul(T, f[i]));
+            ok = ok && iv_subset(Xn[i], Xh[i]);
+        }
+        if (!ok) {
+            for (int i = 0; i < 3; i++) {
+                const nsb_iv u = iv_hull(Xh[i], Xn[i]);
+                const double m = iv_mid(u), r = iv_rad(u) * 1.1 + 1e-12;
+                Xh[i] = iv_add(iv_pt(m), iv(-r, r));
+            }
+        }
+    }
+    if (!ok) {
+        return 0;
+    }
+    /* Eq. 19 with the powers of h: sum_{j<k} h^j f^[j]([x]) + h^k f^[k]([x^]) */
+    const int k = sp->order;
+    nsb_iv next[3] = {B[0], B[1], B[2]};
+    nsb_iv hj = iv_pt(1.0);
+    for (int j = 1; j <= k; j++) {
+        hj = iv_mul(hj, iv_pt(sp->dt));
+        nsb_iv co[3];
+        taylor_coeff(c, j < k ? B : Xh, Vc, om, j, co);
+        for (int i = 0; i < 3; i++) {
+            next[i] = iv_add(next[i], iv_mul(hj, co[i]));
+        }
+    }
+    memcpy(B, next, sizeof next);
+    memcpy(A, Xh, sizeof Xh);
+    return 1;
+}
+
+/* ---------------------------------------------------------------- driver */
+
+static int check_spec(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                      char *why, size_t n)
+{
+    const nsb_gains *g = &sp->gains;
+    const double gains[6] = {g->K_d, g->K_l, g->K_o, g->K_x, g->K_VT, g->K_th};
+    for (int i = 0; i < 6; i++) {
+        if (!(isfinite(gains[i]) && gains[i] > 0.0)) {
+            snprintf(why, n, "expected positive finite gains");
+            return 0;
+        }
+    }
+    if (!(sp->lim.l_b > 0.0 && sp->lim.V_max > 0.0 && sp->lim.gamma_max > 0.0 &&
+          sp->lim.gamma_max < 1.5 && isfinite(sp->lim.l_b + sp->lim.V_max))) {
+        snprintf(why, n, "expected positive limits and gamma_max < 1.5 rad");
+        return 0;
+    }
+    if (!(sp->dt > 0.0 && sp->dt <= 1.0)) {
+        snprintf(why, n, "expected 0 < dt <= 1 s but was %g", sp->dt);
+        return 0;
+    }
+    if (sp->mode != NSB_REACH_PAPER && sp->mode != NSB_REACH_ENHANCED) {
+        snprintf(why, n, "expected mode 1 (paper) or 2 (enhanced) but was %d", sp->mode);
+        return 0;
+    }
+    if (sp->order < 1 || sp->order > 8) {
+        snprintf(why, n, "expected Taylor order in [1, 8] but was %d", sp->order);
+        return 0;
+    }
+    if (sp->generators < 4 || sp->generators > NSB_MAX_GEN) {
+        snprintf(why, n, "expected generators in [4, %d] but was %d", NSB_MAX_GEN,
+                 sp->generators);
+        return 0;
+    }
+    if (sp->horizon < 1) {
+        snprintf(why, n, "expected a horizon >= 1 step but was %d", sp->horizon);
+        return 0;
+    }
+    for (int i = 0; i < 3; i++) {
+        if (!(sp->w_bound[i] >= 0.0 && isfinite(sp->w_bound[i]) && sp->n_bound[i] >= 0.0 &&
+              isfinite(sp->n_bound[i]))) {
+            snprintf(why, n, "expected finite non-negative w and n bounds");
+            return 0;
+        }
+        if (!iv_is_finite(x0[i])) {
+            snprintf(why, n, "expected a finite, non-empty initial box (axis %d: [%g, %g])", i,
+                     x0[i].lo, x0[i].hi);
+            return 0;
+        }
+    }
+    if (!(sp->fp.length > 0.0 && sp->fp.width > 0.0 && sp->fp.rear >= 0.0 &&
+          sp->fp.rear < sp->fp.length)) {
+        snprintf(why, n, "expected a footprint with length, width > 0, 0 <= rear < length");
+        return 0;
+    }
+    if (!(isfinite(t->x) && isfinite(t->y) && isfinite(t->th) && t->V_T > 0.0 &&
+          t->E_d >= 0.0 && t->E_angle >= 0.0)) {
+        snprintf(why, n, "expected a finite target with V_T > 0");
+        return 0;
+    }
+    return 1;
+}
+
+static void store(double *rows, int k, const nsb_iv b[3])
+{
+    if (rows) {
+        for (int i = 0; i < 3; i++) {
+            rows[k * 6 + 2 * i] = b[i].lo;
+            rows[k * 6 + 2 * i + 1] = b[i].hi;
+        }
+    }
+}
+
+static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                   nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
+{
+    ctx_t c;
+    c.sp = sp;
+    c.t = t;
+    for (int i = 0; i < 3; i++) {
+        c.W[i] = iv(-sp->w_bound[i], sp->w_bound[i]);
+        c.N[i] = iv(-sp->n_bound[i], sp->n_bound[i]);
+    }
+    nsb_iv B[3] = {x0[0], x0[1], x0[2]}, A[3];
+    nsb_zono z;
+    zono_from_box(&z, B);
+    nsb_pt pts[32];
+    int np = geo_footprint_points(&sp->fp, B[0], B[1], B[2], pts);
+    geo_acc_add(acc, pts, np);
+    int have_exit = 0;
+    char why[160];
+    for (int k = 0;; k++) {
+        store(boxes, k, B);
+        memcpy(res->last_box, B, sizeof B);
+        res->steps = k;
+        if (!box_finite(B)) {
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k, "a bound is not finite");
+        }
+        if (B[2].hi - B[2].lo > HALF_PI) {
+            snprintf(why, sizeof why, "heading width %.4g rad exceeds pi/2", B[2].hi - B[2].lo);
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k, why);
+        }
+        /* the switch rule on the poses the controller sees */
+        nsb_iv seen[3];
+        for (int i = 0; i < 3; i++) {
+            seen[i] = iv_add(B[i], c.N[i]);
+        }
+        nsb_law_iv e;
+        rl_control_iv(&sp->gains, &sp->lim, t, seen, &e);
+        const int all = e.xP.lo >= 0.0 || (e.d.hi <= t->E_d && iv_mag(e.e_th) <= t->E_angle);
+        const int any = e.xP.hi >= 0.0 || (e.d.lo <= t->E_d && mig(e.e_th) <= t->E_angle);
+        if (any) {
+            for (int i = 0; i < 3; i++) {
+                res->exit_box[i] = have_exit ? iv_hull(res->exit_box[i], B[i]) : B[i];
+            }
+            have_exit = 1;
+        }
+        if (all) {
+            res->t_f = k;
+            return NSB_RS_VERIFIED;
+        }
+        if (k >= sp->horizon) {
+            snprintf(why, sizeof why, "no switch of the whole set within the horizon of %d steps",
+                     sp->horizon);
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why);
+        }
+        /* preconditions of the law on the seen box (as the double controller computes it) */
+        if (e.d.lo <= 1e-9 || e.e_VT.hi - e.e_VT.lo >= 3.14) {
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_TARGET_INSIDE, k,
+                        "the target lies in the set, e_VT is undefined there");
+        }
+        if (!(iv_cos(e.e_th).lo > 1e-9)) {
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
+                        "|e_theta| may reach pi/2 (outside Eq. 4)");
+        }
+        if (sp->gains.literal && iv_contains(iv_sin(e.e_th), 0.0)) {
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_LITERAL, k,
+                        "literal 1/sin(e_theta) is unbounded where e_theta may be 0");
+        }
+        if (sp->mode == NSB_REACH_ENHANCED) {
+            step_enhanced(&c, &z, B, A);
+        } else if (!step_paper(&c, B, A)) {
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
+                        "no a priori enclosure (Picard iteration did not converge)");
+        }
+        store(apriori, k, A);
+        np = geo_footprint_points(&sp->fp, A[0], A[1], A[2], pts);
+        if (np == 0) {
+            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1,
+                        "inter-sample box not finite or too wide");
+        }
+        geo_acc_add(acc, pts, np);
+    }
+}
+
+int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+              nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
+{
+    const clock_t c0 = clock();
+    memset(res, 0, sizeof *res);
+    res->t_f = -1;
+    res->fail_step = -1;
+    char why[160];
+    if (!sp || !t || !x0 || !acc) {
+        res->status = NSB_RS_ERROR;
+        res->reason = NSB_RR_BAD_INPUT;
+        snprintf(res->message, sizeof res->message, "ERROR: a required pointer was NULL");
+        return res->status;
+    }
+    if (!check_spec(sp, t, x0, why, sizeof why)) {
+        res->status = NSB_RS_ERROR;
+        res->reason = NSB_RR_BAD_INPUT;
+        snprintf(res->message, sizeof res->message, "ERROR: %s", why);
+        return res->status;
+    }
+    geo_acc_reset(acc);
+    const int st = analyse(sp, t, x0, acc, res, boxes, apriori);
+    res->status = st;
+    if (st == NSB_RS_VERIFIED) {
+        res->reason = NSB_RR_OK;
+        snprintf(res->message, sizeof res->message, "VERIFIED: t_f at step %d", res->t_f);
+    }
+    res->hull_n = geo_acc_hull(acc, res->hull, NSB_MAX_HULL);
+    if (res->hull_n < 0) {
+        res->hull_n = 0;
+        if (st == NSB_RS_VERIFIED) {
+            fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, res->steps, "hull reduction failed");
+        }
+    }
+    res->cpu_us = 1e6 * (double)(clock() - c0) / CLOCKS_PER_SEC;
+    return res->status;
+}

@@ -1,0 +1,66 @@
+/* The reachability monitor (ITbRA, SPEC section 6): from the state box at the moment a
+ * waypoint is assigned, enclose every state of the sampled closed loop (controller on the
+ * perturbed seen pose, zero-order hold, derivative disturbance w, perception error n)
+ * until the whole set satisfies the switch rule, and the swept footprint as a convex hull.
+ *
+ * Two modes behind one call: the paper's interval Taylor method (Algorithm 2, Eqs. 13,
+ * 17-20) and the enhanced mean-value form on a zonotope (the default). The result is
+ * VERIFIED with the proven sets, or UNVERIFIED with the step and the reason, or ERROR for
+ * bad arguments: never a silent box. */
+#ifndef NSB_REACH_H
+#define NSB_REACH_H
+
+#include "geometry.h"
+#include "interval.h"
+#include "types.h"
+
+#define NSB_MAX_HULL 32 /* vertices of the reported reachable-space hull */
+
+enum { NSB_REACH_OFF = 0, NSB_REACH_PAPER = 1, NSB_REACH_ENHANCED = 2 };
+enum { NSB_RS_NONE = 0, NSB_RS_VERIFIED = 1, NSB_RS_UNVERIFIED = 2, NSB_RS_ERROR = 3 };
+enum {
+    NSB_RR_OK = 0,
+    NSB_RR_BAD_INPUT = 1,     /* ERROR: an argument is out of range */
+    NSB_RR_HORIZON = 2,       /* no t_f within the horizon */
+    NSB_RR_HEADING = 3,       /* heading width > pi/2, or |e_theta| reaches pi/2 */
+    NSB_RR_NONFINITE = 4,     /* a bound became infinite or NaN */
+    NSB_RR_TARGET_INSIDE = 5, /* the target lies in the set: e_VT undefined */
+    NSB_RR_PICARD = 6,        /* paper mode: no a priori enclosure found */
+    NSB_RR_LITERAL = 7,       /* the literal 1/sin law has no enclosure at e_theta = 0 */
+};
+
+typedef struct {
+    nsb_gains gains;
+    nsb_limits lim;
+    double dt;
+    int mode;       /* NSB_REACH_PAPER or NSB_REACH_ENHANCED */
+    int order;      /* paper: Taylor order k, 1..8 */
+    int generators; /* enhanced: zonotope generators kept, 4..NSB_MAX_GEN */
+    int horizon;    /* at most this many steps */
+    double w_bound[3]; /* derivative disturbance bounds [m/s, m/s, rad/s] */
+    double n_bound[3]; /* perception error bounds [m, m, rad] */
+    nsb_footprint fp;
+} nsb_reach_spec;
+
+typedef struct {
+    int status; /* NSB_RS_... */
+    int reason; /* NSB_RR_... */
+    int steps;  /* steps integrated */
+    int t_f;    /* step at which the whole set switched, -1 if not */
+    int fail_step;
+    nsb_iv exit_box[3]; /* hull of the states that switch: the next segment's initial set */
+    nsb_iv last_box[3];
+    int hull_n;
+    nsb_pt hull[NSB_MAX_HULL];
+    double cpu_us;
+    char message[200];
+} nsb_reach_result;
+
+/* Analyse one segment towards target t from the initial box x0. acc is scratch for the
+ * hull. boxes (optional) receives (horizon + 1) x 3 x [lo, hi] step boxes, apriori
+ * (optional) horizon x 3 x [lo, hi] inter-sample boxes; rows past res->steps are
+ * untouched. Returns res->status. */
+int nsb_reach(const nsb_reach_spec *spec, const nsb_waypoint *t, const nsb_iv x0[3],
+              nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori);
+
+#endif

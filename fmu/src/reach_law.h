@@ -1,0 +1,69 @@
+/* The closed-loop equations of law.inc on intervals and on interval-AD numbers: the one
+ * sample map F(x, w, n) = arc(x, control(x + n), w) of SPEC section 6, its natural
+ * interval extension and its interval Jacobian over a box. */
+#ifndef NSB_REACH_LAW_H
+#define NSB_REACH_LAW_H
+
+#include "ad.h"
+#include "ad2.h"
+#include "types.h"
+
+/* Interval errors and controls at a box of seen poses (natural extension). */
+typedef struct {
+    nsb_iv d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, gamma;
+} nsb_law_iv;
+
+void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                   const nsb_iv seen[3], nsb_law_iv *o);
+/* The arc over one sample on intervals (V, gamma clipped inside). */
+void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv gamma, const nsb_iv w[3],
+               double h);
+
+/* A linear relaxation f(u) in alpha + beta (u - uc) + [-delta, delta] of the two
+ * regularisation terms (k = 0: u / (u^2 + e2), k = 1: u^2 / (u^2 + e2)) over a range of
+ * u = sin(e_theta): their slopes reach 1 / e2, so a Taylor form over a box straddling
+ * +-eps is poor, while the relaxation's error band is bounded by their range. */
+typedef struct {
+    double uc, alpha, beta, delta;
+} nsb_relax1;
+
+typedef struct {
+    nsb_relax1 f[2];
+} nsb_relax;
+
+/* Fit both relaxations over u (16-piece rigorous error bound, best of two slopes). */
+void rl_relax(const nsb_iv *u, double e2, nsb_relax *rx);
+
+/* F on first-order interval-AD numbers over box x (not differentiated), disturbance box w
+ * and perception box n: the value part is the natural extension of F, the derivative part
+ * the interval Jacobian with respect to (w1..w3: 0-2, the relaxation errors of rx when rx
+ * is not NULL: 3-4, n1..n3: 5-7). A w or n of exactly [0, 0] is not differentiated unless
+ * seed_all (its column is then zero, and costs nothing). Also returns the control enclosure and the errors at the seen box
+ * (for the precondition checks). */
+typedef struct {
+    nsb_ad F[3];
+    nsb_iv V, gamma;
+    nsb_law_iv law; /* errors/controls of the seen box, value parts */
+} nsb_step_ad;
+
+void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                const nsb_iv x[3], const nsb_iv w[3], const nsb_iv n[3], double h,
+                const nsb_relax *rx, int seed_all, nsb_step_ad *out);
+
+/* F(c, 0, 0) at a point c on first-order AD numbers seeded in the state directions (0-2):
+ * an enclosure of F(c) and the Jacobian J_x(c), for the same (relaxed) function as
+ * rl_step_ad2 with the relaxation errors at zero. */
+void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                  const double c[3], double h, const nsb_relax *rx, nsb_ad F[3]);
+
+/* F(x, 0, 0) on second-order AD numbers in the state directions over box x: value,
+ * Jacobian J_x and Hessians (kink set when a clip straddles a limit). */
+typedef struct {
+    nsb_ad2 F[3];
+    int kink;
+} nsb_step_ad2;
+
+void rl_step_ad2(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                 const nsb_iv x[3], double h, const nsb_relax *rx, nsb_step_ad2 *out);
+
+#endif
