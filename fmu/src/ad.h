@@ -7,11 +7,15 @@
 
 #include "interval.h"
 
-/* Inputs of the reachability step: disturbance w1..w3 (0-2), the errors of the two linear
- * relaxations of reach_law.h (3-4) and the perception error n1..n3 (5-7); or, for a
+/* Inputs of the reachability step: disturbance w1..w3 (0-2), the errors of the four linear
+ * relaxations of reach_law.h (3-6), the perception error n1..n3 (7-9) and the sin^2 e_VT
+ * pseudo-input (10); or, for a
  * Jacobian at a point, the state x, y, theta (0-2). Only the first n directions of a
  * number are used (those beyond are zero), so unused trailing inputs cost nothing. */
-#define NSB_AD_N 8
+#define NSB_AD_N 11
+#define NSB_ADD_RELAX 3
+#define NSB_ADD_N 7
+#define NSB_ADD_SIGMA 10
 
 typedef struct {
     nsb_iv v;

@@ -1,5 +1,7 @@
 #include "interval.h"
 
+#include <float.h>
+
 #ifndef NSB_INTERVAL_NO_ROUNDING
 #define PHI (0x1p-53 * (1.0 + 0x1p-52))
 #define PHI_LIB (0x1p-51)
@@ -13,24 +15,26 @@
 #define PI_LO 3.141592653589793116  /* the double nearest pi is below pi */
 #define PI_HI 3.141592653589793560  /* the next double, above pi */
 
+/* An overflowed result (+-inf) bounds a finite value from outside: its inner bound is
+ * +-DBL_MAX; the outer bound stays infinite. */
 static inline double dn(double x)
 {
-    return x - (fabs(x) * PHI + ETA);
+    return x == INFINITY ? DBL_MAX : x - (fabs(x) * PHI + ETA);
 }
 
 static inline double up(double x)
 {
-    return x + (fabs(x) * PHI + ETA);
+    return x == -INFINITY ? -DBL_MAX : x + (fabs(x) * PHI + ETA);
 }
 
 static inline double dn_lib(double x)
 {
-    return x - (fabs(x) * PHI_LIB + ETA);
+    return x == INFINITY ? DBL_MAX : x - (fabs(x) * PHI_LIB + ETA);
 }
 
 static inline double up_lib(double x)
 {
-    return x + (fabs(x) * PHI_LIB + ETA);
+    return x == -INFINITY ? -DBL_MAX : x + (fabs(x) * PHI_LIB + ETA);
 }
 
 /* a + b rounded outward; an exact zero stays zero (a sum that rounds to 0 is exact). */

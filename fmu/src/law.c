@@ -13,7 +13,7 @@
 #define COS_FLOOR 1e-9
 
 typedef struct {
-    double d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, gamma;
+    double d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } law_out_d;
 
 static inline double floor_cos(double c)
@@ -57,6 +57,8 @@ static inline double sin2_vt(double a, double d2)
 #define E_VT(thT, dy, dx, d) e_vt((thT), (dy), (dx), (d))
 #define WRAP(a) nsb_wrap(a)
 #define CLIP(a, lo, hi) nsb_clip((a), (lo), (hi))
+#define CLIPR(a, lo, hi, k) nsb_clip((a), (lo), (hi))
+#define CLIP_IN(a, lo, hi) nsb_clip((a), (lo), (hi))
 #define SINC(a) nsb_sinc(a)
 #define FLOOR_COS(a) floor_cos(a)
 #define RECIP_SIN(s) recip_sin(s)
@@ -83,6 +85,8 @@ static inline double sin2_vt(double a, double d2)
 #undef E_VT
 #undef WRAP
 #undef CLIP
+#undef CLIPR
+#undef CLIP_IN
 #undef SINC
 #undef FLOOR_COS
 #undef RECIP_SIN
@@ -127,7 +131,8 @@ void nsb_plant_step(const nsb_limits *lim, nsb_pose *p, double V, double gamma,
                     const double w[3], double h, double *V_applied, double *gamma_applied)
 {
     const double w1 = w ? w[0] : 0.0, w2 = w ? w[1] : 0.0, w3 = w ? w[2] : 0.0;
-    law_arc_d(lim, &p->x, &p->y, &p->th, V, gamma, w1, w2, w3, h);
+    const double gc = nsb_clip(gamma, -lim->gamma_max, lim->gamma_max);
+    law_arc_d(lim, &p->x, &p->y, &p->th, V, tan(gc), w1, w2, w3, h);
     p->th = nsb_wrap(p->th);
     if (V_applied) {
         *V_applied = nsb_clip(V, 0.0, lim->V_max);

@@ -11,6 +11,10 @@
  *   E_VT(thT, dy, dx, d)  wrap(thT - atan2(dy, dx)) (0 at d = 0 for doubles)
  *   WRAP(a)           wrap an angle to (-pi, pi]
  *   CLIP(a, lo, hi)   with a derivative in [0, 1] where it straddles a limit
+ *   CLIPR(a, lo, hi, k)  the controller's clips (k = 2: speed, 3: curvature), which the
+ *                     reachability may relax like REG where they straddle a limit
+ *   CLIP_IN(a, lo, hi) the plant's clip of a command from this controller: the identity on
+ *                     every value the controller can send (only doubles clip for real)
  *   SINC(a)           sin(a)/a
  *   FLOOR_COS(a)      keep |cos e_theta| away from 0 (doubles); identity otherwise
  *   RECIP_SIN(s)      the literal 1/sin guard (doubles), plain 1/s otherwise
@@ -88,19 +92,22 @@ static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
 
     /* Eqs. 5-6 */
     o->V_raw = ADD(MUL(KON(t->V_T), COS(o->e_th)), MUL(KON(g->K_x), o->B));
-    o->V = CLIP(o->V_raw, 0.0, lim->V_max);
+    o->V = CLIPR(o->V_raw, 0.0, lim->V_max, 2);
     const double c_max = tan(lim->gamma_max) / lim->l_b;
-    o->gamma = ATAN(MUL(KON(lim->l_b), CLIP(c_c, -c_max, c_max)));
+    o->tg = MUL(KON(lim->l_b), CLIPR(c_c, -c_max, c_max, 3)); /* tan(gamma) */
+    o->gamma = ATAN(o->tg);
 }
 
-/* The plant over one sample of length h (SPEC section 1): V and gamma held (and clipped
- * to the limits), a constant derivative disturbance (w1, w2, w3); the exact arc. */
-static void LAW(arc)(const nsb_limits *lim, NUM *x, NUM *y, NUM *th, NUM V, NUM gamma,
+/* The plant over one sample of length h (SPEC section 1): V and tg = tan(gamma) held (and
+ * clipped to the limits), a constant derivative disturbance (w1, w2, w3); the exact arc.
+ * Taking tan(gamma) rather than gamma spares the interval versions tan(atan(.)). */
+static void LAW(arc)(const nsb_limits *lim, NUM *x, NUM *y, NUM *th, NUM V, NUM tg,
                      NUM w1, NUM w2, NUM w3, double h)
 {
-    const NUM Vc = CLIP(V, 0.0, lim->V_max);
-    const NUM gc = CLIP(gamma, -lim->gamma_max, lim->gamma_max);
-    const NUM om = ADD(DIV(MUL(Vc, TAN(gc)), KON(lim->l_b)), w3);
+    const double tg_max = tan(lim->gamma_max);
+    const NUM Vc = CLIP_IN(V, 0.0, lim->V_max);
+    const NUM gc = CLIP_IN(tg, -tg_max, tg_max);
+    const NUM om = ADD(DIV(MUL(Vc, gc), KON(lim->l_b)), w3);
     const NUM half = MUL(om, KON(0.5 * h));
     const NUM s = SINC(half);
     const NUM thm = ADD(*th, half);

@@ -41,20 +41,38 @@ static double mig(nsb_iv a)
 
 /* The inter-sample (a priori) box of the arc from box X with controls V, gamma:
  * theta(t) = theta + t om and x(t) = x + int (V cos theta + w1), for t in [0, h]. */
-static void apriori_box(const ctx_t *c, const nsb_iv X[3], nsb_iv V, nsb_iv gamma,
-                        nsb_iv A[3])
+static void apriori_box(const ctx_t *c, const nsb_iv X[3], nsb_iv V, nsb_iv tg, nsb_iv A[3])
 {
     const nsb_limits *lim = &c->sp->lim;
     const nsb_iv T = iv(0.0, c->sp->dt);
     const nsb_iv Vc = iv_clip(V, 0.0, lim->V_max);
-    const nsb_iv gc = iv_clip(gamma, -lim->gamma_max, lim->gamma_max);
-    const nsb_iv om = iv_add(iv_div(iv_mul(Vc, iv_tan(gc)), iv_pt(lim->l_b)), c->W[2]);
+    const double tg_max = tan(lim->gamma_max);
+    const nsb_iv gc = iv_clip(tg, -tg_max, tg_max);
+    const nsb_iv om = iv_add(iv_div(iv_mul(Vc, gc), iv_pt(lim->l_b)), c->W[2]);
     A[2] = iv_add(X[2], iv_mul(T, om));
     A[0] = iv_add(X[0], iv_mul(T, iv_add(iv_mul(Vc, iv_cos(A[2])), c->W[0])));
     A[1] = iv_add(X[1], iv_mul(T, iv_add(iv_mul(Vc, iv_sin(A[2])), c->W[1])));
 }
 
 /* ---------------------------------------------------------------- enhanced mode */
+
+static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad p[3])
+{
+    int ok = 1;
+    for (int i = 0; i < 3; i++) {
+        for (int j = 0; j < 3; j++) {
+            ok = ok && iv_is_finite(p[i].d[j]) && iv_is_finite(q->F[i].d[j]);
+        }
+        for (int j = 0; j < 6; j++) {
+            ok = ok && iv_is_finite(q->F[i].h[j]);
+        }
+        for (int j = 0; j < NSB_AD_N; j++) {
+            ok = ok && iv_is_finite(s->F[i].d[j]);
+        }
+        ok = ok && iv_is_finite(p[i].v) && iv_is_finite(s->F[i].v);
+    }
+    return ok;
+}
 
 /* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
  *   F(x, w, n) = F(x, 0, 0) + [F(x, w, n) - F(x, 0, 0)]
@@ -79,18 +97,59 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
     }
     /* the regularisation terms relaxed over the seen headings of this step */
     nsb_relax relax;
-    const nsb_relax *rx = NULL;
-    if (!sp->gains.literal) {
-        const nsb_iv u = iv_sin(iv_wrap(iv_sub(iv_pt(c->t->th), iv_add(X[2], c->N[2]))));
-        rl_relax(&u, sp->gains.eps * sp->gains.eps, &relax);
+    memset(&relax, 0, sizeof relax);
+    nsb_relax *rx = NULL;
+    {
+        nsb_iv seen[3];
+        for (int i = 0; i < 3; i++) {
+            seen[i] = iv_add(X[i], c->N[i]);
+        }
+        if (!sp->gains.literal) {
+            const nsb_iv u = iv_sin(iv_wrap(iv_sub(iv_pt(c->t->th), seen[2])));
+            rl_relax(&u, sp->gains.eps * sp->gains.eps, &relax);
+        }
         rx = &relax;
+        /* the controller's clips, relaxed where they straddle a limit over this box
+         * (ranges of their arguments from the relaxed evaluation itself) */
+        nsb_step_ad pre;
+        rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &pre);
+        const double c_max = tan(sp->lim.l_b > 0.0 ? sp->lim.gamma_max : 0.0) / sp->lim.l_b;
+        rl_relax_clip(&relax, 2, pre.law.V_raw, 0.0, sp->lim.V_max);
+        rl_relax_clip(&relax, 3, pre.law.c_c, -c_max, c_max);
     }
-    nsb_step_ad s; /* natural extension over X, W, N and J_wn */
-    rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &s);
-    nsb_step_ad2 q; /* J_x and H over X */
-    rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, &q);
-    nsb_ad p[3]; /* F(c) and J(c) */
-    rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
+    nsb_step_ad s;
+    nsb_step_ad2 q;
+    nsb_ad p[3];
+    for (int attempt = 0; attempt < 2; attempt++) {
+        if (attempt == 1) {
+            /* no finite Jacobian: the set is near the target, where a^2 / d^2 has no bounded
+             * derivative; take sin^2 e_VT over the set as a bounded pseudo-input instead */
+            nsb_iv seen[3];
+            for (int i = 0; i < 3; i++) {
+                seen[i] = iv_add(X[i], c->N[i]);
+            }
+            const nsb_iv sv = rl_sin2_vt(c->t, seen);
+            relax.sigma_on = 1;
+            relax.sigma_mid = iv_mid(sv);
+            relax.sigma_rad = iv_rad(sv);
+        }
+        /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) */
+        rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &s);
+        rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, &q);
+        rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
+        if (jac_finite(&s, &q, p)) {
+            break;
+        }
+    }
+    const int finite = jac_finite(&s, &q, p);
+    if (!finite) {
+        /* no finite Jacobian over X (the set covers the target, where a^2 / d^2 has no
+         * bounded derivative): one step of the natural extension, restarting the zonotope */
+        memcpy(B, (nsb_iv[3]){s.F[0].v, s.F[1].v, s.F[2].v}, 3 * sizeof(nsb_iv));
+        zono_from_box(z, B);
+        apriori_box(c, X, s.V, s.tg, A);
+        return;
+    }
 
     double rz[3] = {0.0, 0.0, 0.0}; /* Z - c lies in [-rz, rz] */
     for (int j = 0; j < z->m; j++) {
@@ -129,9 +188,9 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
         }
     }
 #ifdef NSB_REACH_DEBUG
-    fprintf(stderr, "kink=%d rz=%.3e %.3e %.3e r0=%.2e %.2e %.2e dgs=%.2e dsg=%.2e\n", q.kink,
-            rz[0], rz[1], rz[2], r[0], r[1], r[2], rx ? rx->f[0].delta : 0.0,
-            rx ? rx->f[1].delta : 0.0);
+    fprintf(stderr, "kink=%d rz=%.3e %.3e %.3e r0=%.2e %.2e %.2e d=%.2e %.2e %d:%.2e %d:%.2e sig=%d\n",
+            q.kink, rz[0], rz[1], rz[2], r[0], r[1], r[2], rx->f[0].delta, rx->f[1].delta,
+            rx->f[2].on, rx->f[2].delta, rx->f[3].on, rx->f[3].delta, rx->sigma_on);
 #endif
     /* the state generators through mid(J); rad(J) |g| and the rounding into the box */
     for (int j = 0; j < z->m; j++) {
@@ -149,9 +208,12 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
         zono_push(&out, ng[0], ng[1], ng[2]);
     }
     /* fresh noise: w (AD columns 0-2), the relaxation errors (3-4) and n (5-7) */
-    const double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi,
-                                  rx ? rx->f[0].delta : 0.0, rx ? rx->f[1].delta : 0.0,
-                                  c->N[0].hi, c->N[1].hi, c->N[2].hi};
+    double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
+                            c->N[0].hi, c->N[1].hi, c->N[2].hi,
+                            rx && rx->sigma_on ? rx->sigma_rad : 0.0};
+    for (int k = 0; rx && k < NSB_NRELAX; k++) {
+        bnd[NSB_ADD_RELAX + k] = rx->f[k].on && rx->f[k].delta > 0.0 ? rx->f[k].delta : 0.0;
+    }
     for (int l = 0; l < NSB_AD_N; l++) {
         if (bnd[l] == 0.0) {
             continue;
@@ -180,7 +242,7 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
         const nsb_iv m = iv_meet(Z[i], s.F[i].v);
         B[i] = iv_is_empty(m) ? Z[i] : m;
     }
-    apriori_box(c, X, s.V, s.gamma, A);
+    apriori_box(c, X, s.V, s.tg, A);
 }
 
 /* ---------------------------------------------------------------- paper mode */
@@ -234,8 +296,8 @@ static int step_paper(const ctx_t *c, nsb_iv B[3], nsb_iv A[3])
     nsb_law_iv law;
     rl_control_iv(&sp->gains, lim, c->t, seen, &law); /* Eq. 13: controls from the box */
     const nsb_iv Vc = iv_clip(law.V, 0.0, lim->V_max);
-    const nsb_iv gc = iv_clip(law.gamma, -lim->gamma_max, lim->gamma_max);
-    const nsb_iv om = iv_add(iv_div(iv_mul(Vc, iv_tan(gc)), iv_pt(lim->l_b)), c->W[2]);
+    const nsb_iv gc = iv_tan(iv_clip(law.gamma, -lim->gamma_max, lim->gamma_max));
+    const nsb_iv om = iv_add(iv_div(iv_mul(Vc, gc), iv_pt(lim->l_b)), c->W[2]);
     const nsb_iv T = iv(0.0, sp->dt);
 
     /* Eqs. 17-18: a priori enclosure by Picard iteration with inflation */
@@ -278,6 +340,100 @@ static int step_paper(const ctx_t *c, nsb_iv B[3], nsb_iv A[3])
     memcpy(B, next, sizeof next);
     memcpy(A, Xh, sizeof Xh);
     return 1;
+}
+
+/* ---------------------------------------------------------------- switch rule */
+
+/* The switch rule on a box of true states (evaluated on the poses the controller sees). */
+static void rule(const ctx_t *c, const nsb_iv B[3], int *all, int *any, nsb_law_iv *e)
+{
+    const nsb_reach_spec *sp = c->sp;
+    nsb_iv seen[3];
+    for (int i = 0; i < 3; i++) {
+        seen[i] = iv_add(B[i], c->N[i]);
+    }
+    rl_control_iv(&sp->gains, &sp->lim, c->t, seen, e);
+    *all = e->xP.lo >= 0.0 || (e->d.hi <= c->t->E_d && iv_mag(e->e_th) <= c->t->E_angle);
+    *any = e->xP.hi >= 0.0 || (e->d.lo <= c->t->E_d && mig(e->e_th) <= c->t->E_angle);
+}
+
+/* The law's preconditions on a box (as the double controller computes it): 0 if met, else
+ * the NSB_RR_ reason. The target inside the set is no obstacle: the law needs e_VT only
+ * through sin^2 e_VT = a^2 / d^2, which is enclosed in [0, 1] there. */
+static int law_defined(const ctx_t *c, const nsb_law_iv *e)
+{
+    if (!(iv_cos(e->e_th).lo > 1e-9)) {
+        return NSB_RR_HEADING;
+    }
+    if (c->sp->gains.literal && iv_contains(iv_sin(e->e_th), 0.0)) {
+        return NSB_RR_LITERAL;
+    }
+    return 0;
+}
+
+static void add_exit(nsb_reach_result *res, int *have, const nsb_iv B[3])
+{
+    for (int i = 0; i < 3; i++) {
+        res->exit_box[i] = *have ? iv_hull(res->exit_box[i], B[i]) : B[i];
+    }
+    *have = 1;
+}
+
+/* One step of a set that straddles the switch guard (SPEC section 6): cut it into g x g
+ * cells in (x, y); cells that switch as a whole leave (they are in the exit set), the
+ * others are propagated one by one and B becomes the hull of their images. Returns 1 when
+ * every cell switched, 0 when some go on, -reason when a going-on cell cannot be
+ * propagated (the law undefined on it). */
+static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aout[3])
+{
+    enum { G = 4 };
+    nsb_iv nb[3], na[3];
+    int going = 0;
+    for (int a = 0; a < G; a++) {
+        for (int b = 0; b < G; b++) {
+            nsb_iv X[3] = {
+                iv(B[0].lo + (B[0].hi - B[0].lo) * a / G,
+                   a == G - 1 ? B[0].hi : B[0].lo + (B[0].hi - B[0].lo) * (a + 1) / G),
+                iv(B[1].lo + (B[1].hi - B[1].lo) * b / G,
+                   b == G - 1 ? B[1].hi : B[1].lo + (B[1].hi - B[1].lo) * (b + 1) / G),
+                B[2]};
+            int all, any;
+            nsb_law_iv e;
+            rule(c, X, &all, &any, &e);
+            if (all) {
+                continue;
+            }
+            const int bad = law_defined(c, &e);
+            if (bad) {
+                return -bad;
+            }
+            nsb_iv A[3];
+            if (c->sp->mode == NSB_REACH_ENHANCED) {
+                nsb_zono z;
+                zono_from_box(&z, X);
+                step_enhanced(c, &z, X, A);
+            } else if (!step_paper(c, X, A)) {
+                return -NSB_RR_PICARD;
+            }
+            nsb_pt pts[32];
+            const int np = geo_footprint_points(&c->sp->fp, A[0], A[1], A[2], pts);
+            if (np == 0) {
+                return -NSB_RR_NONFINITE;
+            }
+            geo_acc_add(acc, pts, np);
+            for (int i = 0; i < 3; i++) {
+                nb[i] = going ? iv_hull(nb[i], X[i]) : X[i];
+                na[i] = going ? iv_hull(na[i], A[i]) : A[i];
+            }
+            going = 1;
+        }
+    }
+    if (!going) {
+        return 1;
+    }
+    memcpy(B, nb, sizeof nb);
+    memcpy(Aout, na, sizeof na);
+    return 0;
 }
 
 /* ---------------------------------------------------------------- driver */
@@ -384,21 +540,11 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
             return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k, why);
         }
         /* the switch rule on the poses the controller sees */
-        nsb_iv seen[3];
-        for (int i = 0; i < 3; i++) {
-            seen[i] = iv_add(B[i], c.N[i]);
-        }
+        int all, any;
         nsb_law_iv e;
-        rl_control_iv(&sp->gains, &sp->lim, t, seen, &e);
-        const int all = e.xP.lo >= 0.0 || (e.d.hi <= t->E_d && iv_mag(e.e_th) <= t->E_angle);
-        const int any = e.xP.hi >= 0.0 || (e.d.lo <= t->E_d && mig(e.e_th) <= t->E_angle);
-        if (any) {
-            for (int i = 0; i < 3; i++) {
-                res->exit_box[i] = have_exit ? iv_hull(res->exit_box[i], B[i]) : B[i];
-            }
-            have_exit = 1;
-        }
+        rule(&c, B, &all, &any, &e);
         if (all) {
+            add_exit(res, &have_exit, B);
             res->t_f = k;
             return NSB_RS_VERIFIED;
         }
@@ -407,18 +553,31 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
                      sp->horizon);
             return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why);
         }
-        /* preconditions of the law on the seen box (as the double controller computes it) */
-        if (e.d.lo <= 1e-9 || e.e_VT.hi - e.e_VT.lo >= 3.14) {
-            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_TARGET_INSIDE, k,
-                        "the target lies in the set, e_VT is undefined there");
-        }
-        if (!(iv_cos(e.e_th).lo > 1e-9)) {
+        const int undefined = law_defined(&c, &e);
+        if (undefined == NSB_RR_HEADING) {
             return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
                         "|e_theta| may reach pi/2 (outside Eq. 4)");
         }
-        if (sp->gains.literal && iv_contains(iv_sin(e.e_th), 0.0)) {
+        if (undefined == NSB_RR_LITERAL) {
             return fail(res, NSB_RS_UNVERIFIED, NSB_RR_LITERAL, k,
                         "literal 1/sin(e_theta) is unbounded where e_theta may be 0");
+        }
+        if (any) {
+            /* part of the set switches: it leaves, the rest goes on */
+            add_exit(res, &have_exit, B);
+            const int g = guard_step(&c, B, acc, A);
+            if (g == 1) {
+                res->t_f = k;
+                return NSB_RS_VERIFIED;
+            }
+            if (g < 0) {
+                return fail(res, NSB_RS_UNVERIFIED, -g, k,
+                            "a part of the set that goes on past the switch guard could not be "
+                            "propagated");
+            }
+            zono_from_box(&z, B);
+            store(apriori, k, A);
+            continue;
         }
         if (sp->mode == NSB_REACH_ENHANCED) {
             step_enhanced(&c, &z, B, A);

@@ -24,11 +24,13 @@
 #define E_VT(thT, dy, dx, d) iv_wrap(iv_sub(iv_pt(thT), iv_atan2((dy), (dx))))
 #define WRAP(a) iv_wrap(a)
 #define CLIP(a, lo, hi) iv_clip((a), (lo), (hi))
+#define CLIPR(a, lo, hi, k) iv_clip((a), (lo), (hi))
+#define CLIP_IN(a, lo, hi) iv_clip((a), (lo), (hi))
 #define SINC(a) iv_sinc(a)
 #define FLOOR_COS(a) (a)
 #define RECIP_SIN(s) iv_div(iv_pt(1.0), (s))
 #define REG(s, e2, k) ((k) == 0 ? iv_reg_inv((s), (e2)) : iv_reg_sg((s), (e2)))
-#define SIN2_VT(a, d2) iv_div(iv_sqr(a), (d2))
+#define SIN2_VT(a, d2) iv_meet(iv_div(iv_sqr(a), (d2)), iv(0.0, 1.0))
 #include "law.inc"
 #undef NUM
 #undef LAW
@@ -50,40 +52,110 @@
 #undef E_VT
 #undef WRAP
 #undef CLIP
+#undef CLIPR
+#undef CLIP_IN
 #undef SINC
 #undef FLOOR_COS
 #undef RECIP_SIN
 #undef REG
 #undef SIN2_VT
 
+/* sin^2 e_VT is in [0, 1] whatever the box: clamp the value (the derivatives stay as they
+ * are: unbounded where the box covers the target, which the caller detects). */
+static nsb_ad ad_unit(nsb_ad a)
+{
+    a.v = iv_meet(a.v, iv(0.0, 1.0));
+    return a;
+}
+
+static nsb_ad2 ad2_unit(nsb_ad2 a)
+{
+    a.v = iv_meet(a.v, iv(0.0, 1.0));
+    return a;
+}
+
+static nsb_ad ad_sin2(nsb_ad a, nsb_ad d2, const nsb_relax *rx)
+{
+    if (rx && rx->sigma_on) {
+        const nsb_ad m = ad_const(iv_pt(rx->sigma_mid));
+        return rx->sigma_rad > 0.0 ? ad_add(m, ad_var(iv(-rx->sigma_rad, rx->sigma_rad), NSB_ADD_SIGMA)) : m;
+    }
+    return ad_unit(ad_div(ad_sqr(a), d2));
+}
+
+static nsb_ad2 ad2_sin2(nsb_ad2 a, nsb_ad2 d2, const nsb_relax *rx)
+{
+    if (rx && rx->sigma_on) {
+        return ad2_const(iv_pt(rx->sigma_mid));
+    }
+    return ad2_unit(ad2_div(ad2_sqr(a), d2));
+}
+
 /* The regularisation terms on AD numbers: exact without a relaxation, else
  * f(u) in alpha + beta (u - uc) + Delta, Delta in [-delta, delta] a pseudo-input
  * (first-order AD direction 3 + k; zero in the second-order expansion). */
+/* f(u) in alpha + beta (u - uc) + Delta over the fitted domain (direction dir). */
+static nsb_ad relaxed(nsb_ad u, const nsb_relax1 *f, int dir)
+{
+    nsb_ad r = ad_add(ad_const(iv_pt(f->alpha)),
+                      ad_mul(ad_const(iv_pt(f->beta)), ad_sub(u, ad_const(iv_pt(f->uc)))));
+    r.v = iv_meet(r.v, iv_hull(f->range, r.v)); /* (no-op: keeps the linear value) */
+    return f->delta > 0.0 ? ad_add(r, ad_var(iv(-f->delta, f->delta), dir)) : r;
+}
+
+static nsb_ad2 relaxed2(nsb_ad2 u, const nsb_relax1 *f)
+{
+    return ad2_add(ad2_const(iv_pt(f->alpha)),
+                   ad2_mul(ad2_const(iv_pt(f->beta)), ad2_sub(u, ad2_const(iv_pt(f->uc)))));
+}
+
+static int usable(const nsb_relax *rx, int k, nsb_iv u)
+{
+    return rx && rx->f[k].on && iv_subset(u, rx->f[k].dom);
+}
+
+static nsb_ad ad_in(nsb_ad a, double lo, double hi)
+{
+    a.v = iv_meet(a.v, iv(lo, hi));
+    return a;
+}
+
+static nsb_ad2 ad2_in(nsb_ad2 a, double lo, double hi)
+{
+    a.v = iv_meet(a.v, iv(lo, hi));
+    return a;
+}
+
+static nsb_ad ad_clipr(nsb_ad a, double lo, double hi, int k, const nsb_relax *rx)
+{
+    return usable(rx, k, a.v) ? relaxed(a, &rx->f[k], NSB_ADD_RELAX + k) : ad_clip(a, lo, hi);
+}
+
+static nsb_ad2 ad2_clipr(nsb_ad2 a, double lo, double hi, int k, const nsb_relax *rx)
+{
+    return usable(rx, k, a.v) ? relaxed2(a, &rx->f[k]) : ad2_clip(a, lo, hi);
+}
+
 static nsb_ad ad_reg(nsb_ad s, double e2, int k, const nsb_relax *rx)
 {
-    if (!rx) {
+    if (!usable(rx, k, s.v)) {
         return k == 0 ? ad_reg_inv(s, e2)
                       : ad_chain(iv_reg_sg(s.v, e2), iv_dreg_sg(s.v, e2), &s);
     }
-    const nsb_relax1 *f = &rx->f[k];
-    nsb_ad r = ad_add(ad_const(iv_pt(f->alpha)),
-                      ad_mul(ad_const(iv_pt(f->beta)), ad_sub(s, ad_const(iv_pt(f->uc)))));
-    return f->delta > 0.0 ? ad_add(r, ad_var(iv(-f->delta, f->delta), 3 + k)) : r;
+    return relaxed(s, &rx->f[k], NSB_ADD_RELAX + k);
 }
 
 static nsb_ad2 ad2_reg(nsb_ad2 s, double e2, int k, const nsb_relax *rx)
 {
-    if (!rx) {
+    if (!usable(rx, k, s.v)) {
         return k == 0 ? ad2_reg_inv(s, e2) : ad2_reg_sg(s, e2);
     }
-    const nsb_relax1 *f = &rx->f[k];
-    return ad2_add(ad2_const(iv_pt(f->alpha)), ad2_mul(ad2_const(iv_pt(f->beta)),
-                                                       ad2_sub(s, ad2_const(iv_pt(f->uc)))));
+    return relaxed2(s, &rx->f[k]);
 }
 
 /* ---------------------------------------------------------------- interval AD */
 typedef struct {
-    nsb_ad d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, gamma;
+    nsb_ad d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } law_out_ad;
 
 #define NUM nsb_ad
@@ -106,11 +178,13 @@ typedef struct {
 #define E_VT(thT, dy, dx, d) ad_wrap(ad_sub(ad_const(iv_pt(thT)), ad_atan2((dy), (dx))))
 #define WRAP(a) ad_wrap(a)
 #define CLIP(a, lo, hi) ad_clip((a), (lo), (hi))
+#define CLIPR(a, lo, hi, k) ad_clipr((a), (lo), (hi), (k), (const nsb_relax *)rx)
+#define CLIP_IN(a, lo, hi) ad_in((a), (lo), (hi))
 #define SINC(a) ad_sinc(a)
 #define FLOOR_COS(a) (a)
 #define RECIP_SIN(s) ad_div(ad_const(iv_pt(1.0)), (s))
 #define REG(s, e2, k) ad_reg((s), (e2), (k), (const nsb_relax *)rx)
-#define SIN2_VT(a, d2) ad_div(ad_sqr(a), (d2))
+#define SIN2_VT(a, d2) ad_sin2((a), (d2), (const nsb_relax *)rx)
 #include "law.inc"
 #undef NUM
 #undef LAW
@@ -132,6 +206,8 @@ typedef struct {
 #undef E_VT
 #undef WRAP
 #undef CLIP
+#undef CLIPR
+#undef CLIP_IN
 #undef SINC
 #undef FLOOR_COS
 #undef RECIP_SIN
@@ -140,7 +216,7 @@ typedef struct {
 
 /* ---------------------------------------------------------------- second-order AD (state directions) */
 typedef struct {
-    nsb_ad2 d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, gamma;
+    nsb_ad2 d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } law_out_ad2;
 
 #define NUM nsb_ad2
@@ -163,11 +239,13 @@ typedef struct {
 #define E_VT(thT, dy, dx, d) ad2_wrap(ad2_sub(ad2_const(iv_pt(thT)), ad2_atan2((dy), (dx))))
 #define WRAP(a) ad2_wrap(a)
 #define CLIP(a, lo, hi) ad2_clip((a), (lo), (hi))
+#define CLIPR(a, lo, hi, k) ad2_clipr((a), (lo), (hi), (k), (const nsb_relax *)rx)
+#define CLIP_IN(a, lo, hi) ad2_in((a), (lo), (hi))
 #define SINC(a) ad2_sinc(a)
 #define FLOOR_COS(a) (a)
 #define RECIP_SIN(s) ad2_div(ad2_const(iv_pt(1.0)), (s))
 #define REG(s, e2, k) ad2_reg((s), (e2), (k), (const nsb_relax *)rx)
-#define SIN2_VT(a, d2) ad2_div(ad2_sqr(a), (d2))
+#define SIN2_VT(a, d2) ad2_sin2((a), (d2), (const nsb_relax *)rx)
 #include "law.inc"
 #undef NUM
 #undef LAW
@@ -189,6 +267,8 @@ typedef struct {
 #undef E_VT
 #undef WRAP
 #undef CLIP
+#undef CLIPR
+#undef CLIP_IN
 #undef SINC
 #undef FLOOR_COS
 #undef RECIP_SIN
@@ -203,48 +283,78 @@ void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint
 
 #define RELAX_PIECES 16
 
-static nsb_iv reg_f(nsb_iv u, double e2, int k)
+typedef struct {
+    int k;
+    double e2, lo, hi;
+} fit_fn;
+
+static nsb_iv fn_eval(const fit_fn *f, nsb_iv u)
 {
-    return k == 0 ? iv_reg_inv(u, e2) : iv_reg_sg(u, e2);
+    switch (f->k) {
+    case 0: return iv_reg_inv(u, f->e2);
+    case 1: return iv_reg_sg(u, f->e2);
+    default: return iv_clip(u, f->lo, f->hi);
+    }
+}
+
+/* f(u) in alpha + beta (u - uc) + [-delta, delta] for all u in dom: slopes tried are the
+ * secant and the mean of secant and centre slope; the band is enclosed piece by piece. */
+static nsb_relax1 fit(const fit_fn *fn, nsb_iv dom, double slope_c)
+{
+    nsb_relax1 best = {1, dom, dom, 0.0, 0.0, 0.0, INFINITY};
+    const double uc = iv_mid(dom), w = dom.hi - dom.lo;
+    const double sec = w > 0.0 ? (iv_mid(fn_eval(fn, iv_pt(dom.hi))) -
+                                  iv_mid(fn_eval(fn, iv_pt(dom.lo)))) / w
+                               : slope_c;
+    const double cand[2] = {sec, 0.5 * (sec + slope_c)};
+    for (int c = 0; c < 2; c++) {
+        nsb_iv err = iv(INFINITY, -INFINITY);
+        for (int q = 0; q < RELAX_PIECES; q++) {
+            const double a = q == 0 ? dom.lo : dom.lo + w * q / RELAX_PIECES;
+            const double b = q == RELAX_PIECES - 1 ? dom.hi : dom.lo + w * (q + 1) / RELAX_PIECES;
+            const nsb_iv piece = iv(a < b ? a : b, a < b ? b : a);
+            err = iv_hull(err, iv_sub(fn_eval(fn, piece),
+                                      iv_scale(iv_sub(piece, iv_pt(uc)), cand[c])));
+        }
+        const double delta = iv_rad(err);
+        if (delta < best.delta) {
+            best.uc = uc;
+            best.beta = cand[c];
+            best.alpha = iv_mid(err);
+            best.delta = delta;
+        }
+    }
+    best.range = iv_add(iv_pt(best.alpha), iv(-best.delta, best.delta));
+    return best;
 }
 
 void rl_relax(const nsb_iv *u, double e2, nsb_relax *rx)
 {
     for (int k = 0; k < 2; k++) {
-        nsb_relax1 best = {0.0, 0.0, 0.0, INFINITY};
+        const fit_fn fn = {k, e2, 0.0, 0.0};
         const double uc = iv_mid(*u);
-        const double w = u->hi - u->lo;
-        const nsb_iv flo = reg_f(iv_pt(u->lo), e2, k), fhi = reg_f(iv_pt(u->hi), e2, k);
         const double dfc = iv_mid(k == 0 ? iv_dreg_inv(iv_pt(uc), e2) : iv_dreg_sg(iv_pt(uc), e2));
-        const double sec = w > 0.0 ? (iv_mid(fhi) - iv_mid(flo)) / w : dfc;
-        const double cand[2] = {sec, 0.5 * (sec + dfc)};
-        for (int c = 0; c < 2; c++) {
-            /* f(u) - beta (u - uc) over RELAX_PIECES pieces of u, each enclosed */
-            nsb_iv err = iv(INFINITY, -INFINITY);
-            for (int q = 0; q < RELAX_PIECES; q++) {
-                const double a = q == 0 ? u->lo : u->lo + w * q / RELAX_PIECES;
-                const double b = q == RELAX_PIECES - 1 ? u->hi : u->lo + w * (q + 1) / RELAX_PIECES;
-                const nsb_iv piece = iv(a < b ? a : b, a < b ? b : a);
-                const nsb_iv e = iv_sub(reg_f(piece, e2, k),
-                                        iv_scale(iv_sub(piece, iv_pt(uc)), cand[c]));
-                err = iv_hull(err, e);
-            }
-            const double delta = iv_rad(err);
-            if (delta < best.delta) {
-                best.uc = uc;
-                best.beta = cand[c];
-                best.alpha = iv_mid(err);
-                best.delta = delta;
-            }
-        }
-        rx->f[k] = best;
+        rx->f[k] = fit(&fn, *u, dfc);
     }
 }
 
-void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv gamma, const nsb_iv w[3],
+void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi)
+{
+    rx->f[k].on = 0;
+    if (!iv_is_finite(u) || (u.lo >= lo && u.hi <= hi) || u.hi < lo || u.lo > hi) {
+        return; /* no straddle: the exact clip is smooth over u */
+    }
+    /* fit over a slightly wider domain, so the AD's own evaluation of u stays inside */
+    const double pad = 0.05 * (u.hi - u.lo) + 1e-12;
+    const nsb_iv dom = iv(u.lo - pad, u.hi + pad);
+    const fit_fn fn = {2, 0.0, lo, hi};
+    rx->f[k] = fit(&fn, dom, 0.5);
+}
+
+void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv tg, const nsb_iv w[3],
                double h)
 {
-    law_arc_iv(lim, &x[0], &x[1], &x[2], V, gamma, w[0], w[1], w[2], h);
+    law_arc_iv(lim, &x[0], &x[1], &x[2], V, tg, w[0], w[1], w[2], h);
 }
 
 void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
@@ -257,12 +367,12 @@ void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t
         const int sw = seed_all || w[i].lo != 0.0 || w[i].hi != 0.0;
         const int sn = seed_all || n[i].lo != 0.0 || n[i].hi != 0.0;
         W[i] = sw ? ad_var(w[i], i) : ad_const(w[i]);
-        S[i] = ad_add(X[i], sn ? ad_var(n[i], 5 + i) : ad_const(n[i])); /* the seen pose */
+        S[i] = ad_add(X[i], sn ? ad_var(n[i], NSB_ADD_N + i) : ad_const(n[i])); /* the seen pose */
     }
     law_out_ad o;
     law_control_ad(g, lim, t, S[0], S[1], S[2], &o, rx);
     out->V = o.V.v;
-    out->gamma = o.gamma.v;
+    out->tg = o.tg.v;
     out->law.d = o.d.v;
     out->law.e_VT = o.e_VT.v;
     out->law.e_th = o.e_th.v;
@@ -275,7 +385,8 @@ void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t
     out->law.V_raw = o.V_raw.v;
     out->law.V = o.V.v;
     out->law.gamma = o.gamma.v;
-    law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.gamma, W[0], W[1], W[2], h);
+    out->law.tg = o.tg.v;
+    law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.tg, W[0], W[1], W[2], h);
     for (int i = 0; i < 3; i++) {
         out->F[i] = X[i];
     }
@@ -291,7 +402,7 @@ void rl_step_ad2(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *
     law_out_ad2 o;
     law_control_ad2(g, lim, t, X[0], X[1], X[2], &o, rx);
     const nsb_ad2 zero = ad2_const(iv_pt(0.0));
-    law_arc_ad2(lim, &X[0], &X[1], &X[2], o.V, o.gamma, zero, zero, zero, h);
+    law_arc_ad2(lim, &X[0], &X[1], &X[2], o.V, o.tg, zero, zero, zero, h);
     out->kink = 0;
     for (int i = 0; i < 3; i++) {
         out->F[i] = X[i];
@@ -306,7 +417,10 @@ void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint 
     const nsb_relax *use = NULL;
     if (rx) { /* the same relaxed function, at Delta = 0 */
         r0 = *rx;
-        r0.f[0].delta = r0.f[1].delta = 0.0;
+        for (int k = 0; k < NSB_NRELAX; k++) {
+            r0.f[k].delta = 0.0;
+        }
+        r0.sigma_rad = 0.0;
         use = &r0;
     }
     nsb_ad X[3];
@@ -316,8 +430,15 @@ void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint 
     law_out_ad o;
     law_control_ad(g, lim, t, X[0], X[1], X[2], &o, use);
     const nsb_ad zero = ad_const(iv_pt(0.0));
-    law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.gamma, zero, zero, zero, h);
+    law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.tg, zero, zero, zero, h);
     for (int i = 0; i < 3; i++) {
         F[i] = X[i];
     }
+}
+
+nsb_iv rl_sin2_vt(const nsb_waypoint *t, const nsb_iv seen[3])
+{
+    const nsb_iv dx = iv_sub(iv_pt(t->x), seen[0]), dy = iv_sub(iv_pt(t->y), seen[1]);
+    const nsb_iv a = iv_sub(iv_mul(iv_sin(iv_pt(t->th)), dx), iv_mul(iv_cos(iv_pt(t->th)), dy));
+    return iv_meet(iv_div(iv_sqr(a), iv_add(iv_sqr(dx), iv_sqr(dy))), iv(0.0, 1.0));
 }

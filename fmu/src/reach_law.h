@@ -10,13 +10,13 @@
 
 /* Interval errors and controls at a box of seen poses (natural extension). */
 typedef struct {
-    nsb_iv d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, gamma;
+    nsb_iv d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } nsb_law_iv;
 
 void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                    const nsb_iv seen[3], nsb_law_iv *o);
-/* The arc over one sample on intervals (V, gamma clipped inside). */
-void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv gamma, const nsb_iv w[3],
+/* The arc over one sample on intervals, from V and tg = tan(gamma) (clipped inside). */
+void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv tg, const nsb_iv w[3],
                double h);
 
 /* A linear relaxation f(u) in alpha + beta (u - uc) + [-delta, delta] of the two
@@ -24,25 +24,42 @@ void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv gamma, const
  * u = sin(e_theta): their slopes reach 1 / e2, so a Taylor form over a box straddling
  * +-eps is poor, while the relaxation's error band is bounded by their range. */
 typedef struct {
+    int on;       /* 0: use the exact function */
+    nsb_iv dom;   /* the u for which the relaxation holds */
+    nsb_iv range; /* alpha +- delta (informative) */
     double uc, alpha, beta, delta;
 } nsb_relax1;
 
+#define NSB_NRELAX 4 /* 0: s/(s^2+eps^2), 1: s^2/(s^2+eps^2), 2: speed clip, 3: curvature clip */
+
 typedef struct {
-    nsb_relax1 f[2];
+    nsb_relax1 f[NSB_NRELAX];
+    /* sin^2 e_VT taken as sigma_mid + a pseudo-input in [-sigma_rad, sigma_rad] (AD
+     * direction 8) instead of a^2 / d^2, whose derivative is unbounded where the set covers
+     * the target; off when sigma_on == 0 */
+    int sigma_on;
+    double sigma_mid, sigma_rad;
 } nsb_relax;
 
-/* Fit both relaxations over u (16-piece rigorous error bound, best of two slopes). */
+/* The range of sin^2 e_VT over a box of seen poses, in [0, 1]. */
+nsb_iv rl_sin2_vt(const nsb_waypoint *t, const nsb_iv seen[3]);
+
+/* Fit the two regularisation relaxations over u (16-piece rigorous error bound, best of
+ * two slopes). */
 void rl_relax(const nsb_iv *u, double e2, nsb_relax *rx);
+/* Relax clip k (2: speed, 3: curvature) over the argument range u when u straddles a
+ * limit; otherwise switch it off (the exact clip is smooth over u). */
+void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi);
 
 /* F on first-order interval-AD numbers over box x (not differentiated), disturbance box w
  * and perception box n: the value part is the natural extension of F, the derivative part
  * the interval Jacobian with respect to (w1..w3: 0-2, the relaxation errors of rx when rx
- * is not NULL: 3-4, n1..n3: 5-7). A w or n of exactly [0, 0] is not differentiated unless
+ * is not NULL: 3-6, n1..n3: 7-9, sigma of rx: 10). A w or n of exactly [0, 0] is not differentiated unless
  * seed_all (its column is then zero, and costs nothing). Also returns the control enclosure and the errors at the seen box
  * (for the precondition checks). */
 typedef struct {
     nsb_ad F[3];
-    nsb_iv V, gamma;
+    nsb_iv V, tg;
     nsb_law_iv law; /* errors/controls of the seen box, value parts */
 } nsb_step_ad;
 
