@@ -9,7 +9,6 @@ import math
 import random
 import shutil
 import subprocess
-from pathlib import Path
 
 import mpmath as mp
 import pytest
@@ -148,7 +147,12 @@ def test_rounding_is_outward_on_inexact_results() -> None:
     assert core.iv_eval("mul", (0.0, 0.0), (3.0, 5.0)) == (0.0, 0.0)  # exact zero kept
 
 
-CASES = [(op, (random.Random(k).uniform(-100, 100),) * 2, (random.Random(k + 1).uniform(-100, 100),) * 2)
+def _point(k: int, scale: float) -> tuple[float, float]:
+    x = random.Random(k).uniform(-scale, scale)
+    return (x, x)
+
+
+CASES = [(op, _point(k, 100.0), _point(k + 1, 100.0))
          for k in range(60) for op in ("add", "sub", "mul", "div")]
 CASES += [(op, (random.Random(k).uniform(-3, 3),) * 2, (0.0, 0.0))
           for k in range(60) for op in ("sin", "cos", "atan", "sqrt", "tan")]
