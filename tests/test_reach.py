@@ -1,0 +1,182 @@
+"""The reachability monitor: soundness (every Monte Carlo and adversarial state inside the
+enclosure, both modes), the swept footprint inside the hull, tightness against the
+adversarial inner bound, and bad input that gives an ERROR status, never a crash."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from shapely.geometry import Polygon
+
+from nsbswr_cosim import core, road
+
+DEG = math.pi / 180.0
+GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
+LIM32 = core.CLimits(2.5, 20 * DEG, 3.0)
+# Section 3.2 segment (SPEC section 6)
+T32 = core.CWaypoint(18.0, 3.0, 15 * DEG, 1.0, 0.0, 1.0, 15 * DEG)
+HALF = (0.05, 0.05, 0.5 * DEG)
+W32 = (0.05, 0.05, 0.5 * DEG)
+X0 = [[-h, h] for h in HALF]
+TOL = 1e-9
+
+
+def inside(states: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+    """states (n, 3) against boxes (n, 3, 2): a boolean per step."""
+    lo, hi = boxes[:, :, 0] - TOL, boxes[:, :, 1] + TOL
+    return np.all((states >= lo) & (states <= hi), axis=1)
+
+
+@pytest.fixture(scope="module")
+def section32() -> dict[str, core.ReachResult]:
+    return {m: core.reach(core.reach_spec(GAINS, LIM32, mode=m, w_bound=W32, horizon=750), T32,
+                          X0) for m in ("enhanced", "paper")}
+
+
+def monte_carlo(target: core.CWaypoint, lim: core.CLimits, centre, half, w, steps: int,
+                runs: int, seed: int) -> core.SimResult:
+    wps = core.waypoint_array([(target.x, target.y, target.th, target.V_T, target.E_d,
+                                target.E_angle)])
+    return core.simulate(GAINS, lim, wps, centre, runs=runs, max_steps=steps, x0_half=half,
+                         w_bound=w, seed=seed, fixed_headings=True)
+
+
+@pytest.mark.parametrize("mode", ["enhanced", "paper"])
+def test_section32_monte_carlo_inside(section32, mode: str) -> None:
+    r = section32[mode]
+    assert r.steps > 100
+    mc = monte_carlo(T32, LIM32, (0, 0, 0), HALF, W32, r.steps, 200, 11)
+    for k in range(200):
+        n = r.steps + 1 if mc.finish[k] < 0 else min(r.steps, int(mc.finish[k])) + 1
+        st = mc.states[k, :n].copy()
+        st[:, 2] = np.unwrap(st[:, 2])
+        ok = inside(st, r.boxes[:n])
+        assert ok.all(), f"{mode}: run {k} leaves the enclosure at step {np.argmin(ok)}"
+
+
+@pytest.mark.parametrize("mode", ["enhanced", "paper"])
+def test_section32_adversarial_inside(section32, mode: str) -> None:
+    r = section32[mode]
+    for K in (50, min(250, r.steps)):
+        for i in range(3):
+            for sign in (1, -1):
+                d = [0.0, 0.0, 0.0]
+                d[i] = sign
+                traj, _, _ = core.adversarial(GAINS, LIM32, T32, (0, 0, 0), K, d, HALF, W32)
+                ok = inside(traj, r.boxes[: K + 1])
+                assert ok.all(), f"{mode}: direction {d} leaves at step {np.argmin(ok)}"
+
+
+def inner_widths(K: int) -> np.ndarray:
+    w = []
+    for i in range(3):
+        d = [0.0, 0.0, 0.0]
+        d[i] = 1.0
+        _, hi, _ = core.adversarial(GAINS, LIM32, T32, (0, 0, 0), K, d, HALF, W32)
+        d[i] = -1.0
+        _, lo, _ = core.adversarial(GAINS, LIM32, T32, (0, 0, 0), K, d, HALF, W32)
+        w.append(hi + lo)
+    return np.array(w)
+
+
+def test_adversarial_inner_bound_matches_spec_reference() -> None:
+    """SPEC section 6: inner widths 0.246 / 0.236 / 1.85 deg at step 50, 0.828 / 0.680 /
+    4.63 deg at step 250."""
+    w50, w250 = inner_widths(50), inner_widths(250)
+    assert w50 == pytest.approx([0.246, 0.236, 1.85 * DEG], rel=0.02)
+    assert w250 == pytest.approx([0.828, 0.680, 4.63 * DEG], rel=0.02)
+
+
+def test_tightness_enhanced_and_paper(section32) -> None:
+    """Enhanced within 5 % of the inner bound at step 50 (measured: 1.011/1.017/1.016) and
+    within 1.5x at step 250 (measured: 1.14/1.35/1.16); paper mode wider on every axis."""
+    enh, pap = section32["enhanced"], section32["paper"]
+    w50 = inner_widths(50)
+    ratio_e = (enh.boxes[50, :, 1] - enh.boxes[50, :, 0]) / w50
+    ratio_p = (pap.boxes[50, :, 1] - pap.boxes[50, :, 0]) / w50
+    assert np.all(ratio_e >= 1.0) and np.all(ratio_e <= 1.05), ratio_e
+    assert np.all(ratio_p > ratio_e), (ratio_p, ratio_e)
+    w250 = inner_widths(250)
+    r250 = (enh.boxes[250, :, 1] - enh.boxes[250, :, 0]) / w250
+    assert np.all(r250 >= 1.0) and np.all(r250 <= 1.5), r250
+
+
+def test_section32_status_is_explicit(section32) -> None:
+    """The analysis never returns a silent box: the status says what it proved."""
+    for r in section32.values():
+        assert r.status in ("VERIFIED", "UNVERIFIED")
+        if r.status == "UNVERIFIED":
+            assert "UNVERIFIED at step" in r.message and r.t_f == -1
+        assert len(r.boxes) == r.steps + 1
+
+
+def two_bends_segments(two_bends):
+    wps = core.waypoint_array(two_bends.waypoints)
+    th = core.headings(wps)
+    sim = core.scenario_sim(two_bends)
+    tg, st = sim.target[0], sim.states[0]
+    for i, w in enumerate(two_bends.waypoints):
+        k0 = int(np.argmax(tg == i)) if i > 0 else 0
+        yield i, st[k0], two_bends.uncertainty[i], core.CWaypoint(w.x, w.y, th[i], w.V_T, 0.0,
+                                                                  w.E_d, w.E_angle)
+
+
+@pytest.mark.parametrize("mode", ["enhanced", "paper"])
+def test_two_bends_segments_sound(two_bends, mode: str) -> None:
+    """Each segment of the Section 4.2 scenario with its Table 3 bounds: 60 Monte Carlo
+    runs stay inside the boxes and their footprints inside the reachable-space hull."""
+    lim = core.limits_struct(two_bends.vehicle)
+    v = two_bends.vehicle
+    verified = 0
+    for i, centre, unc, t in two_bends_segments(two_bends):
+        x0 = [[centre[j] - unc[j], centre[j] + unc[j]] for j in range(3)]
+        spec = core.reach_spec(GAINS, lim, mode=mode, w_bound=unc, horizon=400,
+                               footprint=(v.length, v.width, v.rear_overhang))
+        r = core.reach(spec, t, x0)
+        verified += r.verified
+        mc = monte_carlo(t, lim, tuple(centre), unc, unc, r.steps, 60, 100 + i)
+        hull = Polygon(r.hull).buffer(1e-7)
+        for k in range(60):
+            f = int(mc.finish[k])
+            n = (r.steps if f < 0 else min(r.steps, f)) + 1
+            st = mc.states[k, :n].copy()
+            st[:, 2] = centre[2] + np.unwrap(st[:, 2] - centre[2])
+            ok = inside(st, r.boxes[:n])
+            assert ok.all(), f"segment {i}, run {k}: outside at step {np.argmin(ok)}"
+            if r.verified:
+                for x, y, th in st[:: max(1, n // 10)]:
+                    assert hull.contains(road.footprint(v, x, y, th)), (i, k)
+    if mode == "enhanced":
+        assert verified >= 9  # measured: 9 of 12 segments verified
+
+
+def test_footprint_hull_encloses_every_heading_in_the_box() -> None:
+    """The hull of one short analysis contains the rectangle at many poses sampled in the
+    initial box (corner-arc bulge included)."""
+    spec = core.reach_spec(GAINS, LIM32, w_bound=W32, horizon=5)
+    x0 = [[-0.3, 0.3], [-0.2, 0.2], [-20 * DEG, 20 * DEG]]
+    r = core.reach(spec, core.CWaypoint(30.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.26), x0)
+    hull = Polygon(r.hull)
+    v = type("V", (), {"length": 4.0, "width": 1.8, "rear_overhang": 0.7})
+    rng = np.random.default_rng(3)
+    for _ in range(300):
+        x, y, th = (rng.uniform(*x0[0]), rng.uniform(*x0[1]), rng.uniform(*x0[2]))
+        assert hull.contains(road.footprint(v, x, y, th))
+    assert 3 <= len(r.hull) <= core.NSB_MAX_HULL
+
+
+BAD = [
+    ("nan box", dict(), [[math.nan, 0.0], [0, 0], [0, 0]], "finite, non-empty initial box"),
+    ("empty box", dict(), [[1.0, 0.0], [0, 0], [0, 0]], "finite, non-empty initial box"),
+    ("zero horizon", dict(horizon=0), X0, "horizon >= 1"),
+    ("too many generators", dict(generators=100), X0, "generators in [4, 64]"),
+    ("negative noise", dict(w_bound=(-1, 0, 0)), X0, "non-negative w and n"),
+]
+
+
+@pytest.mark.parametrize(("name", "kw", "x0", "message"), BAD, ids=[b[0] for b in BAD])
+def test_bad_input_gives_an_error_status(name: str, kw: dict, x0, message: str) -> None:
+    r = core.reach(core.reach_spec(GAINS, LIM32, **{"w_bound": W32, **kw}), T32, x0)
+    assert r.status == "ERROR" and message in r.message and not r.verified
