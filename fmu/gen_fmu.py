@@ -143,6 +143,40 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("E_angle", "parameter", "Heading tolerance of the error circle", 15 * DEG, "rad",
              0.0, math.pi, deg=True, cname="R_WP_EA"),
     ])
+    v += slots("wp", n_wp, [
+        real("unc.x", "parameter", "Period ending here: x half-width of the initial box and "
+             "bound of w_x (Table 3); -1: the global unc.x0.x / unc.w.x", -1.0, None, -1.0,
+             cname="R_WP_UX"),
+        real("unc.y", "parameter", "Period ending here: y half-width and w_y bound; -1: global",
+             -1.0, None, -1.0, cname="R_WP_UY"),
+        real("unc.theta", "parameter", "Period ending here: heading half-width [rad] and w_theta "
+             "bound [rad/s]; -1: global", -1.0, None, -1.0, cname="R_WP_UT"),
+    ])
+    v += [
+        integer("reach.mode", "parameter", "Reachability monitor: 0 off, 1 paper (Algorithm 2), "
+                "2 enhanced (default)", 2, 0, 2),
+        integer("reach.order", "parameter", "Paper mode: Taylor order k", 2, 1, 8),
+        integer("reach.generators", "parameter", "Enhanced mode: zonotope generators kept", 20,
+                4, sz["NSB_MAX_GEN"]),
+        integer("reach.horizon", "parameter", "Analysis horizon [samples]", 1500, 1, 1000000),
+        integer("reach.rerun", "parameter", "Re-run the analysis every N samples (0: only when "
+                "a waypoint is assigned)", 0, 0, 1000000),
+        real("unc.x0.x", "parameter", "Initial-box half-width x (Table 1)", 0.05, "m", 0.0),
+        real("unc.x0.y", "parameter", "Initial-box half-width y", 0.05, "m", 0.0),
+        real("unc.x0.theta", "parameter", "Initial-box half-width heading", 0.5 * DEG, "rad", 0.0,
+             deg=True),
+        real("unc.w.x", "parameter", "Bound of the x-derivative disturbance", 0.05, "m/s", 0.0),
+        real("unc.w.y", "parameter", "Bound of the y-derivative disturbance", 0.05, "m/s", 0.0),
+        real("unc.w.theta", "parameter", "Bound of the heading-rate disturbance", 0.5 * DEG,
+             "rad/s", 0.0, deg=True),
+        real("unc.n.x", "parameter", "Bound of the perception error x", 0.0, "m", 0.0),
+        real("unc.n.y", "parameter", "Bound of the perception error y", 0.0, "m", 0.0),
+        real("unc.n.theta", "parameter", "Bound of the perception error heading", 0.0, "rad", 0.0,
+             deg=True),
+        real("veh.length", "parameter", "Footprint length", 4.0, "m", 0.0, INF, True),
+        real("veh.width", "parameter", "Footprint width", 1.8, "m", 0.0, INF, True),
+        real("veh.rear", "parameter", "Rear overhang behind the reference point", 0.7, "m", 0.0),
+    ]
     v += [
         real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
         real("pose.y", "input", "Measured pose y", 0.0, "m"),
@@ -160,7 +194,23 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("e_theta", "output", "Heading error theta_T - theta", unit="rad", deg=True),
         real("e_VT", "output", "Position-angle error theta_T - theta_VT", unit="rad", deg=True),
         boolean("steer_saturated", "output", "Curvature command was clipped"),
+        integer("reach.status", "output", "Last analysis: 0 none, 1 VERIFIED, 2 UNVERIFIED, "
+                "3 ERROR"),
+        integer("reach.reason", "output", "Why not verified (0 ok, 2 horizon, 3 heading, "
+                "4 non-finite, 6 Picard, 7 literal law)"),
+        integer("reach.count", "output", "Analyses run so far"),
+        integer("reach.target", "output", "Waypoint index the last analysis was for"),
+        integer("reach.steps", "output", "Samples integrated by the last analysis"),
+        real("reach.t_f", "output", "Last analysis: time until the whole set switches (-1: "
+             "not proven)", unit="s"),
+        real("reach.cpu_us", "output", "CPU time of the last analysis [microseconds]"),
+        integer("hull.count", "output", "Vertices of the reachable-space hull"),
     ]
+    v += slots("hull", sz["NSB_MAX_HULL"], [
+        real("x", "output", "Reachable-space hull vertex x (counter-clockwise)", unit="m",
+             cname="R_HULL_X"),
+        real("y", "output", "Reachable-space hull vertex y", unit="m", cname="R_HULL_Y"),
+    ])
     return v
 
 

@@ -27,7 +27,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     df = pd.read_parquet(out / "steps.parquet")
     if not df.empty:
         (out / "plots").mkdir(exist_ok=True)
-        plots.trajectory(scn, df, out / "plots" / "trajectory.png")
+        analyses = json.loads((out / "reach.json").read_text())
+        plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses)
         plots.errors(scn, df, out / "plots" / "errors.png")
     print(f"{scn.id}: {res.stop_reason} after {res.sim_time:.2f} s simulated "
           f"({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")
@@ -37,6 +38,43 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"  error: {res.error}", file=sys.stderr)
     print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, fmu.log, plots/)")
     return 0 if res.stop_reason != "fmu_error" else 1
+
+
+def _cmd_reach(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from . import core, plots, validate
+
+    seg = validate.SECTION_32
+    res = validate.analyse(seg, args.mode, args.generators)
+    mc = validate.monte_carlo(seg, args.runs, 1) if args.runs else None
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    png = plots.segment(res, mc, out / f"reach_{args.mode}.png",
+                        f"Section 3.2 segment, {args.mode} mode")
+    w = res.boxes[-1, :, 1] - res.boxes[-1, :, 0]
+    print(f"{args.mode}: {res.message}")
+    print(f"  steps {res.steps}, CPU {res.cpu_us / 1e3:.2f} ms "
+          f"({res.cpu_us / max(res.steps, 1):.1f} us/step); last box widths "
+          f"{w[0]:.3f} m, {w[1]:.3f} m, {np.degrees(w[2]):.2f} deg; hull {len(res.hull)} vertices")
+    if mc is not None:
+        print(f"  Monte Carlo points outside: {validate.outside(mc, res.boxes, res.steps)} "
+              f"of {args.runs} runs")
+    print(f"  {png}")
+    del core
+    return 0
+
+
+def _cmd_validate(args: argparse.Namespace) -> int:
+    from . import validate
+
+    out = Path(args.out)
+    rep = validate.run(out, runs=args.runs, seed=args.seed, ekf=not args.no_ekf,
+                       progress=not args.no_progress)
+    print((out / "report.md").read_text())
+    bad = any(m["mc_points_outside"] or m["adversarial_points_outside"]
+              for m in rep.modes.values())
+    return 1 if bad else 0
 
 
 def _cmd_build_fmu(args: argparse.Namespace) -> int:
@@ -84,6 +122,26 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_cmd_run)
+
+    a = sub.add_parser("reach", help="analyse the Section 3.2 segment, plot boxes and hull",
+                       description="One segment's reachability (SPEC section 6): step boxes, "
+                       "the reachable-space hull and Monte Carlo runs in a PNG (Fig. 5).")
+    a.add_argument("--mode", choices=["enhanced", "paper"], default="enhanced")
+    a.add_argument("--generators", type=int, default=20, help="enhanced mode (4..64)")
+    a.add_argument("--runs", type=int, default=100, help="Monte Carlo runs drawn (0: none)")
+    a.add_argument("--out", default="runs/reach", help="output folder")
+    a.set_defaults(func=_cmd_reach)
+
+    v = sub.add_parser("validate", help="reproduce the Section 3.2 validation (report, plots)",
+                       description="Monte Carlo (true state and EKF) and the adversarial inner "
+                       "bound against both modes: containment counts, width ratios, Figs. 7-10, "
+                       "report.md and report.json. Exit code 1 if any point is outside.")
+    v.add_argument("--runs", type=int, default=200)
+    v.add_argument("--seed", type=int, default=1)
+    v.add_argument("--no-ekf", action="store_true", help="skip the EKF batch")
+    v.add_argument("--no-progress", action="store_true")
+    v.add_argument("--out", default="runs/validate", help="output folder")
+    v.set_defaults(func=_cmd_validate)
 
     b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder",
                        description="Copy the FMUs compiled at install time, for import into "

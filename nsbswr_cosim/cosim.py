@@ -29,12 +29,16 @@ import tomli_w
 from tqdm import tqdm
 
 from .binaries import fmu_path
+from .core import NSB_MAX_HULL
 from .fmu import FMU, FMUError, LogRecord
 from .logs import StepLog
-from .scenario import Scenario
+from .scenario import MONITOR_MODES, Scenario
 
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT"]
-CTRL_OUT_INT = ["target", "switches"]
+CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count"]
+REACH_OUT = ["reach.t_f", "reach.cpu_us"]
+REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count"]
+REACH_STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
 CTRL_OUT_BOOL = ["done", "steer_saturated"]
 POSE = ["pose.x", "pose.y", "pose.theta"]
 
@@ -51,6 +55,16 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
     for i, w in enumerate(scn.waypoints):
         p.update({f"wp[{i}].x": w.x, f"wp[{i}].y": w.y, f"wp[{i}].V_T": w.V_T,
                   f"wp[{i}].E_d": w.E_d, f"wp[{i}].E_angle": w.E_angle})
+        if scn.uncertainty:
+            ux, uy, ut = scn.uncertainty[i]
+            p.update({f"wp[{i}].unc.x": ux, f"wp[{i}].unc.y": uy, f"wp[{i}].unc.theta": ut})
+    m = scn.monitor
+    p.update({"reach.mode": MONITOR_MODES[m.mode], "reach.order": m.order,
+              "reach.generators": m.generators, "reach.horizon": m.horizon,
+              "reach.rerun": m.rerun,
+              "veh.length": v.length, "veh.width": v.width, "veh.rear": v.rear_overhang})
+    for key, vals in (("x0", m.x0), ("w", m.w), ("n", m.n)):
+        p.update({f"unc.{key}.x": vals[0], f"unc.{key}.y": vals[1], f"unc.{key}.theta": vals[2]})
     return p
 
 
@@ -109,6 +123,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     sink = _LogFile(out_dir / "fmu.log")
     log = StepLog(out_dir)
     ctrl = veh = None
+    analyses: list[dict[str, Any]] = []
     reason, error, k, t = "timeout", None, 0, 0.0
     switches, finish = 0, None
     try:
@@ -122,6 +137,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         c_real, c_int, c_bool = (ctrl.channel(CTRL_OUT_REAL), ctrl.channel(CTRL_OUT_INT),
                                  ctrl.channel(CTRL_OUT_BOOL))
         cmd_in = veh.channel(["V", "gamma"])
+        r_real, r_int = ctrl.channel(REACH_OUT), ctrl.channel(REACH_INT)
+        hull_xy = ctrl.channel([f"hull[{m}].{a}" for a in ("x", "y")
+                                for m in range(NSB_MAX_HULL)])
+        seen = 0
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt
@@ -129,14 +148,24 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             pose_in.set(meas)
             ctrl.do_step(t, scn.dt)
             V, gamma, V_L, e_d, e_th, e_VT = c_real.get()
-            target, switches = c_int.get()
+            target, switches, r_status, r_count = c_int.get()
             done, sat = c_bool.get()
+            if r_count != seen:  # a new analysis: keep its result and hull
+                seen = r_count
+                t_f, cpu = r_real.get()
+                r_target, r_steps, r_reason, n_hull = r_int.get()
+                xy = hull_xy.get()
+                analyses.append({
+                    "step": k, "t": t, "target": r_target, "status": REACH_STATUS[r_status],
+                    "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu,
+                    "hull": [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)]})
             log.append({
                 "step": k, "t": t, "x": pose[0], "y": pose[1], "theta": pose[2],
                 "meas_x": meas[0], "meas_y": meas[1], "meas_theta": meas[2],
                 "target": target, "switches": switches, "done": bool(done), "V": V,
                 "gamma": gamma, "V_L": V_L, "e_d": e_d, "e_theta": e_th, "e_VT": e_VT,
-                "steer_saturated": bool(sat)})
+                "steer_saturated": bool(sat), "reach_status": r_status,
+                "reach_count": r_count})
             if done:
                 reason, finish = "done", t
                 break
@@ -157,7 +186,15 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         sink.close()
     result = RunResult(scn.id, str(out_dir), reason, k, t, len(scn.waypoints), switches, finish,
                        time.perf_counter() - t_wall, error)
+    (out_dir / "reach.json").write_text(json.dumps(analyses, indent=1) + "\n")
     result.extra = _clearances(scn, out_dir)
+    if analyses:
+        cpu = [a["cpu_us"] for a in analyses]
+        result.extra.update({
+            "reach_analyses": len(analyses),
+            "reach_verified": sum(a["status"] == "VERIFIED" for a in analyses),
+            "reach_cpu_us_mean": round(sum(cpu) / len(cpu), 1),
+            "reach_cpu_us_max": round(max(cpu), 1)})
     (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
     return result
 

@@ -45,6 +45,9 @@ SCHEMA: tuple[Column, ...] = (
     Column("e_theta", "float64", "rad", "heading error to the current target"),
     Column("e_VT", "float64", "rad", "position-angle error to the current target"),
     Column("steer_saturated", "bool", "", "curvature command clipped at gamma_max"),
+    Column("reach_status", "int32", "",
+           "last reachability analysis: 0 none, 1 VERIFIED, 2 UNVERIFIED, 3 ERROR"),
+    Column("reach_count", "int32", "", "analyses so far (details in reach.json)"),
 )
 
 _PA = {"float64": pa.float64(), "int32": pa.int32(), "bool": pa.bool_()}

@@ -17,11 +17,19 @@ from . import core, road  # noqa: E402
 from .scenario import Scenario  # noqa: E402
 
 
-def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: float = 0.5) -> Path:
+def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: float = 0.5,
+               analyses: list[dict] | None = None) -> Path:
     """Trajectory PNG: road borders (grey), LD lines (green), obstacles, waypoints with
     their Eq. 9 headings and error circles, the path and footprints every
-    ``footprint_every`` seconds."""
+    ``footprint_every`` seconds, and the reachable-space hull of each analysis (solid:
+    VERIFIED, dashed: UNVERIFIED)."""
     fig, ax = plt.subplots(figsize=(9, 8))
+    for a in analyses or []:
+        if len(a["hull"]) >= 3:
+            h = np.array(a["hull"] + a["hull"][:1])
+            ok = a["status"] == "VERIFIED"
+            ax.plot(h[:, 0], h[:, 1], color="tab:purple", lw=0.8, ls="-" if ok else "--",
+                    alpha=0.8)
     if scn.road is not None:
         g = road.geometry(scn.road)
         for line in (g.left, g.right):
@@ -76,3 +84,76 @@ def errors(scn: Scenario, df: pd.DataFrame, path: Path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def _boxes_xy(ax, boxes: np.ndarray, every: int, color: str, label: str) -> None:
+    from matplotlib.patches import Rectangle
+
+    for k in range(0, len(boxes), every):
+        b = boxes[k]
+        ax.add_patch(Rectangle((b[0, 0], b[1, 0]), b[0, 1] - b[0, 0], b[1, 1] - b[1, 0],
+                               fill=False, lw=0.6, color=color,
+                               label=label if k == 0 else None))
+
+
+def segment(r, mc: np.ndarray | None, path: Path, title: str) -> Path:
+    """Fig. 5 equivalent: step boxes, the reachable-space hull and sampled trajectories."""
+    fig, ax = plt.subplots(figsize=(9, 6))
+    if mc is not None:
+        for tr in mc[:100]:
+            ax.plot(tr[: r.steps + 1, 0], tr[: r.steps + 1, 1], color="0.6", lw=0.4)
+    _boxes_xy(ax, r.boxes, max(1, len(r.boxes) // 40), "tab:blue", "step boxes (x, y)")
+    if len(r.hull):
+        h = np.vstack([r.hull, r.hull[:1]])
+        ax.plot(h[:, 0], h[:, 1], color="tab:red", lw=1.5, label="reachable-space hull")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"{title}\n{r.message}")
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+def validation(seg, res: dict, mc: np.ndarray, mc_ekf: np.ndarray | None, inner: dict,
+               out_dir: Path) -> list[Path]:
+    """Figs. 7-10 equivalents: the batch in 2-D, and x, y, theta over time with the bounds
+    of each mode and the adversarial inner bound."""
+    paths = [segment(res["enhanced"], mc, out_dir / "fig7_batch_2d.png",
+                     "Section 3.2 segment: Monte Carlo runs and the enhanced enclosure")]
+    t = np.arange(seg.horizon + 1) * 0.02
+    names = ["x [m]", "y [m]", "theta [deg]"]
+    scale = [1.0, 1.0, 180.0 / math.pi]
+    colors = {"enhanced": "tab:blue", "paper": "tab:red"}
+    for i, fname in enumerate(["fig8_x.png", "fig9_y.png", "fig10_theta.png"]):
+        fig, ax = plt.subplots(figsize=(9, 4.5))
+        for tr in mc[:100]:
+            ax.plot(t, tr[:, i] * scale[i], color="0.7", lw=0.3)
+        if mc_ekf is not None:
+            for tr in mc_ekf[:30]:
+                ax.plot(t, tr[:, i] * scale[i], color="tab:green", lw=0.3, alpha=0.6)
+        for mode, r in res.items():
+            n = r.steps + 1
+            ax.plot(t[:n], r.boxes[:, i, 0] * scale[i], color=colors[mode], lw=1.2,
+                    label=f"{mode} bounds")
+            ax.plot(t[:n], r.boxes[:, i, 1] * scale[i], color=colors[mode], lw=1.2)
+        ks = sorted(inner)
+        ax.plot([k * 0.02 for k in ks], [inner[k][0][i] * scale[i] for k in ks], "k.", ms=3,
+                label="adversarial inner bound")
+        ax.plot([k * 0.02 for k in ks], [inner[k][1][i] * scale[i] for k in ks], "k.", ms=3)
+        lo = min(np.nanmin(mc[:, :, i]), min(inner[k][0][i] for k in ks)) * scale[i]
+        hi = max(np.nanmax(mc[:, :, i]), max(inner[k][1][i] for k in ks)) * scale[i]
+        pad = 0.5 * (hi - lo)
+        ax.set_ylim(lo - pad, hi + pad)
+        ax.set_xlabel("t [s]")
+        ax.set_ylabel(names[i])
+        ax.legend(loc="best", fontsize=8)
+        ax.grid(alpha=0.3)
+        fig.tight_layout()
+        fig.savefig(out_dir / fname, dpi=110)
+        plt.close(fig)
+        paths.append(out_dir / fname)
+    return paths

@@ -120,6 +120,27 @@ class Disturbance:
 
 
 @dataclass(frozen=True)
+class Monitor:
+    """Reachability monitor settings (SPEC section 6): ``mode`` off | paper | enhanced,
+    Taylor ``order`` (paper), zonotope ``generators`` (enhanced), ``horizon`` [samples],
+    ``rerun`` every N samples (0: at each waypoint assignment only), default initial-box
+    half-widths ``x0`` and disturbance bounds ``w`` (used where the scenario has no
+    [uncertainty] period), perception-error bounds ``n`` [m, m, rad]."""
+
+    mode: str = "enhanced"
+    order: int = 2
+    generators: int = 20
+    horizon: int = 1500
+    rerun: int = 0
+    x0: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)
+    w: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)
+    n: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+
+MONITOR_MODES = {"off": 0, "paper": 1, "enhanced": 2}
+
+
+@dataclass(frozen=True)
 class Expected:
     """Regression outcome of the run (None: not checked)."""
 
@@ -146,6 +167,7 @@ class Scenario:
     uncertainty: tuple[tuple[float, float, float], ...]
     disturbance: Disturbance
     expected: Expected
+    monitor: Monitor
     raw: dict[str, Any] = field(repr=False, compare=False)
 
 
@@ -277,6 +299,36 @@ def _waypoints(t: _Table) -> tuple[Waypoint, ...]:
     return tuple(out)
 
 
+def _triple(t: _Table, k: str, default: tuple[float, float, float]) -> tuple[float, float, float]:
+    """[x m, y m, theta deg] as SI (theta in rad)."""
+    if k not in t.data:
+        return default
+    v = t.data[k]
+    if (not isinstance(v, list) or len(v) != 3
+            or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                       and math.isfinite(x) and x >= 0 for x in v)):
+        raise t.fail(k, f"expected [x m, y m, theta deg] of non-negative numbers, got {v!r}")
+    return (float(v[0]), float(v[1]), float(v[2]) * DEG)
+
+
+def _monitor(t: _Table | None) -> Monitor:
+    if t is None:
+        return Monitor()
+    d = Monitor()
+    mode = t.string("mode", d.mode)
+    if mode not in MONITOR_MODES:
+        raise t.fail("mode", f"expected one of {sorted(MONITOR_MODES)}, got {mode!r}")
+    m = Monitor(mode, t.integer("order", d.order, lo=1), t.integer("generators", d.generators,
+                                                                   lo=4),
+                t.integer("horizon", d.horizon, lo=1), t.integer("rerun", d.rerun, lo=0),
+                _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n))
+    if m.order > 8:
+        raise t.fail("order", f"expected an integer <= 8, got {m.order}")
+    if m.generators > 64:
+        raise t.fail("generators", f"expected an integer <= 64, got {m.generators}")
+    return m
+
+
 def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
     """Build a :class:`Scenario` from TOML data; raise ScenarioError on any problem."""
     top = _Table(path, "", data)
@@ -324,7 +376,7 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         vehicle=vehicle, gains=gains, start=_pose(top.table("start")),
         road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
-        raw=data)
+        monitor=_monitor(top.table("monitor", optional=True)), raw=data)
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:

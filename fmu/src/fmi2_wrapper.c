@@ -39,6 +39,7 @@ static const char *const CATEGORIES[] = {"logStatusError", "logStatusWarning", "
 struct Instance {
     fmi2CallbackFunctions cb;
     char *name;
+    ModelScratch *scratch;
     int logging_on;
     int categories; /* bit i: CATEGORIES[i] enabled */
     ModelState s;
@@ -60,6 +61,11 @@ static const char *state_name(int st)
     case ST_ERROR: return "error";
     default: return "unknown";
     }
+}
+
+ModelScratch *nsb_scratch(Instance *inst)
+{
+    return inst->scratch;
 }
 
 void nsb_log(Instance *inst, fmi2Status status, const char *category, const char *fmt, ...)
@@ -274,6 +280,12 @@ FMI_EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuTy
         return NULL;
     }
     memcpy(inst->name, instanceName, len);
+    inst->scratch = functions->allocateMemory(1, sizeof(ModelScratch));
+    if (!inst->scratch) {
+        functions->freeMemory(inst->name);
+        functions->freeMemory(inst);
+        return NULL;
+    }
     inst->logging_on = loggingOn != fmi2False;
     inst->categories = (1 << N_CATEGORIES) - 1;
     set_defaults(&inst->s);
@@ -287,6 +299,7 @@ FMI_EXPORT void fmi2FreeInstance(fmi2Component c)
         return;
     }
     fmi2CallbackFreeMemory free_fn = inst->cb.freeMemory;
+    free_fn(inst->scratch);
     free_fn(inst->name);
     free_fn(inst);
 }

@@ -23,6 +23,10 @@ typedef struct {
 
 typedef struct Instance Instance;
 
+/* Per-instance scratch memory of the model (ModelScratch from model_data.h): allocated with
+ * the importer's allocator at fmi2Instantiate, not part of the FMU state. */
+ModelScratch *nsb_scratch(Instance *inst);
+
 /* Log through the importer's callback; category is one of the XML's LogCategories. */
 void nsb_log(Instance *inst, fmi2Status status, const char *category, const char *fmt, ...)
 #if defined(__GNUC__)

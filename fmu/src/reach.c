@@ -438,8 +438,7 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
 
 /* ---------------------------------------------------------------- driver */
 
-static int check_spec(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
-                      char *why, size_t n)
+int nsb_reach_check(const nsb_reach_spec *sp, const nsb_waypoint *t, char *why, size_t n)
 {
     const nsb_gains *g = &sp->gains;
     const double gains[6] = {g->K_d, g->K_l, g->K_o, g->K_x, g->K_VT, g->K_th};
@@ -479,11 +478,6 @@ static int check_spec(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb
         if (!(sp->w_bound[i] >= 0.0 && isfinite(sp->w_bound[i]) && sp->n_bound[i] >= 0.0 &&
               isfinite(sp->n_bound[i]))) {
             snprintf(why, n, "expected finite non-negative w and n bounds");
-            return 0;
-        }
-        if (!iv_is_finite(x0[i])) {
-            snprintf(why, n, "expected a finite, non-empty initial box (axis %d: [%g, %g])", i,
-                     x0[i].lo, x0[i].hi);
             return 0;
         }
     }
@@ -602,14 +596,20 @@ int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3
     memset(res, 0, sizeof *res);
     res->t_f = -1;
     res->fail_step = -1;
-    char why[160];
+    char why[160] = "";
     if (!sp || !t || !x0 || !acc) {
         res->status = NSB_RS_ERROR;
         res->reason = NSB_RR_BAD_INPUT;
         snprintf(res->message, sizeof res->message, "ERROR: a required pointer was NULL");
         return res->status;
     }
-    if (!check_spec(sp, t, x0, why, sizeof why)) {
+    for (int i = 0; i < 3 && !why[0]; i++) {
+        if (!iv_is_finite(x0[i])) {
+            snprintf(why, sizeof why, "expected a finite, non-empty initial box (axis %d: [%g, %g])",
+                     i, x0[i].lo, x0[i].hi);
+        }
+    }
+    if (why[0] || !nsb_reach_check(sp, t, why, sizeof why)) {
         res->status = NSB_RS_ERROR;
         res->reason = NSB_RR_BAD_INPUT;
         snprintf(res->message, sizeof res->message, "ERROR: %s", why);

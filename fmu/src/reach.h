@@ -12,9 +12,11 @@
 
 #include "geometry.h"
 #include "interval.h"
+#include "sizes.h"
 #include "types.h"
 
-#define NSB_MAX_HULL 32 /* vertices of the reported reachable-space hull */
+#include <stddef.h>
+
 
 enum { NSB_REACH_OFF = 0, NSB_REACH_PAPER = 1, NSB_REACH_ENHANCED = 2 };
 enum { NSB_RS_NONE = 0, NSB_RS_VERIFIED = 1, NSB_RS_UNVERIFIED = 2, NSB_RS_ERROR = 3 };
@@ -55,6 +57,10 @@ typedef struct {
     double cpu_us;
     char message[200];
 } nsb_reach_result;
+
+/* Check a specification and a target before an analysis: 1 if usable, else 0 with the
+ * reason in why (what was expected and what came). */
+int nsb_reach_check(const nsb_reach_spec *spec, const nsb_waypoint *t, char *why, size_t n);
 
 /* Analyse one segment towards target t from the initial box x0. acc is scratch for the
  * hull. boxes (optional) receives (horizon + 1) x 3 x [lo, hi] step boxes, apriori

@@ -4,6 +4,8 @@
 #ifndef NSB_SIZES_H
 #define NSB_SIZES_H
 
-#define NSB_MAX_WP 64 /* waypoint slots wp[0..NSB_MAX_WP-1] */
+#define NSB_MAX_WP 64   /* waypoint slots wp[0..NSB_MAX_WP-1] */
+#define NSB_MAX_GEN 64  /* zonotope generators of the enhanced reachability mode */
+#define NSB_MAX_HULL 32 /* vertices of the reported reachable-space hull hull[0..31] */
 
 #endif

@@ -3,8 +3,8 @@
 #define NSB_ZONOTOPE_H
 
 #include "interval.h"
+#include "sizes.h"
 
-#define NSB_MAX_GEN 64
 
 typedef struct {
     double c[3];

@@ -1,4 +1,8 @@
-/* NSbSWR.fmu: sequential target assignment and the control law on the measured pose.
+/* NSbSWR.fmu: sequential target assignment, the control law on the measured pose, and the
+ * reachability monitor run whenever a waypoint is assigned (and every reach.rerun samples
+ * if set): from the measured pose +- the initial-box half-widths of the period (Table 3
+ * overrides per waypoint), with the period's disturbance and perception bounds, it
+ * outputs the status, t_f and the reachable-space hull.
  *
  * Timing: a sampled-data controller. At fmi2ExitInitializationMode and at the start of
  * every fmi2DoStep(t, H) it samples the pose inputs (the pose at time t), applies
@@ -12,6 +16,7 @@
 
 #include "assign.h"
 #include "controller.h"
+#include "reach.h"
 
 static void read_parameters(ModelState *s)
 {
@@ -38,6 +43,75 @@ static void read_parameters(ModelState *s)
         w->E_d = s->r[R_WP_ED(k)];
         w->E_angle = s->r[R_WP_EA(k)];
     }
+}
+
+static void read_monitor(ModelState *s)
+{
+    ModelData *m = &s->m;
+    nsb_reach_spec *r = &m->reach;
+    r->gains = m->gains;
+    r->lim = m->lim;
+    r->dt = s->r[R_dt];
+    r->mode = s->i[I_reach_mode];
+    r->order = s->i[I_reach_order];
+    r->generators = s->i[I_reach_generators];
+    r->horizon = s->i[I_reach_horizon];
+    m->rerun = s->i[I_reach_rerun];
+    const double x0[3] = {s->r[R_unc_x0_x], s->r[R_unc_x0_y], s->r[R_unc_x0_theta]};
+    const double w[3] = {s->r[R_unc_w_x], s->r[R_unc_w_y], s->r[R_unc_w_theta]};
+    const double n[3] = {s->r[R_unc_n_x], s->r[R_unc_n_y], s->r[R_unc_n_theta]};
+    for (int j = 0; j < 3; j++) {
+        m->x0_half[j] = x0[j];
+        r->w_bound[j] = w[j];
+        r->n_bound[j] = n[j];
+    }
+    for (int k = 0; k < m->n; k++) {
+        m->unc[k][0] = s->r[R_WP_UX(k)];
+        m->unc[k][1] = s->r[R_WP_UY(k)];
+        m->unc[k][2] = s->r[R_WP_UT(k)];
+    }
+    r->fp.length = s->r[R_veh_length];
+    r->fp.width = s->r[R_veh_width];
+    r->fp.rear = s->r[R_veh_rear];
+}
+
+/* The monitor for the current target from pose p; its results become outputs. */
+static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
+{
+    ModelData *m = &s->m;
+    if (m->reach.mode == NSB_REACH_OFF || m->cur >= m->n) {
+        return;
+    }
+    nsb_reach_spec sp = m->reach;
+    double half[3];
+    for (int j = 0; j < 3; j++) {
+        const double u = m->unc[m->cur][j];
+        half[j] = u >= 0.0 ? u : m->x0_half[j];
+        sp.w_bound[j] = u >= 0.0 ? u : m->reach.w_bound[j];
+    }
+    const nsb_iv x0[3] = {iv(p->x - half[0], p->x + half[0]), iv(p->y - half[1], p->y + half[1]),
+                          iv(p->th - half[2], p->th + half[2])};
+    nsb_reach_result res;
+    nsb_reach(&sp, &m->wp[m->cur], x0, nsb_scratch(inst), &res, NULL, NULL);
+    m->analyses++;
+    m->last_analysis = s->steps;
+    s->i[I_reach_status] = res.status;
+    s->i[I_reach_reason] = res.reason;
+    s->i[I_reach_count] = m->analyses;
+    s->i[I_reach_target] = m->cur;
+    s->i[I_reach_steps] = res.steps;
+    s->r[R_reach_t_f] = res.t_f >= 0 ? res.t_f * sp.dt : -1.0;
+    s->r[R_reach_cpu_us] = res.cpu_us;
+    s->i[I_hull_count] = res.hull_n;
+    for (int k = 0; k < NSB_MAX_HULL; k++) {
+        s->r[R_HULL_X(k)] = k < res.hull_n ? res.hull[k].x : 0.0;
+        s->r[R_HULL_Y(k)] = k < res.hull_n ? res.hull[k].y : 0.0;
+    }
+    const double t = s->t_start + (double)s->steps * s->r[R_dt];
+    nsb_log(inst, res.status == NSB_RS_ERROR ? fmi2Warning : fmi2OK,
+            res.status == NSB_RS_ERROR ? "logStatusWarning" : "logEvents",
+            "t = %.3f s: reachability for wp[%d]: %s (%d samples, %.0f us)", t, m->cur,
+            res.message, res.steps, res.cpu_us);
 }
 
 static void write_outputs(ModelState *s, const nsb_control_out *o)
@@ -68,6 +142,10 @@ static void sample(Instance *inst, ModelState *s)
     const int before = m->cur;
     nsb_nav_sample(&nav, &p, &out);
     m->cur = nav.cur;
+    if (m->cur != before || m->analyses == 0 ||
+        (m->rerun > 0 && s->steps - m->last_analysis >= m->rerun)) {
+        monitor_run(inst, s, &p);
+    }
     if (m->cur != before) {
         m->switches += m->cur - before;
         const double t = s->t_start + (double)s->steps * s->r[R_dt];
@@ -100,6 +178,16 @@ fmi2Status model_start(Instance *inst, ModelState *s)
                 k, k + 1, m->wp[k].x, m->wp[k].y, k);
         return fmi2Error;
     }
+    read_monitor(s);
+    if (m->reach.mode != NSB_REACH_OFF) {
+        char why[160];
+        if (!nsb_reach_check(&m->reach, &m->wp[0], why, sizeof why)) {
+            nsb_log(inst, fmi2Error, "logStatusError", "fmi2ExitInitializationMode: monitor: %s",
+                    why);
+            return fmi2Error;
+        }
+    }
+    m->analyses = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",
                 "literal_law is on: the original 1/sin(e_theta) chatters and can pass a "

@@ -11,4 +11,8 @@ typedef struct {
     nsb_rng rng;
 } ModelData;
 
+typedef struct {
+    int unused;
+} ModelScratch;
+
 #endif
