@@ -19,7 +19,7 @@ from nsbswr_cosim.fmu import FMU, FMUError
 def test_help_lists_the_commands() -> None:
     out = subprocess.run([sys.executable, "-m", "nsbswr_cosim.cli", "--help"],
                          capture_output=True, text=True, check=True).stdout
-    for cmd in ("run", "build-fmu", "info"):
+    for cmd in ("run", "reach", "validate", "build-fmu", "info"):
         assert cmd in out
 
 
@@ -28,7 +28,7 @@ def test_run_no_sumo_writes_every_output(tmp_path: Path) -> None:
     rc = cli.main(["run", "--no-sumo", "--no-progress", "--out", str(out),
                    str(REPO / "sumo_nets" / "two_bends")])
     assert rc == 0
-    for f in ("steps.parquet", "steps.csv", "schema.json", "summary.json", "fmu.log",
+    for f in ("steps.parquet", "steps.csv", "schema.json", "summary.json", "fmu.log", "reach.json",
               "effective_config.toml", "plots/trajectory.png", "plots/errors.png"):
         assert (out / f).is_file(), f
     df = pd.read_parquet(out / "steps.parquet")
@@ -114,3 +114,23 @@ def test_failure_half_way_keeps_the_rows(two_bends, tmp_path: Path, monkeypatch)
     assert len(df) == 301 and df.step.iloc[-1] == 300
     assert len(pd.read_csv(tmp_path / "steps.csv")) == 301
     assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "fmu_error"
+
+
+def test_reach_command_writes_the_segment_plot(tmp_path: Path, capsys) -> None:
+    assert cli.main(["reach", "--runs", "20", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "Monte Carlo points outside: 0" in out
+    assert (tmp_path / "reach_enhanced.png").stat().st_size > 20_000
+
+
+def test_validate_command_report(tmp_path: Path) -> None:
+    """A short validation: zero points outside in both modes, report and figures."""
+    assert cli.main(["validate", "--runs", "20", "--no-progress", "--out", str(tmp_path)]) == 0
+    rep = json.loads((tmp_path / "report.json").read_text())
+    for mode in ("enhanced", "paper"):
+        m = rep["modes"][mode]
+        assert m["mc_points_outside"] == 0 and m["adversarial_points_outside"] == 0
+        assert m["mc_ekf_points_outside"] is not None
+    assert rep["modes"]["enhanced"]["width_ratio"]["50"][0] < 1.05
+    for f in ("report.md", "fig7_batch_2d.png", "fig8_x.png", "fig9_y.png", "fig10_theta.png"):
+        assert (tmp_path / f).is_file(), f

@@ -76,6 +76,41 @@ int main(void)
     free(target);
     free(sat);
 
+    /* Reachability in both modes, a straddled guard (two_bends-like speed) and bad input. */
+    nsb_waypoint t32 = {18.0, 3.0, 15 * D, 1.0, 0.0, 1.0, 15 * D};
+    nsb_reach_spec rs = {g, lim, 0.02, NSB_REACH_ENHANCED, 2, 20, 120,
+                         {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}};
+    const double x0[6] = {-0.05, 0.05, -0.05, 0.05, -0.5 * D, 0.5 * D};
+    nsb_reach_result rr;
+    double *boxes = malloc(sizeof *boxes * 6 * 121), *apri = malloc(sizeof *apri * 6 * 120);
+    CHECK(boxes && apri);
+    CHECK(nsb_reach_segment(&rs, &t32, x0, &rr, boxes, apri) == NSB_OK);
+    CHECK(rr.status == NSB_RS_UNVERIFIED && rr.reason == NSB_RR_HORIZON && rr.hull_n >= 3);
+    rs.mode = NSB_REACH_PAPER;
+    CHECK(nsb_reach_segment(&rs, &t32, x0, &rr, boxes, apri) == NSB_OK);
+    CHECK(rr.status == NSB_RS_UNVERIFIED);
+    nsb_limits fast = {2.5, 20 * D, 10.0};
+    nsb_reach_spec rf = {g, fast, 0.02, NSB_REACH_ENHANCED, 2, 20, 400,
+                         {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}};
+    nsb_waypoint tf = {12.0, 1.0, 10 * D, 5.0, 0.0, 1.0, 15 * D};
+    const double xf[6] = {-0.1, 0.1, -0.1, 0.1, -0.5 * D, 0.5 * D};
+    CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
+    CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
+    const double nan_box[6] = {NAN, 0.0, 0.0, 0.0, 0.0, 0.0};
+    CHECK(nsb_reach_segment(&rf, &tf, nan_box, &rr, NULL, NULL) == NSB_OK);
+    CHECK(rr.status == NSB_RS_ERROR);
+    rf.generators = 1000;
+    CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
+    CHECK(rr.status == NSB_RS_ERROR);
+    free(boxes);
+    free(apri);
+    nsb_sim_spec as = spec;
+    double value = 0.0, traj[21 * 3];
+    const double dir[3] = {0.0, 1.0, 0.0};
+    CHECK(nsb_adversarial(&as, &t32, &p, 20, dir, 10, traj, &value) >= 1 && value > 0.0);
+    double o2[2];
+    CHECK(nsb_iv_eval(NSB_OP_SIN, (const double[]){0.1, 0.2}, NULL, o2) == NSB_OK && o2[0] < o2[1]);
+
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
         return 1;
