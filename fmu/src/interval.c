@@ -2,63 +2,22 @@
 
 #include <float.h>
 
-#ifndef NSB_INTERVAL_NO_ROUNDING
-#define PHI (0x1p-53 * (1.0 + 0x1p-52))
-#define PHI_LIB (0x1p-51)
-#define ETA 0x1p-1074
-#else
-#define PHI 0.0
-#define PHI_LIB 0.0
-#define ETA 0.0
-#endif
-
 #define PI_LO 3.141592653589793116  /* the double nearest pi is below pi */
 #define PI_HI 3.141592653589793560  /* the next double, above pi */
 
-/* An overflowed result (+-inf) bounds a finite value from outside: its inner bound is
- * +-DBL_MAX; the outer bound stays infinite. */
-static inline double dn(double x)
+static inline double ivr_dn_lib(double x)
 {
-    return x == INFINITY ? DBL_MAX : x - (fabs(x) * PHI + ETA);
+    return x == INFINITY ? DBL_MAX : x - (fabs(x) * IVR_PHI_LIB + IVR_ETA);
 }
 
-static inline double up(double x)
+static inline double ivr_up_lib(double x)
 {
-    return x == -INFINITY ? -DBL_MAX : x + (fabs(x) * PHI + ETA);
+    return x == -INFINITY ? -DBL_MAX : x + (fabs(x) * IVR_PHI_LIB + IVR_ETA);
 }
 
-static inline double dn_lib(double x)
-{
-    return x == INFINITY ? DBL_MAX : x - (fabs(x) * PHI_LIB + ETA);
-}
 
-static inline double up_lib(double x)
-{
-    return x == -INFINITY ? -DBL_MAX : x + (fabs(x) * PHI_LIB + ETA);
-}
 
-/* a + b rounded outward; an exact zero stays zero (a sum that rounds to 0 is exact). */
-static inline nsb_iv sum_out(double lo, double hi)
-{
-    nsb_iv r = {lo == 0.0 ? 0.0 : dn(lo), hi == 0.0 ? 0.0 : up(hi)};
-    return r;
-}
 
-nsb_iv iv(double lo, double hi)
-{
-    nsb_iv r = {lo, hi};
-    return r;
-}
-
-nsb_iv iv_pt(double x)
-{
-    return iv(x, x);
-}
-
-nsb_iv iv_entire(void)
-{
-    return iv(-INFINITY, INFINITY);
-}
 
 int iv_is_empty(nsb_iv a)
 {
@@ -82,13 +41,13 @@ double iv_mid(nsb_iv a)
 double iv_rad(nsb_iv a)
 {
     const double m = iv_mid(a);
-    const double r1 = up(a.hi - m), r2 = up(m - a.lo);
+    const double r1 = ivr_up(a.hi - m), r2 = ivr_up(m - a.lo);
     return r1 > r2 ? r1 : r2;
 }
 
 double iv_width(nsb_iv a)
 {
-    return up(a.hi - a.lo);
+    return ivr_up(a.hi - a.lo);
 }
 
 double iv_mag(nsb_iv a)
@@ -117,80 +76,13 @@ nsb_iv iv_meet(nsb_iv a, nsb_iv b)
     return iv(a.lo > b.lo ? a.lo : b.lo, a.hi < b.hi ? a.hi : b.hi);
 }
 
-nsb_iv iv_add(nsb_iv a, nsb_iv b)
-{
-    return sum_out(a.lo + b.lo, a.hi + b.hi);
-}
 
-nsb_iv iv_sub(nsb_iv a, nsb_iv b)
-{
-    return sum_out(a.lo - b.hi, a.hi - b.lo);
-}
 
-nsb_iv iv_neg(nsb_iv a)
-{
-    return iv(-a.hi, -a.lo);
-}
 
-/* Products of two floats rounded down / up; exact (no widening) when a factor is zero. */
-static inline double mul_dn(double a, double b)
-{
-    return (a == 0.0 || b == 0.0) ? 0.0 : dn(a * b);
-}
 
-static inline double mul_up(double a, double b)
-{
-    return (a == 0.0 || b == 0.0) ? 0.0 : up(a * b);
-}
 
-static inline void prod(double a, double b, double *lo, double *hi)
-{
-    *lo = mul_dn(a, b);
-    *hi = mul_up(a, b);
-}
 
-nsb_iv iv_mul(nsb_iv a, nsb_iv b)
-{
-    double lo, hi;
-    /* the nine sign cases: two products except when both straddle zero */
-    if (a.lo >= 0.0) {
-        if (b.lo >= 0.0) {
-            lo = mul_dn(a.lo, b.lo), hi = mul_up(a.hi, b.hi);
-        } else if (b.hi <= 0.0) {
-            lo = mul_dn(a.hi, b.lo), hi = mul_up(a.lo, b.hi);
-        } else {
-            lo = mul_dn(a.hi, b.lo), hi = mul_up(a.hi, b.hi);
-        }
-    } else if (a.hi <= 0.0) {
-        if (b.lo >= 0.0) {
-            lo = mul_dn(a.lo, b.hi), hi = mul_up(a.hi, b.lo);
-        } else if (b.hi <= 0.0) {
-            lo = mul_dn(a.hi, b.hi), hi = mul_up(a.lo, b.lo);
-        } else {
-            lo = mul_dn(a.lo, b.hi), hi = mul_up(a.lo, b.lo);
-        }
-    } else {
-        if (b.lo >= 0.0) {
-            lo = mul_dn(a.lo, b.hi), hi = mul_up(a.hi, b.hi);
-        } else if (b.hi <= 0.0) {
-            lo = mul_dn(a.hi, b.lo), hi = mul_up(a.lo, b.lo);
-        } else {
-            const double l1 = mul_dn(a.lo, b.hi), l2 = mul_dn(a.hi, b.lo);
-            const double h1 = mul_up(a.lo, b.lo), h2 = mul_up(a.hi, b.hi);
-            lo = l1 < l2 ? l1 : l2;
-            hi = h1 > h2 ? h1 : h2;
-        }
-    }
-    if (isnan(lo) || isnan(hi)) { /* 0 * inf, or a NaN operand */
-        return iv_entire();
-    }
-    return iv(lo, hi);
-}
 
-nsb_iv iv_scale(nsb_iv a, double c)
-{
-    return iv_mul(a, iv_pt(c));
-}
 
 nsb_iv iv_div(nsb_iv a, nsb_iv b)
 {
@@ -206,15 +98,15 @@ nsb_iv iv_div(nsb_iv a, nsb_iv b)
     if (isnan(lo) || isnan(hi)) {
         return iv_entire();
     }
-    return iv(lo == 0.0 && (a.lo == 0.0 || a.hi == 0.0) ? 0.0 : dn(lo),
-              hi == 0.0 && (a.lo == 0.0 || a.hi == 0.0) ? 0.0 : up(hi));
+    return iv(lo == 0.0 && (a.lo == 0.0 || a.hi == 0.0) ? 0.0 : ivr_dn(lo),
+              hi == 0.0 && (a.lo == 0.0 || a.hi == 0.0) ? 0.0 : ivr_up(hi));
 }
 
 nsb_iv iv_sqr(nsb_iv a)
 {
     double lo, hi, l2, h2;
-    prod(a.lo, a.lo, &lo, &hi);
-    prod(a.hi, a.hi, &l2, &h2);
+    ivr_prod(a.lo, a.lo, &lo, &hi);
+    ivr_prod(a.hi, a.hi, &l2, &h2);
     if (a.lo <= 0.0 && a.hi >= 0.0) {
         return iv(0.0, hi > h2 ? hi : h2);
     }
@@ -226,7 +118,7 @@ nsb_iv iv_sqrt(nsb_iv a)
     const double lo = a.lo > 0.0 ? a.lo : 0.0;
     const double hi = a.hi > 0.0 ? a.hi : 0.0;
     const double sl = sqrt(lo), sh = sqrt(hi);
-    return iv(sl == 0.0 ? 0.0 : dn(sl), sh == 0.0 ? 0.0 : up(sh));
+    return iv(sl == 0.0 ? 0.0 : ivr_dn(sl), sh == 0.0 ? 0.0 : ivr_up(sh));
 }
 
 /* Does [a, b] contain phase + 2 k pi for some integer k? Errs towards yes (sound). */
@@ -243,7 +135,7 @@ nsb_iv iv_sin(nsb_iv a)
         return iv(-1.0, 1.0);
     }
     const double s1 = sin(a.lo), s2 = sin(a.hi);
-    double lo = dn_lib(s1 < s2 ? s1 : s2), hi = up_lib(s1 > s2 ? s1 : s2);
+    double lo = ivr_dn_lib(s1 < s2 ? s1 : s2), hi = ivr_up_lib(s1 > s2 ? s1 : s2);
     if (hits(a.lo, a.hi, 0.5 * PI_LO)) {
         hi = 1.0;
     }
@@ -259,7 +151,7 @@ nsb_iv iv_cos(nsb_iv a)
         return iv(-1.0, 1.0);
     }
     const double c1 = cos(a.lo), c2 = cos(a.hi);
-    double lo = dn_lib(c1 < c2 ? c1 : c2), hi = up_lib(c1 > c2 ? c1 : c2);
+    double lo = ivr_dn_lib(c1 < c2 ? c1 : c2), hi = ivr_up_lib(c1 > c2 ? c1 : c2);
     if (hits(a.lo, a.hi, 0.0)) {
         hi = 1.0;
     }
@@ -279,12 +171,12 @@ nsb_iv iv_tan(nsb_iv a)
     if (!(t1 <= t2)) { /* a pole in between that the test missed */
         return iv_entire();
     }
-    return iv(dn_lib(t1), up_lib(t2));
+    return iv(ivr_dn_lib(t1), ivr_up_lib(t2));
 }
 
 nsb_iv iv_atan(nsb_iv a)
 {
-    return iv(dn_lib(atan(a.lo)), up_lib(atan(a.hi)));
+    return iv(ivr_dn_lib(atan(a.lo)), ivr_up_lib(atan(a.hi)));
 }
 
 nsb_iv iv_atan2(nsb_iv y, nsb_iv x)
@@ -305,16 +197,16 @@ nsb_iv iv_atan2(nsb_iv y, nsb_iv x)
         double t = atan2(cy[k], cx[k]);
         if (cut && t < 0.0) {
             t += 2.0 * PI_LO;
-            t = dn_lib(t); /* the shift itself was rounded */
+            t = ivr_dn_lib(t); /* the shift itself was rounded */
             lo = t < lo ? t : lo;
-            t = up_lib(atan2(cy[k], cx[k]) + 2.0 * PI_HI);
+            t = ivr_up_lib(atan2(cy[k], cx[k]) + 2.0 * PI_HI);
             hi = t > hi ? t : hi;
             continue;
         }
         lo = t < lo ? t : lo;
         hi = t > hi ? t : hi;
     }
-    return iv(dn_lib(lo), up_lib(hi));
+    return iv(ivr_dn_lib(lo), ivr_up_lib(hi));
 }
 
 nsb_iv iv_wrap(nsb_iv a)
@@ -354,7 +246,7 @@ nsb_iv iv_dsinc(nsb_iv a)
      * odd in u; enclose the tail by [-|u|^3/30, |u|^3/30]. */
     const nsb_iv lin = iv_div(iv_neg(a), iv_pt(3.0));
     const double m = iv_mag(a);
-    const double t = up(up(up(m * m) * m) / 30.0);
+    const double t = ivr_up(ivr_up(ivr_up(m * m) * m) / 30.0);
     return iv_add(lin, iv(-t, t));
 }
 
@@ -374,18 +266,7 @@ nsb_iv iv_dclip(nsb_iv a, double lo, double hi)
     return iv(0.0, 1.0);
 }
 
-double iv_add_up(double a, double b)
-{
-    const double s = a + b;
-    return s == 0.0 ? 0.0 : up(s);
-}
 
-double iv_mul_up(double a, double b)
-{
-    double lo, hi;
-    prod(a, b, &lo, &hi);
-    return hi;
-}
 
 static nsb_iv reg_at(nsb_iv u, double e2)
 {

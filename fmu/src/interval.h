@@ -19,9 +19,145 @@ typedef struct {
     double lo, hi;
 } nsb_iv;
 
-nsb_iv iv(double lo, double hi);
-nsb_iv iv_pt(double x);
-nsb_iv iv_entire(void);
+/* ---- the rounding and the basic operations, inline (this header and interval.c are the
+ * one place that knows rounding) */
+#include <float.h>
+
+#ifndef NSB_INTERVAL_NO_ROUNDING
+#define IVR_PHI (0x1p-53 * (1.0 + 0x1p-52))
+#define IVR_PHI_LIB (0x1p-51)
+#define IVR_ETA 0x1p-1074
+#else
+#define IVR_PHI 0.0
+#define IVR_PHI_LIB 0.0
+#define IVR_ETA 0.0
+#endif
+
+/* An overflowed result (+-inf) bounds a finite value from outside: its inner bound is
+ * +-DBL_MAX; the outer bound stays infinite. */
+static inline double ivr_dn(double x)
+{
+    return x == INFINITY ? DBL_MAX : x - (fabs(x) * IVR_PHI + IVR_ETA);
+}
+
+static inline double ivr_up(double x)
+{
+    return x == -INFINITY ? -DBL_MAX : x + (fabs(x) * IVR_PHI + IVR_ETA);
+}
+
+/* a + b rounded outward; an exact zero stays zero (a sum that rounds to 0 is exact). */
+static inline nsb_iv ivr_sum(double lo, double hi)
+{
+    nsb_iv r = {lo == 0.0 ? 0.0 : ivr_dn(lo), hi == 0.0 ? 0.0 : ivr_up(hi)};
+    return r;
+}
+
+static inline nsb_iv iv(double lo, double hi)
+{
+    nsb_iv r = {lo, hi};
+    return r;
+}
+
+static inline nsb_iv iv_entire(void)
+{
+    return iv(-INFINITY, INFINITY);
+}
+
+static inline nsb_iv iv_pt(double x)
+{
+    return iv(x, x);
+}
+
+static inline nsb_iv iv_add(nsb_iv a, nsb_iv b)
+{
+    return ivr_sum(a.lo + b.lo, a.hi + b.hi);
+}
+
+static inline nsb_iv iv_sub(nsb_iv a, nsb_iv b)
+{
+    return ivr_sum(a.lo - b.hi, a.hi - b.lo);
+}
+
+static inline nsb_iv iv_neg(nsb_iv a)
+{
+    return iv(-a.hi, -a.lo);
+}
+
+/* Products of two floats rounded down / up; exact (no widening) when a factor is zero. */
+static inline double ivr_mul_dn(double a, double b)
+{
+    return (a == 0.0 || b == 0.0) ? 0.0 : ivr_dn(a * b);
+}
+
+static inline double ivr_mul_up(double a, double b)
+{
+    return (a == 0.0 || b == 0.0) ? 0.0 : ivr_up(a * b);
+}
+
+static inline void ivr_prod(double a, double b, double *lo, double *hi)
+{
+    *lo = ivr_mul_dn(a, b);
+    *hi = ivr_mul_up(a, b);
+}
+
+static inline nsb_iv iv_mul(nsb_iv a, nsb_iv b)
+{
+    double lo, hi;
+    /* the nine sign cases: two products except when both straddle zero */
+    if (a.lo >= 0.0) {
+        if (b.lo >= 0.0) {
+            lo = ivr_mul_dn(a.lo, b.lo), hi = ivr_mul_up(a.hi, b.hi);
+        } else if (b.hi <= 0.0) {
+            lo = ivr_mul_dn(a.hi, b.lo), hi = ivr_mul_up(a.lo, b.hi);
+        } else {
+            lo = ivr_mul_dn(a.hi, b.lo), hi = ivr_mul_up(a.hi, b.hi);
+        }
+    } else if (a.hi <= 0.0) {
+        if (b.lo >= 0.0) {
+            lo = ivr_mul_dn(a.lo, b.hi), hi = ivr_mul_up(a.hi, b.lo);
+        } else if (b.hi <= 0.0) {
+            lo = ivr_mul_dn(a.hi, b.hi), hi = ivr_mul_up(a.lo, b.lo);
+        } else {
+            lo = ivr_mul_dn(a.lo, b.hi), hi = ivr_mul_up(a.lo, b.lo);
+        }
+    } else {
+        if (b.lo >= 0.0) {
+            lo = ivr_mul_dn(a.lo, b.hi), hi = ivr_mul_up(a.hi, b.hi);
+        } else if (b.hi <= 0.0) {
+            lo = ivr_mul_dn(a.hi, b.lo), hi = ivr_mul_up(a.lo, b.lo);
+        } else {
+            const double l1 = ivr_mul_dn(a.lo, b.hi), l2 = ivr_mul_dn(a.hi, b.lo);
+            const double h1 = ivr_mul_up(a.lo, b.lo), h2 = ivr_mul_up(a.hi, b.hi);
+            lo = l1 < l2 ? l1 : l2;
+            hi = h1 > h2 ? h1 : h2;
+        }
+    }
+    if (isnan(lo) || isnan(hi)) { /* 0 * inf, or a NaN operand */
+        return iv_entire();
+    }
+    return iv(lo, hi);
+}
+
+static inline nsb_iv iv_scale(nsb_iv a, double c)
+{
+    return iv_mul(a, iv_pt(c));
+}
+
+static inline double iv_add_up(double a, double b)
+{
+    const double s = a + b;
+    return s == 0.0 ? 0.0 : ivr_up(s);
+}
+
+static inline double iv_mul_up(double a, double b)
+{
+    double lo, hi;
+    ivr_prod(a, b, &lo, &hi);
+    return hi;
+}
+
+/* ---- the rest, in interval.c */
+
 int iv_is_empty(nsb_iv a);   /* NaN bound or lo > hi */
 int iv_is_finite(nsb_iv a);
 double iv_mid(nsb_iv a);     /* a float inside a (not necessarily the exact midpoint) */
@@ -33,11 +169,6 @@ int iv_subset(nsb_iv a, nsb_iv b); /* a inside b */
 nsb_iv iv_hull(nsb_iv a, nsb_iv b);
 nsb_iv iv_meet(nsb_iv a, nsb_iv b); /* intersection (may be empty) */
 
-nsb_iv iv_add(nsb_iv a, nsb_iv b);
-nsb_iv iv_sub(nsb_iv a, nsb_iv b);
-nsb_iv iv_neg(nsb_iv a);
-nsb_iv iv_mul(nsb_iv a, nsb_iv b);
-nsb_iv iv_scale(nsb_iv a, double c);
 nsb_iv iv_div(nsb_iv a, nsb_iv b); /* entire when b contains 0 */
 nsb_iv iv_sqr(nsb_iv a);
 nsb_iv iv_sqrt(nsb_iv a);          /* of a clipped to [0, inf) */
@@ -65,8 +196,5 @@ nsb_iv iv_dreg_sg(nsb_iv a, double e2);
 /* Clip to [lo, hi], and the derivative of the clip ([0, 1] while a straddles a limit). */
 nsb_iv iv_clip(nsb_iv a, double lo, double hi);
 nsb_iv iv_dclip(nsb_iv a, double lo, double hi);
-/* Rounded-up helpers for bounds computed outside intervals. */
-double iv_add_up(double a, double b);
-double iv_mul_up(double a, double b);
 
 #endif

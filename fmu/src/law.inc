@@ -22,6 +22,8 @@
  *                     the reachability may replace them by a linear relaxation with a
  *                     bounded error (described by rx, which the law passes through)
  *   SIN2_VT(a, d2)    a^2 / d2 = sin^2 e_VT (0 at d = 0 for doubles)
+ * With LAW_DYNAMICS_ONLY defined, the outputs that the closed-loop map does not need
+ * (d, e_VT, e_x, e_y, V_L) are set to 0 instead of computed (the AD instantiations).
  */
 
 /* Errors, Lyapunov function and controls of one evaluation of the law at pose
@@ -42,15 +44,19 @@ static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
     const NUM dx = SUB(KON(t->x), x);
     const NUM dy = SUB(KON(t->y), y);
     const NUM d2 = ADD(SQR(dx), SQR(dy));
-    const NUM d = SQRT(d2);
-    const NUM cth = COS(th), sth = SIN(th);
     const NUM a = SUB(MUL(KSIN(t->th), dx), MUL(KCOS(t->th), dy)); /* d sin e_VT */
     const NUM b = ADD(MUL(KCOS(t->th), dx), MUL(KSIN(t->th), dy)); /* d cos e_VT */
+#ifndef LAW_DYNAMICS_ONLY
+    const NUM d = SQRT(d2);
+    const NUM cth = COS(th), sth = SIN(th);
     o->d = d;
     o->e_VT = E_VT(t->th, dy, dx, d);
-    o->e_th = WRAP(SUB(KON(t->th), th));
     o->e_x = ADD(MUL(cth, dx), MUL(sth, dy));
     o->e_y = SUB(MUL(cth, dy), MUL(sth, dx));
+#else
+    o->d = o->e_VT = o->e_x = o->e_y = KON(0.0);
+#endif
+    o->e_th = WRAP(SUB(KON(t->th), th));
     o->xP = NEG(b);
 
     const NUM s = SIN(o->e_th);
@@ -60,8 +66,12 @@ static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
     const double Kd = g->K_d, Kl = g->K_l, Ko = g->K_o, Kth = g->K_th, KVT = g->K_VT;
     const double e2 = g->eps * g->eps;
 
+#ifndef LAW_DYNAMICS_ONLY
     o->V_L = ADD(ADD(MUL(KON(0.5 * Kd), d2), MUL(KON(0.5 * Kl), SQR(a))),
                  MUL(KON(Ko), SUB(KON(1.0), COS(o->e_th))));
+#else
+    o->V_L = KON(0.0);
+#endif
 
     /* gs: the regularised 1/sin(e_th) = s / (s^2 + eps^2), or the literal 1/s; sg = s gs */
     const NUM gs = g->literal ? RECIP_SIN(s) : REG(s, e2, 0);

@@ -109,13 +109,14 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
             rl_relax(&u, sp->gains.eps * sp->gains.eps, &relax);
         }
         rx = &relax;
-        /* the controller's clips, relaxed where they straddle a limit over this box
-         * (ranges of their arguments from the relaxed evaluation itself) */
-        nsb_step_ad pre;
-        rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &pre);
-        const double c_max = tan(sp->lim.l_b > 0.0 ? sp->lim.gamma_max : 0.0) / sp->lim.l_b;
-        rl_relax_clip(&relax, 2, pre.law.V_raw, 0.0, sp->lim.V_max);
-        rl_relax_clip(&relax, 3, pre.law.c_c, -c_max, c_max);
+        /* the controller's clips, relaxed where they straddle a limit over this box (their
+         * argument ranges from the natural extension; the AD falls back to the exact clip
+         * should its own range leave the fitted domain) */
+        nsb_law_iv pre;
+        rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
+        const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
+        rl_relax_clip(&relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
+        rl_relax_clip(&relax, 3, pre.c_c, -c_max, c_max);
     }
     nsb_step_ad s;
     nsb_step_ad2 q;

@@ -59,6 +59,7 @@
 #undef RECIP_SIN
 #undef REG
 #undef SIN2_VT
+#undef LAW_DYNAMICS_ONLY
 
 /* sin^2 e_VT is in [0, 1] whatever the box: clamp the value (the derivatives stay as they
  * are: unbounded where the box covers the target, which the caller detects). */
@@ -158,6 +159,7 @@ typedef struct {
     nsb_ad d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } law_out_ad;
 
+#define LAW_DYNAMICS_ONLY
 #define NUM nsb_ad
 #define LAW(name) law_##name##_ad
 #define LAW_OUT law_out_ad
@@ -213,12 +215,14 @@ typedef struct {
 #undef RECIP_SIN
 #undef REG
 #undef SIN2_VT
+#undef LAW_DYNAMICS_ONLY
 
 /* ---------------------------------------------------------------- second-order AD (state directions) */
 typedef struct {
     nsb_ad2 d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } law_out_ad2;
 
+#define LAW_DYNAMICS_ONLY
 #define NUM nsb_ad2
 #define LAW(name) law_##name##_ad2
 #define LAW_OUT law_out_ad2
@@ -274,6 +278,7 @@ typedef struct {
 #undef RECIP_SIN
 #undef REG
 #undef SIN2_VT
+#undef LAW_DYNAMICS_ONLY
 
 void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                    const nsb_iv seen[3], nsb_law_iv *o)
@@ -345,7 +350,7 @@ void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi)
         return; /* no straddle: the exact clip is smooth over u */
     }
     /* fit over a slightly wider domain, so the AD's own evaluation of u stays inside */
-    const double pad = 0.05 * (u.hi - u.lo) + 1e-12;
+    const double pad = 0.25 * (u.hi - u.lo) + 1e-9;
     const nsb_iv dom = iv(u.lo - pad, u.hi + pad);
     const fit_fn fn = {2, 0.0, lo, hi};
     rx->f[k] = fit(&fn, dom, 0.5);
