@@ -30,7 +30,7 @@ G = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
 
 
 # ---------------------------------------------------------------- pure-Python baseline
-class I:
+class Iv:
     """A closed interval with outward rounding (one nextafter per bound)."""
 
     __slots__ = ("lo", "hi")
@@ -39,54 +39,54 @@ class I:
         self.lo, self.hi = lo, lo if hi is None else hi
 
     @staticmethod
-    def out(lo: float, hi: float) -> I:
-        return I(math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf))
+    def out(lo: float, hi: float) -> Iv:
+        return Iv(math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf))
 
     def __add__(self, o):
-        o = o if isinstance(o, I) else I(o)
-        return I.out(self.lo + o.lo, self.hi + o.hi)
+        o = o if isinstance(o, Iv) else Iv(o)
+        return Iv.out(self.lo + o.lo, self.hi + o.hi)
 
     __radd__ = __add__
 
     def __sub__(self, o):
-        o = o if isinstance(o, I) else I(o)
-        return I.out(self.lo - o.hi, self.hi - o.lo)
+        o = o if isinstance(o, Iv) else Iv(o)
+        return Iv.out(self.lo - o.hi, self.hi - o.lo)
 
     def __rsub__(self, o):
-        return I(o) - self
+        return Iv(o) - self
 
     def __neg__(self):
-        return I(-self.hi, -self.lo)
+        return Iv(-self.hi, -self.lo)
 
     def __mul__(self, o):
-        o = o if isinstance(o, I) else I(o)
+        o = o if isinstance(o, Iv) else Iv(o)
         p = (self.lo * o.lo, self.lo * o.hi, self.hi * o.lo, self.hi * o.hi)
-        return I.out(min(p), max(p))
+        return Iv.out(min(p), max(p))
 
     __rmul__ = __mul__
 
     def __truediv__(self, o):
-        o = o if isinstance(o, I) else I(o)
+        o = o if isinstance(o, Iv) else Iv(o)
         if o.lo <= 0.0 <= o.hi:
-            return I(-math.inf, math.inf)
+            return Iv(-math.inf, math.inf)
         p = (self.lo / o.lo, self.lo / o.hi, self.hi / o.lo, self.hi / o.hi)
-        return I.out(min(p), max(p))
+        return Iv.out(min(p), max(p))
 
     def sqr(self):
         a, b = self.lo * self.lo, self.hi * self.hi
         if self.lo <= 0.0 <= self.hi:
-            return I(0.0, math.nextafter(max(a, b), math.inf))
-        return I.out(min(a, b), max(a, b))
+            return Iv(0.0, math.nextafter(max(a, b), math.inf))
+        return Iv.out(min(a, b), max(a, b))
 
     def width(self):
         return self.hi - self.lo
 
 
-def _mono(f, a: I) -> I:
-    return I.out(f(a.lo), f(a.hi))
+def _mono(f, a: Iv) -> Iv:
+    return Iv.out(f(a.lo), f(a.hi))
 
 
-def isin(a: I) -> I:
+def isin(a: Iv) -> Iv:
     lo, hi = min(math.sin(a.lo), math.sin(a.hi)), max(math.sin(a.lo), math.sin(a.hi))
     k = math.ceil((a.lo - math.pi / 2) / (2 * math.pi))
     if math.pi / 2 + 2 * k * math.pi <= a.hi:
@@ -94,24 +94,24 @@ def isin(a: I) -> I:
     k = math.ceil((a.lo + math.pi / 2) / (2 * math.pi))
     if -math.pi / 2 + 2 * k * math.pi <= a.hi:
         lo = -1.0
-    return I.out(lo, hi)
+    return Iv.out(lo, hi)
 
 
-def icos(a: I) -> I:
+def icos(a: Iv) -> Iv:
     return isin(a + math.pi / 2)
 
 
-def iclip(a: I, lo: float, hi: float) -> I:
-    return I(min(max(a.lo, lo), hi), min(max(a.hi, lo), hi))
+def iclip(a: Iv, lo: float, hi: float) -> Iv:
+    return Iv(min(max(a.lo, lo), hi), min(max(a.hi, lo), hi))
 
 
-def law(box: list[I], t: tuple[float, ...], lim: core.CLimits) -> tuple[I, I]:
+def law(box: list[Iv], t: tuple[float, ...], lim: core.CLimits) -> tuple[Iv, Iv]:
     """Eqs. 5-8 on a box (natural extension, the textbook form of the formulas)."""
     x, y, th = box
     xt, yt, tt, vt = t
     dx, dy = xt - x, yt - y
     d = (dx.sqr() + dy.sqr())
-    d = I(math.sqrt(max(d.lo, 0.0)), math.sqrt(d.hi))
+    d = Iv(math.sqrt(max(d.lo, 0.0)), math.sqrt(d.hi))
     cth, sth = icos(th), isin(th)
     evt_c = (math.cos(tt) * dx + math.sin(tt) * dy) / d  # cos e_VT
     evt_s = (math.sin(tt) * dx - math.cos(tt) * dy) / d  # sin e_VT
@@ -127,15 +127,15 @@ def law(box: list[I], t: tuple[float, ...], lim: core.CLimits) -> tuple[I, I]:
     return V, lim.l_b * iclip(c_c, -cmax, cmax)  # V and tan(gamma)
 
 
-def paper_step(box: list[I], t, lim, w, h=0.02) -> list[I]:
+def paper_step(box: list[Iv], t, lim, w, h=0.02) -> list[Iv]:
     V, tg = law(box, t, lim)
-    om = V * tg / lim.l_b + I(-w[2], w[2])
-    W1, W2 = I(-w[0], w[0]), I(-w[1], w[1])
+    om = V * tg / lim.l_b + Iv(-w[2], w[2])
+    W1, W2 = Iv(-w[0], w[0]), Iv(-w[1], w[1])
 
     def f(b):
         return [V * icos(b[2]) + W1, V * isin(b[2]) + W2, om]
 
-    T = I(0.0, h)
+    T = Iv(0.0, h)
     fb = f(box)
     xh = [box[i] + T * fb[i] for i in range(3)]
     for _ in range(30):
@@ -143,7 +143,7 @@ def paper_step(box: list[I], t, lim, w, h=0.02) -> list[I]:
         xn = [box[i] + T * fh[i] for i in range(3)]
         if all(xh[i].lo <= xn[i].lo and xn[i].hi <= xh[i].hi for i in range(3)):
             break
-        xh = [I(min(a.lo, b.lo) - 0.05 * a.width(), max(a.hi, b.hi) + 0.05 * a.width())
+        xh = [Iv(min(a.lo, b.lo) - 0.05 * a.width(), max(a.hi, b.hi) + 0.05 * a.width())
               for a, b in zip(xh, xn)]
     fr = f(xh)
     # order 2: x + h f(x) + h^2 f2(x^), f2_x = -V om sin(th)/2, f2_y = V om cos(th)/2
@@ -153,7 +153,7 @@ def paper_step(box: list[I], t, lim, w, h=0.02) -> list[I]:
 
 
 def python_paper(x0, t, lim, w, steps: int) -> int:
-    box = [I(*x0[i]) for i in range(3)]
+    box = [Iv(*x0[i]) for i in range(3)]
     for k in range(steps):
         box = paper_step(box, t, lim, w)
         if box[2].width() > math.pi / 2 or not all(math.isfinite(b.lo + b.hi) for b in box):

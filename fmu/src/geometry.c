@@ -150,6 +150,12 @@ void geo_acc_reset(nsb_hull_acc *acc)
 
 void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
 {
+    nsb_pt small[64], tmp[128];
+    if (k > 4 && k <= 64) { /* keep only the hull of the batch (most points are inside) */
+        memcpy(small, p, sizeof *p * (size_t)k);
+        k = geo_convex_hull(small, k, tmp);
+        p = small;
+    }
     if (acc->n + k > NSB_HULL_BUF) {
         acc->n = geo_convex_hull(acc->pts, acc->n, acc->tmp);
     }

@@ -190,6 +190,8 @@ nsb_iv iv_atan2(nsb_iv y, nsb_iv x)
     /* The box does not contain the origin, so the angle over it spans less than pi and
      * its extremes are at corners. Across the branch cut (x < 0, y straddling 0) the
      * angles are taken in (0, 2 pi). */
+    y.lo += 0.0; /* -0.0 -> +0.0: atan2(-0.0, x < 0) is -pi, but the point is on the cut */
+    y.hi += 0.0;
     const int cut = x.hi < 0.0 && y.lo < 0.0 && y.hi >= 0.0;
     const double cx[4] = {x.lo, x.lo, x.hi, x.hi}, cy[4] = {y.lo, y.hi, y.lo, y.hi};
     double lo = INFINITY, hi = -INFINITY;
