@@ -24,7 +24,19 @@ int geo_convex_hull(nsb_pt *pts, int n, nsb_pt *h)
     if (n <= 1) {
         return n;
     }
-    qsort(pts, (size_t)n, sizeof *pts, cmp_pt);
+    if (n <= 64) { /* insertion sort: small batches come every step */
+        for (int i = 1; i < n; i++) {
+            const nsb_pt v = pts[i];
+            int j = i - 1;
+            while (j >= 0 && cmp_pt(&pts[j], &v) > 0) {
+                pts[j + 1] = pts[j];
+                j--;
+            }
+            pts[j + 1] = v;
+        }
+    } else {
+        qsort(pts, (size_t)n, sizeof *pts, cmp_pt);
+    }
     int m = 0;
     for (int i = 1; i < n; i++) { /* drop duplicates */
         if (pts[i].x != pts[m].x || pts[i].y != pts[m].y) {
