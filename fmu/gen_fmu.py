@@ -181,6 +181,28 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
         real("pose.y", "input", "Measured pose y", 0.0, "m"),
         real("pose.theta", "input", "Measured heading", 0.0, "rad", deg=True),
+        integer("obs.count", "input", "Obstacle slots in use (the first obs.count)", 0, 0,
+                sz["NSB_MAX_OBS"]),
+    ]
+    v += slots("obs", sz["NSB_MAX_OBS"], [
+        real("x", "input", "Obstacle footprint centre x", 0.0, "m", cname="R_OBS_X"),
+        real("y", "input", "Obstacle footprint centre y", 0.0, "m", cname="R_OBS_Y"),
+        real("theta", "input", "Obstacle heading", 0.0, "rad", deg=True, cname="R_OBS_TH"),
+        real("length", "input", "Obstacle length", 4.5, "m", 0.0, cname="R_OBS_L"),
+        real("width", "input", "Obstacle width", 1.8, "m", 0.0, cname="R_OBS_W"),
+        real("speed", "input", "Obstacle speed along its heading", 0.0, "m/s", cname="R_OBS_V"),
+        boolean("valid", "input", "The slot holds an obstacle", False, cname="B_OBS_VALID"),
+    ])
+    for side in ("left", "right"):
+        v.append(integer(f"bnd_{side}.count", "input", f"Points of the {side} road boundary "
+                         "polyline near the ego (0: none)", 0, 0, sz["NSB_MAX_BND"]))
+        v += slots(f"bnd_{side}", sz["NSB_MAX_BND"], [
+            real("x", "input", f"{side.capitalize()} road boundary point x (in driving order)",
+                 0.0, "m", cname=f"R_BND{side[0].upper()}_X"),
+            real("y", "input", f"{side.capitalize()} road boundary point y", 0.0, "m",
+                 cname=f"R_BND{side[0].upper()}_Y"),
+        ])
+    v += [
         real("V", "output", "Speed command (Eq. 5, clipped to [0, V_max])", unit="m/s"),
         real("gamma", "output", "Steering command (Eq. 6, clipped)", unit="rad", deg=True),
         integer("target", "output", "Index of the current target (wp.count when done)"),

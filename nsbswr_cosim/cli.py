@@ -8,36 +8,42 @@ import shutil
 import sys
 from pathlib import Path
 
-from . import __version__
+from . import __version__, scenario
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     import pandas as pd
 
-    from . import cosim, plots, scenario
+    from . import cosim, plots
 
-    if not args.no_sumo:
-        print("nsbswr-cosim run: the SUMO coupling is not in this version yet; "
-              "run with --no-sumo (road and obstacles from the scenario file)", file=sys.stderr)
-        return 2
     scn = scenario.load(args.scenario, args.set)
     out = Path(args.out) if args.out else Path("runs") / scn.id / str(
         args.seed if args.seed is not None else scn.disturbance.seed)
-    res = cosim.run(scn, out, seed=args.seed, progress=not args.no_progress)
+    res = cosim.run(scn, out, seed=args.seed, progress=not args.no_progress,
+                    sumo=not args.no_sumo, gui=args.gui)
     df = pd.read_parquet(out / "steps.parquet")
     if not df.empty:
         (out / "plots").mkdir(exist_ok=True)
         analyses = json.loads((out / "reach.json").read_text())
         plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses)
         plots.errors(scn, df, out / "plots" / "errors.png")
-    print(f"{scn.id}: {res.stop_reason} after {res.sim_time:.2f} s simulated "
-          f"({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")
+    print(f"{scn.id} ({res.extra.get('world')}): {res.stop_reason} after {res.sim_time:.2f} s "
+          f"simulated ({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")
     for k, v in res.extra.items():
         print(f"  {k}: {v}")
     if res.error:
         print(f"  error: {res.error}", file=sys.stderr)
-    print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, fmu.log, plots/)")
-    return 0 if res.stop_reason != "fmu_error" else 1
+    print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, reach.json, "
+          "events.json, fmu.log, plots/)")
+    return 1 if res.stop_reason in ("fmu_error", "sumo_error", "collision", "ego_removed") else 0
+
+
+def _cmd_build_net(args: argparse.Namespace) -> int:
+    from .sumo import netbuild
+
+    folder = scenario.resolve(args.scenario).parent
+    print(netbuild.build(folder))
+    return 0
 
 
 def _cmd_reach(args: argparse.Namespace) -> int:
@@ -108,14 +114,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
-    r = sub.add_parser("run", help="run a scenario through NSbSWR.fmu and Vehicle.fmu",
-                       description="Run a scenario: writes steps.parquet/.csv, schema.json, "
-                       "summary.json, fmu.log, effective_config.toml and plots/*.png.")
+    r = sub.add_parser("run", help="run a scenario: NSbSWR.fmu and Vehicle.fmu against SUMO",
+                       description="Run a scenario against SUMO (or, with --no-sumo, its own "
+                       "road): writes steps.parquet/.csv, schema.json, summary.json, "
+                       "reach.json, events.json, fmu.log, effective_config.toml, plots/*.png.")
     r.add_argument("scenario", nargs="?", default="two_bends",
                    help="scenario id under sumo_nets/, a folder or a scenario.toml "
                    "(default: two_bends)")
     r.add_argument("--no-sumo", action="store_true",
                    help="road and obstacles from the scenario file, no SUMO")
+    r.add_argument("--gui", action="store_true", help="run sumo-gui instead of sumo")
     r.add_argument("--out", help="output folder (default: runs/<scenario>/<seed>)")
     r.add_argument("--seed", type=int, help="disturbance seed (default: the scenario's)")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
@@ -142,6 +150,12 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--no-progress", action="store_true")
     v.add_argument("--out", default="runs/validate", help="output folder")
     v.set_defaults(func=_cmd_validate)
+
+    n = sub.add_parser("build-net", help="regenerate a scenario's .net.xml with netconvert",
+                       description="Run netconvert (from the eclipse-sumo package) on the "
+                       "scenario folder's <id>.nod.xml and <id>.edg.xml.")
+    n.add_argument("scenario", help="scenario id under sumo_nets/ or a folder")
+    n.set_defaults(func=_cmd_build_net)
 
     b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder",
                        description="Copy the FMUs compiled at install time, for import into "

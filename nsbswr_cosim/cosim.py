@@ -1,19 +1,26 @@
-"""The co-simulation master: NSbSWR.fmu and Vehicle.fmu stepped together.
+"""The co-simulation master: NSbSWR.fmu and Vehicle.fmu stepped against a world (SUMO, or
+the scenario file's own road and obstacles).
 
-Coupling order per sample k (Gauss-Seidel, no delay inside the loop):
+Coupling order per sample k (t_k = k dt; Gauss-Seidel inside the FMU pair):
 
-1. the measured pose of time t_k (the vehicle's output; perfect sensing for now) is set
-   as NSbSWR's input;
-2. ``NSbSWR.doStep(t_k, dt)`` samples it: target assignment, then the control law;
-   its outputs V, gamma are the commands held over [t_k, t_k + dt);
-3. V, gamma are set as Vehicle's inputs and ``Vehicle.doStep(t_k, dt)`` integrates the
-   exact arc (with its seeded disturbance) to the pose of t_{k+1};
-4. one log row for sample k is streamed to disk.
+1. the world steps to t_k (SUMO: one ``simulationStep``; the ego is where step 6 of the
+   previous sample placed it, so SUMO checks collisions at the ego's pose of t_k);
+2. the obstacles near the ego (SUMO vehicles within the scenario's radius, as footprint
+   centres via frames.py) go to NSbSWR's obstacle slots, and every BOUNDARY_EVERY
+   samples the road boundaries near the ego to its boundary slots;
+3. the measured pose of t_k (perfect sensing) is set and ``NSbSWR.doStep(t_k, dt)``
+   samples it: target assignment, the control law, the monitor at an assignment;
+4. V, gamma go to Vehicle.fmu and ``Vehicle.doStep(t_k, dt)`` integrates the exact arc to
+   the pose of t_{k+1};
+5. the ego is mirrored into the world at that pose (``moveToXY``), seen at the next step:
+   the one-step coupling delay of the obstacles is that they are read at t_k;
+6. one log row for sample k is streamed to disk.
 
-The run stops with reason ``done`` (last waypoint switched), ``timeout`` (scenario
-duration reached) or ``fmu_error`` (an FMI call failed; the message is kept). Whatever
-happens, the rows logged so far, ``summary.json``, ``fmu.log`` and
-``effective_config.toml`` are written.
+Stop reasons: ``done`` (last waypoint switched), ``timeout``, ``collision`` (SUMO reported
+one), ``ego_removed`` (SUMO removed the ego), ``sumo_error`` (SUMO failed or the net file
+is unusable), ``fmu_error`` (an FMI call failed; the message is kept). Whatever happens,
+the rows logged so far, ``summary.json``, ``reach.json``, ``events.json``, ``fmu.log``
+and ``effective_config.toml`` are written.
 """
 
 from __future__ import annotations
@@ -25,14 +32,18 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import tomli_w
 from tqdm import tqdm
 
+from . import road
 from .binaries import fmu_path
 from .core import NSB_MAX_HULL
 from .fmu import FMU, FMUError, LogRecord
 from .logs import StepLog
+from .road import RoadGeometry
 from .scenario import MONITOR_MODES, Scenario
+from .world import Obstacle, ScenarioWorld, SumoWorld, World
 
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT"]
 CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count"]
@@ -112,9 +123,54 @@ class _LogFile:
         self.f.close()
 
 
+NSB_MAX_OBS = 16
+NSB_MAX_BND = 32
+BOUNDARY_EVERY = 10  # samples between boundary-window updates (the road changes slowly)
+
+
+class _Inputs:
+    """The obstacle and road-boundary inputs of NSbSWR.fmu, resolved once."""
+
+    OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed")
+
+    def __init__(self, ctrl: FMU):
+        self.obs_real = ctrl.channel([f"obs[{j}].{f}" for f in self.OBS_FIELDS
+                                      for j in range(NSB_MAX_OBS)])
+        self.obs_valid = ctrl.channel([f"obs[{j}].valid" for j in range(NSB_MAX_OBS)])
+        self.counts = ctrl.channel(["obs.count", "bnd_left.count", "bnd_right.count"])
+        self.bnd = ctrl.channel([f"bnd_{side}[{k}].{a}" for side in ("left", "right")
+                                 for a in ("x", "y") for k in range(NSB_MAX_BND)])
+        self.n_bnd = (0, 0)
+        self.n_obs = 0
+
+    def set_obstacles(self, obs: list[Obstacle]) -> None:
+        obs = obs[:NSB_MAX_OBS]
+        vals = []
+        for f in self.OBS_FIELDS:
+            col = [getattr(o, f) for o in obs]
+            vals += col + [0.0 if f not in ("length", "width") else 1.0] * (NSB_MAX_OBS - len(col))
+        self.obs_real.set(vals)
+        self.obs_valid.set([j < len(obs) for j in range(NSB_MAX_OBS)])
+        self.n_obs = len(obs)
+        self.counts.set([self.n_obs, *self.n_bnd])
+
+    def set_boundaries(self, geom: RoadGeometry, x: float, y: float) -> None:
+        vals, counts = [], []
+        for line in (geom.left, geom.right):
+            w = road.window(line, x, y, n=NSB_MAX_BND)
+            pad = np.zeros((NSB_MAX_BND - len(w), 2))
+            full = np.vstack([w, pad]) if len(w) else pad
+            vals += list(full[:, 0]) + list(full[:, 1])
+            counts.append(len(w))
+        self.bnd.set(vals)
+        self.n_bnd = (counts[0], counts[1])
+        self.counts.set([self.n_obs, *self.n_bnd])
+
+
 def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = True,
-        max_steps: int | None = None) -> RunResult:
-    """Run a scenario without SUMO and write its outputs to ``out_dir``."""
+        max_steps: int | None = None, sumo: bool = False, gui: bool = False,
+        world: World | None = None) -> RunResult:
+    """Run a scenario (against SUMO when ``sumo``) and write its outputs to ``out_dir``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "effective_config.toml").write_text(tomli_w.dumps(scn.raw))
@@ -124,14 +180,22 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     log = StepLog(out_dir)
     ctrl = veh = None
     analyses: list[dict[str, Any]] = []
+    events: list[dict[str, Any]] = []
     reason, error, k, t = "timeout", None, 0, 0.0
     switches, finish = 0, None
+    seed_used = scn.disturbance.seed if seed is None else seed
     try:
+        if world is None:
+            world = (SumoWorld(scn, seed_used, gui, out_dir / "sumo.log") if sumo
+                     else ScenarioWorld(scn))
         ctrl = FMU(fmu_path("NSbSWR"), "nsbswr", sink, debug_logging=True)
         veh = FMU(fmu_path("Vehicle"), "vehicle", sink)
         veh.initialize(0.0, vehicle_parameters(scn, seed))
         pose_out = veh.channel(POSE)
         pose = pose_out.get()
+        world.start(*pose)
+        inputs = _Inputs(ctrl)
+        geom = world.road()
         ctrl.initialize(0.0, nsbswr_parameters(scn), dict(zip(POSE, pose)))
         pose_in = ctrl.channel(POSE)
         c_real, c_int, c_bool = (ctrl.channel(CTRL_OUT_REAL), ctrl.channel(CTRL_OUT_INT),
@@ -144,7 +208,16 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt
-            meas = pose  # perfect sensing (the EKF comes with the validation work)
+            ev = world.step()  # traffic to t; the ego is where it was placed
+            if not ev.ego_present:
+                reason, error = "ego_removed", f"SUMO removed the ego at t = {t:.2f} s"
+                events.append({"step": k, "t": t, "event": "ego_removed"})
+                break
+            obs = world.obstacles(pose[0], pose[1])
+            inputs.set_obstacles(obs)
+            if geom is not None and k % BOUNDARY_EVERY == 0:
+                inputs.set_boundaries(geom, pose[0], pose[1])
+            meas = pose  # perfect sensing in the loop (the EKF is in validate)
             pose_in.set(meas)
             ctrl.do_step(t, scn.dt)
             V, gamma, V_L, e_d, e_th, e_VT = c_real.get()
@@ -159,13 +232,24 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                     "step": k, "t": t, "target": r_target, "status": REACH_STATUS[r_status],
                     "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu,
                     "hull": [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)]})
+            near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs),
+                       default=math.nan)
             log.append({
                 "step": k, "t": t, "x": pose[0], "y": pose[1], "theta": pose[2],
                 "meas_x": meas[0], "meas_y": meas[1], "meas_theta": meas[2],
                 "target": target, "switches": switches, "done": bool(done), "V": V,
                 "gamma": gamma, "V_L": V_L, "e_d": e_d, "e_theta": e_th, "e_VT": e_VT,
                 "steer_saturated": bool(sat), "reach_status": r_status,
-                "reach_count": r_count})
+                "reach_count": r_count, "n_obstacles": len(obs), "nearest_obstacle": near,
+                "collision": bool(ev.collisions), "world_time": ev.time})
+            for c in ev.collisions:
+                events.append({"step": k, "t": t, "event": "collision", "with": c})
+            for tp in ev.teleports:
+                events.append({"step": k, "t": t, "event": "teleport", "vehicle": tp})
+            if ev.collisions:
+                reason = "collision"
+                error = f"collision with {', '.join(ev.collisions)} at t = {t:.2f} s"
+                break
             if done:
                 reason, finish = "done", t
                 break
@@ -174,20 +258,33 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             cmd_in.set([V, gamma])
             veh.do_step(t, scn.dt)
             pose = pose_out.get()
+            world.place_ego(*pose, V)  # seen by the world at its next step
             bar.update(1)
         bar.close()
     except FMUError as exc:
         reason, error = "fmu_error", str(exc)
+    except Exception as exc:  # SUMO or network failures: keep what was logged
+        from .sumo.network import NetworkError
+        from .sumo.session import SumoError
+
+        if not isinstance(exc, (SumoError, NetworkError)):
+            raise
+        reason, error = "sumo_error", str(exc)
     finally:
         log.close()
         for f in (ctrl, veh):
             if f is not None:
                 f.close()
+        if world is not None:
+            world.close()
         sink.close()
     result = RunResult(scn.id, str(out_dir), reason, k, t, len(scn.waypoints), switches, finish,
                        time.perf_counter() - t_wall, error)
     (out_dir / "reach.json").write_text(json.dumps(analyses, indent=1) + "\n")
+    (out_dir / "events.json").write_text(json.dumps(events, indent=1) + "\n")
     result.extra = _clearances(scn, out_dir)
+    result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
+    result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
     if analyses:
         cpu = [a["cpu_us"] for a in analyses]
         result.extra.update({

@@ -48,6 +48,11 @@ SCHEMA: tuple[Column, ...] = (
     Column("reach_status", "int32", "",
            "last reachability analysis: 0 none, 1 VERIFIED, 2 UNVERIFIED, 3 ERROR"),
     Column("reach_count", "int32", "", "analyses so far (details in reach.json)"),
+    Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
+    Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "
+           "nearest obstacle centre (NaN: none)"),
+    Column("collision", "bool", "", "the world (SUMO) reported a collision of the ego"),
+    Column("world_time", "float64", "s", "time of the world (SUMO) after its step"),
 )
 
 _PA = {"float64": pa.float64(), "int32": pa.int32(), "bool": pa.bool_()}

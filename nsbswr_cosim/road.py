@@ -96,3 +96,18 @@ def clearance(poly: Polygon, geom: RoadGeometry) -> float:
     """Smallest distance from a polygon to either road border [m] (negative when outside)."""
     d = min(poly.distance(LineString(geom.left)), poly.distance(LineString(geom.right)))
     return d if geom.area.contains(poly) else -d
+
+
+def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,
+           n: int = 32) -> np.ndarray:
+    """The part of a polyline from ``back`` metres behind to ``ahead`` metres in front of
+    its point nearest (x, y), resampled to at most n points (for the FMU's boundary
+    slots). Empty when the polyline has fewer than 2 points."""
+    if len(line) < 2:
+        return np.zeros((0, 2))
+    seg = np.diff(line, axis=0)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+    i = int(np.argmin(np.hypot(line[:, 0] - x, line[:, 1] - y)))
+    lo, hi = max(0.0, s[i] - back), min(s[-1], s[i] + ahead)
+    t = np.linspace(lo, hi, n)
+    return np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])

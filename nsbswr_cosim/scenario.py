@@ -141,6 +141,20 @@ MONITOR_MODES = {"off": 0, "paper": 1, "enhanced": 2}
 
 
 @dataclass(frozen=True)
+class SumoSetup:
+    """How the scenario runs in SUMO: the configuration (and its net file), the ego
+    vehicle id, the edges of its route (for the road boundaries), the radius within which
+    vehicles are fed to the FMU as obstacles [m], the sublane resolution [m]."""
+
+    config: Path
+    net: Path
+    ego: str
+    route: tuple[str, ...]
+    radius: float
+    lateral_resolution: float
+
+
+@dataclass(frozen=True)
 class Expected:
     """Regression outcome of the run (None: not checked)."""
 
@@ -168,6 +182,7 @@ class Scenario:
     disturbance: Disturbance
     expected: Expected
     monitor: Monitor
+    sumo: SumoSetup | None
     raw: dict[str, Any] = field(repr=False, compare=False)
 
 
@@ -329,6 +344,31 @@ def _monitor(t: _Table | None) -> Monitor:
     return m
 
 
+def _sumo(t: _Table | None) -> SumoSetup | None:
+    if t is None:
+        return None
+    cfg = t.path.parent / t.string("config")
+    if not cfg.is_file():
+        raise t.fail("config", f"file {cfg} not found")
+    import xml.etree.ElementTree as ET
+
+    try:
+        net_el = ET.parse(cfg).getroot().find("./input/net-file")
+    except ET.ParseError as exc:
+        raise t.fail("config", f"{cfg} is not valid XML: {exc}") from None
+    if net_el is None or not net_el.get("value"):
+        raise t.fail("config", f"{cfg} names no net-file")
+    net = cfg.parent / net_el.get("value")
+    if not net.is_file():
+        raise t.fail("config", f"the net file {net} named by {cfg.name} is not found")
+    route = t.array("route")
+    if not route or not all(isinstance(e, str) for e in route):
+        raise t.fail("route", f"expected a non-empty array of edge ids, got {route!r}")
+    return SumoSetup(cfg, net, t.string("ego", "ego"), tuple(route),
+                     t.num("radius", 60.0, lo=0.0, strict=True),
+                     t.num("lateral_resolution", 0.1, lo=0.0, strict=True))
+
+
 def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
     """Build a :class:`Scenario` from TOML data; raise ScenarioError on any problem."""
     top = _Table(path, "", data)
@@ -376,7 +416,8 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         vehicle=vehicle, gains=gains, start=_pose(top.table("start")),
         road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
-        monitor=_monitor(top.table("monitor", optional=True)), raw=data)
+        monitor=_monitor(top.table("monitor", optional=True)),
+        sumo=_sumo(top.table("sumo", optional=True)), raw=data)
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:

@@ -19,7 +19,7 @@ from nsbswr_cosim.fmu import FMU, FMUError
 def test_help_lists_the_commands() -> None:
     out = subprocess.run([sys.executable, "-m", "nsbswr_cosim.cli", "--help"],
                          capture_output=True, text=True, check=True).stdout
-    for cmd in ("run", "reach", "validate", "build-fmu", "info"):
+    for cmd in ("run", "reach", "validate", "build-net", "build-fmu", "info"):
         assert cmd in out
 
 
@@ -55,9 +55,12 @@ def test_set_override_reaches_the_fmu(tmp_path: Path) -> None:
     assert eff["gains"]["K_theta"] == 0.3
 
 
-def test_without_sumo_flag_says_what_to_do(capsys) -> None:
-    assert cli.main(["run", str(REPO / "sumo_nets" / "two_bends")]) == 2
-    assert "--no-sumo" in capsys.readouterr().err
+def test_run_defaults_to_sumo(tmp_path: Path, capsys) -> None:
+    out = tmp_path / "s"
+    assert cli.main(["run", "--no-progress", "--out", str(out),
+                     str(REPO / "sumo_nets" / "two_bends")]) == 0
+    assert "two_bends (sumo): done" in capsys.readouterr().out
+    assert (out / "sumo.log").is_file()
 
 
 BROKEN = [

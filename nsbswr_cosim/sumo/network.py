@@ -1,0 +1,49 @@
+"""Road geometry from a SUMO network (offline, sumolib): the drivable area of the ego's
+route and its left and right boundary polylines (the outer borders of the outermost
+lanes), as the same RoadGeometry the scenario-only runs use."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from shapely.geometry import LineString
+
+from ..road import RoadGeometry
+
+
+class NetworkError(ValueError):
+    """The network file or the route does not give a usable road."""
+
+
+def _offset(shape: list[tuple[float, float]], d: float) -> np.ndarray:
+    """A polyline offset by d to the left (d < 0: right), in the polyline's direction."""
+    line = LineString(shape)
+    off = line.offset_curve(d, join_style="mitre", mitre_limit=5.0)
+    pts = np.array(off.coords)
+    # shapely keeps the direction for offset_curve; make sure it starts near the start
+    if np.hypot(*(pts[0] - shape[0])) > np.hypot(*(pts[-1] - shape[0])):
+        pts = pts[::-1]
+    return pts
+
+
+def route_geometry(net_file: Path, edges: list[str], LD: float) -> RoadGeometry:
+    """Boundaries of the ego route's edges (concatenated in route order)."""
+    import sumolib
+
+    if not Path(net_file).is_file():
+        raise NetworkError(f"{net_file}: network file not found")
+    net = sumolib.net.readNet(str(net_file), withInternal=True)
+    left, right, centre = [], [], []
+    for eid in edges:
+        if not net.hasEdge(eid):
+            raise NetworkError(f"{net_file}: the route edge {eid!r} is not in the network")
+        lanes = net.getEdge(eid).getLanes()
+        lo, hi = lanes[0], lanes[-1]  # lane 0 is the rightmost
+        right.append(_offset(lo.getShape(), -0.5 * lo.getWidth()))
+        left.append(_offset(hi.getShape(), 0.5 * hi.getWidth()))
+        c0, c1 = np.array(lo.getShape()), np.array(hi.getShape())
+        centre.append(0.5 * (c0 + c1) if len(c0) == len(c1) else c0)
+    L, R, C = (np.vstack(x) for x in (left, right, centre))
+    return RoadGeometry(C, L, R, _offset(list(map(tuple, L)), -LD) if LD else L,
+                        _offset(list(map(tuple, R)), LD) if LD else R)

@@ -1,0 +1,172 @@
+"""The only module that imports libsumo: one SUMO simulation in this process.
+
+SUMO starts from the scenario's ``.sumocfg`` with step length dt, a fixed seed,
+``--collision.action warn`` (a teleport would hide collisions), junction collision checks,
+``--collision.mingap-factor 0`` (only physical overlaps count) and the sublane model (so a
+parked car keeps its lateral offset). The ego is a routed vehicle of its own vType that
+the master places every step with ``vehicle.moveToXY(..., keepRoute=2)``: mode 2 places
+it exactly where the vehicle model says, even off the lanes, and must be repeated every
+step (the route collapses to the current edge), with speed and lane-change control off.
+
+libsumo runs one simulation per process: parallel runs need processes, not threads.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import frames
+
+
+class SumoError(RuntimeError):
+    """SUMO could not start or went wrong: the run cannot go on."""
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A SUMO vehicle as the FMU sees it: footprint centre [m], heading [rad], size [m],
+    speed [m/s]."""
+
+    id: str
+    x: float
+    y: float
+    theta: float
+    length: float
+    width: float
+    speed: float
+
+
+@dataclass
+class StepEvents:
+    """What happened in one SUMO step."""
+
+    time: float
+    collisions: list[str] = field(default_factory=list)  # vehicles colliding with the ego
+    teleports: list[str] = field(default_factory=list)
+    arrived: list[str] = field(default_factory=list)
+    ego_present: bool = True
+
+
+def _libsumo():
+    os.environ.setdefault("SUMO_HOME", _sumo_home())
+    import libsumo
+
+    return libsumo
+
+
+def _sumo_home() -> str:
+    try:
+        import sumo
+
+        return str(sumo.SUMO_HOME)
+    except Exception:  # pragma: no cover - the eclipse-sumo wheel provides it
+        return ""
+
+
+class SumoSession:
+    """One running SUMO simulation (use as a context manager)."""
+
+    _active = False  # libsumo allows one simulation per process
+
+    def __init__(self, config: Path, ego: str, seed: int = 1, step_length: float = 0.02,
+                 lateral_resolution: float = 0.1, gui: bool = False,
+                 log_file: Path | None = None):
+        self.config, self.ego = Path(config), ego
+        self.log_file = log_file
+        self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
+        self.ls = None
+
+    def start(self) -> None:
+        if not self.config.is_file():
+            raise SumoError(f"{self.config}: SUMO configuration not found")
+        if SumoSession._active:
+            raise SumoError("a SUMO simulation is already running in this process (libsumo "
+                            "runs one per process)")
+        ls = _libsumo()
+        args = ["sumo-gui" if self.gui else "sumo", "-c", str(self.config),
+                "--step-length", repr(self.dt), "--seed", str(self.seed),
+                "--collision.action", "warn", "--collision.check-junctions", "true",
+                "--collision.mingap-factor", "0", "--lateral-resolution", repr(self.lat_res),
+                "--no-step-log", "true", "--duration-log.disable", "true"]
+        if self.log_file:
+            args += ["--log", str(self.log_file)]
+        try:
+            ls.start(args)
+        except Exception as exc:
+            raise SumoError(f"{self.config}: SUMO did not start: {exc}") from None
+        SumoSession._active = True
+        self.ls = ls
+        ls.simulationStep()  # inserts the vehicles departing at t = 0
+        if self.ego not in ls.vehicle.getIDList():
+            self.close()
+            raise SumoError(f"{self.config}: the ego vehicle {self.ego!r} was not inserted "
+                            "at t = 0 (check its route and depart time)")
+        ls.vehicle.setSpeedMode(self.ego, 0)
+        ls.vehicle.setLaneChangeMode(self.ego, 0)
+
+    def place_ego(self, x: float, y: float, theta: float, length: float,
+                  rear_overhang: float, speed: float | None = None) -> None:
+        """Put the ego where the vehicle model says (rear-axle pose) and, when given, tell
+        SUMO its speed (other drivers react to it); applies at the next step."""
+        fx, fy = frames.front_from_rear(x, y, theta, length, rear_overhang)
+        self.ls.vehicle.moveToXY(self.ego, "", -1, fx, fy, frames.sumo_angle(theta), 2)
+        if speed is not None:
+            self.ls.vehicle.setSpeed(self.ego, max(0.0, speed))
+
+    def step(self) -> StepEvents:
+        """Advance one step, then report collisions, teleports and the ego's presence.
+        SUMO's clock runs 2 dt ahead of the master's t (the insertion step at start, then
+        the step that applies the first placement); the offset is constant."""
+        ls = self.ls
+        try:
+            ls.simulationStep()
+        except Exception as exc:
+            raise SumoError(f"SUMO step failed: {exc}") from None
+        ev = StepEvents(ls.simulation.getTime())
+        ev.ego_present = self.ego in ls.vehicle.getIDList()
+        for c in ls.simulation.getCollisions():
+            if self.ego in (c.collider, c.victim):
+                ev.collisions.append(c.victim if c.collider == self.ego else c.collider)
+        ev.teleports = list(ls.simulation.getStartingTeleportIDList())
+        ev.arrived = list(ls.simulation.getArrivedIDList())
+        return ev
+
+    def obstacles(self, x: float, y: float, radius: float) -> list[Obstacle]:
+        """Vehicles other than the ego whose centre is within radius of (x, y), nearest
+        first."""
+        ls = self.ls
+        out = []
+        for vid in ls.vehicle.getIDList():
+            if vid == self.ego:
+                continue
+            fx, fy = ls.vehicle.getPosition(vid)
+            th = frames.heading(ls.vehicle.getAngle(vid))
+            length = ls.vehicle.getLength(vid)
+            cx, cy = frames.centre_from_front(fx, fy, th, length)
+            if math.hypot(cx - x, cy - y) <= radius:
+                out.append(Obstacle(vid, cx, cy, th, length, ls.vehicle.getWidth(vid),
+                                    ls.vehicle.getSpeed(vid)))
+        out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
+        return out
+
+    def remove(self, vid: str) -> None:
+        """Remove a vehicle (fault injection and scenario scripting)."""
+        self.ls.vehicle.remove(vid)
+
+    def close(self) -> None:
+        if self.ls is not None and SumoSession._active:
+            try:
+                self.ls.close()
+            finally:
+                SumoSession._active = False
+                self.ls = None
+
+    def __enter__(self) -> SumoSession:
+        self.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

@@ -1,0 +1,128 @@
+"""What surrounds the ego in a run: road geometry and obstacles, stepped with the loop.
+
+Two worlds behind one interface: :class:`ScenarioWorld` (road pieces and static obstacles
+of the scenario file, no SUMO) and :class:`SumoWorld` (a real SUMO simulation: road
+geometry from the net, obstacle vehicles read each step, the ego mirrored into SUMO).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Protocol
+
+from . import road
+from .road import RoadGeometry
+from .scenario import Scenario
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """An obstacle footprint: centre [m], heading [rad], size [m], speed [m/s]."""
+
+    id: str
+    x: float
+    y: float
+    theta: float
+    length: float
+    width: float
+    speed: float
+
+
+@dataclass
+class Events:
+    """What happened in the world during one step."""
+
+    time: float
+    collisions: list[str] = field(default_factory=list)
+    teleports: list[str] = field(default_factory=list)
+    ego_present: bool = True
+
+
+class World(Protocol):
+    name: str
+
+    def start(self, x: float, y: float, theta: float) -> None: ...
+    def step(self) -> Events: ...
+    def obstacles(self, x: float, y: float) -> list[Obstacle]: ...
+    def road(self) -> RoadGeometry | None: ...
+    def place_ego(self, x: float, y: float, theta: float, speed: float) -> None: ...
+    def close(self) -> None: ...
+
+
+class ScenarioWorld:
+    """The scenario file's road and static obstacles; time only advances."""
+
+    name = "scenario"
+
+    def __init__(self, scn: Scenario):
+        self.scn = scn
+        self.t = 0.0
+        self._road = road.geometry(scn.road) if scn.road is not None else None
+        self._obs = [Obstacle(f"obstacle{i}", o.x, o.y, o.heading, o.length, o.width, 0.0)
+                     for i, o in enumerate(scn.obstacles)]
+
+    def start(self, x: float, y: float, theta: float) -> None:
+        self.t = 0.0
+
+    def step(self) -> Events:
+        ev = Events(self.t)
+        self.t += self.scn.dt
+        return ev
+
+    def obstacles(self, x: float, y: float) -> list[Obstacle]:
+        return list(self._obs)
+
+    def road(self) -> RoadGeometry | None:
+        return self._road
+
+    def place_ego(self, x: float, y: float, theta: float, speed: float = 0.0) -> None:
+        pass
+
+    def close(self) -> None:
+        pass
+
+
+class SumoWorld:
+    """A SUMO simulation of the scenario's ``.sumocfg`` (see sumo/session.py)."""
+
+    name = "sumo"
+
+    def __init__(self, scn: Scenario, seed: int, gui: bool = False,
+                 log_file: Path | None = None):
+        from .sumo.network import route_geometry
+        from .sumo.session import SumoSession
+
+        if scn.sumo is None:
+            from .scenario import ScenarioError
+
+            raise ScenarioError(f"{scn.path}: [sumo]: missing table (needed to run with SUMO;"
+                                " use --no-sumo for the scenario's own road)")
+        self.scn, self.cfg = scn, scn.sumo
+        self.session = SumoSession(self.cfg.config, self.cfg.ego, seed=seed, step_length=scn.dt,
+                                   lateral_resolution=self.cfg.lateral_resolution, gui=gui,
+                                   log_file=log_file)
+        self._road = route_geometry(self.cfg.net, list(self.cfg.route),
+                                    scn.road.LD if scn.road else 1.0)
+
+    def start(self, x: float, y: float, theta: float) -> None:
+        self.session.start()
+        self.place_ego(x, y, theta, 0.0)
+
+    def step(self) -> Events:
+        ev = self.session.step()
+        return Events(ev.time, ev.collisions, ev.teleports, ev.ego_present)
+
+    def obstacles(self, x: float, y: float) -> list[Obstacle]:
+        return [Obstacle(o.id, o.x, o.y, o.theta, o.length, o.width, o.speed)
+                for o in self.session.obstacles(x, y, self.cfg.radius)]
+
+    def road(self) -> RoadGeometry | None:
+        return self._road
+
+    def place_ego(self, x: float, y: float, theta: float, speed: float = 0.0) -> None:
+        v = self.scn.vehicle
+        self.session.place_ego(x, y, theta, v.length, v.rear_overhang, speed)
+
+    def close(self) -> None:
+        self.session.close()

@@ -1,0 +1,157 @@
+"""The SUMO co-simulation on real SUMO (libsumo): road geometry from the net, obstacles in
+the FMU's inputs at SUMO's positions, full runs with no collision, and faults that end a
+run with a clear stop reason and a complete log."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import REPO
+from shapely.geometry import LineString
+
+from nsbswr_cosim import cli, cosim, road, scenario
+from nsbswr_cosim.fmu import FMU
+from nsbswr_cosim.sumo.network import route_geometry
+from nsbswr_cosim.world import SumoWorld
+
+SCENARIOS = sorted(p.parent.name for p in (REPO / "sumo_nets").glob("*/scenario.toml"))
+
+
+def test_two_bends_boundaries_match_spec_geometry(two_bends) -> None:
+    """The borders SUMO's lanes give are the scenario's road within 5 cm (SPEC section 8)."""
+    net = route_geometry(two_bends.sumo.net, list(two_bends.sumo.route), two_bends.road.LD)
+    ref = road.geometry(two_bends.road, step=0.1)
+    for a, b in ((net.left, ref.left), (net.right, ref.right), (net.left_LD, ref.left_LD),
+                 (net.right_LD, ref.right_LD)):
+        assert LineString(a).hausdorff_distance(LineString(b)) < 0.05
+
+
+@pytest.mark.parametrize("sid", SCENARIOS)
+def test_every_scenario_runs_in_sumo_without_collision(sid: str, tmp_path: Path) -> None:
+    scn = scenario.load(str(REPO / "sumo_nets" / sid))
+    res = cosim.run(scn, tmp_path, progress=False, sumo=True)
+    assert res.stop_reason == "done", res.error
+    assert res.extra["collisions"] == 0 and res.extra["world"] == "sumo"
+    assert json.loads((tmp_path / "events.json").read_text()) == []
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    assert len(df) == res.steps + 1 and not df.collision.any()
+    if scn.expected.waypoints_reached is not None:
+        assert res.switches == scn.expected.waypoints_reached
+
+
+def test_sumo_run_matches_the_scenario_run(two_bends, tmp_path: Path) -> None:
+    """The parked car stands where the scenario says, so the loop does not change."""
+    a = cosim.run(two_bends, tmp_path / "sumo", progress=False, sumo=True)
+    b = cosim.run(two_bends, tmp_path / "plain", progress=False, sumo=False)
+    da = pd.read_parquet(tmp_path / "sumo" / "steps.parquet")
+    db = pd.read_parquet(tmp_path / "plain" / "steps.parquet")
+    assert a.finish_time == b.finish_time
+    assert np.abs(da[["x", "y"]].to_numpy() - db[["x", "y"]].to_numpy()).max() < 1e-9
+    o = two_bends.obstacles[0]
+    expect = np.hypot(da.x - o.x, da.y - o.y)
+    assert np.abs(da.nearest_obstacle - expect).max() < 0.01
+
+
+def test_obstacles_reach_the_fmu_inputs_at_sumo_positions(two_bends) -> None:
+    world = SumoWorld(two_bends, seed=1)
+    try:
+        with FMU(cosim.fmu_path("NSbSWR"), "c") as ctrl:
+            ctrl.initialize(0.0, cosim.nsbswr_parameters(two_bends))
+            inputs = cosim._Inputs(ctrl)
+            s = two_bends.start
+            world.start(s.x, s.y, s.theta)
+            for _ in range(3):
+                world.step()
+            obs = world.obstacles(s.x, s.y)
+            inputs.set_obstacles(obs)
+            inputs.set_boundaries(world.road(), s.x, s.y)
+            got = ctrl.get(["obs.count", "obs[0].x", "obs[0].y", "obs[0].theta",
+                            "obs[0].length", "obs[0].valid", "obs[1].valid",
+                            "bnd_left.count", "bnd_right.count"])
+            ls = world.session.ls
+            fx, fy = ls.vehicle.getPosition("parked0")
+            th = math.radians(90.0 - ls.vehicle.getAngle("parked0"))
+            assert got["obs.count"] == 1 and got["obs[0].valid"] and not got["obs[1].valid"]
+            # the centre is 2.25 m behind SUMO's front bumper along the heading
+            assert got["obs[0].x"] == pytest.approx(fx - 2.25 * math.cos(th), abs=1e-9)
+            assert got["obs[0].y"] == pytest.approx(fy - 2.25 * math.sin(th), abs=1e-9)
+            assert got["obs[0].length"] == 4.5
+            assert math.hypot(got["obs[0].x"] - 16.449, got["obs[0].y"] - 6.876) < 0.01
+            assert got["bnd_left.count"] == 32 and got["bnd_right.count"] == 32
+    finally:
+        world.close()
+
+
+def test_ego_removed_mid_run_keeps_the_log(two_bends, tmp_path: Path, monkeypatch) -> None:
+    real_step = SumoWorld.step
+    calls = {"n": 0}
+
+    def step(self):
+        calls["n"] += 1
+        if calls["n"] == 150:
+            self.session.remove(self.cfg.ego)
+        return real_step(self)
+
+    monkeypatch.setattr(SumoWorld, "step", step)
+    res = cosim.run(two_bends, tmp_path, progress=False, sumo=True)
+    assert res.stop_reason == "ego_removed" and "removed the ego" in res.error
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    assert len(df) == 149 and len(pd.read_csv(tmp_path / "steps.csv")) == 149
+    assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "ego_removed"
+
+
+def test_obstacle_removed_mid_run_is_not_a_failure(two_bends, tmp_path: Path,
+                                                   monkeypatch) -> None:
+    real_step = SumoWorld.step
+    calls = {"n": 0}
+
+    def step(self):
+        calls["n"] += 1
+        if calls["n"] == 100:
+            self.session.remove("parked0")
+        return real_step(self)
+
+    monkeypatch.setattr(SumoWorld, "step", step)
+    res = cosim.run(two_bends, tmp_path, progress=False, sumo=True)
+    assert res.stop_reason == "done"
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    assert df.n_obstacles.iloc[50] == 1 and df.n_obstacles.iloc[200] == 0
+
+
+def copy_scenario(tmp_path: Path, sid: str = "two_bends") -> Path:
+    dst = tmp_path / sid
+    shutil.copytree(REPO / "sumo_nets" / sid, dst)
+    return dst
+
+
+def test_missing_net_file_fails_at_load_naming_it(tmp_path: Path, capsys) -> None:
+    folder = copy_scenario(tmp_path)
+    (folder / "two_bends.net.xml").unlink()
+    with pytest.raises(scenario.ScenarioError, match=r"two_bends\.net\.xml.*not found"):
+        scenario.load(str(folder))
+    assert cli.main(["run", str(folder)]) == 2
+    assert "sumo.config" in capsys.readouterr().err
+
+
+def test_net_file_lost_after_loading_ends_with_sumo_error(tmp_path: Path) -> None:
+    folder = copy_scenario(tmp_path)
+    scn = scenario.load(str(folder))
+    (folder / "two_bends.net.xml").unlink()
+    res = cosim.run(scn, tmp_path / "out", progress=False, sumo=True)
+    assert res.stop_reason == "sumo_error" and "not found" in res.error
+    assert (tmp_path / "out" / "summary.json").is_file()
+
+
+def test_build_net_regenerates_the_same_network(tmp_path: Path) -> None:
+    folder = copy_scenario(tmp_path)
+    old = route_geometry(folder / "two_bends.net.xml", ["road"], 1.0)
+    (folder / "two_bends.net.xml").unlink()
+    assert cli.main(["build-net", str(folder)]) == 0
+    new = route_geometry(folder / "two_bends.net.xml", ["road"], 1.0)
+    assert np.abs(old.left - new.left).max() < 1e-6
