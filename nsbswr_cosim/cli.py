@@ -25,7 +25,15 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not df.empty:
         (out / "plots").mkdir(exist_ok=True)
         analyses = json.loads((out / "reach.json").read_text())
-        plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses)
+        geom = None
+        if not args.no_sumo and scn.sumo is not None:
+            from .sumo.network import route_geometry
+
+            geom = route_geometry(scn.sumo.net, list(scn.sumo.route),
+                                  scn.road.LD if scn.road else 1.0)
+        obstacles = pd.read_csv(out / "obstacles.csv")
+        plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,
+                         geom=geom, obstacles=obstacles)
         plots.errors(scn, df, out / "plots" / "errors.png")
     print(f"{scn.id} ({res.extra.get('world')}): {res.stop_reason} after {res.sim_time:.2f} s "
           f"simulated ({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")

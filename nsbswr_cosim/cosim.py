@@ -25,6 +25,7 @@ and ``effective_config.toml`` are written.
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import time
@@ -178,6 +179,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     n_steps = int(round(scn.duration / scn.dt)) if max_steps is None else max_steps
     sink = _LogFile(out_dir / "fmu.log")
     log = StepLog(out_dir)
+    obs_file = open(out_dir / "obstacles.csv", "w", newline="")
+    obs_csv = csv.writer(obs_file)
+    obs_csv.writerow(["step", "t", "id", "x", "y", "theta", "length", "width", "speed"])
     ctrl = veh = None
     analyses: list[dict[str, Any]] = []
     events: list[dict[str, Any]] = []
@@ -215,6 +219,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 break
             obs = world.obstacles(pose[0], pose[1])
             inputs.set_obstacles(obs)
+            for o in obs:
+                obs_csv.writerow([k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width,
+                                  o.speed])
             if geom is not None and k % BOUNDARY_EVERY == 0:
                 inputs.set_boundaries(geom, pose[0], pose[1])
             meas = pose  # perfect sensing in the loop (the EKF is in validate)
@@ -272,6 +279,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         reason, error = "sumo_error", str(exc)
     finally:
         log.close()
+        obs_file.close()
         for f in (ctrl, veh):
             if f is not None:
                 f.close()

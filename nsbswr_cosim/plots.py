@@ -18,7 +18,8 @@ from .scenario import Scenario  # noqa: E402
 
 
 def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: float = 0.5,
-               analyses: list[dict] | None = None) -> Path:
+               analyses: list[dict] | None = None, geom: road.RoadGeometry | None = None,
+               obstacles: pd.DataFrame | None = None) -> Path:
     """Trajectory PNG: road borders (grey), LD lines (green), obstacles, waypoints with
     their Eq. 9 headings and error circles, the path and footprints every
     ``footprint_every`` seconds, and the reachable-space hull of each analysis (solid:
@@ -30,16 +31,26 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
             ok = a["status"] == "VERIFIED"
             ax.plot(h[:, 0], h[:, 1], color="tab:purple", lw=0.8, ls="-" if ok else "--",
                     alpha=0.8)
-    if scn.road is not None:
-        g = road.geometry(scn.road)
+    g = geom if geom is not None else (road.geometry(scn.road) if scn.road is not None else None)
+    if g is not None:
         for line in (g.left, g.right):
             ax.plot(line[:, 0], line[:, 1], color="0.45", lw=2)
         for line in (g.left_LD, g.right_LD):
             ax.plot(line[:, 0], line[:, 1], color="tab:green", lw=1, ls="--")
         ax.plot(g.centre[:, 0], g.centre[:, 1], color="0.75", lw=0.8, ls=":")
-    for o in scn.obstacles:
-        xs, ys = road.obstacle_polygon(o).exterior.xy
-        ax.fill(xs, ys, color="tab:red", alpha=0.5, label=f"{o.kind} obstacle")
+    if obstacles is not None and len(obstacles):
+        every = max(1, int(round(2.0 / scn.dt)))
+        snap = obstacles[obstacles.step % every == 0]
+        for i, (_, o) in enumerate(snap.iterrows()):
+            xs, ys = road.rectangle(o.x, o.y, o.theta, o.length, o.width).exterior.xy
+            ax.fill(xs, ys, color="tab:red", alpha=0.25, label="obstacles (every 2 s)" if i == 0
+                    else None)
+        for _, tr in obstacles.groupby("id"):
+            ax.plot(tr.x, tr.y, color="tab:red", lw=0.6, alpha=0.6)
+    else:
+        for o in scn.obstacles:
+            xs, ys = road.obstacle_polygon(o).exterior.xy
+            ax.fill(xs, ys, color="tab:red", alpha=0.5, label=f"{o.kind} obstacle")
     th = core.headings(core.waypoint_array(scn.waypoints))
     for w, h in zip(scn.waypoints, th):
         ax.add_patch(plt.Circle((w.x, w.y), w.E_d, fill=False, color="tab:orange", lw=0.8))

@@ -294,11 +294,29 @@ def _road(t: _Table) -> Road:
     return road
 
 
-def _waypoints(t: _Table) -> tuple[Waypoint, ...]:
+def _waypoints(t: _Table, sumo: SumoSetup | None) -> tuple[Waypoint, ...]:
     V_T = t.num("V_T", lo=0.0, strict=True)
     E_d = t.num("E_d", 1.0, lo=0.0)
     E_a = t.num("E_angle_deg", 15.0, lo=0.0, hi=180.0)
-    pts = t.array("points")
+    gen = t.table("generate", optional=True)
+    if gen is not None:
+        if sumo is None:
+            raise gen.fail("lane", "generating waypoints needs the [sumo] table (its network)")
+        from .sumo.network import NetworkError, lane_points
+
+        try:
+            xy = lane_points(sumo.net, gen.string("lane"), gen.num("start", 0.0, lo=0.0),
+                             gen.num("end", 1e9, lo=0.0), gen.num("spacing", lo=0.0, strict=True),
+                             gen.num("offset", 0.0))
+        except NetworkError as exc:
+            raise gen.fail("lane", str(exc)) from None
+        if not xy:
+            raise gen.fail("spacing", "no waypoint between start and end")
+        pts = [{"name": f"P{i + 1}", "x": x, "y": y} for i, (x, y) in enumerate(xy)]
+        if "points" in t.data:
+            raise t.fail("points", "give either points or generate, not both")
+    else:
+        pts = t.array("points")
     if not pts:
         raise t.fail("points", "expected at least one waypoint")
     out = []
@@ -391,7 +409,8 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         obstacles.append(Obstacle(o.string("kind", "parked"), o.num("x"), o.num("y"),
                                   o.num("heading_deg") * DEG, o.num("length", lo=0.0, strict=True),
                                   o.num("width", lo=0.0, strict=True)))
-    waypoints = _waypoints(top.table("waypoints"))
+    sumo = _sumo(top.table("sumo", optional=True))
+    waypoints = _waypoints(top.table("waypoints"), sumo)
     unc_t = top.table("uncertainty", optional=True)
     periods = []
     for i, item in enumerate(unc_t.array("periods", optional=True) if unc_t else []):
@@ -417,7 +436,7 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
-        sumo=_sumo(top.table("sumo", optional=True)), raw=data)
+        sumo=sumo, raw=data)
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:

@@ -47,3 +47,23 @@ def route_geometry(net_file: Path, edges: list[str], LD: float) -> RoadGeometry:
     L, R, C = (np.vstack(x) for x in (left, right, centre))
     return RoadGeometry(C, L, R, _offset(list(map(tuple, L)), -LD) if LD else L,
                         _offset(list(map(tuple, R)), LD) if LD else R)
+
+
+def lane_points(net_file: Path, lane: str, start: float, end: float, spacing: float,
+                offset: float) -> list[tuple[float, float]]:
+    """Points along a lane's centre line from ``start`` to ``end`` [m of lane length] every
+    ``spacing`` metres, shifted ``offset`` metres to the left of the lane (waypoint
+    generation)."""
+    import sumolib
+
+    if not Path(net_file).is_file():
+        raise NetworkError(f"{net_file}: network file not found")
+    net = sumolib.net.readNet(str(net_file), withInternal=True)
+    try:
+        ln = net.getLane(lane)
+    except Exception:
+        raise NetworkError(f"{net_file}: no lane {lane!r}") from None
+    line = LineString(_offset(ln.getShape(), offset) if offset else ln.getShape())
+    end = min(end, line.length)
+    n = int(np.floor((end - start) / spacing + 1e-9)) + 1
+    return [(p.x, p.y) for p in (line.interpolate(start + i * spacing) for i in range(n))]

@@ -90,7 +90,10 @@ class SumoSession:
                 "--step-length", repr(self.dt), "--seed", str(self.seed),
                 "--collision.action", "warn", "--collision.check-junctions", "true",
                 "--collision.mingap-factor", "0", "--lateral-resolution", repr(self.lat_res),
-                "--no-step-log", "true", "--duration-log.disable", "true"]
+                "--no-step-log", "true", "--duration-log.disable", "true",
+                # SUMO's warnings are about its own model of the remote-controlled ego
+                # (implied speeds, "emergency braking"), not about the run: off
+                "--no-warnings", "true"]
         if self.log_file:
             args += ["--log", str(self.log_file)]
         try:

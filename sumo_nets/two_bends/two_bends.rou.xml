@@ -9,5 +9,5 @@
              departPos="20.943" departPosLat="0.410" departSpeed="0">
         <stop lane="road_1" endPos="20.943" posLat="0.410" duration="100000" parking="false"/>
     </vehicle>
-    <vehicle id="ego" type="ego_t" route="road_r" depart="0" departLane="0" departPos="5"/>
+    <vehicle id="ego" type="ego_t" route="road_r" depart="0" departLane="0" departPos="8.30"/>
 </routes>
