@@ -79,10 +79,12 @@ BROKEN = [
 @pytest.mark.parametrize(("old", "new", "message"), BROKEN)
 def test_malformed_scenario_names_file_and_key(tmp_path: Path, old: str, new: str,
                                                message: str, capsys) -> None:
+    import shutil
+
     text = (REPO / "sumo_nets" / "two_bends" / "scenario.toml").read_text()
     assert old in text
+    shutil.copytree(REPO / "sumo_nets" / "two_bends", tmp_path / "broken")
     bad = tmp_path / "broken" / "scenario.toml"
-    bad.parent.mkdir()
     bad.write_text(text.replace(old, new, 1))
     with pytest.raises(scenario.ScenarioError) as e:
         scenario.load(str(bad))
