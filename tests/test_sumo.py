@@ -155,3 +155,41 @@ def test_build_net_regenerates_the_same_network(tmp_path: Path) -> None:
     assert cli.main(["build-net", str(folder)]) == 0
     new = route_geometry(folder / "two_bends.net.xml", ["road"], 1.0)
     assert np.abs(old.left - new.left).max() < 1e-6
+
+
+@pytest.mark.parametrize("sid", [s for s in SCENARIOS if s in ("curve_traffic", "junction")])
+def test_moving_vehicles_in_the_fmu_inputs(sid: str) -> None:
+    """Over a few steps, every moving SUMO vehicle within the radius is in the obstacle
+    slots at the position and heading SUMO reports (front bumper -> centre)."""
+    scn = scenario.load(str(REPO / "sumo_nets" / sid))
+    world = SumoWorld(scn, seed=1)
+    try:
+        with FMU(cosim.fmu_path("NSbSWR"), "c") as ctrl:
+            ctrl.initialize(0.0, cosim.nsbswr_parameters(scn))
+            inputs = cosim._Inputs(ctrl)
+            s = scn.start
+            world.start(s.x, s.y, s.theta)
+            ls = world.session.ls
+            moving = 0
+            for k in range(200):
+                world.step()
+                if k % 50:
+                    continue
+                obs = world.obstacles(s.x, s.y)
+                inputs.set_obstacles(obs)
+                n = ctrl.get(["obs.count"])["obs.count"]
+                assert n == min(len(obs), cosim.NSB_MAX_OBS) and n > 0
+                for j in range(n):
+                    got = ctrl.get([f"obs[{j}].{f}" for f in ("x", "y", "theta", "speed")])
+                    vid = obs[j].id
+                    fx, fy = ls.vehicle.getPosition(vid)
+                    th = math.radians(90.0 - ls.vehicle.getAngle(vid))
+                    L = ls.vehicle.getLength(vid)
+                    assert got[f"obs[{j}].x"] == pytest.approx(fx - L / 2 * math.cos(th), abs=1e-9)
+                    assert got[f"obs[{j}].y"] == pytest.approx(fy - L / 2 * math.sin(th), abs=1e-9)
+                    assert math.cos(got[f"obs[{j}].theta"] - th) == pytest.approx(1.0, abs=1e-12)
+                    assert got[f"obs[{j}].speed"] == pytest.approx(ls.vehicle.getSpeed(vid))
+                    moving += ls.vehicle.getSpeed(vid) > 1.0
+            assert moving >= 3
+    finally:
+        world.close()
