@@ -40,7 +40,7 @@ from tqdm import tqdm
 from . import road
 from .binaries import fmu_path
 from .core import NSB_MAX_HULL
-from .fmu import FMU, FMUError, LogRecord
+from .fmu import FMU, Channel, FMUError, LogRecord
 from .logs import StepLog
 from .road import RoadGeometry
 from .scenario import MONITOR_MODES, Scenario
@@ -135,9 +135,11 @@ class _Inputs:
     OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed")
 
     def __init__(self, ctrl: FMU):
-        self.obs_real = ctrl.channel([f"obs[{j}].{f}" for f in self.OBS_FIELDS
-                                      for j in range(NSB_MAX_OBS)])
+        # one channel per slot count in use (only the used slots are written each step)
+        self._ctrl = ctrl
+        self._obs_real: dict[int, Channel] = {}
         self.obs_valid = ctrl.channel([f"obs[{j}].valid" for j in range(NSB_MAX_OBS)])
+        self._last: list[tuple[float, ...]] | None = None
         self.counts = ctrl.channel(["obs.count", "bnd_left.count", "bnd_right.count"])
         self.bnd = ctrl.channel([f"bnd_{side}[{k}].{a}" for side in ("left", "right")
                                  for a in ("x", "y") for k in range(NSB_MAX_BND)])
@@ -145,15 +147,23 @@ class _Inputs:
         self.n_obs = 0
 
     def set_obstacles(self, obs: list[Obstacle]) -> None:
+        """Write the used slots (nothing when they did not change: parked cars)."""
         obs = obs[:NSB_MAX_OBS]
-        vals = []
-        for f in self.OBS_FIELDS:
-            col = [getattr(o, f) for o in obs]
-            vals += col + [0.0 if f not in ("length", "width") else 1.0] * (NSB_MAX_OBS - len(col))
-        self.obs_real.set(vals)
-        self.obs_valid.set([j < len(obs) for j in range(NSB_MAX_OBS)])
-        self.n_obs = len(obs)
-        self.counts.set([self.n_obs, *self.n_bnd])
+        rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed) for o in obs]
+        if rows == self._last:
+            return
+        n = len(rows)
+        if n:
+            ch = self._obs_real.get(n)
+            if ch is None:
+                ch = self._obs_real[n] = self._ctrl.channel(
+                    [f"obs[{j}].{f}" for j in range(n) for f in self.OBS_FIELDS])
+            ch.set([v for r in rows for v in r])
+        if self._last is None or len(self._last) != n:
+            self.obs_valid.set([j < n for j in range(NSB_MAX_OBS)])
+            self.n_obs = n
+            self.counts.set([self.n_obs, *self.n_bnd])
+        self._last = rows
 
     def set_boundaries(self, geom: RoadGeometry, x: float, y: float) -> None:
         vals, counts = [], []
@@ -305,22 +315,31 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
 
 
 def _clearances(scn: Scenario, out_dir: Path) -> dict[str, Any]:
-    """Post-run figures of the driven trajectory: clearance to the road and obstacles."""
+    """Post-run figures of the driven trajectory: clearance to the road and obstacles
+    (vectorised shapely over all logged footprints)."""
     import pandas as pd
-
-    from . import road
+    import shapely
 
     df = pd.read_parquet(out_dir / "steps.parquet")
     if df.empty:
         return {}
+    v = scn.vehicle
+    c, s_ = np.cos(df.theta.to_numpy()), np.sin(df.theta.to_numpy())
+    u = np.array([-v.rear_overhang, v.length - v.rear_overhang, v.length - v.rear_overhang,
+                  -v.rear_overhang])
+    w = np.array([-0.5, -0.5, 0.5, 0.5]) * v.width
+    px = df.x.to_numpy()[:, None] + c[:, None] * u - s_[:, None] * w
+    py = df.y.to_numpy()[:, None] + s_[:, None] * u + c[:, None] * w
+    polys = shapely.polygons(np.stack([px, py], axis=2))
     out: dict[str, Any] = {}
-    polys = [road.footprint(scn.vehicle, x, y, th)
-             for x, y, th in zip(df.x, df.y, df.theta)]
     if scn.road is not None:
         geom = road.geometry(scn.road)
-        out["min_road_clearance"] = min(road.clearance(p, geom) for p in polys)
+        borders = shapely.multilinestrings([geom.left, geom.right])
+        d = shapely.distance(polys, borders)
+        inside = shapely.contains(geom.area, polys)
+        out["min_road_clearance"] = float(np.min(np.where(inside, d, -d)))
     if scn.obstacles:
-        obs = [road.obstacle_polygon(o) for o in scn.obstacles]
-        out["min_obstacle_clearance"] = min(p.distance(o) for p in polys for o in obs)
-    return {k: (round(v, 4) if isinstance(v, float) and math.isfinite(v) else v)
-            for k, v in out.items()}
+        obs = shapely.union_all([road.obstacle_polygon(o) for o in scn.obstacles])
+        out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys, obs)))
+    return {k: (round(val, 4) if isinstance(val, float) and math.isfinite(val) else val)
+            for k, val in out.items()}

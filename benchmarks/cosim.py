@@ -1,0 +1,100 @@
+"""Real-time factor of the co-simulation on two_bends (simulated s per wall s), side by side
+in one run:
+
+* the whole loop with SUMO and logging (``cosim.run(..., sumo=True)``), monitor on,
+* the same with the monitor off (what the loop itself costs),
+* the loop without SUMO (scenario world), monitor on,
+* SUMO stepping alone (libsumo, the ego moved by moveToXY every step),
+* the two FMUs stepping alone (fmpy, no logs, monitor off).
+
+Target (issue): >= 100x real time for the whole loop with logging on one core.
+Usage: ``python benchmarks/cosim.py [--repeat N]`` after ``pip install .``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import platform
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+from nsbswr_cosim import cosim, scenario
+from nsbswr_cosim.binaries import fmu_path
+from nsbswr_cosim.fmu import FMU
+from nsbswr_cosim.sumo.session import SumoSession
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+def best(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def sumo_alone(scn: scenario.Scenario, steps: int) -> None:
+    with SumoSession(scn.sumo.config, scn.sumo.ego) as s:
+        x, y, th = scn.start.x, scn.start.y, scn.start.theta
+        for k in range(steps):
+            s.place_ego(x + 5.0 * scn.dt * k * math.cos(th), y + 5.0 * scn.dt * k * math.sin(th),
+                        th, 4.0, 0.7, 5.0)
+            s.step()
+            s.obstacles(x, y, 60.0)
+
+
+def fmus_alone(scn: scenario.Scenario, steps: int) -> None:
+    with FMU(fmu_path("NSbSWR"), "c") as c, FMU(fmu_path("Vehicle"), "v") as v:
+        v.initialize(0.0, cosim.vehicle_parameters(scn))
+        pose_out = v.channel(cosim.POSE)
+        pose = pose_out.get()
+        p = cosim.nsbswr_parameters(scn)
+        p["reach.mode"] = 0
+        c.initialize(0.0, p, dict(zip(cosim.POSE, pose)))
+        pose_in, cmd_out, cmd_in = c.channel(cosim.POSE), c.channel(["V", "gamma"]), v.channel(
+            ["V", "gamma"])
+        for k in range(steps):
+            pose_in.set(pose)
+            c.do_step(k * scn.dt, scn.dt)
+            cmd_in.set(cmd_out.get())
+            v.do_step(k * scn.dt, scn.dt)
+            pose = pose_out.get()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeat", type=int, default=5)
+    args = ap.parse_args()
+    scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
+    off = replace(scn, monitor=replace(scn.monitor, mode="off"))
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        res = cosim.run(scn, Path(tmp) / "warm", progress=False, sumo=True)
+        steps = res.steps
+        sim = steps * scn.dt
+        for name, s, sumo in (("whole loop: SUMO + FMUs + logs, monitor on", scn, True),
+                              ("whole loop: SUMO + FMUs + logs, monitor off", off, True),
+                              ("loop without SUMO (scenario world), monitor on", scn, False)):
+            t = best(lambda s=s, sumo=sumo: cosim.run(s, Path(tmp) / "r", progress=False,
+                                                      sumo=sumo), args.repeat)
+            rows.append((name, t))
+    rows.append(("SUMO alone (libsumo, moveToXY + obstacles)",
+                 best(lambda: sumo_alone(scn, steps), args.repeat)))
+    rows.append(("FMUs alone (fmpy, no logs, monitor off)",
+                 best(lambda: fmus_alone(scn, steps), args.repeat)))
+    print(f"two_bends, {steps} samples ({sim:.2f} s simulated); {platform.machine()}, "
+          f"Python {platform.python_version()}, best of {args.repeat}")
+    print("| loop | wall [ms] | real-time factor | share of the whole loop |")
+    print("|---|---:|---:|---:|")
+    whole = rows[0][1]
+    for name, t in rows:
+        print(f"| {name} | {t * 1e3:.1f} | {sim / t:,.0f}x | {t / whole:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
