@@ -176,6 +176,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("veh.length", "parameter", "Footprint length", 4.0, "m", 0.0, INF, True),
         real("veh.width", "parameter", "Footprint width", 1.8, "m", 0.0, INF, True),
         real("veh.rear", "parameter", "Rear overhang behind the reference point", 0.7, "m", 0.0),
+        real("LD", "parameter", "Safety distance to road boundaries and obstacles", 1.0, "m",
+             0.0),
     ]
     v += [
         real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
@@ -227,7 +229,20 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
              "not proven)", unit="s"),
         real("reach.cpu_us", "output", "CPU time of the last analysis [microseconds]"),
         integer("hull.count", "output", "Vertices of the reachable-space hull"),
+        boolean("risk", "output", "The last analysis' hull enters a forbidden region"),
+        integer("risk.kind", "output", "Deepest entry: 0 none, 1 left border, 2 right border, "
+                "3 obstacle"),
+        integer("risk.obstacle", "output", "Obstacle slot nearest to (or entered by) the hull, "
+                "-1 if none"),
+        real("risk.depth", "output", "Penetration depth of the deepest entry", unit="m"),
+        integer("risk.count", "output", "Analyses that predicted an intersection so far"),
     ]
+    for k in ("left", "right", "obs"):
+        v.append(real(f"clear.{k}", "output", f"Clearance hull to the {k} forbidden region "
+                      "(> 0 gap, <= 0 minus the penetration; 1e9: region not given)", unit="m"))
+        for ax in ("ax", "ay", "bx", "by"):
+            v.append(real(f"clear.{k}.{ax}", "output", f"Closest point {ax[0]} (a: hull, b: "
+                          f"region), {ax[1]}", unit="m"))
     v += slots("hull", sz["NSB_MAX_HULL"], [
         real("x", "output", "Reachable-space hull vertex x (counter-clockwise)", unit="m",
              cname="R_HULL_X"),
@@ -318,6 +333,7 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
         '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
         '    <Category name="logStatusWarning" description="Warnings"/>',
         '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
+        '    <Category name="logRisk" description="Predicted intersections and gain changes"/>',
         '  </LogCategories>',
         '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
         '  <ModelVariables>',

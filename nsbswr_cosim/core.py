@@ -80,9 +80,14 @@ class CReachResult(C.Structure):
                 ("message", C.c_char * 200)]
 
 
+class CRisk(C.Structure):
+    _fields_ = [("risk", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int), ("depth", C.c_double),
+                ("clear", C.c_double * 3), ("a", CPt * 3), ("b", CPt * 3), ("hit", C.c_int * 3)]
+
+
 _STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,
             "nsb_waypoint": CWaypoint, "nsb_control_out": CControlOut, "nsb_sim_spec": CSimSpec,
-            "nsb_reach_spec": CReachSpec, "nsb_reach_result": CReachResult}
+            "nsb_reach_spec": CReachSpec, "nsb_reach_result": CReachResult, "nsb_risk": CRisk}
 _dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 _ip = np.ctypeslib.ndpointer(dtype=np.int32, flags="C_CONTIGUOUS")
 
@@ -111,6 +116,18 @@ def library() -> C.CDLL:
     lib.nsb_adversarial.argtypes = [C.POINTER(CSimSpec), C.POINTER(CWaypoint), C.POINTER(CPose),
                                     C.c_int, C.POINTER(C.c_double), C.c_int, C.c_void_p,
                                     C.POINTER(C.c_double)]
+    P = C.POINTER(C.c_double)
+    lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
+    lib.nsb_geo_seg_dist.argtypes = [P, P, P]
+    lib.nsb_geo_seg_dist.restype = C.c_double
+    lib.nsb_geo_convex_intersect.argtypes = [P, C.c_int, P, C.c_int]
+    lib.nsb_geo_convex_dist.argtypes = [P, C.c_int, P, C.c_int, P]
+    lib.nsb_geo_convex_dist.restype = C.c_double
+    lib.nsb_geo_polyline_side.argtypes = [P, C.c_int, P]
+    lib.nsb_geo_polyline_side.restype = C.c_double
+    lib.nsb_geo_polyline_offset.argtypes = [P, C.c_int, C.c_double, P]
+    lib.nsb_risk_api.argtypes = [P, C.c_int, P, C.c_int, P, C.c_int, P, C.c_int, C.c_double,
+                                 C.POINTER(CRisk)]
     lib.nsb_iv_eval.argtypes = [C.c_int, C.POINTER(C.c_double), C.POINTER(C.c_double),
                                 C.POINTER(C.c_double)]
     return lib
@@ -294,3 +311,60 @@ def iv_eval(op: str, a: Sequence[float], b: Sequence[float] = (0.0, 0.0),
     rc = lib.nsb_iv_eval(IV_OPS.index(op), (C.c_double * 2)(*a), (C.c_double * 2)(*b), out)
     _check(rc)
     return out[0], out[1]
+
+
+# ---------------------------------------------------------------- geometry and risk
+
+def _arr(pts) -> C.Array:
+    flat = [float(v) for p in pts for v in p]
+    return (C.c_double * max(len(flat), 2))(*flat)
+
+
+def convex_hull(points) -> np.ndarray:
+    """The C core's convex hull (counter-clockwise)."""
+    n = len(points)
+    out = (C.c_double * (2 * n + 2))()
+    k = library().nsb_geo_hull(_arr(points), n, out)
+    if k < 0:
+        _check(k)
+    return np.array(out[: 2 * k]).reshape(-1, 2)
+
+
+def segment_distance(s1, s2) -> tuple[float, np.ndarray]:
+    c = (C.c_double * 4)()
+    d = library().nsb_geo_seg_dist(_arr(s1), _arr(s2), c)
+    return d, np.array(c[:]).reshape(2, 2)
+
+
+def convex_intersect(P, Q) -> bool:
+    return bool(library().nsb_geo_convex_intersect(_arr(P), len(P), _arr(Q), len(Q)))
+
+
+def convex_distance(P, Q) -> tuple[float, np.ndarray]:
+    c = (C.c_double * 4)()
+    d = library().nsb_geo_convex_dist(_arr(P), len(P), _arr(Q), len(Q), c)
+    return d, np.array(c[:]).reshape(2, 2)
+
+
+def polyline_side(line, p) -> float:
+    return library().nsb_geo_polyline_side(_arr(line), len(line), _arr([p]))
+
+
+def polyline_offset(line, d: float) -> np.ndarray:
+    """The C core's offset of a polyline by d to its left (mitred joints)."""
+    n = len(line)
+    out = (C.c_double * (2 * n))()
+    _check(library().nsb_geo_polyline_offset(_arr(line), n, d, out))
+    return np.array(out[:]).reshape(-1, 2)
+
+
+RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
+
+
+def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0) -> CRisk:
+    """The risk assessment of a hull (obstacles as (x, y, th, length, width, speed))."""
+    out = CRisk()
+    _check(library().nsb_risk_api(_arr(hull), len(hull), _arr(left), len(left), _arr(right),
+                                  len(right), _arr(obstacles), len(obstacles), LD,
+                                  C.byref(out)))
+    return out

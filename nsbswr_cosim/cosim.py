@@ -49,8 +49,12 @@ from .world import Obstacle, ScenarioWorld, SumoWorld, World
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT"]
 CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
-REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count"]
+REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
+             "risk.obstacle"]
+RISK_REAL = ["risk.depth"] + [f"clear.{k}{a}" for k in ("left", "right", "obs")
+                              for a in ("", ".ax", ".ay", ".bx", ".by")]
 REACH_STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
+RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
 CTRL_OUT_BOOL = ["done", "steer_saturated"]
 POSE = ["pose.x", "pose.y", "pose.theta"]
 
@@ -167,8 +171,8 @@ class _Inputs:
 
     def set_boundaries(self, geom: RoadGeometry, x: float, y: float) -> None:
         vals, counts = [], []
-        for line in (geom.left, geom.right):
-            w = road.window(line, x, y, n=NSB_MAX_BND)
+        for line, inward in ((geom.left, -1.0), (geom.right, 1.0)):
+            w = road.window(line, x, y, n=NSB_MAX_BND, inward=inward)
             pad = np.zeros((NSB_MAX_BND - len(w), 2))
             full = np.vstack([w, pad]) if len(w) else pad
             vals += list(full[:, 0]) + list(full[:, 1])
@@ -210,12 +214,19 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         world.start(*pose)
         inputs = _Inputs(ctrl)
         geom = world.road()
-        ctrl.initialize(0.0, nsbswr_parameters(scn), dict(zip(POSE, pose)))
+        # the first analysis runs when initialization ends: give it the surroundings
+        ctrl.enter_initialization(0.0, nsbswr_parameters(scn))
         pose_in = ctrl.channel(POSE)
+        pose_in.set(pose)
+        inputs.set_obstacles(world.obstacles(pose[0], pose[1]))
+        if geom is not None:
+            inputs.set_boundaries(geom, pose[0], pose[1])
+        ctrl.exit_initialization()
         c_real, c_int, c_bool = (ctrl.channel(CTRL_OUT_REAL), ctrl.channel(CTRL_OUT_INT),
                                  ctrl.channel(CTRL_OUT_BOOL))
         cmd_in = veh.channel(["V", "gamma"])
         r_real, r_int = ctrl.channel(REACH_OUT), ctrl.channel(REACH_INT)
+        risk_real = ctrl.channel(RISK_REAL)
         hull_xy = ctrl.channel([f"hull[{m}].{a}" for a in ("x", "y")
                                 for m in range(NSB_MAX_HULL)])
         seen = 0
@@ -243,12 +254,20 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             if r_count != seen:  # a new analysis: keep its result and hull
                 seen = r_count
                 t_f, cpu = r_real.get()
-                r_target, r_steps, r_reason, n_hull = r_int.get()
+                r_target, r_steps, r_reason, n_hull, kind, obs_slot = r_int.get()
                 xy = hull_xy.get()
+                rv = risk_real.get()
+                regions = {}
+                for q, name in enumerate(("left", "right", "obstacle")):
+                    c = rv[1 + 5 * q: 6 + 5 * q]
+                    if c[0] < 1e8:
+                        regions[name] = {"clearance": c[0], "a": c[1:3], "b": c[3:5]}
                 analyses.append({
                     "step": k, "t": t, "target": r_target, "status": REACH_STATUS[r_status],
                     "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu,
-                    "hull": [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)]})
+                    "hull": [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)],
+                    "risk": bool(kind), "risk_kind": RISK_KINDS[kind], "risk_obstacle": obs_slot,
+                    "risk_depth": rv[0], "regions": regions})
             near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs),
                        default=math.nan)
             log.append({
@@ -309,7 +328,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             "reach_analyses": len(analyses),
             "reach_verified": sum(a["status"] == "VERIFIED" for a in analyses),
             "reach_cpu_us_mean": round(sum(cpu) / len(cpu), 1),
-            "reach_cpu_us_max": round(max(cpu), 1)})
+            "reach_cpu_us_max": round(max(cpu), 1),
+            "predicted_intersections": sum(a["risk"] for a in analyses),
+            "predicted_in_periods": [a["target"] for a in analyses if a["risk"]]})
     (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
     return result
 

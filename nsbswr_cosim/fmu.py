@@ -133,7 +133,7 @@ class FMU:
         self._instantiated = True
         if debug_logging:
             self._call("fmi2SetDebugLogging", True,
-                       ["logStatusError", "logStatusWarning", "logEvents"])
+                       ["logStatusError", "logStatusWarning", "logEvents", "logRisk"])
 
     # ---------------------------------------------------------------- plumbing
     def _on_log(self, env: Any, instance: bytes, status: int, category: bytes,
@@ -222,13 +222,18 @@ class FMU:
     def initialize(self, start_time: float = 0.0, parameters: dict[str, Any] | None = None,
                    inputs: dict[str, Any] | None = None) -> None:
         """setupExperiment, parameters and inputs, enter and exit initialization mode."""
+        self.enter_initialization(start_time, parameters)
+        if inputs:
+            self.set(inputs)
+        self._call("fmi2ExitInitializationMode")
+
+    def enter_initialization(self, start_time: float = 0.0,
+                             parameters: dict[str, Any] | None = None) -> None:
+        """setupExperiment, parameters, enter initialization mode (inputs may follow)."""
         self._call("fmi2SetupExperiment", startTime=start_time)
         if parameters:
             self.set(parameters)
         self._call("fmi2EnterInitializationMode")
-        if inputs:
-            self.set(inputs)
-        self._call("fmi2ExitInitializationMode")
 
     def exit_initialization(self) -> None:
         """Leave initialization mode (again, after a refused attempt was corrected)."""

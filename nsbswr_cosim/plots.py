@@ -29,8 +29,14 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
         if len(a["hull"]) >= 3:
             h = np.array(a["hull"] + a["hull"][:1])
             ok = a["status"] == "VERIFIED"
-            ax.plot(h[:, 0], h[:, 1], color="tab:purple", lw=0.8, ls="-" if ok else "--",
-                    alpha=0.8)
+            ax.plot(h[:, 0], h[:, 1], color="tab:red" if a.get("risk") else "tab:purple",
+                    lw=0.8, ls="-" if ok else "--", alpha=0.8)
+        for reg in a.get("regions", {}).values():  # Fig. 14: green gaps, red entries
+            (x0, y0), (x1, y1) = reg["a"], reg["b"]
+            if reg["clearance"] > 0:
+                ax.plot([x0, x1], [y0, y1], color="tab:green", lw=2.5, alpha=0.8)
+            else:
+                ax.plot([x0], [y0], "x", color="tab:red", ms=7, mew=2)
     g = geom if geom is not None else (road.geometry(scn.road) if scn.road is not None else None)
     if g is not None:
         for line in (g.left, g.right):

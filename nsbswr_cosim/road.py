@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import shapely
 from shapely.geometry import LineString, Polygon
 
 from .scenario import Obstacle, Road, Vehicle
@@ -99,10 +100,13 @@ def clearance(poly: Polygon, geom: RoadGeometry) -> float:
 
 
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,
-           n: int = 32) -> np.ndarray:
+           n: int = 32, inward: float = 0.0) -> np.ndarray:
     """The part of a polyline from ``back`` metres behind to ``ahead`` metres in front of
     its point nearest (x, y), resampled to at most n points (for the FMU's boundary
-    slots). Empty when the polyline has fewer than 2 points."""
+    slots). With ``inward`` = +1 (-1) the resampled polyline is then shifted to its left
+    (right) by the largest distance of the original points from it, so that the
+    forbidden side it bounds still contains the original one (chords of a bend otherwise
+    cut into it). Empty when the polyline has fewer than 2 points."""
     if len(line) < 2:
         return np.zeros((0, 2))
     seg = np.diff(line, axis=0)
@@ -110,4 +114,13 @@ def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: floa
     i = int(np.argmin(np.hypot(line[:, 0] - x, line[:, 1] - y)))
     lo, hi = max(0.0, s[i] - back), min(s[-1], s[i] + ahead)
     t = np.linspace(lo, hi, n)
-    return np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
+    w = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
+    if inward == 0.0 or len(w) < 2:
+        return w
+    inside = line[(s >= lo) & (s <= hi)]
+    dev = LineString(w).distance(shapely.points(inside)).max() if len(inside) else 0.0
+    if dev <= 0.0:
+        return w
+    from .core import polyline_offset
+
+    return polyline_offset(w, float(np.sign(inward)) * (dev + 1e-9))

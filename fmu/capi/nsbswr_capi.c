@@ -39,6 +39,7 @@ API int nsb_sizeof(const char *type_name)
         {"nsb_sim_spec", (int)sizeof(nsb_sim_spec)},
         {"nsb_reach_spec", (int)sizeof(nsb_reach_spec)},
         {"nsb_reach_result", (int)sizeof(nsb_reach_result)},
+        {"nsb_risk", (int)sizeof(nsb_risk)},
     };
     for (size_t k = 0; type_name && k < sizeof T / sizeof T[0]; k++) {
         if (strcmp(type_name, T[k].name) == 0) {
@@ -371,5 +372,79 @@ API int nsb_iv_eval(int op, const double a[2], const double b[2], double out[2])
     }
     out[0] = r.lo;
     out[1] = r.hi;
+    return NSB_OK;
+}
+
+API int nsb_geo_hull(const double *pts, int n, double *out)
+{
+    if (!pts || !out || n < 0) {
+        return NSB_E_NULL;
+    }
+    nsb_pt *p = malloc(sizeof *p * (size_t)(n + 1)), *tmp = malloc(sizeof *tmp * (size_t)(2 * n + 2));
+    if (!p || !tmp) {
+        free(p), free(tmp);
+        return NSB_E_NULL;
+    }
+    memcpy(p, pts, sizeof *p * (size_t)n);
+    const int k = geo_convex_hull(p, n, tmp);
+    memcpy(out, p, sizeof *p * (size_t)k);
+    free(p), free(tmp);
+    return k;
+}
+
+API double nsb_geo_seg_dist(const double s1[4], const double s2[4], double closest[4])
+{
+    const nsb_pt a = {s1[0], s1[1]}, b = {s1[2], s1[3]}, c = {s2[0], s2[1]}, d = {s2[2], s2[3]};
+    nsb_pt p, q;
+    const double r = geo_seg_dist(a, b, c, d, &p, &q);
+    if (closest) {
+        closest[0] = p.x, closest[1] = p.y, closest[2] = q.x, closest[3] = q.y;
+    }
+    return r;
+}
+
+API int nsb_geo_convex_intersect(const double *P, int n, const double *Q, int m)
+{
+    return geo_convex_intersect((const nsb_pt *)P, n, (const nsb_pt *)Q, m);
+}
+
+API double nsb_geo_convex_dist(const double *P, int n, const double *Q, int m, double closest[4])
+{
+    nsb_pt p, q;
+    const double r = geo_convex_dist((const nsb_pt *)P, n, (const nsb_pt *)Q, m, &p, &q);
+    if (closest) {
+        closest[0] = p.x, closest[1] = p.y, closest[2] = q.x, closest[3] = q.y;
+    }
+    return r;
+}
+
+API double nsb_geo_polyline_side(const double *line, int n, const double p[2])
+{
+    const nsb_pt q = {p[0], p[1]};
+    return geo_polyline_side((const nsb_pt *)line, n, q);
+}
+
+API int nsb_risk_api(const double *hull, int n, const double *left, int nl, const double *right,
+                     int nr, const double *obs, int no, double LD, nsb_risk *out)
+{
+    if (!out) {
+        return NSB_E_NULL;
+    }
+    nsb_obstacle o[NSB_MAX_OBS];
+    for (int j = 0; j < no && j < NSB_MAX_OBS; j++) {
+        const double *r = obs + 6 * j;
+        const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5]};
+        o[j] = v;
+    }
+    return nsb_risk_check((const nsb_pt *)hull, n, (const nsb_pt *)left, nl, (const nsb_pt *)right,
+                          nr, o, no, LD, out) == 0 ? NSB_OK : NSB_E_RANGE;
+}
+
+API int nsb_geo_polyline_offset(const double *line, int n, double d, double *out)
+{
+    if (!line || !out || n < 1 || !isfinite(d)) {
+        return NSB_E_NULL;
+    }
+    geo_polyline_offset((const nsb_pt *)line, n, d, (nsb_pt *)out);
     return NSB_OK;
 }

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "reach.h"
+#include "risk.h"
 #include "types.h"
 
 #define NSB_API_VERSION 1
@@ -76,6 +77,20 @@ int nsb_reach_segment(const nsb_reach_spec *spec, const nsb_waypoint *t, const d
  * *value its objective. Returns the number of iterations used, or a negative error. */
 int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_pose *start,
                     int K, const double dir[3], int max_iter, double *traj, double *value);
+
+/* Geometry kernels (for the shapely comparison tests and Python plots); points as
+ * [x0, y0, x1, y1, ...]. */
+int nsb_geo_hull(const double *pts, int n, double *out); /* returns the vertex count */
+double nsb_geo_seg_dist(const double seg1[4], const double seg2[4], double closest[4]);
+int nsb_geo_convex_intersect(const double *P, int n, const double *Q, int m);
+double nsb_geo_convex_dist(const double *P, int n, const double *Q, int m, double closest[4]);
+double nsb_geo_polyline_side(const double *line, int n, const double p[2]);
+/* The polyline offset by d to its left (mitred joints), n points into out. */
+int nsb_geo_polyline_offset(const double *line, int n, double d, double *out);
+/* Risk check of a hull against boundaries and obstacles (see risk.h); obstacles as
+ * [x, y, th, length, width, speed] rows. */
+int nsb_risk_api(const double *hull, int n, const double *left, int nl, const double *right,
+                 int nr, const double *obs, int no, double LD, nsb_risk *out);
 
 /* Interval operations for the inclusion property tests: op code (see NSB_OP_*), operands
  * a = [lo, hi], b = [lo, hi] (ignored by unary operations), result out = [lo, hi]. */

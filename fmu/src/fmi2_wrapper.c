@@ -31,7 +31,8 @@ enum {
 #define MASK_GET (ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR)
 #define MASK_SET (ST_INSTANTIATED | ST_INIT | ST_STEP)
 
-static const char *const CATEGORIES[] = {"logStatusError", "logStatusWarning", "logEvents"};
+static const char *const CATEGORIES[] = {"logStatusError", "logStatusWarning", "logEvents",
+                                          "logRisk"};
 #define N_CATEGORIES ((int)(sizeof CATEGORIES / sizeof CATEGORIES[0]))
 
 #define STATE_MAGIC 0x4e53425357520002ULL /* "NSBSWR" + layout version */
@@ -223,7 +224,7 @@ FMI_EXPORT fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean loggingOn
         }
         if (found < 0) {
             ERR(inst, "fmi2SetDebugLogging: unknown log category '%s' (expected logStatusError, "
-                "logStatusWarning or logEvents)", categories[k] ? categories[k] : "(null)");
+                "logStatusWarning, logEvents or logRisk)", categories[k] ? categories[k] : "(null)");
             return fmi2Error;
         }
         mask |= 1 << found;

@@ -191,3 +191,234 @@ int geo_acc_hull(nsb_hull_acc *acc, nsb_pt *out, int max_n)
     memcpy(out, acc->pts, sizeof *out * (size_t)n);
     return n;
 }
+
+static double clamp01(double t)
+{
+    return t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+}
+
+static nsb_pt lerp(nsb_pt a, nsb_pt b, double t)
+{
+    nsb_pt r = {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y)};
+    return r;
+}
+
+static double pt_seg(nsb_pt p, nsb_pt a, nsb_pt b, nsb_pt *q)
+{
+    const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy;
+    const double t = L2 > 0.0 ? clamp01(((p.x - a.x) * dx + (p.y - a.y) * dy) / L2) : 0.0;
+    const nsb_pt c = lerp(a, b, t);
+    if (q) {
+        *q = c;
+    }
+    return hypot(p.x - c.x, p.y - c.y);
+}
+
+static int seg_cross(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d)
+{
+    const double d1 = cross(c, d, a), d2 = cross(c, d, b), d3 = cross(a, b, c), d4 = cross(a, b, d);
+    return ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) &&
+           ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0));
+}
+
+double geo_seg_dist(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d, nsb_pt *p, nsb_pt *q)
+{
+    if (seg_cross(a, b, c, d)) {
+        /* the crossing point */
+        const double den = (b.x - a.x) * (d.y - c.y) - (b.y - a.y) * (d.x - c.x);
+        const double t = ((c.x - a.x) * (d.y - c.y) - (c.y - a.y) * (d.x - c.x)) / den;
+        const nsb_pt x = lerp(a, b, t);
+        if (p) {
+            *p = x;
+        }
+        if (q) {
+            *q = x;
+        }
+        return 0.0;
+    }
+    nsb_pt r;
+    double best = pt_seg(a, c, d, &r);
+    nsb_pt bp = a, bq = r;
+    double v = pt_seg(b, c, d, &r);
+    if (v < best) {
+        best = v, bp = b, bq = r;
+    }
+    v = pt_seg(c, a, b, &r);
+    if (v < best) {
+        best = v, bp = r, bq = c;
+    }
+    v = pt_seg(d, a, b, &r);
+    if (v < best) {
+        best = v, bp = r, bq = d;
+    }
+    if (p) {
+        *p = bp;
+    }
+    if (q) {
+        *q = bq;
+    }
+    return best;
+}
+
+/* Projection interval of a polygon on axis (ax, ay). */
+static void project(const nsb_pt *P, int n, double ax, double ay, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int i = 0; i < n; i++) {
+        const double v = P[i].x * ax + P[i].y * ay;
+        *lo = v < *lo ? v : *lo;
+        *hi = v > *hi ? v : *hi;
+    }
+}
+
+static int separated_by_edges_of(const nsb_pt *A, int n, const nsb_pt *B, int m)
+{
+    for (int i = 0; i < n; i++) {
+        const nsb_pt a = A[i], b = A[(i + 1) % n];
+        const double ax = -(b.y - a.y), ay = b.x - a.x;
+        if (ax == 0.0 && ay == 0.0) {
+            continue;
+        }
+        double l1, h1, l2, h2;
+        project(A, n, ax, ay, &l1, &h1);
+        project(B, m, ax, ay, &l2, &h2);
+        if (h1 < l2 || h2 < l1) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+int geo_convex_intersect(const nsb_pt *P, int n, const nsb_pt *Q, int m)
+{
+    if (n == 1 && m == 1) {
+        return P[0].x == Q[0].x && P[0].y == Q[0].y;
+    }
+    if (separated_by_edges_of(P, n, Q, m) || separated_by_edges_of(Q, m, P, n)) {
+        return 0;
+    }
+    if (n <= 2 || m <= 2) { /* degenerate: also check point-in / segment crossings */
+        for (int i = 0; i < n; i++) {
+            for (int j = 0; j < m; j++) {
+                if (geo_seg_dist(P[i], P[(i + 1) % n], Q[j], Q[(j + 1) % m], NULL, NULL) == 0.0) {
+                    return 1;
+                }
+            }
+        }
+        return n > 2 || m > 2; /* a polygon with the separating-axis test passed */
+    }
+    return 1;
+}
+
+double geo_convex_dist(const nsb_pt *P, int n, const nsb_pt *Q, int m, nsb_pt *p, nsb_pt *q)
+{
+    if (geo_convex_intersect(P, n, Q, m)) {
+        if (p) {
+            *p = P[0];
+        }
+        if (q) {
+            *q = P[0];
+        }
+        return 0.0;
+    }
+    double best = INFINITY;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < m; j++) {
+            nsb_pt a, b;
+            const double d = geo_seg_dist(P[i], P[(i + 1) % n], Q[j], Q[(j + 1) % m], &a, &b);
+            if (d < best) {
+                best = d;
+                if (p) {
+                    *p = a;
+                }
+                if (q) {
+                    *q = b;
+                }
+            }
+        }
+    }
+    return best;
+}
+
+double geo_convex_depth(const nsb_pt *P, int n, const nsb_pt *Q, int m)
+{
+    /* min over Q's edges of the deepest P vertex beyond that edge, inward */
+    double depth = INFINITY;
+    for (int j = 0; j < m; j++) {
+        const nsb_pt a = Q[j], b = Q[(j + 1) % m];
+        const double L = hypot(b.x - a.x, b.y - a.y);
+        if (L == 0.0) {
+            continue;
+        }
+        double deepest = -INFINITY; /* how far some P vertex lies inside this edge */
+        for (int i = 0; i < n; i++) {
+            const double v = cross(a, b, P[i]) / L; /* > 0: left of the edge = inside */
+            deepest = v > deepest ? v : deepest;
+        }
+        depth = deepest < depth ? deepest : depth;
+    }
+    return depth;
+}
+
+double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p)
+{
+    double best = INFINITY, sign = 1.0;
+    for (int i = 0; i + 1 < n; i++) {
+        nsb_pt c;
+        const double d = pt_seg(p, line[i], line[i + 1], &c);
+        if (d < best - 1e-12) {
+            best = d;
+            sign = cross(line[i], line[i + 1], p) >= 0.0 ? 1.0 : -1.0;
+        } else if (d <= best + 1e-12 && cross(line[i], line[i + 1], p) >= 0.0) {
+            sign = 1.0; /* at a joint, left of either adjacent segment counts as left */
+        }
+    }
+    return sign * best;
+}
+
+void geo_polyline_offset(const nsb_pt *line, int n, double d, nsb_pt *out)
+{
+    for (int i = 0; i < n; i++) {
+        /* normals of the segments before and after vertex i */
+        double nx = 0.0, ny = 0.0;
+        int k = 0;
+        double n1x = 0.0, n1y = 0.0, n2x = 0.0, n2y = 0.0;
+        if (i > 0) {
+            const double dx = line[i].x - line[i - 1].x, dy = line[i].y - line[i - 1].y;
+            const double L = hypot(dx, dy);
+            if (L > 0.0) {
+                n1x = -dy / L, n1y = dx / L, k |= 1;
+            }
+        }
+        if (i + 1 < n) {
+            const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y;
+            const double L = hypot(dx, dy);
+            if (L > 0.0) {
+                n2x = -dy / L, n2y = dx / L, k |= 2;
+            }
+        }
+        if (k == 3) {
+            nx = n1x + n2x, ny = n1y + n2y;
+            const double c = 1.0 + n1x * n2x + n1y * n2y; /* 2 cos^2(half angle) */
+            const double s = c > 0.2 ? 2.0 / c : 10.0;    /* mitre, limited */
+            nx *= 0.5 * s, ny *= 0.5 * s;
+        } else {
+            nx = k == 1 ? n1x : n2x, ny = k == 1 ? n1y : n2y;
+        }
+        out[i].x = line[i].x + d * nx;
+        out[i].y = line[i].y + d * ny;
+    }
+}
+
+void geo_rect(double x, double y, double th, double length, double width, double margin,
+              nsb_pt out[4])
+{
+    const double c = cos(th), s = sin(th);
+    const double hl = 0.5 * length + margin, hw = 0.5 * width + margin;
+    const double u[4] = {-hl, hl, hl, -hl}, v[4] = {-hw, -hw, hw, hw};
+    for (int k = 0; k < 4; k++) {
+        out[k].x = x + c * u[k] - s * v[k];
+        out[k].y = y + s * u[k] + c * v[k];
+    }
+}

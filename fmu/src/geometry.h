@@ -33,6 +33,35 @@ typedef struct {
  * the box is not finite or th is too wide. */
 int geo_footprint_points(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out);
 
+/* Shortest distance between segments ab and cd; the closest points go to *p (on ab) and
+ * *q (on cd) when not NULL. */
+double geo_seg_dist(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d, nsb_pt *p, nsb_pt *q);
+
+/* Do two convex polygons (counter-clockwise, n, m >= 1) intersect? (separating axes;
+ * touching counts as intersecting). */
+int geo_convex_intersect(const nsb_pt *P, int n, const nsb_pt *Q, int m);
+
+/* Shortest distance between two convex polygons (0 when they intersect), closest points
+ * in *p (on P) and *q (on Q). */
+double geo_convex_dist(const nsb_pt *P, int n, const nsb_pt *Q, int m, nsb_pt *p, nsb_pt *q);
+
+/* Largest penetration of convex P into convex Q along Q's edge normals (the depth of the
+ * deepest vertex of P inside Q's supporting half-planes); <= 0 when they are apart. */
+double geo_convex_depth(const nsb_pt *P, int n, const nsb_pt *Q, int m);
+
+/* Signed distance from p to a polyline (n >= 2): positive on its left (driving
+ * direction), by the nearest segment. */
+double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p);
+
+/* The polyline offset by d to its left (d < 0: right), each segment moved along its
+ * normal, joints mitred (so the result covers the exact offset band: conservative). */
+void geo_polyline_offset(const nsb_pt *line, int n, double d, nsb_pt *out);
+
+/* The rectangle of an obstacle centred at (x, y) with heading th, grown by margin on every
+ * side, counter-clockwise (4 points). */
+void geo_rect(double x, double y, double th, double length, double width, double margin,
+              nsb_pt out[4]);
+
 /* Streaming convex hull of many points in a fixed buffer. */
 typedef struct {
     nsb_pt pts[NSB_HULL_BUF];

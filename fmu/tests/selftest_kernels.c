@@ -108,6 +108,19 @@ int main(void)
     double value = 0.0, traj[21 * 3];
     const double dir[3] = {0.0, 1.0, 0.0};
     CHECK(nsb_adversarial(&as, &t32, &p, 20, dir, 10, traj, &value) >= 1 && value > 0.0);
+    /* Risk check on a hull between two borders and beside an obstacle; hull of points. */
+    const double hull[8] = {-1, -1, 1, -1, 1, 1, -1, 1};
+    const double left[4] = {-20, 3, 20, 3}, right[4] = {-20, -3, 20, -3};
+    const double car[6] = {3.2, 0.0, 0.0, 4.0, 1.8, 0.0};
+    nsb_risk rk;
+    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, car, 1, 1.0, &rk) == NSB_OK);
+    CHECK(rk.risk && rk.kind == NSB_RISK_OBSTACLE && rk.obstacle == 0);
+    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, NULL, 0, 1.0, &rk) == NSB_OK && !rk.risk);
+    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, NULL, 0, -1.0, &rk) == NSB_E_RANGE);
+    double hpts[12] = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.5, 0, 0}, hout[14];
+    CHECK(nsb_geo_hull(hpts, 6, hout) == 4);
+    double off[4];
+    CHECK(nsb_geo_polyline_offset(left, 2, 1.0, off) == NSB_OK && fabs(off[1] - 4.0) < 1e-12);
     double o2[2];
     CHECK(nsb_iv_eval(NSB_OP_SIN, (const double[]){0.1, 0.2}, NULL, o2) == NSB_OK && o2[0] < o2[1]);
 

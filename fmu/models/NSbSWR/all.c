@@ -7,5 +7,6 @@
 #include "geometry.c"
 #include "reach_law.c"
 #include "reach.c"
+#include "risk.c"
 #include "model.c"
 #include "fmi2_wrapper.c"

@@ -17,6 +17,7 @@
 #include "assign.h"
 #include "controller.h"
 #include "reach.h"
+#include "risk.h"
 
 static void read_parameters(ModelState *s)
 {
@@ -75,6 +76,72 @@ static void read_monitor(ModelState *s)
     r->fp.rear = s->r[R_veh_rear];
 }
 
+/* Risk assessment of an analysis' hull against the boundary and obstacle inputs. */
+static void assess(Instance *inst, ModelState *s, const nsb_reach_result *res, double t)
+{
+    nsb_pt left[NSB_MAX_BND], right[NSB_MAX_BND];
+    const int nl = s->i[I_bnd_left_count], nr = s->i[I_bnd_right_count];
+    for (int k = 0; k < nl; k++) {
+        left[k].x = s->r[R_BNDL_X(k)];
+        left[k].y = s->r[R_BNDL_Y(k)];
+    }
+    for (int k = 0; k < nr; k++) {
+        right[k].x = s->r[R_BNDR_X(k)];
+        right[k].y = s->r[R_BNDR_Y(k)];
+    }
+    nsb_obstacle obs[NSB_MAX_OBS];
+    int slot[NSB_MAX_OBS], no = 0;
+    for (int j = 0; j < s->i[I_obs_count]; j++) {
+        if (!s->b[B_OBS_VALID(j)]) {
+            continue; /* a disabled slot is ignored */
+        }
+        const nsb_obstacle o = {s->r[R_OBS_X(j)], s->r[R_OBS_Y(j)], s->r[R_OBS_TH(j)],
+                                s->r[R_OBS_L(j)], s->r[R_OBS_W(j)], s->r[R_OBS_V(j)]};
+        slot[no] = j;
+        obs[no++] = o;
+    }
+    nsb_risk rk;
+    const int ok = res->hull_n >= 1 &&
+                   nsb_risk_check(res->hull, res->hull_n, left, nl, right, nr, obs, no,
+                                  s->r[R_LD], &rk) == 0;
+    if (!ok) {
+        memset(&rk, 0, sizeof rk);
+        rk.obstacle = -1;
+        for (int k = 0; k < 3; k++) {
+            rk.clear[k] = NAN;
+        }
+    }
+    s->b[B_risk] = rk.risk;
+    s->i[I_risk_kind] = rk.kind;
+    s->i[I_risk_obstacle] = rk.obstacle >= 0 ? slot[rk.obstacle] : -1;
+    s->r[R_risk_depth] = rk.depth;
+    s->i[I_risk_count] += rk.risk;
+    const int cr[3][5] = {
+        {R_clear_left, R_clear_left_ax, R_clear_left_ay, R_clear_left_bx, R_clear_left_by},
+        {R_clear_right, R_clear_right_ax, R_clear_right_ay, R_clear_right_bx, R_clear_right_by},
+        {R_clear_obs, R_clear_obs_ax, R_clear_obs_ay, R_clear_obs_bx, R_clear_obs_by}};
+    for (int k = 0; k < 3; k++) {
+        const int given = !isnan(rk.clear[k]);
+        const double v[5] = {given ? rk.clear[k] : 1e9, rk.a[k].x, rk.a[k].y, rk.b[k].x,
+                             rk.b[k].y};
+        for (int q = 0; q < 5; q++) {
+            s->r[cr[k][q]] = q == 0 || given ? v[q] : 0.0;
+        }
+    }
+    static const char *const WHAT[] = {"nothing", "the left border", "the right border",
+                                       "an obstacle"};
+    if (rk.risk) {
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), depth %.3f m",
+                t, s->m.cur, WHAT[rk.kind], rk.kind == NSB_RISK_OBSTACLE ? slot[rk.obstacle] : -1,
+                rk.depth);
+    } else {
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle %.3f m)", t,
+                s->m.cur, s->r[R_clear_left], s->r[R_clear_right], s->r[R_clear_obs]);
+    }
+}
+
 /* The monitor for the current target from pose p; its results become outputs. */
 static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
 {
@@ -108,6 +175,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         s->r[R_HULL_Y(k)] = k < res.hull_n ? res.hull[k].y : 0.0;
     }
     const double t = s->t_start + (double)s->steps * s->r[R_dt];
+    assess(inst, s, &res, t);
     nsb_log(inst, res.status == NSB_RS_ERROR ? fmi2Warning : fmi2OK,
             res.status == NSB_RS_ERROR ? "logStatusWarning" : "logEvents",
             "t = %.3f s: reachability for wp[%d]: %s (%d samples, %.0f us)", t, m->cur,

@@ -1,0 +1,107 @@
+#include "risk.h"
+
+#include <math.h>
+#include <string.h>
+
+/* One side: the border is the boundary offset inward (towards the road) by LD; forbidden
+ * is beyond it. sign = +1 for the left boundary (forbidden on its left), -1 for the right. */
+static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double LD, double sign,
+                 nsb_pt *border, double *clear, nsb_pt *pa, nsb_pt *pb, int *hit)
+{
+    geo_polyline_offset(line, nl, -sign * LD, border);
+    double depth = -INFINITY;
+    int deepest = 0;
+    for (int i = 0; i < n; i++) {
+        const double s = sign * geo_polyline_side(border, nl, hull[i]);
+        if (s > depth) {
+            depth = s, deepest = i;
+        }
+    }
+    /* a border vertex inside the hull also means entry (the border bulges into it) */
+    int inside = 0;
+    for (int k = 0; k < nl && n >= 3 && !inside; k++) {
+        inside = geo_convex_intersect(hull, n, &border[k], 1);
+    }
+    int crossing = 0;
+    for (int k = 0; k + 1 < nl && !crossing; k++) {
+        for (int i = 0; i < n && !crossing; i++) {
+            crossing = geo_seg_dist(hull[i], hull[(i + 1) % n], border[k], border[k + 1], NULL,
+                                    NULL) == 0.0;
+        }
+    }
+    *hit = depth >= 0.0 || inside || crossing;
+    if (*hit) {
+        *clear = -(depth > 0.0 ? depth : 0.0);
+        *pa = hull[deepest];
+        *pb = hull[deepest];
+        return;
+    }
+    double best = INFINITY;
+    for (int k = 0; k + 1 < nl; k++) {
+        for (int i = 0; i < n; i++) {
+            nsb_pt a, b;
+            const double d = geo_seg_dist(hull[i], hull[(i + 1) % n], border[k], border[k + 1],
+                                          &a, &b);
+            if (d < best) {
+                best = d, *pa = a, *pb = b;
+            }
+        }
+    }
+    *clear = best;
+}
+
+int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const nsb_pt *right,
+                   int nr, const nsb_obstacle *obs, int no, double LD, nsb_risk *out)
+{
+    memset(out, 0, sizeof *out);
+    out->obstacle = -1;
+    for (int k = 0; k < 3; k++) {
+        out->clear[k] = NAN;
+    }
+    if (!hull || n < 1 || n > 4096 || !(LD >= 0.0) || !isfinite(LD) || nl > NSB_MAX_BND ||
+        nr > NSB_MAX_BND || no > NSB_MAX_OBS || no < 0 || (no > 0 && !obs) ||
+        (nl > 0 && !left) || (nr > 0 && !right)) {
+        return -1;
+    }
+    nsb_pt border[NSB_MAX_BND];
+    if (nl >= 2) {
+        side(hull, n, left, nl, LD, 1.0, border, &out->clear[0], &out->a[0], &out->b[0],
+             &out->hit[0]);
+    }
+    if (nr >= 2) {
+        side(hull, n, right, nr, LD, -1.0, border, &out->clear[1], &out->a[1], &out->b[1],
+             &out->hit[1]);
+    }
+    double best = INFINITY;
+    for (int j = 0; j < no; j++) {
+        const nsb_obstacle *o = &obs[j];
+        if (!(isfinite(o->x) && isfinite(o->y) && isfinite(o->th) && o->length > 0.0 &&
+              o->width > 0.0)) {
+            continue;
+        }
+        nsb_pt r[4], a, b;
+        geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
+        double d = geo_convex_dist(hull, n, r, 4, &a, &b);
+        if (d == 0.0) {
+            const double pen = geo_convex_depth(hull, n, r, 4);
+            d = -(pen > 0.0 ? pen : 0.0);
+        }
+        if (d < best) {
+            best = d, out->a[2] = a, out->b[2] = b, out->obstacle = j;
+        }
+    }
+    if (no > 0 && isfinite(best)) {
+        out->clear[2] = best;
+        out->hit[2] = best <= 0.0;
+    }
+    double worst = INFINITY;
+    for (int k = 0; k < 3; k++) {
+        if (out->hit[k] && out->clear[k] < worst) {
+            worst = out->clear[k];
+            out->kind = k + 1;
+        }
+    }
+    out->risk = out->kind != NSB_RISK_NONE;
+    out->depth = out->risk ? -worst : 0.0;
+    return 0;
+}

@@ -1,0 +1,35 @@
+/* Risk assessment (SPEC section 7): does the reachable-space hull of a segment enter a
+ * forbidden region: beyond a road boundary offset inward by LD, or an obstacle footprint
+ * grown by LD? Per side, the shortest distance between hull and border (Fig. 14's green
+ * segments) or the penetration depth (the red ones). */
+#ifndef NSB_RISK_H
+#define NSB_RISK_H
+
+#include "geometry.h"
+#include "sizes.h"
+
+enum { NSB_RISK_NONE = 0, NSB_RISK_LEFT = 1, NSB_RISK_RIGHT = 2, NSB_RISK_OBSTACLE = 3 };
+
+typedef struct {
+    double x, y, th, length, width, speed;
+} nsb_obstacle;
+
+typedef struct {
+    int risk;     /* 1 when any forbidden region is entered */
+    int kind;     /* NSB_RISK_...: the deepest entry */
+    int obstacle; /* the nearest (or deepest-entered) obstacle's index, -1 if none */
+    double depth; /* penetration of the deepest entry [m] (0: none) */
+    /* clearance to each region [m]: > 0 the gap, <= 0 minus the penetration; NaN if the
+     * region is not given; with the closest points (a on the hull, b on the region) */
+    double clear[3]; /* left, right, nearest obstacle */
+    nsb_pt a[3], b[3];
+    int hit[3];
+} nsb_risk;
+
+/* Check a counter-clockwise hull (n >= 1) against the left and right boundary polylines
+ * (in driving order; fewer than 2 points: not given) and the obstacles, with the safety
+ * distance LD. Returns 0, or -1 on bad arguments (then *out says no risk, NaN clears). */
+int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const nsb_pt *right,
+                   int nr, const nsb_obstacle *obs, int no, double LD, nsb_risk *out);
+
+#endif

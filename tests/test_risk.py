@@ -1,0 +1,176 @@
+"""Risk assessment: the C geometry kernels against shapely on a zoo of hand-made cases
+(degenerate ones included), the risk check on known geometry, and in the Section 4.2
+scenario: intersections predicted exactly where an independent shapely check of the
+hulls against the LD lines and the inflated parked car finds them."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from shapely.geometry import LineString, MultiPoint, Point, Polygon
+
+from nsbswr_cosim import core, cosim, road
+
+ZOO_POINTS = {
+    "square": [(0, 0), (1, 0), (1, 1), (0, 1), (0.5, 0.5)],
+    "collinear": [(0, 0), (1, 1), (2, 2), (3, 3)],
+    "one point": [(2.0, 3.0)],
+    "two points": [(0, 0), (4, 1)],
+    "duplicates": [(0, 0), (0, 0), (1, 0), (1, 0), (0, 1)],
+    "random": [tuple(p) for p in np.random.default_rng(4).normal(size=(60, 2))],
+    "circle": [(math.cos(a), math.sin(a)) for a in np.linspace(0, 2 * math.pi, 50)],
+}
+
+
+@pytest.mark.parametrize("name", ZOO_POINTS)
+def test_convex_hull_matches_shapely(name: str) -> None:
+    pts = ZOO_POINTS[name]
+    h = core.convex_hull(pts)
+    ref = MultiPoint(pts).convex_hull
+    if ref.geom_type == "Polygon":
+        assert Polygon(h).symmetric_difference(ref).area < 1e-12
+        assert Polygon(h).exterior.is_ccw
+    else:  # a point or a segment
+        assert MultiPoint([tuple(p) for p in h]).convex_hull.equals(ref)
+
+
+SEGMENTS = [
+    ((0, 0, 1, 0), (0, 1, 1, 1)),          # parallel
+    ((0, 0, 2, 2), (0, 2, 2, 0)),          # crossing
+    ((0, 0, 1, 0), (1, 0, 2, 1)),          # touching at an end
+    ((0, 0, 1, 0), (2, 0, 3, 0)),          # collinear, apart
+    ((0, 0, 0, 0), (1, 1, 2, 1)),          # a point
+    ((0, 0, 4, 0), (2, 1, 2, 3)),          # T-shaped, apart
+]
+
+
+@pytest.mark.parametrize(("s1", "s2"), SEGMENTS)
+def test_segment_distance_matches_shapely(s1, s2) -> None:
+    d, c = core.segment_distance([s1[:2], s1[2:]], [s2[:2], s2[2:]])
+    L1, L2 = LineString([s1[:2], s1[2:]]), LineString([s2[:2], s2[2:]])
+    assert d == pytest.approx(L1.distance(L2), abs=1e-12)
+    assert Point(c[0]).distance(L1) < 1e-12 and Point(c[1]).distance(L2) < 1e-12
+
+
+def rect(x, y, th, L, W):
+    return list(road.rectangle(x, y, th, L, W).exterior.coords)[:4]
+
+
+POLYS = [
+    (rect(0, 0, 0, 4, 2), rect(5, 0, 0.3, 4, 2)),
+    (rect(0, 0, 0, 4, 2), rect(3.9, 0, 0.0, 4, 2)),      # overlapping
+    (rect(0, 0, 0, 4, 2), rect(4.0, 0, 0.0, 4, 2)),      # touching edges
+    (rect(0, 0, 0.7, 4, 2), rect(2.5, 2.5, -0.4, 3, 1)),
+    ([(0, 0), (2, 0), (1, 1.5)], rect(1, 3, 0, 1, 1)),
+    (rect(0, 0, 0, 10, 10), rect(0, 0, 0.3, 1, 1)),       # one inside the other
+]
+
+
+@pytest.mark.parametrize(("P", "Q"), POLYS)
+def test_convex_polygons_match_shapely(P, Q) -> None:
+    A, B = Polygon(P), Polygon(Q)
+    Pc = list(A.exterior.coords)[:-1] if A.exterior.is_ccw else list(A.exterior.coords)[:-1][::-1]
+    Qc = list(B.exterior.coords)[:-1] if B.exterior.is_ccw else list(B.exterior.coords)[:-1][::-1]
+    assert core.convex_intersect(Pc, Qc) == A.intersects(B)
+    d, _ = core.convex_distance(Pc, Qc)
+    assert d == pytest.approx(A.distance(B), abs=1e-12)
+
+
+def test_polyline_side_sign_and_distance() -> None:
+    line = [(0, 0), (10, 0), (20, 5)]
+    for p in [(5, 2), (5, -3), (15, 0), (12, 6), (25, 4), (10, 0)]:
+        s = core.polyline_side(line, p)
+        assert abs(s) == pytest.approx(LineString(line).distance(Point(p)), abs=1e-12)
+    assert core.polyline_side(line, (5, 2)) > 0 and core.polyline_side(line, (5, -3)) < 0
+
+
+def test_risk_check_known_geometry() -> None:
+    """A 2 m square hull between borders at y = +-3 with LD = 1: clear by 1 m each side;
+    moved up by 1.5 m it enters the left LD band by 0.5 m; an inflated car hits it."""
+    hull = [(-1, -1), (1, -1), (1, 1), (-1, 1)]
+    left, right = [(-20, 3), (20, 3)], [(-20, -3), (20, -3)]
+    r = core.risk_check(hull, left, right, LD=1.0)
+    assert not r.risk and r.clear[0] == pytest.approx(1.0) and r.clear[1] == pytest.approx(1.0)
+    up = [(x, y + 1.5) for x, y in hull]
+    r = core.risk_check(up, left, right, LD=1.0)
+    assert r.risk and core.RISK_KINDS[r.kind] == "left" and r.depth == pytest.approx(0.5)
+    r = core.risk_check(hull, left, right, [(3.2, 0.0, 0.0, 4.0, 1.8, 0.0)], LD=1.0)
+    assert r.risk and core.RISK_KINDS[r.kind] == "obstacle" and r.obstacle == 0
+    assert math.isnan(core.risk_check(hull).clear[0])  # no boundary given: no claim
+    touching = core.risk_check(hull, [(-20, 2), (20, 2)], right, LD=1.0)
+    assert touching.risk  # a hull touching the LD line counts
+
+
+@pytest.fixture(scope="module")
+def predicted(two_bends, tmp_path_factory) -> list[dict]:
+    out = tmp_path_factory.mktemp("risk")
+    cosim.run(two_bends, out, progress=False, sumo=False)
+    return json.loads(Path(out / "reach.json").read_text())
+
+
+def test_predictions_match_an_independent_shapely_check(predicted, two_bends) -> None:
+    """Per period: the FMU predicts an intersection iff the hull crosses the LD lines of the
+    scenario road or the parked car grown by LD (shapely on the exact geometry; a margin of
+    3 cm covers the FMU's chorded boundary window)."""
+    g = road.geometry(two_bends.road, step=0.1)
+    safe = g.safe_area
+    o = two_bends.obstacles[0]
+    car = road.rectangle(o.x, o.y, o.heading, o.length + 2 * two_bends.road.LD,
+                         o.width + 2 * two_bends.road.LD)
+    periods, agree = [], 0
+    for a in predicted:
+        hull = Polygon(a["hull"])
+        hits_car = hull.intersects(car)
+        margin_out = not safe.buffer(0.03).contains(hull)  # clearly outside
+        margin_in = safe.buffer(-0.03).contains(hull)      # clearly inside
+        if a["risk"]:
+            periods.append(a["target"])
+        if margin_out or hits_car:
+            assert a["risk"], f"period {a['target']}: shapely finds an entry the FMU missed"
+            agree += 1
+        elif margin_in and not hits_car:
+            assert not a["risk"], f"period {a['target']}: an entry shapely does not see"
+            agree += 1
+    assert agree >= len(predicted) - 1
+    assert len(periods) >= 4  # intersections are predicted (the paper found 4 periods)
+    assert any(a["risk_kind"] == "obstacle" for a in predicted)
+
+
+def test_disabled_obstacle_slot_is_ignored(nsbswr_fmu, two_bends) -> None:
+    from nsbswr_cosim.fmu import FMU
+
+    with FMU(nsbswr_fmu, "r") as f:
+        f.enter_initialization(0.0, cosim.nsbswr_parameters(two_bends))
+        s = two_bends.start
+        f.set({"pose.x": s.x, "pose.y": s.y, "pose.theta": s.theta, "obs.count": 1,
+               "obs[0].x": s.x + 3.0, "obs[0].y": s.y, "obs[0].valid": False})
+        f.exit_initialization()
+        assert f.get(["risk", "clear.obs"]) == {"risk": False, "clear.obs": 1e9}
+    with FMU(nsbswr_fmu, "r2") as f:
+        f.enter_initialization(0.0, cosim.nsbswr_parameters(two_bends))
+        f.set({"pose.x": s.x, "pose.y": s.y, "pose.theta": s.theta, "obs.count": 1,
+               "obs[0].x": s.x + 3.0, "obs[0].y": s.y, "obs[0].valid": True})
+        f.exit_initialization()
+        got = f.get(["risk", "risk.kind", "risk.obstacle"])
+        assert got == {"risk": True, "risk.kind": 3, "risk.obstacle": 0}
+
+
+@pytest.mark.parametrize(("name", "value", "message"), [
+    ("obs.count", 17, r"expected 'obs.count' in \[0, 16\]"),
+    ("bnd_left.count", 33, r"expected 'bnd_left.count' in \[0, 32\]"),
+    ("obs[3].x", math.nan, r"expected a finite value for 'obs\[3\].x'"),
+])
+def test_bad_risk_inputs(nsbswr_fmu, name, value, message) -> None:
+    from nsbswr_cosim.fmu import FMU, FMUError
+
+    with FMU(nsbswr_fmu, "b") as f, pytest.raises(FMUError, match=message):
+        f.set({name: value})
+
+
+def test_boundary_with_one_point_gives_no_claim() -> None:
+    r = core.risk_check([(0, 0), (1, 0), (0, 1)], [(0, 5)], [], LD=1.0)
+    assert not r.risk and math.isnan(r.clear[0])
