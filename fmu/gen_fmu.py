@@ -178,6 +178,12 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("veh.rear", "parameter", "Rear overhang behind the reference point", 0.7, "m", 0.0),
         real("LD", "parameter", "Safety distance to road boundaries and obstacles", 1.0, "m",
              0.0),
+        integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 2 online "
+                "K_theta table per segment (default); 1 (the paper's offline table) is not "
+                "available in this version", 2, 0, 2),
+        real("adapt.margin", "parameter", "Rotation beyond |theta_R| a candidate K_theta must "
+             "give", 2.0 * DEG, "rad", 0.0, math.pi / 2, deg=True),
+        integer("adapt.tries", "parameter", "Re-verifications at most per assignment", 3, 0, 10),
     ]
     v += [
         real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
@@ -236,6 +242,14 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "-1 if none"),
         real("risk.depth", "output", "Penetration depth of the deepest entry", unit="m"),
         integer("risk.count", "output", "Analyses that predicted an intersection so far"),
+        real("risk.theta_R", "output", "Rotation theta_R the last prediction asked for (Fig. 13)",
+             unit="rad", deg=True),
+        boolean("risk.mitigated", "output", "The last predicted intersection was cleared by a "
+                "re-verified K_theta"),
+        integer("risk.unmitigated", "output", "Predicted intersections not cleared so far"),
+        integer("adapt.tried", "output", "Re-verifications run at the last assignment"),
+        real("K_theta_used", "output", "K_theta the controller uses for the current segment"),
+        integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),
     ]
     for k in ("left", "right", "obs"):
         v.append(real(f"clear.{k}", "output", f"Clearance hull to the {k} forbidden region "

@@ -43,15 +43,15 @@ from .core import NSB_MAX_HULL
 from .fmu import FMU, Channel, FMUError, LogRecord
 from .logs import StepLog
 from .road import RoadGeometry
-from .scenario import MONITOR_MODES, Scenario
+from .scenario import ADAPT_MODES, MONITOR_MODES, Scenario
 from .world import Obstacle, ScenarioWorld, SumoWorld, World
 
-CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT"]
-CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count"]
+CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used"]
+CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
-             "risk.obstacle"]
-RISK_REAL = ["risk.depth"] + [f"clear.{k}{a}" for k in ("left", "right", "obs")
+             "risk.obstacle", "adapt.tried", "risk.count"]
+RISK_REAL = ["risk.depth", "risk.theta_R"] + [f"clear.{k}{a}" for k in ("left", "right", "obs")
                               for a in ("", ".ax", ".ay", ".bx", ".by")]
 REACH_STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
 RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
@@ -75,7 +75,8 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
             ux, uy, ut = scn.uncertainty[i]
             p.update({f"wp[{i}].unc.x": ux, f"wp[{i}].unc.y": uy, f"wp[{i}].unc.theta": ut})
     m = scn.monitor
-    p.update({"reach.mode": MONITOR_MODES[m.mode], "reach.order": m.order,
+    p.update({"reach.mode": MONITOR_MODES[m.mode], "adapt.mode": ADAPT_MODES[m.adapt],
+              "LD": scn.road.LD if scn.road is not None else 1.0, "reach.order": m.order,
               "reach.generators": m.generators, "reach.horizon": m.horizon,
               "reach.rerun": m.rerun,
               "veh.length": v.length, "veh.width": v.width, "veh.rear": v.rear_overhang})
@@ -229,7 +230,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         risk_real = ctrl.channel(RISK_REAL)
         hull_xy = ctrl.channel([f"hull[{m}].{a}" for a in ("x", "y")
                                 for m in range(NSB_MAX_HULL)])
-        seen = 0
+        seen = predicted_so_far = 0
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt
@@ -248,18 +249,19 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             meas = pose  # perfect sensing in the loop (the EKF is in validate)
             pose_in.set(meas)
             ctrl.do_step(t, scn.dt)
-            V, gamma, V_L, e_d, e_th, e_VT = c_real.get()
-            target, switches, r_status, r_count = c_int.get()
+            V, gamma, V_L, e_d, e_th, e_VT, K_th = c_real.get()
+            target, switches, r_status, r_count, gain_changes = c_int.get()
             done, sat = c_bool.get()
             if r_count != seen:  # a new analysis: keep its result and hull
                 seen = r_count
                 t_f, cpu = r_real.get()
-                r_target, r_steps, r_reason, n_hull, kind, obs_slot = r_int.get()
+                r_target, r_steps, r_reason, n_hull, kind, obs_slot, tried, n_pred = r_int.get()
+                mitigated = ctrl.get(["risk.mitigated"])["risk.mitigated"]
                 xy = hull_xy.get()
                 rv = risk_real.get()
                 regions = {}
                 for q, name in enumerate(("left", "right", "obstacle")):
-                    c = rv[1 + 5 * q: 6 + 5 * q]
+                    c = rv[2 + 5 * q: 7 + 5 * q]
                     if c[0] < 1e8:
                         regions[name] = {"clearance": c[0], "a": c[1:3], "b": c[3:5]}
                 analyses.append({
@@ -267,7 +269,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                     "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu,
                     "hull": [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)],
                     "risk": bool(kind), "risk_kind": RISK_KINDS[kind], "risk_obstacle": obs_slot,
-                    "risk_depth": rv[0], "regions": regions})
+                    "risk_depth": rv[0], "theta_R": rv[1], "regions": regions,
+                    "tried": tried, "mitigated": bool(mitigated), "K_theta": K_th,
+                    "predicted": n_pred > predicted_so_far})
+                predicted_so_far = n_pred
             near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs),
                        default=math.nan)
             log.append({
@@ -276,7 +281,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 "target": target, "switches": switches, "done": bool(done), "V": V,
                 "gamma": gamma, "V_L": V_L, "e_d": e_d, "e_theta": e_th, "e_VT": e_VT,
                 "steer_saturated": bool(sat), "reach_status": r_status,
-                "reach_count": r_count, "n_obstacles": len(obs), "nearest_obstacle": near,
+                "reach_count": r_count, "K_theta": K_th, "gain_changes": gain_changes,
+                "n_obstacles": len(obs), "nearest_obstacle": near,
                 "collision": bool(ev.collisions), "world_time": ev.time})
             for c in ev.collisions:
                 events.append({"step": k, "t": t, "event": "collision", "with": c})
@@ -329,8 +335,11 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             "reach_verified": sum(a["status"] == "VERIFIED" for a in analyses),
             "reach_cpu_us_mean": round(sum(cpu) / len(cpu), 1),
             "reach_cpu_us_max": round(max(cpu), 1),
-            "predicted_intersections": sum(a["risk"] for a in analyses),
-            "predicted_in_periods": [a["target"] for a in analyses if a["risk"]]})
+            "predicted_intersections": sum(a["predicted"] for a in analyses),
+            "gain_changes": sum(a["K_theta"] != scn.gains.K_theta for a in analyses),
+            "mitigated": sum(a["mitigated"] for a in analyses),
+            "unmitigated": sum(a["predicted"] and not a["mitigated"] for a in analyses),
+            "predicted_in_periods": [a["target"] for a in analyses if a["predicted"]]})
     (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
     return result
 

@@ -48,6 +48,8 @@ SCHEMA: tuple[Column, ...] = (
     Column("reach_status", "int32", "",
            "last reachability analysis: 0 none, 1 VERIFIED, 2 UNVERIFIED, 3 ERROR"),
     Column("reach_count", "int32", "", "analyses so far (details in reach.json)"),
+    Column("K_theta", "float64", "", "K_theta the controller uses (adapted per segment)"),
+    Column("gain_changes", "int32", "", "segments run with an adapted K_theta so far"),
     Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
     Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "
            "nearest obstacle centre (NaN: none)"),

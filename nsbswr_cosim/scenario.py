@@ -122,12 +122,14 @@ class Disturbance:
 @dataclass(frozen=True)
 class Monitor:
     """Reachability monitor settings (SPEC section 6): ``mode`` off | paper | enhanced,
+    ``adapt`` off | online (K_theta adaptation, Algorithm 3),
     Taylor ``order`` (paper), zonotope ``generators`` (enhanced), ``horizon`` [samples],
     ``rerun`` every N samples (0: at each waypoint assignment only), default initial-box
     half-widths ``x0`` and disturbance bounds ``w`` (used where the scenario has no
     [uncertainty] period), perception-error bounds ``n`` [m, m, rad]."""
 
     mode: str = "enhanced"
+    adapt: str = "online"
     order: int = 2
     generators: int = 20
     horizon: int = 1500
@@ -138,6 +140,7 @@ class Monitor:
 
 
 MONITOR_MODES = {"off": 0, "paper": 1, "enhanced": 2}
+ADAPT_MODES = {"off": 0, "online": 2}  # the values of adapt.mode in NSbSWR.fmu
 
 
 @dataclass(frozen=True)
@@ -351,8 +354,11 @@ def _monitor(t: _Table | None) -> Monitor:
     mode = t.string("mode", d.mode)
     if mode not in MONITOR_MODES:
         raise t.fail("mode", f"expected one of {sorted(MONITOR_MODES)}, got {mode!r}")
-    m = Monitor(mode, t.integer("order", d.order, lo=1), t.integer("generators", d.generators,
-                                                                   lo=4),
+    adapt = t.string("adapt", d.adapt)
+    if adapt not in ADAPT_MODES:
+        raise t.fail("adapt", f"expected one of {sorted(ADAPT_MODES)}, got {adapt!r}")
+    m = Monitor(mode, adapt, t.integer("order", d.order, lo=1),
+                t.integer("generators", d.generators, lo=7),
                 t.integer("horizon", d.horizon, lo=1), t.integer("rerun", d.rerun, lo=0),
                 _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n))
     if m.order > 8:

@@ -33,7 +33,8 @@ def test_run_no_sumo_writes_every_output(tmp_path: Path) -> None:
         assert (out / f).is_file(), f
     df = pd.read_parquet(out / "steps.parquet")
     csv = pd.read_csv(out / "steps.csv")
-    assert len(df) == len(csv) == 641
+    steps = json.loads((out / "summary.json").read_text())["steps"]
+    assert len(df) == len(csv) == steps + 1 and 600 < steps < 660
     assert list(df.columns) == [c.name for c in logs.SCHEMA]
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "done" and summary["switches"] == 12

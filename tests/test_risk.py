@@ -174,3 +174,53 @@ def test_bad_risk_inputs(nsbswr_fmu, name, value, message) -> None:
 def test_boundary_with_one_point_gives_no_claim() -> None:
     r = core.risk_check([(0, 0), (1, 0), (0, 1)], [(0, 5)], [], LD=1.0)
     assert not r.risk and math.isnan(r.clear[0])
+
+
+@pytest.fixture(scope="module")
+def adapted(two_bends, tmp_path_factory):
+    import pandas as pd
+
+    out = tmp_path_factory.mktemp("adapt")
+    res = cosim.run(two_bends, out, progress=False, sumo=False)
+    return (res, json.loads((out / "reach.json").read_text()),
+            pd.read_parquet(out / "steps.parquet"), (out / "fmu.log").read_text())
+
+
+def test_every_prediction_is_cleared_or_reported(adapted) -> None:
+    """Algorithm 3 online: each predicted intersection ends either mitigated (a re-verified,
+    VERIFIED hull free of every forbidden region) or unmitigated with its reason logged."""
+    res, analyses, _, log = adapted
+    assert res.extra["predicted_intersections"] >= 4
+    assert res.extra["mitigated"] >= 1
+    for a in analyses:
+        if not a["predicted"]:
+            continue
+        if a["mitigated"]:
+            assert not a["risk"] and a["status"] == "VERIFIED" and a["K_theta"] != 0.19
+        else:
+            assert f"wp[{a['target']}]: unmitigated" in log
+    assert res.extra["mitigated"] + res.extra["unmitigated"] == res.extra[
+        "predicted_intersections"]
+
+
+def test_adapted_run_still_reaches_all_waypoints_stably(adapted) -> None:
+    res, _, df, _ = adapted
+    assert res.reached_all and res.switches == 12
+    assert (df.K_theta > 0).all()  # stability needs K_theta > 0
+    same = df.target.diff().fillna(1).to_numpy()[1:] == 0
+    unsat = ~df.steer_saturated.to_numpy()[:-1]
+    dv = np.diff(df.V_L.to_numpy())
+    m = same & unsat
+    assert m.sum() > 300 and np.all(dv[m] <= 1e-9 * np.abs(df.V_L.to_numpy()[:-1][m]) + 1e-12)
+    assert df.gain_changes.iloc[-1] >= 1
+
+
+def test_adaptation_off_changes_no_gain(two_bends, tmp_path) -> None:
+    from dataclasses import replace
+
+    scn = replace(two_bends, monitor=replace(two_bends.monitor, adapt="off"))
+    res = cosim.run(scn, tmp_path, progress=False, sumo=False)
+    analyses = json.loads((tmp_path / "reach.json").read_text())
+    assert res.extra["gain_changes"] == 0 and res.extra["mitigated"] == 0
+    periods = [a["target"] for a in analyses if a["predicted"]]
+    assert len(periods) >= 4 and all(a["K_theta"] == 0.19 for a in analyses)

@@ -14,8 +14,12 @@ from nsbswr_cosim import core, cosim, road
 
 @pytest.fixture(scope="module")
 def nominal(two_bends, tmp_path_factory) -> tuple[cosim.RunResult, pd.DataFrame]:
+    """The nominal run of SPEC section 8: nominal gains (no K_theta adaptation)."""
+    from dataclasses import replace
+
     out = tmp_path_factory.mktemp("two_bends")
-    res = cosim.run(two_bends, out, progress=False)
+    scn = replace(two_bends, monitor=replace(two_bends.monitor, adapt="off"))
+    res = cosim.run(scn, out, progress=False)
     return res, pd.read_parquet(out / "steps.parquet")
 
 
@@ -55,9 +59,14 @@ def test_footprint_inside_the_road(nominal, two_bends) -> None:
     assert res.extra["min_obstacle_clearance"] > 0.5  # SPEC section 8: 0.71 m
 
 
-def test_fmu_loop_equals_the_c_api_simulation(nominal, two_bends) -> None:
-    """The FMUs and the C API run the same kernels: same trajectory to 1e-9 m."""
-    _, df = nominal
+def test_fmu_loop_equals_the_c_api_simulation(two_bends, tmp_path: Path) -> None:
+    """The FMUs and the C API run the same kernels: same trajectory to 1e-9 m (K_theta
+    adaptation off, so the FMU keeps the nominal gains)."""
+    from dataclasses import replace
+
+    scn = replace(two_bends, monitor=replace(two_bends.monitor, adapt="off"))
+    cosim.run(scn, tmp_path, progress=False)
+    df = pd.read_parquet(tmp_path / "steps.parquet")
     sim = core.scenario_sim(two_bends, max_steps=len(df) - 1)
     xy = sim.states[0, : len(df), :2]
     assert np.abs(xy - df[["x", "y"]].to_numpy()).max() < 1e-9

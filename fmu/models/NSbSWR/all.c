@@ -8,5 +8,6 @@
 #include "reach_law.c"
 #include "reach.c"
 #include "risk.c"
+#include "adapt.c"
 #include "model.c"
 #include "fmi2_wrapper.c"

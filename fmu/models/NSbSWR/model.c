@@ -17,6 +17,7 @@
 #include "assign.h"
 #include "controller.h"
 #include "reach.h"
+#include "adapt.h"
 #include "risk.h"
 
 static void read_parameters(ModelState *s)
@@ -71,85 +72,156 @@ static void read_monitor(ModelState *s)
         m->unc[k][1] = s->r[R_WP_UY(k)];
         m->unc[k][2] = s->r[R_WP_UT(k)];
     }
+    m->K_nom = m->gains.K_th;
+    m->adapt_mode = s->i[I_adapt_mode];
+    m->adapt_margin = s->r[R_adapt_margin];
+    m->adapt_tries = s->i[I_adapt_tries];
     r->fp.length = s->r[R_veh_length];
     r->fp.width = s->r[R_veh_width];
     r->fp.rear = s->r[R_veh_rear];
 }
 
-/* Risk assessment of an analysis' hull against the boundary and obstacle inputs. */
-static void assess(Instance *inst, ModelState *s, const nsb_reach_result *res, double t)
-{
+/* The surroundings from the inputs: boundary polylines and the valid obstacle slots. */
+typedef struct {
     nsb_pt left[NSB_MAX_BND], right[NSB_MAX_BND];
-    const int nl = s->i[I_bnd_left_count], nr = s->i[I_bnd_right_count];
-    for (int k = 0; k < nl; k++) {
-        left[k].x = s->r[R_BNDL_X(k)];
-        left[k].y = s->r[R_BNDL_Y(k)];
-    }
-    for (int k = 0; k < nr; k++) {
-        right[k].x = s->r[R_BNDR_X(k)];
-        right[k].y = s->r[R_BNDR_Y(k)];
-    }
+    int nl, nr;
     nsb_obstacle obs[NSB_MAX_OBS];
-    int slot[NSB_MAX_OBS], no = 0;
+    int slot[NSB_MAX_OBS], no;
+    double LD;
+} Env;
+
+static void gather(const ModelState *s, Env *e)
+{
+    e->nl = s->i[I_bnd_left_count];
+    e->nr = s->i[I_bnd_right_count];
+    for (int k = 0; k < e->nl; k++) {
+        e->left[k].x = s->r[R_BNDL_X(k)];
+        e->left[k].y = s->r[R_BNDL_Y(k)];
+    }
+    for (int k = 0; k < e->nr; k++) {
+        e->right[k].x = s->r[R_BNDR_X(k)];
+        e->right[k].y = s->r[R_BNDR_Y(k)];
+    }
+    e->no = 0;
     for (int j = 0; j < s->i[I_obs_count]; j++) {
         if (!s->b[B_OBS_VALID(j)]) {
             continue; /* a disabled slot is ignored */
         }
         const nsb_obstacle o = {s->r[R_OBS_X(j)], s->r[R_OBS_Y(j)], s->r[R_OBS_TH(j)],
                                 s->r[R_OBS_L(j)], s->r[R_OBS_W(j)], s->r[R_OBS_V(j)]};
-        slot[no] = j;
-        obs[no++] = o;
+        e->slot[e->no] = j;
+        e->obs[e->no++] = o;
     }
-    nsb_risk rk;
-    const int ok = res->hull_n >= 1 &&
-                   nsb_risk_check(res->hull, res->hull_n, left, nl, right, nr, obs, no,
-                                  s->r[R_LD], &rk) == 0;
-    if (!ok) {
-        memset(&rk, 0, sizeof rk);
-        rk.obstacle = -1;
+    e->LD = s->r[R_LD];
+}
+
+static void check(const Env *e, const nsb_reach_result *res, nsb_risk *rk)
+{
+    if (res->hull_n < 1 || nsb_risk_check(res->hull, res->hull_n, e->left, e->nl, e->right,
+                                          e->nr, e->obs, e->no, e->LD, rk) != 0) {
+        memset(rk, 0, sizeof *rk);
+        rk->obstacle = -1;
         for (int k = 0; k < 3; k++) {
-            rk.clear[k] = NAN;
+            rk->clear[k] = NAN;
         }
     }
-    s->b[B_risk] = rk.risk;
-    s->i[I_risk_kind] = rk.kind;
-    s->i[I_risk_obstacle] = rk.obstacle >= 0 ? slot[rk.obstacle] : -1;
-    s->r[R_risk_depth] = rk.depth;
-    s->i[I_risk_count] += rk.risk;
+}
+
+/* theta_R of a prediction: the border the deepest entry crossed (LD-offset boundary, or the
+ * grown obstacle rectangle), I2 its deepest hull vertex. */
+static double theta_R(const Env *e, const nsb_reach_result *res, const nsb_risk *rk,
+                      const nsb_pose *p)
+{
+    nsb_pt border[NSB_MAX_BND];
+    int nb = 0, closed = 0;
+    if (rk->kind == NSB_RISK_LEFT) {
+        geo_polyline_offset(e->left, e->nl, -e->LD, border);
+        nb = e->nl;
+    } else if (rk->kind == NSB_RISK_RIGHT) {
+        geo_polyline_offset(e->right, e->nr, e->LD, border);
+        nb = e->nr;
+    } else if (rk->kind == NSB_RISK_OBSTACLE && rk->obstacle >= 0) {
+        const nsb_obstacle *o = &e->obs[rk->obstacle];
+        geo_rect(o->x, o->y, o->th, o->length, o->width, e->LD, border);
+        nb = 4, closed = 1;
+    }
+    if (nb < 2) {
+        return 0.0;
+    }
+    const nsb_pt C0 = {p->x, p->y};
+    const nsb_pt Cf = {iv_mid(res->last_box[0]), iv_mid(res->last_box[1])};
+    /* I2: the hull vertex deepest beyond that border */
+    nsb_pt I2 = rk->a[rk->kind - 1];
+    if (rk->kind == NSB_RISK_OBSTACLE) {
+        double deepest = -INFINITY;
+        for (int i = 0; i < res->hull_n; i++) {
+            const nsb_pt q = res->hull[i];
+            double d = INFINITY; /* depth inside the rectangle: min over its edges */
+            for (int k = 0; k < 4; k++) {
+                const nsb_pt a = border[k], b = border[(k + 1) % 4];
+                const double v = ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)) /
+                                 hypot(b.x - a.x, b.y - a.y);
+                d = v < d ? v : d;
+            }
+            if (d > deepest) {
+                deepest = d, I2 = q;
+            }
+        }
+    }
+    return nsb_theta_R(res->hull, res->hull_n, C0, Cf, I2, border, nb, closed);
+}
+
+static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result *res,
+                          const nsb_risk *rk, const Env *e, double dt)
+{
+    (void)inst;
+    s->i[I_reach_status] = res->status;
+    s->i[I_reach_reason] = res->reason;
+    s->i[I_reach_count] = s->m.analyses;
+    s->i[I_reach_target] = s->m.cur;
+    s->i[I_reach_steps] = res->steps;
+    s->r[R_reach_t_f] = res->t_f >= 0 ? res->t_f * dt : -1.0;
+    s->r[R_reach_cpu_us] = res->cpu_us;
+    s->i[I_hull_count] = res->hull_n;
+    for (int k = 0; k < NSB_MAX_HULL; k++) {
+        s->r[R_HULL_X(k)] = k < res->hull_n ? res->hull[k].x : 0.0;
+        s->r[R_HULL_Y(k)] = k < res->hull_n ? res->hull[k].y : 0.0;
+    }
+    s->b[B_risk] = rk->risk;
+    s->i[I_risk_kind] = rk->kind;
+    s->i[I_risk_obstacle] = rk->obstacle >= 0 ? e->slot[rk->obstacle] : -1;
+    s->r[R_risk_depth] = rk->depth;
     const int cr[3][5] = {
         {R_clear_left, R_clear_left_ax, R_clear_left_ay, R_clear_left_bx, R_clear_left_by},
         {R_clear_right, R_clear_right_ax, R_clear_right_ay, R_clear_right_bx, R_clear_right_by},
         {R_clear_obs, R_clear_obs_ax, R_clear_obs_ay, R_clear_obs_bx, R_clear_obs_by}};
     for (int k = 0; k < 3; k++) {
-        const int given = !isnan(rk.clear[k]);
-        const double v[5] = {given ? rk.clear[k] : 1e9, rk.a[k].x, rk.a[k].y, rk.b[k].x,
-                             rk.b[k].y};
+        const int given = !isnan(rk->clear[k]);
+        const double v[5] = {given ? rk->clear[k] : 1e9, rk->a[k].x, rk->a[k].y, rk->b[k].x,
+                             rk->b[k].y};
         for (int q = 0; q < 5; q++) {
             s->r[cr[k][q]] = q == 0 || given ? v[q] : 0.0;
         }
     }
-    static const char *const WHAT[] = {"nothing", "the left border", "the right border",
-                                       "an obstacle"};
-    if (rk.risk) {
-        nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), depth %.3f m",
-                t, s->m.cur, WHAT[rk.kind], rk.kind == NSB_RISK_OBSTACLE ? slot[rk.obstacle] : -1,
-                rk.depth);
-    } else {
-        nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle %.3f m)", t,
-                s->m.cur, s->r[R_clear_left], s->r[R_clear_right], s->r[R_clear_obs]);
-    }
 }
 
-/* The monitor for the current target from pose p; its results become outputs. */
+static const char *const WHAT[] = {"nothing", "the left border", "the right border",
+                                   "an obstacle"};
+
+/* The monitor for the current target from pose p (Algorithm 3): analyse with the nominal
+ * K_theta; on a predicted intersection (and adapt.mode online) estimate theta_R, build the
+ * segment's K_theta -> rotation table, re-verify up to adapt.tries candidates and keep the
+ * first that clears (else the least deep, reported unmitigated). Results become outputs. */
 static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
 {
     ModelData *m = &s->m;
+    m->gains.K_th = m->K_nom; /* reset to nominal at every assignment */
+    s->r[R_K_theta_used] = m->K_nom;
     if (m->reach.mode == NSB_REACH_OFF || m->cur >= m->n) {
         return;
     }
     nsb_reach_spec sp = m->reach;
+    sp.gains = m->gains;
     double half[3];
     for (int j = 0; j < 3; j++) {
         const double u = m->unc[m->cur][j];
@@ -158,28 +230,87 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     }
     const nsb_iv x0[3] = {iv(p->x - half[0], p->x + half[0]), iv(p->y - half[1], p->y + half[1]),
                           iv(p->th - half[2], p->th + half[2])};
-    nsb_reach_result res;
+    const double t = s->t_start + (double)s->steps * s->r[R_dt];
+    Env env;
+    gather(s, &env);
+    nsb_reach_result res, best_res;
+    nsb_risk rk, best_rk;
     nsb_reach(&sp, &m->wp[m->cur], x0, nsb_scratch(inst), &res, NULL, NULL);
+    check(&env, &res, &rk);
     m->analyses++;
     m->last_analysis = s->steps;
-    s->i[I_reach_status] = res.status;
-    s->i[I_reach_reason] = res.reason;
-    s->i[I_reach_count] = m->analyses;
-    s->i[I_reach_target] = m->cur;
-    s->i[I_reach_steps] = res.steps;
-    s->r[R_reach_t_f] = res.t_f >= 0 ? res.t_f * sp.dt : -1.0;
-    s->r[R_reach_cpu_us] = res.cpu_us;
-    s->i[I_hull_count] = res.hull_n;
-    for (int k = 0; k < NSB_MAX_HULL; k++) {
-        s->r[R_HULL_X(k)] = k < res.hull_n ? res.hull[k].x : 0.0;
-        s->r[R_HULL_Y(k)] = k < res.hull_n ? res.hull[k].y : 0.0;
+    best_res = res, best_rk = rk;
+    double K = m->K_nom, th_R = 0.0;
+    int tried = 0, mitigated = 0;
+    if (rk.risk) {
+        s->i[I_risk_count]++;
+        th_R = theta_R(&env, &res, &rk, p);
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), depth %.3f m, "
+                "theta_R %.2f deg", t, m->cur, WHAT[rk.kind],
+                rk.kind == NSB_RISK_OBSTACLE ? env.slot[rk.obstacle] : -1, rk.depth,
+                th_R * 180.0 / NSB_PI);
+    } else {
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle %.3f m)", t,
+                m->cur, isnan(rk.clear[0]) ? 1e9 : rk.clear[0], isnan(rk.clear[1]) ? 1e9 : rk.clear[1],
+                isnan(rk.clear[2]) ? 1e9 : rk.clear[2]);
     }
-    const double t = s->t_start + (double)s->steps * s->r[R_dt];
-    assess(inst, s, &res, t);
+    if (rk.risk && m->adapt_mode == 2 && th_R != 0.0) {
+        double Ks[NSB_GAIN_TABLE], rot[NSB_GAIN_TABLE];
+        int idx[10];
+        nsb_gain_grid(m->K_nom, Ks, NSB_GAIN_TABLE);
+        const int steps = res.t_f > 0 ? (res.t_f < 100 ? res.t_f : 100) : 100;
+        nsb_gain_table(&m->gains, &m->lim, &m->wp[m->cur], p, sp.dt, steps, Ks, NSB_GAIN_TABLE,
+                       m->K_nom, rot);
+        const int nc = nsb_gain_candidates(Ks, rot, NSB_GAIN_TABLE, m->K_nom, th_R,
+                                           m->adapt_margin, idx, m->adapt_tries);
+        for (int c = 0; c < nc && !mitigated; c++) {
+            sp.gains.K_th = Ks[idx[c]];
+            nsb_reach(&sp, &m->wp[m->cur], x0, nsb_scratch(inst), &res, NULL, NULL);
+            check(&env, &res, &rk);
+            tried++;
+            m->analyses++;
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s", t, m->cur,
+                    Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
+                    rk.risk ? "still enters " : "clear", rk.risk ? WHAT[rk.kind] : "");
+            if (!rk.risk && res.status == NSB_RS_VERIFIED) {
+                mitigated = 1;
+                K = Ks[idx[c]];
+                best_res = res, best_rk = rk;
+            } else if (rk.risk && rk.depth < best_rk.depth) {
+                K = Ks[idx[c]];
+                best_res = res, best_rk = rk;
+            }
+        }
+        if (nc == 0) {
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] turns the "
+                    "reachable space by %.2f deg (saturated steering?)", t, m->cur, Ks[0],
+                    Ks[NSB_GAIN_TABLE - 1], th_R * 180.0 / NSB_PI);
+        } else if (!mitigated) {
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: unmitigated after %d re-verifications; keeping K_theta "
+                    "%.4g (depth %.3f m)", t, m->cur, tried, K, best_rk.depth);
+        }
+    }
+    if (best_rk.risk && !mitigated) {
+        s->i[I_risk_unmitigated]++;
+    }
+    m->gains.K_th = K;
+    s->r[R_K_theta_used] = K;
+    if (K != m->K_nom) {
+        s->i[I_gain_changes]++;
+    }
+    s->r[R_risk_theta_R] = th_R;
+    s->b[B_risk_mitigated] = mitigated;
+    s->i[I_adapt_tried] = tried;
+    write_monitor(inst, s, &best_res, &best_rk, &env, sp.dt);
     nsb_log(inst, res.status == NSB_RS_ERROR ? fmi2Warning : fmi2OK,
             res.status == NSB_RS_ERROR ? "logStatusWarning" : "logEvents",
-            "t = %.3f s: reachability for wp[%d]: %s (%d samples, %.0f us)", t, m->cur,
-            res.message, res.steps, res.cpu_us);
+            "t = %.3f s: reachability for wp[%d]: %s (%d samples, %.0f us), K_theta %.4g", t,
+            m->cur, best_res.message, best_res.steps, best_res.cpu_us, K);
 }
 
 static void write_outputs(ModelState *s, const nsb_control_out *o)
@@ -255,7 +386,14 @@ fmi2Status model_start(Instance *inst, ModelState *s)
             return fmi2Error;
         }
     }
+    if (m->adapt_mode == 1) {
+        nsb_log(inst, fmi2Error, "logStatusError",
+                "fmi2ExitInitializationMode: adapt.mode 1 (the paper's offline K_theta table) "
+                "is not available in this version; expected 0 (off) or 2 (online)");
+        return fmi2Error;
+    }
     m->analyses = 0;
+    s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",
                 "literal_law is on: the original 1/sin(e_theta) chatters and can pass a "

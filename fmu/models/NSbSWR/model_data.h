@@ -20,6 +20,10 @@ typedef struct {
     int rerun;              /* re-run every rerun samples (0: only at assignment) */
     long long last_analysis; /* sample of the last analysis */
     int analyses;
+    double K_nom;     /* the nominal K_theta (the parameter) */
+    int adapt_mode;   /* 0 off, 2 online */
+    double adapt_margin;
+    int adapt_tries;
 } ModelData;
 
 /* Scratch of the monitor's hull (not part of the FMU state). */
