@@ -158,7 +158,7 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         integer("reach.order", "parameter", "Paper mode: Taylor order k", 2, 1, 8),
         integer("reach.generators", "parameter", "Enhanced mode: zonotope generators kept", 20,
                 4, sz["NSB_MAX_GEN"]),
-        integer("reach.horizon", "parameter", "Analysis horizon [samples]", 1500, 1, 1000000),
+        integer("reach.horizon", "parameter", "Analysis horizon [samples]", 1500, 1, 3000),
         integer("reach.rerun", "parameter", "Re-run the analysis every N samples (0: only when "
                 "a waypoint is assigned)", 0, 0, 1000000),
         real("unc.x0.x", "parameter", "Initial-box half-width x (Table 1)", 0.05, "m", 0.0),
@@ -178,6 +178,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("veh.rear", "parameter", "Rear overhang behind the reference point", 0.7, "m", 0.0),
         real("LD", "parameter", "Safety distance to road boundaries and obstacles", 1.0, "m",
              0.0),
+        real("obs.a_max", "parameter", "Bound of a moving obstacle's acceleration for its "
+             "predicted occupancy", 3.0, "m/s2", 0.0),
         integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 2 online "
                 "K_theta table per segment (default); 1 (the paper's offline table) is not "
                 "available in this version", 2, 0, 2),
@@ -248,6 +250,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "re-verified K_theta"),
         integer("risk.unmitigated", "output", "Predicted intersections not cleared so far"),
         integer("adapt.tried", "output", "Re-verifications run at the last assignment"),
+        integer("risk.first", "output", "Moving obstacle entered: first overlapping sample of "
+                "the analysis (-1: none)"),
+        integer("risk.last", "output", "Moving obstacle entered: last overlapping sample"),
         real("K_theta_used", "output", "K_theta the controller uses for the current segment"),
         integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),
     ]
@@ -298,6 +303,7 @@ UNITS = {
     "s": '<BaseUnit s="1"/>',
     "rad": '<BaseUnit rad="1"/>',
     "rad/s": '<BaseUnit rad="1" s="-1"/>',
+    "m/s2": '<BaseUnit m="1" s="-2"/>',
 }
 
 

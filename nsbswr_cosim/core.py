@@ -82,7 +82,8 @@ class CReachResult(C.Structure):
 
 class CRisk(C.Structure):
     _fields_ = [("risk", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int), ("depth", C.c_double),
-                ("clear", C.c_double * 3), ("a", CPt * 3), ("b", CPt * 3), ("hit", C.c_int * 3)]
+                ("clear", C.c_double * 3), ("a", CPt * 3), ("b", CPt * 3), ("hit", C.c_int * 3),
+                ("first_step", C.c_int), ("last_step", C.c_int)]
 
 
 _STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,
@@ -127,6 +128,7 @@ def library() -> C.CDLL:
     lib.nsb_geo_polyline_side.restype = C.c_double
     lib.nsb_geo_polyline_offset.argtypes = [P, C.c_int, C.c_double, P]
     lib.nsb_risk_api.argtypes = [P, C.c_int, P, C.c_int, P, C.c_int, P, C.c_int, C.c_double,
+                                 C.c_void_p, C.c_int, C.c_double, P, C.c_double,
                                  C.POINTER(CRisk)]
     lib.nsb_iv_eval.argtypes = [C.c_int, C.POINTER(C.c_double), C.POINTER(C.c_double),
                                 C.POINTER(C.c_double)]
@@ -361,10 +363,21 @@ def polyline_offset(line, d: float) -> np.ndarray:
 RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
 
 
-def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0) -> CRisk:
-    """The risk assessment of a hull (obstacles as (x, y, th, length, width, speed))."""
+def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0,
+               apriori: np.ndarray | None = None, dt: float = 0.02,
+               footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
+               a_max: float = 3.0) -> CRisk:
+    """The risk assessment of a hull (obstacles as (x, y, th, length, width, speed)); with
+    the analysis' inter-sample boxes (steps, 3, 2), moving obstacles are compared step by
+    step with their predicted occupancy."""
     out = CRisk()
+    ap = None
+    steps = 0
+    if apriori is not None:
+        ap = np.ascontiguousarray(apriori, dtype=float).reshape(-1, 6)
+        steps = len(ap)
     _check(library().nsb_risk_api(_arr(hull), len(hull), _arr(left), len(left), _arr(right),
                                   len(right), _arr(obstacles), len(obstacles), LD,
-                                  C.byref(out)))
+                                  None if ap is None else ap.ctypes.data, steps, dt,
+                                  (C.c_double * 3)(*footprint), a_max, C.byref(out)))
     return out

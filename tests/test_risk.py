@@ -224,3 +224,35 @@ def test_adaptation_off_changes_no_gain(two_bends, tmp_path) -> None:
     assert res.extra["gain_changes"] == 0 and res.extra["mitigated"] == 0
     periods = [a["target"] for a in analyses if a["predicted"]]
     assert len(periods) >= 4 and all(a["K_theta"] == 0.19 for a in analyses)
+
+
+def test_moving_obstacle_predicted_only_where_occupancies_overlap() -> None:
+    """An ego going east to (40, 0) at 5 m/s and a car crossing northwards at x = 20 m
+    (5 m/s, from y = -20 m) meet about 4 s in: the overlap is predicted in samples around
+    that time only, not over the whole sweep; a car that has crossed long before is not."""
+    g = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
+    lim = core.CLimits(2.5, 20 * math.pi / 180, 10.0)
+    t = core.CWaypoint(40.0, 0.0, 0.0, 5.0, 0.0, 1.0, 0.26)
+    spec = core.reach_spec(g, lim, w_bound=(0.05, 0.05, 0.01), horizon=600)
+    r = core.reach(spec, t, [[-0.05, 0.05], [-0.05, 0.05], [-0.01, 0.01]])
+    assert r.verified
+    crossing = (20.0, -20.0, math.pi / 2, 4.5, 1.8, 5.0)
+    rk = core.risk_check(r.hull, obstacles=[crossing], apriori=r.apriori, a_max=0.5)
+    assert rk.risk and core.RISK_KINDS[rk.kind] == "obstacle"
+    # independent: when do the nominal footprints (grown by LD) overlap?
+    sim = core.simulate(g, lim, core.waypoint_array([(40.0, 0.0, 0.0, 5.0, 1.0, 0.26)]),
+                        (0.0, 0.0, 0.0), max_steps=r.steps, fixed_headings=True)
+    hits = []
+    for k in range(r.steps):
+        x, y, th = sim.states[0, k]
+        ego = road.rectangle(x, y, th, 4.0, 1.8, back=0.7)
+        car = road.rectangle(20.0, -20.0 + 5.0 * k * 0.02, math.pi / 2, 4.5 + 2, 1.8 + 2)
+        if ego.intersects(car):
+            hits.append(k)
+    assert hits, "the nominal paths must meet"
+    assert rk.first_step <= hits[0] and rk.last_step >= hits[-1]
+    assert rk.first_step > 60 and rk.last_step < r.steps - 10  # a window, not the sweep
+    gone = (20.0, -20.0 + 5.0 * 8.0, math.pi / 2, 4.5, 1.8, 5.0)  # already 20 m north
+    assert not core.risk_check(r.hull, obstacles=[gone], apriori=r.apriori, a_max=0.5).risk
+    # as a static obstacle at its start the same car is not on the path either
+    assert not core.risk_check(r.hull, obstacles=[(20.0, -20.0, math.pi / 2, 4.5, 1.8, 0.0)]).risk

@@ -425,7 +425,8 @@ API double nsb_geo_polyline_side(const double *line, int n, const double p[2])
 }
 
 API int nsb_risk_api(const double *hull, int n, const double *left, int nl, const double *right,
-                     int nr, const double *obs, int no, double LD, nsb_risk *out)
+                     int nr, const double *obs, int no, double LD, const double *apriori,
+                     int steps, double dt, const double fp[3], double a_max, nsb_risk *out)
 {
     if (!out) {
         return NSB_E_NULL;
@@ -436,8 +437,12 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
         const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5]};
         o[j] = v;
     }
+    nsb_motion mv = {apriori, steps, dt, {4.0, 1.8, 0.7}, a_max};
+    if (fp) {
+        mv.fp.length = fp[0], mv.fp.width = fp[1], mv.fp.rear = fp[2];
+    }
     return nsb_risk_check((const nsb_pt *)hull, n, (const nsb_pt *)left, nl, (const nsb_pt *)right,
-                          nr, o, no, LD, out) == 0 ? NSB_OK : NSB_E_RANGE;
+                          nr, o, no, LD, apriori ? &mv : NULL, out) == 0 ? NSB_OK : NSB_E_RANGE;
 }
 
 API int nsb_geo_polyline_offset(const double *line, int n, double d, double *out)

@@ -88,9 +88,11 @@ double nsb_geo_polyline_side(const double *line, int n, const double p[2]);
 /* The polyline offset by d to its left (mitred joints), n points into out. */
 int nsb_geo_polyline_offset(const double *line, int n, double d, double *out);
 /* Risk check of a hull against boundaries and obstacles (see risk.h); obstacles as
- * [x, y, th, length, width, speed] rows. */
+ * [x, y, th, length, width, speed] rows; apriori (steps x 6, or NULL: every obstacle
+ * static) with dt, fp = [length, width, rear] and a_max for moving obstacles. */
 int nsb_risk_api(const double *hull, int n, const double *left, int nl, const double *right,
-                 int nr, const double *obs, int no, double LD, nsb_risk *out);
+                 int nr, const double *obs, int no, double LD, const double *apriori,
+                 int steps, double dt, const double fp[3], double a_max, nsb_risk *out);
 
 /* Interval operations for the inclusion property tests: op code (see NSB_OP_*), operands
  * a = [lo, hi], b = [lo, hi] (ignored by unary operations), result out = [lo, hi]. */

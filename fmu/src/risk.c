@@ -50,11 +50,54 @@ static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double L
     *clear = best;
 }
 
+int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
+                    int *last, double *clear, nsb_pt *pa, nsb_pt *pb)
+{
+    int count = 0;
+    *first = *last = -1;
+    *clear = INFINITY;
+    const double c = cos(o->th), s = sin(o->th);
+    for (int k = 0; k < mv->steps; k++) {
+        const double *A = mv->apriori + 6 * k;
+        nsb_pt pts[32], tmp[64];
+        int np = geo_footprint_points(&mv->fp, iv(A[0], A[1]), iv(A[2], A[3]), iv(A[4], A[5]),
+                                      pts);
+        if (np == 0) {
+            continue;
+        }
+        np = geo_convex_hull(pts, np, tmp);
+        /* the obstacle's occupancy over [t0, t1] with |acceleration| <= a_max */
+        const double t0 = k * mv->dt, t1 = (k + 1) * mv->dt;
+        double s0 = o->speed * t0 - 0.5 * mv->a_max * t0 * t0;
+        const double s1 = o->speed * t1 + 0.5 * mv->a_max * t1 * t1;
+        if (o->speed >= 0.0 && s0 < 0.0) {
+            s0 = 0.0; /* it does not reverse */
+        }
+        const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
+        nsb_pt r[4], a, b;
+        geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
+        double d = geo_convex_dist(pts, np, r, 4, &a, &b);
+        if (d == 0.0) {
+            const double pen = geo_convex_depth(pts, np, r, 4);
+            d = -(pen > 0.0 ? pen : 0.0);
+            count++;
+            *first = *first < 0 ? k : *first;
+            *last = k;
+        }
+        if (d < *clear) {
+            *clear = d, *pa = a, *pb = b;
+        }
+    }
+    return count;
+}
+
 int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const nsb_pt *right,
-                   int nr, const nsb_obstacle *obs, int no, double LD, nsb_risk *out)
+                   int nr, const nsb_obstacle *obs, int no, double LD, const nsb_motion *mv,
+                   nsb_risk *out)
 {
     memset(out, 0, sizeof *out);
     out->obstacle = -1;
+    out->first_step = out->last_step = -1;
     for (int k = 0; k < 3; k++) {
         out->clear[k] = NAN;
     }
@@ -80,14 +123,21 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
             continue;
         }
         nsb_pt r[4], a, b;
-        geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
-        double d = geo_convex_dist(hull, n, r, 4, &a, &b);
-        if (d == 0.0) {
-            const double pen = geo_convex_depth(hull, n, r, 4);
-            d = -(pen > 0.0 ? pen : 0.0);
+        double d;
+        int f = -1, l = -1;
+        if (mv && mv->apriori && fabs(o->speed) > 0.1) {
+            nsb_risk_moving(mv, o, LD, &f, &l, &d, &a, &b);
+        } else {
+            geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
+            d = geo_convex_dist(hull, n, r, 4, &a, &b);
+            if (d == 0.0) {
+                const double pen = geo_convex_depth(hull, n, r, 4);
+                d = -(pen > 0.0 ? pen : 0.0);
+            }
         }
         if (d < best) {
             best = d, out->a[2] = a, out->b[2] = b, out->obstacle = j;
+            out->first_step = f, out->last_step = l;
         }
     }
     if (no > 0 && isfinite(best)) {

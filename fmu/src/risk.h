@@ -24,12 +24,33 @@ typedef struct {
     double clear[3]; /* left, right, nearest obstacle */
     nsb_pt a[3], b[3];
     int hit[3];
+    int first_step, last_step; /* moving obstacle entered: the overlapping steps (else -1) */
 } nsb_risk;
+
+/* For moving obstacles: the analysis' inter-sample boxes ([x_lo, x_hi, y_lo, y_hi, th_lo,
+ * th_hi] per step k, covering [k dt, (k + 1) dt]) and the footprint; an obstacle whose
+ * |speed| exceeds 0.1 m/s is compared step by step with its predicted occupancy over the
+ * same interval (its rectangle moved along its heading by v t +- a_max t^2 / 2, grown by
+ * LD), not as a whole sweep against the whole hull. */
+typedef struct {
+    const double *apriori;
+    int steps;
+    double dt;
+    nsb_footprint fp;
+    double a_max;
+} nsb_motion;
 
 /* Check a counter-clockwise hull (n >= 1) against the left and right boundary polylines
  * (in driving order; fewer than 2 points: not given) and the obstacles, with the safety
  * distance LD. Returns 0, or -1 on bad arguments (then *out says no risk, NaN clears). */
 int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const nsb_pt *right,
-                   int nr, const nsb_obstacle *obs, int no, double LD, nsb_risk *out);
+                   int nr, const nsb_obstacle *obs, int no, double LD, const nsb_motion *mv,
+                   nsb_risk *out);
+
+/* One moving obstacle against the per-step footprints: the number of overlapping steps,
+ * the first and last of them (-1 if none), the smallest clearance (<= 0: minus the
+ * deepest penetration) and its closest points. */
+int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
+                    int *last, double *clear, nsb_pt *a, nsb_pt *b);
 
 #endif

@@ -113,10 +113,10 @@ int main(void)
     const double left[4] = {-20, 3, 20, 3}, right[4] = {-20, -3, 20, -3};
     const double car[6] = {3.2, 0.0, 0.0, 4.0, 1.8, 0.0};
     nsb_risk rk;
-    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, car, 1, 1.0, &rk) == NSB_OK);
+    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, car, 1, 1.0, NULL, 0, 0.02, NULL, 3.0, &rk) == NSB_OK);
     CHECK(rk.risk && rk.kind == NSB_RISK_OBSTACLE && rk.obstacle == 0);
-    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, NULL, 0, 1.0, &rk) == NSB_OK && !rk.risk);
-    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, NULL, 0, -1.0, &rk) == NSB_E_RANGE);
+    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, NULL, 0, 1.0, NULL, 0, 0.02, NULL, 3.0, &rk) == NSB_OK && !rk.risk);
+    CHECK(nsb_risk_api(hull, 4, left, 2, right, 2, NULL, 0, -1.0, NULL, 0, 0.02, NULL, 3.0, &rk) == NSB_E_RANGE);
     double hpts[12] = {0, 0, 1, 0, 1, 1, 0, 1, 0.5, 0.5, 0, 0}, hout[14];
     CHECK(nsb_geo_hull(hpts, 6, hout) == 4);
     double off[4];

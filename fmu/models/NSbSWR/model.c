@@ -115,10 +115,13 @@ static void gather(const ModelState *s, Env *e)
     e->LD = s->r[R_LD];
 }
 
-static void check(const Env *e, const nsb_reach_result *res, nsb_risk *rk)
+static void check(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
+                  nsb_risk *rk)
 {
+    nsb_motion m = *mv;
+    m.steps = res->steps < NSB_MAX_HORIZON ? res->steps : NSB_MAX_HORIZON;
     if (res->hull_n < 1 || nsb_risk_check(res->hull, res->hull_n, e->left, e->nl, e->right,
-                                          e->nr, e->obs, e->no, e->LD, rk) != 0) {
+                                          e->nr, e->obs, e->no, e->LD, &m, rk) != 0) {
         memset(rk, 0, sizeof *rk);
         rk->obstacle = -1;
         for (int k = 0; k < 3; k++) {
@@ -235,8 +238,10 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     gather(s, &env);
     nsb_reach_result res, best_res;
     nsb_risk rk, best_rk;
-    nsb_reach(&sp, &m->wp[m->cur], x0, nsb_scratch(inst), &res, NULL, NULL);
-    check(&env, &res, &rk);
+    ModelScratch *scr = nsb_scratch(inst);
+    const nsb_motion mv = {scr->apriori, 0, sp.dt, sp.fp, s->r[R_obs_a_max]};
+    nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
+    check(&env, &res, &mv, &rk);
     m->analyses++;
     m->last_analysis = s->steps;
     best_res = res, best_rk = rk;
@@ -247,9 +252,15 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         th_R = theta_R(&env, &res, &rk, p);
         nsb_log(inst, fmi2OK, "logRisk",
                 "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), depth %.3f m, "
-                "theta_R %.2f deg", t, m->cur, WHAT[rk.kind],
+                "theta_R %.2f deg%s", t, m->cur, WHAT[rk.kind],
                 rk.kind == NSB_RISK_OBSTACLE ? env.slot[rk.obstacle] : -1, rk.depth,
-                th_R * 180.0 / NSB_PI);
+                th_R * 180.0 / NSB_PI, rk.first_step >= 0 ? " (moving obstacle)" : "");
+        if (rk.first_step >= 0) {
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: occupancies overlap in samples %d..%d "
+                    "(t + %.2f .. %.2f s)", t, m->cur, rk.first_step, rk.last_step,
+                    rk.first_step * sp.dt, (rk.last_step + 1) * sp.dt);
+        }
     } else {
         nsb_log(inst, fmi2OK, "logRisk",
                 "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle %.3f m)", t,
@@ -267,8 +278,8 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                                            m->adapt_margin, idx, m->adapt_tries);
         for (int c = 0; c < nc && !mitigated; c++) {
             sp.gains.K_th = Ks[idx[c]];
-            nsb_reach(&sp, &m->wp[m->cur], x0, nsb_scratch(inst), &res, NULL, NULL);
-            check(&env, &res, &rk);
+            nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
+            check(&env, &res, &mv, &rk);
             tried++;
             m->analyses++;
             nsb_log(inst, fmi2OK, "logRisk",
@@ -304,6 +315,8 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         s->i[I_gain_changes]++;
     }
     s->r[R_risk_theta_R] = th_R;
+    s->i[I_risk_first] = best_rk.first_step;
+    s->i[I_risk_last] = best_rk.last_step;
     s->b[B_risk_mitigated] = mitigated;
     s->i[I_adapt_tried] = tried;
     write_monitor(inst, s, &best_res, &best_rk, &env, sp.dt);

@@ -26,7 +26,13 @@ typedef struct {
     int adapt_tries;
 } ModelData;
 
-/* Scratch of the monitor's hull (not part of the FMU state). */
-typedef nsb_hull_acc ModelScratch;
+#define NSB_MAX_HORIZON 3000 /* samples an analysis may take (reach.horizon's maximum) */
+
+/* Scratch of the monitor (not part of the FMU state): the hull accumulator and the last
+ * analysis' inter-sample boxes (for the step-by-step check of moving obstacles). */
+typedef struct {
+    nsb_hull_acc acc;
+    double apriori[NSB_MAX_HORIZON * 6];
+} ModelScratch;
 
 #endif
