@@ -91,6 +91,39 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 1 if bad else 0
 
 
+def _cmd_gain_table(args: argparse.Namespace) -> int:
+    import csv
+
+    import numpy as np
+
+    from . import core, plots
+
+    scn = scenario.load(args.scenario, args.set)
+    g, lim = core.gains_struct(scn.gains), core.limits_struct(scn.vehicle)
+    wps = core.waypoint_array(scn.waypoints)
+    th = core.headings(wps)
+    sim = core.scenario_sim(scn)
+    K = np.linspace(args.k_min, args.k_max, args.n)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows, curves = [], {}
+    for i, w in enumerate(scn.waypoints):
+        k0 = int(np.argmax(sim.target[0] == i)) if i else 0
+        t = core.CWaypoint(w.x, w.y, th[i], w.V_T, 0.0, w.E_d, w.E_angle)
+        rot = core.gain_table(g, lim, t, tuple(sim.states[0, k0]), K, steps=args.steps,
+                              dt=scn.dt)
+        curves[w.name] = np.degrees(rot)
+        rows += [(i, w.name, k, r) for k, r in zip(K, np.degrees(rot))]
+    with open(out / "gain_table.csv", "w", newline="") as f:
+        wr = csv.writer(f)
+        wr.writerow(["segment", "waypoint", "K_theta", "rotation_deg"])
+        wr.writerows(rows)
+    png = plots.gain_table(K, curves, scn.gains.K_theta, out / "gain_table.png",
+                           f"{scn.id}: reachable-space rotation vs K_theta")
+    print(f"{out / 'gain_table.csv'} ({len(rows)} rows), {png}")
+    return 0
+
+
 def _cmd_build_fmu(args: argparse.Namespace) -> int:
     from .binaries import fmu_path
 
@@ -164,6 +197,20 @@ def build_parser() -> argparse.ArgumentParser:
                        "scenario folder's <id>.nod.xml and <id>.edg.xml.")
     n.add_argument("scenario", help="scenario id under sumo_nets/ or a folder")
     n.set_defaults(func=_cmd_build_net)
+
+    t = sub.add_parser("gain-table", help="the offline K_theta -> rotation table (CSV, plot)",
+                       description="Algorithm 3's table as the paper builds it offline: for "
+                       "each segment of a scenario (from its nominal start), the rotation of "
+                       "the nominal path's direction for equally spaced K_theta. The FMU "
+                       "builds the same table online per segment.")
+    t.add_argument("scenario", nargs="?", default="two_bends")
+    t.add_argument("--k-min", type=float, default=0.02)
+    t.add_argument("--k-max", type=float, default=2.0)
+    t.add_argument("--n", type=int, default=34, help="K_theta values")
+    t.add_argument("--steps", type=int, default=100, help="samples of each nominal run")
+    t.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
+    t.add_argument("--out", default="runs/gain_table")
+    t.set_defaults(func=_cmd_gain_table)
 
     b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder",
                        description="Copy the FMUs compiled at install time, for import into "

@@ -126,6 +126,9 @@ def library() -> C.CDLL:
     lib.nsb_geo_convex_dist.restype = C.c_double
     lib.nsb_geo_polyline_side.argtypes = [P, C.c_int, P]
     lib.nsb_geo_polyline_side.restype = C.c_double
+    lib.nsb_gain_table_api.argtypes = [C.POINTER(CGains), C.POINTER(CLimits),
+                                       C.POINTER(CWaypoint), C.POINTER(CPose), C.c_double,
+                                       C.c_int, P, C.c_int, P]
     lib.nsb_geo_polyline_offset.argtypes = [P, C.c_int, C.c_double, P]
     lib.nsb_risk_api.argtypes = [P, C.c_int, P, C.c_int, P, C.c_int, P, C.c_int, C.c_double,
                                  C.c_void_p, C.c_int, C.c_double, P, C.c_double,
@@ -381,3 +384,14 @@ def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0,
                                   None if ap is None else ap.ctypes.data, steps, dt,
                                   (C.c_double * 3)(*footprint), a_max, C.byref(out)))
     return out
+
+
+def gain_table(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[float],
+               K: Sequence[float], steps: int = 100, dt: float = 0.02) -> np.ndarray:
+    """Rotation [rad] of the nominal path's direction for each K_theta, relative to g's
+    K_theta (Algorithm 3's table; the same C code the FMU runs online)."""
+    Ka = (C.c_double * len(K))(*K)
+    rot = (C.c_double * len(K))()
+    _check(library().nsb_gain_table_api(C.byref(g), C.byref(lim), C.byref(target),
+                                        C.byref(CPose(*start)), dt, steps, Ka, len(K), rot))
+    return np.array(rot[:])

@@ -82,7 +82,8 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
 
 
 def errors(scn: Scenario, df: pd.DataFrame, path: Path) -> Path:
-    """V_L, distance and heading errors over time, waypoint switches marked."""
+    """V_L, distance and heading errors over time (Figs. 15-18), waypoint switches
+    (dashed) and K_theta changes (red, with the value) marked."""
     fig, axs = plt.subplots(3, 1, figsize=(9, 7), sharex=True)
     sw = df.t[df.switches.diff().fillna(0) > 0]
     axs[0].plot(df.t, df.V_L)
@@ -92,10 +93,16 @@ def errors(scn: Scenario, df: pd.DataFrame, path: Path) -> Path:
     axs[2].plot(df.t, np.degrees(df.e_theta))
     axs[2].set_ylabel("heading error [deg]")
     axs[2].set_xlabel("t [s]")
+    adapted = df[(df.K_theta.diff().fillna(0) != 0)] if "K_theta" in df else df.iloc[:0]
     for ax in axs:
         for t in sw:
             ax.axvline(t, color="0.7", lw=0.6, ls="--")
+        for _, r in adapted.iterrows():
+            ax.axvline(r.t, color="tab:red", lw=1.0)
         ax.grid(alpha=0.3)
+    for _, r in adapted.iterrows():
+        axs[0].annotate(f"K_theta {r.K_theta:.3g}", (r.t, axs[0].get_ylim()[1]), fontsize=7,
+                        color="tab:red", rotation=90, va="top", ha="right")
     axs[0].set_title(f"{scn.id}: Lyapunov function and errors (dashed: waypoint switches)")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -174,3 +181,22 @@ def validation(seg, res: dict, mc: np.ndarray, mc_ekf: np.ndarray | None, inner:
         plt.close(fig)
         paths.append(out_dir / fname)
     return paths
+
+
+def gain_table(K: np.ndarray, curves: dict[str, np.ndarray], K_nom: float, path: Path,
+               title: str) -> Path:
+    """Rotation of the reachable space vs K_theta, one curve per segment."""
+    fig, ax = plt.subplots(figsize=(9, 5))
+    for name, rot in curves.items():
+        ax.plot(K, rot, lw=1.2, label=name)
+    ax.axvline(K_nom, color="0.4", ls="--", lw=0.8, label="nominal K_theta")
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("K_theta")
+    ax.set_ylabel("rotation [deg]")
+    ax.set_title(title)
+    ax.legend(fontsize=7, ncol=3)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

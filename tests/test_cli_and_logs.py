@@ -19,7 +19,7 @@ from nsbswr_cosim.fmu import FMU, FMUError
 def test_help_lists_the_commands() -> None:
     out = subprocess.run([sys.executable, "-m", "nsbswr_cosim.cli", "--help"],
                          capture_output=True, text=True, check=True).stdout
-    for cmd in ("run", "reach", "validate", "build-net", "build-fmu", "info"):
+    for cmd in ("run", "reach", "validate", "gain-table", "build-net", "build-fmu", "info"):
         assert cmd in out
 
 
@@ -140,3 +140,17 @@ def test_validate_command_report(tmp_path: Path) -> None:
     assert rep["modes"]["enhanced"]["width_ratio"]["50"][0] < 1.05
     for f in ("report.md", "fig7_batch_2d.png", "fig8_x.png", "fig9_y.png", "fig10_theta.png"):
         assert (tmp_path / f).is_file(), f
+
+
+def test_gain_table_command(tmp_path: Path) -> None:
+    """The offline table: K_theta -> rotation per segment; rotation 0 at the nominal K_theta
+    and with the sign SPEC section 7 gives (raising K_theta turns towards e_theta)."""
+    assert cli.main(["gain-table", str(REPO / "sumo_nets" / "two_bends"), "--out", str(tmp_path),
+                     "--k-min", "0.19", "--k-max", "1.9", "--n", "10"]) == 0
+    df = pd.read_csv(tmp_path / "gain_table.csv")
+    assert len(df) == 12 * 10 and set(df.columns) == {"segment", "waypoint", "K_theta",
+                                                      "rotation_deg"}
+    first = df[df.K_theta == df.K_theta.min()]
+    assert (first.rotation_deg.abs() < 1e-9).all()  # the nominal value itself
+    assert df.rotation_deg.abs().max() > 5.0
+    assert (tmp_path / "gain_table.png").stat().st_size > 20_000

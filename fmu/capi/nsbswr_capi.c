@@ -453,3 +453,22 @@ API int nsb_geo_polyline_offset(const double *line, int n, double d, double *out
     geo_polyline_offset((const nsb_pt *)line, n, d, (nsb_pt *)out);
     return NSB_OK;
 }
+
+API int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                           const nsb_pose *start, double dt, int steps, const double *K, int m,
+                           double *rotation)
+{
+    if (!g || !lim || !t || !start || !K || !rotation) {
+        return NSB_E_NULL;
+    }
+    if (check_gains(g, lim) || !positive(dt) || steps < 1 || m < 1) {
+        return NSB_E_RANGE;
+    }
+    for (int j = 0; j < m; j++) {
+        if (!positive(K[j])) {
+            return NSB_E_RANGE;
+        }
+    }
+    nsb_gain_table(g, lim, t, start, dt, steps, K, m, g->K_th, rotation);
+    return NSB_OK;
+}

@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "reach.h"
+#include "adapt.h"
 #include "risk.h"
 #include "types.h"
 
@@ -93,6 +94,11 @@ int nsb_geo_polyline_offset(const double *line, int n, double d, double *out);
 int nsb_risk_api(const double *hull, int n, const double *left, int nl, const double *right,
                  int nr, const double *obs, int no, double LD, const double *apriori,
                  int steps, double dt, const double fp[3], double a_max, nsb_risk *out);
+
+/* The K_theta -> rotation table of one segment (adapt.h): rotation[j] [rad] for K[j]. */
+int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                       const nsb_pose *start, double dt, int steps, const double *K, int m,
+                       double *rotation);
 
 /* Interval operations for the inclusion property tests: op code (see NSB_OP_*), operands
  * a = [lo, hi], b = [lo, hi] (ignored by unary operations), result out = [lo, hi]. */
