@@ -17,9 +17,10 @@ import argparse
 import math
 import platform
 import tempfile
-import time
 from dataclasses import replace
 from pathlib import Path
+
+from _timing import best
 
 from nsbswr_cosim import cosim, scenario
 from nsbswr_cosim.binaries import fmu_path
@@ -29,13 +30,6 @@ from nsbswr_cosim.sumo.session import SumoSession
 REPO = Path(__file__).resolve().parent.parent
 
 
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def sumo_alone(scn: scenario.Scenario, steps: int) -> None:

@@ -13,8 +13,9 @@ from __future__ import annotations
 import argparse
 import platform
 import tempfile
-import time
 from pathlib import Path
+
+from _timing import best
 
 from nsbswr_cosim import core, cosim, scenario
 from nsbswr_cosim.binaries import fmu_path
@@ -23,13 +24,6 @@ from nsbswr_cosim.fmu import FMU
 REPO = Path(__file__).resolve().parent.parent
 
 
-def best(fn, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
 
 
 def bare_loop(scn: scenario.Scenario) -> int:

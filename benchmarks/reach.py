@@ -163,8 +163,9 @@ def python_paper(x0, t, lim, w, steps: int) -> int:
 
 # ---------------------------------------------------------------- measurements
 def best(fn, repeat: int):
+    """The result of fn and its smallest wall time over repeat calls."""
     out, times = None, []
-    for _ in range(repeat):
+    for _ in range(max(1, repeat)):
         t0 = time.perf_counter()
         out = fn()
         times.append(time.perf_counter() - t0)

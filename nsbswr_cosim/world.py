@@ -114,8 +114,7 @@ class SumoWorld:
         return Events(ev.time, ev.collisions, ev.teleports, ev.ego_present)
 
     def obstacles(self, x: float, y: float) -> list[Obstacle]:
-        return [Obstacle(o.id, o.x, o.y, o.theta, o.length, o.width, o.speed)
-                for o in self.session.obstacles(x, y, self.cfg.radius)]
+        return self.session.obstacles(x, y, self.cfg.radius)
 
     def road(self) -> RoadGeometry | None:
         return self._road

@@ -65,33 +65,7 @@ static inline double sin2_vt(double a, double d2)
 #define REG(s, e2, k) ((k) == 0 ? (s) / ((s) * (s) + (e2)) : (s) * (s) / ((s) * (s) + (e2)))
 #define SIN2_VT(a, d2) sin2_vt((a), (d2))
 #include "law.inc"
-#undef NUM
-#undef LAW
-#undef LAW_OUT
-#undef ADD
-#undef SUB
-#undef MUL
-#undef DIV
-#undef NEG
-#undef SQR
-#undef SQRT
-#undef SIN
-#undef COS
-#undef TAN
-#undef ATAN
-#undef KON
-#undef KSIN
-#undef KCOS
-#undef E_VT
-#undef WRAP
-#undef CLIP
-#undef CLIPR
-#undef CLIP_IN
-#undef SINC
-#undef FLOOR_COS
-#undef RECIP_SIN
-#undef REG
-#undef SIN2_VT
+#include "law_undef.inc"
 
 void nsb_control(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                  const nsb_pose *p, nsb_control_out *out)

@@ -32,34 +32,7 @@
 #define REG(s, e2, k) ((k) == 0 ? iv_reg_inv((s), (e2)) : iv_reg_sg((s), (e2)))
 #define SIN2_VT(a, d2) iv_meet(iv_div(iv_sqr(a), (d2)), iv(0.0, 1.0))
 #include "law.inc"
-#undef NUM
-#undef LAW
-#undef LAW_OUT
-#undef ADD
-#undef SUB
-#undef MUL
-#undef DIV
-#undef NEG
-#undef SQR
-#undef SQRT
-#undef SIN
-#undef COS
-#undef TAN
-#undef ATAN
-#undef KON
-#undef KSIN
-#undef KCOS
-#undef E_VT
-#undef WRAP
-#undef CLIP
-#undef CLIPR
-#undef CLIP_IN
-#undef SINC
-#undef FLOOR_COS
-#undef RECIP_SIN
-#undef REG
-#undef SIN2_VT
-#undef LAW_DYNAMICS_ONLY
+#include "law_undef.inc"
 
 /* sin^2 e_VT is in [0, 1] whatever the box: clamp the value (the derivatives stay as they
  * are: unbounded where the box covers the target, which the caller detects). */
@@ -188,34 +161,7 @@ typedef struct {
 #define REG(s, e2, k) ad_reg((s), (e2), (k), (const nsb_relax *)rx)
 #define SIN2_VT(a, d2) ad_sin2((a), (d2), (const nsb_relax *)rx)
 #include "law.inc"
-#undef NUM
-#undef LAW
-#undef LAW_OUT
-#undef ADD
-#undef SUB
-#undef MUL
-#undef DIV
-#undef NEG
-#undef SQR
-#undef SQRT
-#undef SIN
-#undef COS
-#undef TAN
-#undef ATAN
-#undef KON
-#undef KSIN
-#undef KCOS
-#undef E_VT
-#undef WRAP
-#undef CLIP
-#undef CLIPR
-#undef CLIP_IN
-#undef SINC
-#undef FLOOR_COS
-#undef RECIP_SIN
-#undef REG
-#undef SIN2_VT
-#undef LAW_DYNAMICS_ONLY
+#include "law_undef.inc"
 
 /* ---------------------------------------------------------------- second-order AD (state directions) */
 typedef struct {
@@ -251,34 +197,7 @@ typedef struct {
 #define REG(s, e2, k) ad2_reg((s), (e2), (k), (const nsb_relax *)rx)
 #define SIN2_VT(a, d2) ad2_sin2((a), (d2), (const nsb_relax *)rx)
 #include "law.inc"
-#undef NUM
-#undef LAW
-#undef LAW_OUT
-#undef ADD
-#undef SUB
-#undef MUL
-#undef DIV
-#undef NEG
-#undef SQR
-#undef SQRT
-#undef SIN
-#undef COS
-#undef TAN
-#undef ATAN
-#undef KON
-#undef KSIN
-#undef KCOS
-#undef E_VT
-#undef WRAP
-#undef CLIP
-#undef CLIPR
-#undef CLIP_IN
-#undef SINC
-#undef FLOOR_COS
-#undef RECIP_SIN
-#undef REG
-#undef SIN2_VT
-#undef LAW_DYNAMICS_ONLY
+#include "law_undef.inc"
 
 void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                    const nsb_iv seen[3], nsb_law_iv *o)

@@ -19,24 +19,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import frames
+from ..world import Obstacle
 
 
 class SumoError(RuntimeError):
     """SUMO could not start or went wrong: the run cannot go on."""
-
-
-@dataclass(frozen=True)
-class Obstacle:
-    """A SUMO vehicle as the FMU sees it: footprint centre [m], heading [rad], size [m],
-    speed [m/s]."""
-
-    id: str
-    x: float
-    y: float
-    theta: float
-    length: float
-    width: float
-    speed: float
 
 
 @dataclass
