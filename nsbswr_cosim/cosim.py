@@ -131,7 +131,7 @@ class _LogFile:
 
 NSB_MAX_OBS = 16
 NSB_MAX_BND = 32
-BOUNDARY_EVERY = 10  # samples between boundary-window updates (the road changes slowly)
+BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reaches 60 m ahead)
 
 
 class _Inputs:

@@ -8,6 +8,8 @@ carries the function, the status and what the FMU said.
 
 from __future__ import annotations
 
+import ctypes
+import functools
 import shutil
 from collections.abc import Callable, Iterable, Sequence
 from ctypes import byref
@@ -60,7 +62,13 @@ class _Var:
 
 
 class Channel:
-    """A fixed list of variables of one type, resolved once, for the hot loop."""
+    """A fixed list of variables of one type, resolved once, for the hot loop.
+
+    The value-reference array and the value buffer are allocated once and the FMI function
+    is called directly (fmpy loaded it; its per-call wrapper would rebuild both arrays):
+    about 2 us per call instead of 13. A failing status raises FMUError as everywhere."""
+
+    _CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
 
     def __init__(self, fmu: FMU, names: Sequence[str]):
         vars_ = [fmu.variable(n) for n in names]
@@ -71,12 +79,42 @@ class Channel:
         self.type = types.pop() if types else "Real"
         self.vrs = [v.vr for v in vars_]
         self._fmu = fmu
+        n = len(self.vrs)
+        self._n = n
+        self._vr = (ctypes.c_uint * max(n, 1))(*self.vrs)
+        self._buf = (self._CTYPES[self.type] * max(n, 1))()
+        self._get = fmu._slave._functions[f"fmi2Get{self.type}"]
+        self._set = fmu._slave._functions[f"fmi2Set{self.type}"]
+
+    def _check(self, function: str, status: int) -> None:
+        if status > 1:
+            raise FMUError(self._fmu.name, function, status, list(self._fmu._pending))
 
     def get(self) -> list[Any]:
-        return self._fmu._call(f"fmi2Get{self.type}", self.vrs)
+        self._fmu._pending = []
+        self._check(f"fmi2Get{self.type}",
+                    self._get(self._fmu._slave.component, self._vr, self._n, self._buf))
+        out = self._buf[: self._n]
+        return [bool(v) for v in out] if self.type == "Boolean" else out
 
     def set(self, values: Sequence[Any]) -> None:
-        self._fmu._call(f"fmi2Set{self.type}", self.vrs, list(values))
+        buf = self._buf
+        if self.type == "Boolean":
+            buf[: self._n] = [1 if v else 0 for v in values]
+        elif self.type == "Integer":
+            buf[: self._n] = [int(v) for v in values]
+        else:
+            buf[: self._n] = values
+        self._fmu._pending = []
+        self._check(f"fmi2Set{self.type}",
+                    self._set(self._fmu._slave.component, self._vr, self._n, buf))
+
+
+@functools.lru_cache(maxsize=16)
+def _model_description(path: str, mtime_ns: int) -> Any:
+    """modelDescription.xml parsed once per FMU file version (parsing costs ~20 ms)."""
+    del mtime_ns  # part of the cache key
+    return read_model_description(path)
 
 
 def describe(path: Path | str) -> dict[str, Any]:
@@ -109,7 +147,7 @@ class FMU:
                  debug_logging: bool = False):
         self.path = Path(path)
         self.name = instance_name
-        self.model = read_model_description(str(self.path))
+        self.model = _model_description(str(self.path), self.path.stat().st_mtime_ns)
         self._unzipdir = extract(str(self.path))
         self._vars: dict[str, _Var] = {
             v.name: _Var(v.valueReference, v.type, v.causality)
@@ -131,6 +169,7 @@ class FMU:
         self._instantiated = False
         self._call("fmi2Instantiate", callbacks=self._callbacks, loggingOn=debug_logging)
         self._instantiated = True
+        self._do_step = self._slave._functions["fmi2DoStep"]
         if debug_logging:
             self._call("fmi2SetDebugLogging", True,
                        ["logStatusError", "logStatusWarning", "logEvents", "logRisk"])
@@ -250,7 +289,11 @@ class FMU:
         self._call("fmi2FreeFMUstate", state)
 
     def do_step(self, t: float, h: float) -> None:
-        self._call("fmi2DoStep", currentCommunicationPoint=t, communicationStepSize=h)
+        """fmi2DoStep, called directly (the hot loop)."""
+        self._pending = []
+        status = self._do_step(self._slave.component, t, h, 1)
+        if status > 1:
+            raise FMUError(self.name, "fmi2DoStep", status, list(self._pending))
 
     def reset(self) -> None:
         self._call("fmi2Reset")

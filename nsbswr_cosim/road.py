@@ -11,7 +11,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 from shapely.geometry import LineString, Polygon
 
 from .scenario import Obstacle, Road, Vehicle
@@ -99,6 +98,17 @@ def clearance(poly: Polygon, geom: RoadGeometry) -> float:
     return d if geom.area.contains(poly) else -d
 
 
+def _max_distance(pts: np.ndarray, poly: np.ndarray) -> float:
+    """Largest distance of points to a polyline (vectorised point-to-segment)."""
+    a, b = poly[:-1], poly[1:]
+    ab = b - a
+    L2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
+    ap = pts[:, None, :] - a[None, :, :]
+    t = np.clip((ap * ab[None]).sum(axis=2) / L2[None], 0.0, 1.0)
+    d = np.hypot(*(ap - t[..., None] * ab[None]).transpose(2, 0, 1))
+    return float(d.min(axis=1).max())
+
+
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,
            n: int = 32, inward: float = 0.0) -> np.ndarray:
     """The part of a polyline from ``back`` metres behind to ``ahead`` metres in front of
@@ -118,7 +128,7 @@ def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: floa
     if inward == 0.0 or len(w) < 2:
         return w
     inside = line[(s >= lo) & (s <= hi)]
-    dev = LineString(w).distance(shapely.points(inside)).max() if len(inside) else 0.0
+    dev = _max_distance(inside, w) if len(inside) else 0.0
     if dev <= 0.0:
         return w
     from .core import polyline_offset
