@@ -4,6 +4,7 @@ lanes), as the same RoadGeometry the scenario-only runs use."""
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
 import numpy as np
@@ -28,11 +29,19 @@ def _offset(shape: list[tuple[float, float]], d: float) -> np.ndarray:
 
 
 def route_geometry(net_file: Path, edges: list[str], LD: float) -> RoadGeometry:
-    """Boundaries of the ego route's edges (concatenated in route order)."""
-    import sumolib
-
+    """Boundaries of the ego route's edges (concatenated in route order); parsed once per
+    net file version (sumolib reads a net in tens of milliseconds)."""
     if not Path(net_file).is_file():
         raise NetworkError(f"{net_file}: network file not found")
+    return _route_geometry(str(net_file), Path(net_file).stat().st_mtime_ns, tuple(edges), LD)
+
+
+@functools.lru_cache(maxsize=8)
+def _route_geometry(net_file: str, mtime_ns: int, edges: tuple[str, ...],
+                    LD: float) -> RoadGeometry:
+    import sumolib
+
+    del mtime_ns  # part of the cache key
     net = sumolib.net.readNet(str(net_file), withInternal=True)
     left, right, centre = [], [], []
     for eid in edges:
