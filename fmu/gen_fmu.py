@@ -180,9 +180,11 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
              0.0),
         real("obs.a_max", "parameter", "Bound of a moving obstacle's acceleration for its "
              "predicted occupancy", 3.0, "m/s2", 0.0),
-        integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 2 online "
-                "K_theta table per segment (default); 1 (the paper's offline table) is not "
-                "available in this version", 2, 0, 2),
+        integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 1 the "
+                "offline table adapt.table (the paper's), 2 an online table per segment "
+                "(default)", 2, 0, 2),
+        integer("adapt.table.count", "parameter", "Entries of the offline K_theta -> rotation "
+                "table in use (table mode)", 0, 0, 34),
         real("adapt.margin", "parameter", "Rotation beyond |theta_R| a candidate K_theta must "
              "give", 2.0 * DEG, "rad", 0.0, math.pi / 2, deg=True),
         integer("adapt.tries", "parameter", "Re-verifications at most per assignment", 3, 0, 10),
@@ -262,6 +264,12 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         for ax in ("ax", "ay", "bx", "by"):
             v.append(real(f"clear.{k}.{ax}", "output", f"Closest point {ax[0]} (a: hull, b: "
                           f"region), {ax[1]}", unit="m"))
+    v += slots("adapt.table", 34, [
+        real("K", "parameter", "Offline table: K_theta", 0.19, None, 0.0, INF, True,
+             cname="R_TAB_K"),
+        real("rotation", "parameter", "Offline table: rotation of the reachable space for K",
+             0.0, "rad", -math.pi, math.pi, deg=True, cname="R_TAB_ROT"),
+    ])
     v += slots("hull", sz["NSB_MAX_HULL"], [
         real("x", "output", "Reachable-space hull vertex x (counter-clockwise)", unit="m",
              cname="R_HULL_X"),

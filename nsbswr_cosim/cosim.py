@@ -80,9 +80,27 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
               "reach.generators": m.generators, "reach.horizon": m.horizon,
               "reach.rerun": m.rerun,
               "veh.length": v.length, "veh.width": v.width, "veh.rear": v.rear_overhang})
+    if m.adapt == "table" and m.table is not None:
+        K, rot = offline_table(m.table)
+        p["adapt.table.count"] = len(K)
+        for j, (k, r) in enumerate(zip(K, rot)):
+            p[f"adapt.table[{j}].K"] = k
+            p[f"adapt.table[{j}].rotation"] = r
     for key, vals in (("x0", m.x0), ("w", m.w), ("n", m.n)):
         p.update({f"unc.{key}.x": vals[0], f"unc.{key}.y": vals[1], f"unc.{key}.theta": vals[2]})
     return p
+
+
+def offline_table(path: Path) -> tuple[list[float], list[float]]:
+    """The paper's single offline table from a gain-table CSV: rotation [rad] per K_theta,
+    averaged over the segments (at most 34 entries)."""
+    import pandas as pd
+
+    df = pd.read_csv(path)
+    mean = df.groupby("K_theta").rotation_deg.mean().sort_index()
+    if len(mean) > 34:
+        mean = mean.iloc[np.linspace(0, len(mean) - 1, 34).round().astype(int)]
+    return list(mean.index), [math.radians(v) for v in mean.to_numpy()]
 
 
 def vehicle_parameters(scn: Scenario, seed: int | None = None) -> dict[str, Any]:

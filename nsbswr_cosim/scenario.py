@@ -122,7 +122,9 @@ class Disturbance:
 @dataclass(frozen=True)
 class Monitor:
     """Reachability monitor settings (SPEC section 6): ``mode`` off | paper | enhanced,
-    ``adapt`` off | online (K_theta adaptation, Algorithm 3),
+    ``adapt`` off | table | online (K_theta adaptation, Algorithm 3; ``table`` uses the
+    offline table of the CSV file ``table`` as written by ``nsbswr-cosim gain-table``,
+    averaged over its segments),
     Taylor ``order`` (paper), zonotope ``generators`` (enhanced), ``horizon`` [samples],
     ``rerun`` every N samples (0: at each waypoint assignment only), default initial-box
     half-widths ``x0`` and disturbance bounds ``w`` (used where the scenario has no
@@ -130,6 +132,7 @@ class Monitor:
 
     mode: str = "enhanced"
     adapt: str = "online"
+    table: Path | None = None
     order: int = 2
     generators: int = 20
     horizon: int = 1500
@@ -140,7 +143,7 @@ class Monitor:
 
 
 MONITOR_MODES = {"off": 0, "paper": 1, "enhanced": 2}
-ADAPT_MODES = {"off": 0, "online": 2}  # the values of adapt.mode in NSbSWR.fmu
+ADAPT_MODES = {"off": 0, "table": 1, "online": 2}  # the values of adapt.mode in NSbSWR.fmu
 
 
 @dataclass(frozen=True)
@@ -357,7 +360,15 @@ def _monitor(t: _Table | None) -> Monitor:
     adapt = t.string("adapt", d.adapt)
     if adapt not in ADAPT_MODES:
         raise t.fail("adapt", f"expected one of {sorted(ADAPT_MODES)}, got {adapt!r}")
-    m = Monitor(mode, adapt, t.integer("order", d.order, lo=1),
+    table = None
+    if "table" in t.data:
+        table = t.path.parent / t.string("table")
+        if not table.is_file():
+            raise t.fail("table", f"file {table} not found")
+    if adapt == "table" and table is None:
+        raise t.fail("table", "adapt = \"table\" needs the gain-table CSV (nsbswr-cosim "
+                     "gain-table)")
+    m = Monitor(mode, adapt, table, t.integer("order", d.order, lo=1),
                 t.integer("generators", d.generators, lo=7),
                 t.integer("horizon", d.horizon, lo=1), t.integer("rerun", d.rerun, lo=0),
                 _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n))

@@ -256,3 +256,26 @@ def test_moving_obstacle_predicted_only_where_occupancies_overlap() -> None:
     assert not core.risk_check(r.hull, obstacles=[gone], apriori=r.apriori, a_max=0.5).risk
     # as a static obstacle at its start the same car is not on the path either
     assert not core.risk_check(r.hull, obstacles=[(20.0, -20.0, math.pi / 2, 4.5, 1.8, 0.0)]).risk
+
+
+def test_offline_table_mode_is_the_papers_comparison(two_bends, tmp_path) -> None:
+    """adapt = "table": one offline table for every segment (the paper's); each prediction
+    still ends cleared or reported, and the log says which table was used."""
+    from dataclasses import replace
+
+    scn = replace(two_bends, monitor=replace(two_bends.monitor, adapt="table"))
+    res = cosim.run(scn, tmp_path, progress=False, sumo=False)
+    log = (tmp_path / "fmu.log").read_text()
+    assert res.reached_all
+    assert res.extra["mitigated"] + res.extra["unmitigated"] == res.extra[
+        "predicted_intersections"] >= 4
+    assert "offline table" in log
+
+
+def test_table_mode_without_entries_is_refused(nsbswr_fmu, two_bends) -> None:
+    from nsbswr_cosim.fmu import FMU, FMUError
+
+    p = cosim.nsbswr_parameters(two_bends)
+    p["adapt.mode"] = 1
+    with FMU(nsbswr_fmu, "t") as f, pytest.raises(FMUError, match=r"adapt.table.count >= 1"):
+        f.initialize(0.0, p)

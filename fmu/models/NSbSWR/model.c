@@ -76,6 +76,11 @@ static void read_monitor(ModelState *s)
     m->adapt_mode = s->i[I_adapt_mode];
     m->adapt_margin = s->r[R_adapt_margin];
     m->adapt_tries = s->i[I_adapt_tries];
+    m->table_n = s->i[I_adapt_table_count];
+    for (int j = 0; j < m->table_n; j++) {
+        m->table_K[j] = s->r[R_TAB_K(j)];
+        m->table_rot[j] = s->r[R_TAB_ROT(j)];
+    }
     r->fp.length = s->r[R_veh_length];
     r->fp.width = s->r[R_veh_width];
     r->fp.rear = s->r[R_veh_rear];
@@ -267,15 +272,23 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                 m->cur, isnan(rk.clear[0]) ? 1e9 : rk.clear[0], isnan(rk.clear[1]) ? 1e9 : rk.clear[1],
                 isnan(rk.clear[2]) ? 1e9 : rk.clear[2]);
     }
-    if (rk.risk && m->adapt_mode == 2 && th_R != 0.0) {
+    if (rk.risk && m->adapt_mode != 0 && th_R != 0.0) {
         double Ks[NSB_GAIN_TABLE], rot[NSB_GAIN_TABLE];
-        int idx[10];
-        nsb_gain_grid(m->K_nom, Ks, NSB_GAIN_TABLE);
-        const int steps = res.t_f > 0 ? (res.t_f < 100 ? res.t_f : 100) : 100;
-        nsb_gain_table(&m->gains, &m->lim, &m->wp[m->cur], p, sp.dt, steps, Ks, NSB_GAIN_TABLE,
-                       m->K_nom, rot);
-        const int nc = nsb_gain_candidates(Ks, rot, NSB_GAIN_TABLE, m->K_nom, th_R,
-                                           m->adapt_margin, idx, m->adapt_tries);
+        int idx[10], nt = NSB_GAIN_TABLE;
+        if (m->adapt_mode == 2) { /* online: this segment's own table */
+            nsb_gain_grid(m->K_nom, Ks, NSB_GAIN_TABLE);
+            const int steps = res.t_f > 0 ? (res.t_f < 100 ? res.t_f : 100) : 100;
+            nsb_gain_table(&m->gains, &m->lim, &m->wp[m->cur], p, sp.dt, steps, Ks,
+                           NSB_GAIN_TABLE, m->K_nom, rot);
+        } else { /* the offline table, the same for every segment (the paper's) */
+            nt = m->table_n;
+            for (int j = 0; j < nt; j++) {
+                Ks[j] = m->table_K[j];
+                rot[j] = m->table_rot[j];
+            }
+        }
+        const int nc = nsb_gain_candidates(Ks, rot, nt, m->K_nom, th_R, m->adapt_margin, idx,
+                                           m->adapt_tries);
         for (int c = 0; c < nc && !mitigated; c++) {
             sp.gains.K_th = Ks[idx[c]];
             nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
@@ -297,9 +310,12 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         }
         if (nc == 0) {
             nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] turns the "
-                    "reachable space by %.2f deg (saturated steering?)", t, m->cur, Ks[0],
-                    Ks[NSB_GAIN_TABLE - 1], th_R * 180.0 / NSB_PI);
+                    "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] of the %s "
+                    "table turns the reachable space by %.2f deg%s", t, m->cur, Ks[0],
+                    Ks[nt - 1], m->adapt_mode == 2 ? "segment's" : "offline",
+                    th_R * 180.0 / NSB_PI,
+                    m->adapt_mode == 2 ? " (saturated steering?)"
+                                       : " (the offline table ignores the start errors)");
         } else if (!mitigated) {
             nsb_log(inst, fmi2OK, "logRisk",
                     "t = %.3f s: wp[%d]: unmitigated after %d re-verifications; keeping K_theta "
@@ -399,10 +415,10 @@ fmi2Status model_start(Instance *inst, ModelState *s)
             return fmi2Error;
         }
     }
-    if (m->adapt_mode == 1) {
+    if (m->adapt_mode == 1 && m->table_n < 1) {
         nsb_log(inst, fmi2Error, "logStatusError",
-                "fmi2ExitInitializationMode: adapt.mode 1 (the paper's offline K_theta table) "
-                "is not available in this version; expected 0 (off) or 2 (online)");
+                "fmi2ExitInitializationMode: adapt.mode 1 (the offline K_theta table) expected "
+                "adapt.table.count >= 1 entries but was %d", m->table_n);
         return fmi2Error;
     }
     m->analyses = 0;

@@ -24,6 +24,8 @@ typedef struct {
     int adapt_mode;   /* 0 off, 2 online */
     double adapt_margin;
     int adapt_tries;
+    int table_n; /* table mode: the offline K_theta -> rotation table */
+    double table_K[34], table_rot[34];
 } ModelData;
 
 #define NSB_MAX_HORIZON 3000 /* samples an analysis may take (reach.horizon's maximum) */
