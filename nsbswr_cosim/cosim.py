@@ -291,6 +291,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                     "tried": tried, "mitigated": bool(mitigated), "K_theta": K_th,
                     "predicted": n_pred > predicted_so_far})
                 predicted_so_far = n_pred
+                if gui:
+                    a = analyses[-1]
+                    world.draw_hull(f"hull{len(analyses)}", a["hull"], a["risk"])
             near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs),
                        default=math.nan)
             log.append({

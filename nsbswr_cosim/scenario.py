@@ -493,13 +493,33 @@ def resolve(name_or_path: str) -> Path:
                         "holding one, or the id of a folder under sumo_nets/)")
 
 
+def defaults() -> dict[str, Any]:
+    """The packaged, commented defaults (defaults.toml): the first layer."""
+    text = (resources.files("nsbswr_cosim") / "defaults.toml").read_text()
+    return tomllib.loads(text)
+
+
+def merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
+    """``over`` on top of ``base``: tables merge key by key, everything else replaces."""
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        if isinstance(v, dict) and isinstance(out.get(k), dict):
+            out[k] = merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
 def load(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
-    """Load a scenario by id or path, apply overrides, validate."""
+    """Load a scenario by id or path on top of the defaults, apply overrides, validate."""
     path = resolve(name_or_path)
     try:
         with open(path, "rb") as f:
             data = tomllib.load(f)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
-    data = apply_overrides(data, overrides or [], path)
+    base = defaults()
+    if "sumo" not in data or "config" not in data.get("sumo", {}):
+        base.pop("sumo")  # a scenario without SUMO has no [sumo] table at all
+    data = apply_overrides(merge(base, data), overrides or [], path)
     return parse(data, path, path.parent.name)

@@ -47,6 +47,7 @@ class World(Protocol):
     def obstacles(self, x: float, y: float) -> list[Obstacle]: ...
     def road(self) -> RoadGeometry | None: ...
     def place_ego(self, x: float, y: float, theta: float, speed: float) -> None: ...
+    def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None: ...
     def close(self) -> None: ...
 
 
@@ -77,6 +78,9 @@ class ScenarioWorld:
         return self._road
 
     def place_ego(self, x: float, y: float, theta: float, speed: float = 0.0) -> None:
+        pass
+
+    def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None:
         pass
 
     def close(self) -> None:
@@ -122,6 +126,10 @@ class SumoWorld:
     def place_ego(self, x: float, y: float, theta: float, speed: float = 0.0) -> None:
         v = self.scn.vehicle
         self.session.place_ego(x, y, theta, v.length, v.rear_overhang, speed)
+
+    def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None:
+        if len(hull) >= 3:
+            self.session.draw_polygon(name, [tuple(p) for p in hull], risk)
 
     def close(self) -> None:
         self.session.close()

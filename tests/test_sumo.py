@@ -193,3 +193,16 @@ def test_moving_vehicles_in_the_fmu_inputs(sid: str) -> None:
             assert moving >= 3
     finally:
         world.close()
+
+
+def test_hulls_can_be_drawn_as_sumo_polygons(two_bends) -> None:
+    """What --gui draws: each analysis' hull as a SUMO polygon (checked headless)."""
+    world = SumoWorld(two_bends, seed=1)
+    try:
+        world.start(two_bends.start.x, two_bends.start.y, two_bends.start.theta)
+        world.draw_hull("hull1", [[0, 0], [5, 0], [5, 5], [0, 5]], True)
+        ls = world.session.ls
+        assert "hull1" in ls.polygon.getIDList()
+        assert len(ls.polygon.getShape("hull1")) == 5
+    finally:
+        world.close()

@@ -146,6 +146,12 @@ class SumoSession:
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
 
+    def draw_polygon(self, pid: str, points: list[tuple[float, float]], red: bool) -> None:
+        """Show a reachable-space hull in SUMO (sumo-gui draws it; headless keeps it)."""
+        color = (220, 40, 40, 255) if red else (120, 60, 200, 255)
+        shape = [tuple(p) for p in points] + [tuple(points[0])]
+        self.ls.polygon.add(pid, shape, color, False, "reach", 10, 0.1)
+
     def remove(self, vid: str) -> None:
         """Remove a vehicle (fault injection and scenario scripting)."""
         self.ls.vehicle.remove(vid)
