@@ -17,6 +17,20 @@ from . import core, road  # noqa: E402
 from .scenario import Scenario  # noqa: E402
 
 
+def _finish_plan(fig, ax, title: str, path: Path) -> Path:
+    """Axes of a plan view (equal scale, metres), legend, grid; save and close."""
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: float = 0.5,
                analyses: list[dict] | None = None, geom: road.RoadGeometry | None = None,
                obstacles: pd.DataFrame | None = None) -> Path:
@@ -69,16 +83,7 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
         ax.plot(xs, ys, color="tab:blue", lw=0.5, alpha=0.5)
     ax.plot(df.x, df.y, color="tab:blue", lw=1.5, label="ego (rear axle)")
     ax.plot([scn.start.x], [scn.start.y], "ko", ms=4, label="start")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title(f"{scn.id}: {scn.description}")
-    ax.legend(loc="best", fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _finish_plan(fig, ax, f"{scn.id}: {scn.description}", path)
 
 
 def errors(scn: Scenario, df: pd.DataFrame, path: Path) -> Path:
@@ -130,16 +135,7 @@ def segment(r, mc: np.ndarray | None, path: Path, title: str) -> Path:
     if len(r.hull):
         h = np.vstack([r.hull, r.hull[:1]])
         ax.plot(h[:, 0], h[:, 1], color="tab:red", lw=1.5, label="reachable-space hull")
-    ax.set_aspect("equal")
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_title(f"{title}\n{r.message}")
-    ax.legend(loc="best", fontsize=8)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _finish_plan(fig, ax, f"{title}\n{r.message}", path)
 
 
 def validation(seg, res: dict, mc: np.ndarray, mc_ekf: np.ndarray | None, inner: dict,
