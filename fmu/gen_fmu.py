@@ -188,6 +188,11 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("adapt.margin", "parameter", "Rotation beyond |theta_R| a candidate K_theta must "
              "give", 2.0 * DEG, "rad", 0.0, math.pi / 2, deg=True),
         integer("adapt.tries", "parameter", "Re-verifications at most per assignment", 3, 0, 10),
+        boolean("slow.mode", "parameter", "Speed fallback: when a moving obstacle's predicted "
+                "intersection survives the K_theta adaptation, re-verify at half and a quarter "
+                "of the set-point speed, else stop; re-check every slow.recheck samples", True),
+        integer("slow.recheck", "parameter", "Samples between re-checks while slowed or "
+                "stopped", 25, 1, 10000),
     ]
     v += [
         real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
@@ -256,6 +261,10 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "the analysis (-1: none)"),
         integer("risk.last", "output", "Moving obstacle entered: last overlapping sample"),
         real("K_theta_used", "output", "K_theta the controller uses for the current segment"),
+        integer("mode", "output", "Driving mode: 0 nominal, 2 slow (reduced set-point speed), "
+                "3 stop (1 is reserved for obstacle avoidance)"),
+        real("speed_setpoint", "output", "Set-point speed in use (V_T times the fallback "
+             "factor)", unit="m/s"),
         integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),
     ]
     for k in ("left", "right", "obs"):

@@ -46,8 +46,9 @@ from .road import RoadGeometry
 from .scenario import ADAPT_MODES, MONITOR_MODES, Scenario
 from .world import Obstacle, ScenarioWorld, SumoWorld, World
 
-CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used"]
-CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes"]
+CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used",
+                 "speed_setpoint"]
+CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes", "mode"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
              "risk.obstacle", "adapt.tried", "risk.count"]
@@ -55,6 +56,7 @@ RISK_REAL = ["risk.depth", "risk.theta_R"] + [f"clear.{k}{a}" for k in ("left", 
                               for a in ("", ".ax", ".ay", ".bx", ".by")]
 REACH_STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
 RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
+MODES = {0: "nominal", 1: "avoid", 2: "slow", 3: "stop"}
 CTRL_OUT_BOOL = ["done", "steer_saturated"]
 POSE = ["pose.x", "pose.y", "pose.theta"]
 
@@ -267,8 +269,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             meas = pose  # perfect sensing in the loop (the EKF is in validate)
             pose_in.set(meas)
             ctrl.do_step(t, scn.dt)
-            V, gamma, V_L, e_d, e_th, e_VT, K_th = c_real.get()
-            target, switches, r_status, r_count, gain_changes = c_int.get()
+            V, gamma, V_L, e_d, e_th, e_VT, K_th, v_set = c_real.get()
+            target, switches, r_status, r_count, gain_changes, mode = c_int.get()
             done, sat = c_bool.get()
             if r_count != seen:  # a new analysis: keep its result and hull
                 seen = r_count
@@ -303,6 +305,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 "gamma": gamma, "V_L": V_L, "e_d": e_d, "e_theta": e_th, "e_VT": e_VT,
                 "steer_saturated": bool(sat), "reach_status": r_status,
                 "reach_count": r_count, "K_theta": K_th, "gain_changes": gain_changes,
+                "mode": MODES[mode], "speed_setpoint": v_set,
                 "n_obstacles": len(obs), "nearest_obstacle": near,
                 "collision": bool(ev.collisions), "world_time": ev.time})
             for c in ev.collisions:
@@ -361,6 +364,13 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             "mitigated": sum(a["mitigated"] for a in analyses),
             "unmitigated": sum(a["predicted"] and not a["mitigated"] for a in analyses),
             "predicted_in_periods": [a["target"] for a in analyses if a["predicted"]]})
+    try:
+        import pandas as pd
+
+        modes = pd.read_parquet(out_dir / "steps.parquet", columns=["mode"]).value_counts()
+        result.extra["samples_by_mode"] = {str(k[0]): int(v) for k, v in modes.items()}
+    except Exception:  # an empty or missing log: nothing to count
+        pass
     (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
     return result
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 import ctypes
 import functools
 import shutil
+import weakref
 from collections.abc import Callable, Iterable, Sequence
 from ctypes import byref
 from dataclasses import dataclass
@@ -38,6 +39,23 @@ class FMUError(RuntimeError):
         super().__init__(f"{instance}: {function} returned {label}: {said}")
         self.instance, self.function, self.status, self.messages = (
             instance, function, status, messages)
+
+
+# fmpy's logger proxy (it formats the variadic message) is one per process: every FMU's
+# messages reach the last callback registered. So there is one callback, and it hands each
+# message to the FMU object of its instance name (names are unique among live instances).
+_INSTANCES: dict[str, weakref.ref[FMU]] = {}
+
+
+def _dispatch(env: Any, instance: bytes, status: int, category: bytes, message: bytes) -> None:
+    name = instance.decode(errors="replace") if instance else ""
+    ref = _INSTANCES.get(name)
+    fmu = ref() if ref is not None else None
+    if fmu is not None:
+        fmu._on_log(env, instance, status, category, message)
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_dispatch)
 
 
 class UnknownVariableError(KeyError):
@@ -156,8 +174,13 @@ class FMU:
         self.records: list[LogRecord] = []
         self._pending: list[str] = []
         self._sink = log_sink
+        live = _INSTANCES.get(instance_name)
+        if live is not None and live() is not None:
+            raise ValueError(f"an FMU instance named {instance_name!r} is already live: "
+                             "instance names must be unique (they route the log messages)")
+        _INSTANCES[instance_name] = weakref.ref(self)
         self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._on_log)
+        self._callbacks.logger = _LOGGER
         self._callbacks.allocateMemory = defaultCallbacks.allocateMemory
         self._callbacks.freeMemory = defaultCallbacks.freeMemory
         from fmpy.logging import addLoggerProxy
@@ -303,6 +326,9 @@ class FMU:
 
     def close(self) -> None:
         """Free the instance and remove the extracted files (safe to call twice)."""
+        ref = _INSTANCES.get(self.name)
+        if ref is not None and ref() is self:
+            del _INSTANCES[self.name]
         if self._instantiated:
             self._instantiated = False
             try:

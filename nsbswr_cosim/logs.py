@@ -21,7 +21,7 @@ import pyarrow.parquet as pq
 @dataclass(frozen=True)
 class Column:
     name: str
-    dtype: str  # float64 | int32 | bool
+    dtype: str  # float64 | int32 | bool | str
     unit: str
     meaning: str
 
@@ -50,6 +50,8 @@ SCHEMA: tuple[Column, ...] = (
     Column("reach_count", "int32", "", "analyses so far (details in reach.json)"),
     Column("K_theta", "float64", "", "K_theta the controller uses (adapted per segment)"),
     Column("gain_changes", "int32", "", "segments run with an adapted K_theta so far"),
+    Column("mode", "str", "", "driving mode: nominal, slow or stop (speed fallback)"),
+    Column("speed_setpoint", "float64", "m/s", "set-point speed in use (0 when stopped)"),
     Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
     Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "
            "nearest obstacle centre (NaN: none)"),
@@ -57,7 +59,7 @@ SCHEMA: tuple[Column, ...] = (
     Column("world_time", "float64", "s", "time of the world (SUMO) after its step"),
 )
 
-_PA = {"float64": pa.float64(), "int32": pa.int32(), "bool": pa.bool_()}
+_PA = {"float64": pa.float64(), "int32": pa.int32(), "bool": pa.bool_(), "str": pa.string()}
 
 
 def arrow_schema() -> pa.Schema:

@@ -145,3 +145,16 @@ def test_errors_are_logged_with_expectation(ctrl: FMU) -> None:
     err = [r for r in ctrl.records if r.status == "Error"]
     assert err and err[-1].category == "logStatusError"
     assert "expected" in err[-1].message and "-1" in err[-1].message
+
+
+def test_log_messages_reach_their_own_instance(nsbswr_fmu, vehicle_fmu) -> None:
+    """Two FMUs in one process: each error message lands on the instance that said it."""
+    with FMU(nsbswr_fmu, "ctrl_a") as a, FMU(vehicle_fmu, "veh_b") as b:
+        with pytest.raises(FMUError, match="K_d"):
+            a.set({"K_d": -1.0})
+        with pytest.raises(FMUError, match="l_b"):
+            b.set({"l_b": -1.0})
+        assert all("K_d" in r.message for r in a.records)
+        assert all("l_b" in r.message for r in b.records)
+        with pytest.raises(ValueError, match="unique"):
+            FMU(nsbswr_fmu, "ctrl_a")

@@ -76,6 +76,8 @@ static void read_monitor(ModelState *s)
     m->adapt_mode = s->i[I_adapt_mode];
     m->adapt_margin = s->r[R_adapt_margin];
     m->adapt_tries = s->i[I_adapt_tries];
+    m->slow_on = s->b[B_slow_mode] != 0;
+    m->slow_recheck = s->i[I_slow_recheck];
     m->table_n = s->i[I_adapt_table_count];
     for (int j = 0; j < m->table_n; j++) {
         m->table_K[j] = s->r[R_TAB_K(j)];
@@ -322,9 +324,60 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                     "%.4g (depth %.3f m)", t, m->cur, tried, K, best_rk.depth);
         }
     }
+    m->speed_factor = 1.0;
+    if (best_rk.risk && !mitigated && m->slow_on && best_rk.kind == NSB_RISK_OBSTACLE &&
+        best_rk.first_step >= 0) {
+        /* the speed fallback: a moving obstacle's occupancy still overlaps */
+        static const double F[2] = {0.5, 0.25};
+        for (int c = 0; c < 2 && !mitigated; c++) {
+            nsb_reach_spec ss = sp;
+            nsb_waypoint ts = m->wp[m->cur];
+            ss.gains.K_th = K;
+            ss.lim.V_max *= F[c];
+            ts.V_T *= F[c];
+            nsb_reach(&ss, &ts, x0, &scr->acc, &res, NULL, scr->apriori);
+            check(&env, &res, &mv, &rk);
+            m->analyses++;
+            tried++;
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s", t, m->cur, F[c],
+                    ts.V_T, res.message, rk.risk ? "still overlaps" : "clear");
+            if (!rk.risk && res.status == NSB_RS_VERIFIED) {
+                mitigated = 1;
+                m->speed_factor = F[c];
+                best_res = res, best_rk = rk;
+            }
+        }
+        if (!mitigated) {
+            /* stop: the footprint of the current box against the occupancy over the recheck
+             * interval (and twice that, for margin) */
+            const int n = 2 * m->slow_recheck < NSB_MAX_HORIZON ? 2 * m->slow_recheck
+                                                                 : NSB_MAX_HORIZON;
+            for (int k = 0; k < n; k++) {
+                for (int j = 0; j < 3; j++) {
+                    scr->apriori[6 * k + 2 * j] = x0[j].lo;
+                    scr->apriori[6 * k + 2 * j + 1] = x0[j].hi;
+                }
+            }
+            nsb_motion stopped = mv;
+            stopped.steps = n;
+            int f = -1, l = -1;
+            double cl;
+            nsb_pt a, b;
+            const nsb_obstacle *o = &env.obs[best_rk.obstacle];
+            const int overl = nsb_risk_moving(&stopped, o, env.LD, &f, &l, &cl, &a, &b);
+            m->speed_factor = 0.0;
+            mitigated = overl == 0;
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: stop for obstacle slot %d: %s (clearance %.3f m over "
+                    "the next %.2f s)", t, m->cur, env.slot[best_rk.obstacle],
+                    overl ? "still overlaps, stopping is the least risk" : "clear", cl, n * sp.dt);
+        }
+    }
     if (best_rk.risk && !mitigated) {
         s->i[I_risk_unmitigated]++;
     }
+    s->i[I_mode] = m->speed_factor == 1.0 ? 0 : (m->speed_factor > 0.0 ? 2 : 3);
     m->gains.K_th = K;
     s->r[R_K_theta_used] = K;
     if (K != m->K_nom) {
@@ -365,15 +418,32 @@ static void sample(Instance *inst, ModelState *s)
 {
     ModelData *m = &s->m;
     const nsb_pose p = {s->r[R_pose_x], s->r[R_pose_y], s->r[R_pose_theta]};
-    nsb_nav nav = {m->wp, m->n, m->gains, m->lim, m->cur};
     nsb_control_out out;
+    /* Algorithm 1 first; then the monitor (at an assignment, every reach.rerun samples, or
+     * every slow.recheck samples while the speed fallback holds), which may adapt K_theta
+     * and the set-point speed; then the control law with them, in this same sample */
     const int before = m->cur;
-    nsb_nav_sample(&nav, &p, &out);
-    m->cur = nav.cur;
+    m->cur = nsb_assign(m->wp, m->n, m->cur, &p);
     if (m->cur != before || m->analyses == 0 ||
-        (m->rerun > 0 && s->steps - m->last_analysis >= m->rerun)) {
+        (m->rerun > 0 && s->steps - m->last_analysis >= m->rerun) ||
+        (m->speed_factor < 1.0 && s->steps - m->last_analysis >= m->slow_recheck)) {
         monitor_run(inst, s, &p);
     }
+    nsb_waypoint wp_now[NSB_MAX_WP];
+    memcpy(wp_now, m->wp, sizeof(nsb_waypoint) * (size_t)m->n);
+    nsb_limits lim_now = m->lim;
+    const double f = m->speed_factor;
+    if (m->cur < m->n && f > 0.0 && f < 1.0) {
+        wp_now[m->cur].V_T *= f;
+        lim_now.V_max *= f;
+    }
+    nsb_nav nav = {wp_now, m->n, m->gains, lim_now, m->cur};
+    nsb_nav_sample(&nav, &p, &out);
+    if (f == 0.0 && m->cur < m->n) {
+        out.V = 0.0; /* stopped: hold still until a re-check clears */
+        out.gamma = 0.0;
+    }
+    s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? wp_now[m->cur].V_T : 0.0;
     if (m->cur != before) {
         m->switches += m->cur - before;
         const double t = s->t_start + (double)s->steps * s->r[R_dt];
@@ -422,6 +492,7 @@ fmi2Status model_start(Instance *inst, ModelState *s)
         return fmi2Error;
     }
     m->analyses = 0;
+    m->speed_factor = 1.0;
     s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",

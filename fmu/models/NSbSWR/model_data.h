@@ -24,6 +24,8 @@ typedef struct {
     int adapt_mode;   /* 0 off, 2 online */
     double adapt_margin;
     int adapt_tries;
+    int slow_on, slow_recheck;
+    double speed_factor; /* 1 nominal, 0.5 / 0.25 slow, 0 stop (speed fallback) */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;
