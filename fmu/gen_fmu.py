@@ -193,6 +193,16 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "of the set-point speed, else stop; re-check every slow.recheck samples", True),
         integer("slow.recheck", "parameter", "Samples between re-checks while slowed or "
                 "stopped", 25, 1, 10000),
+        boolean("avoid.mode", "parameter", "Limit-cycle obstacle avoidance: orbit a static "
+                "obstacle that obstructs the way to the target (avoid.h)", False),
+        real("avoid.mu", "parameter", "Radial gain of the limit cycle [1/(m2 s)]", 0.05, None,
+             1e-6, 100.0),
+        real("avoid.margin", "parameter", "Clearance added to the orbit radius beyond the "
+             "obstacle circumradius + LD + footprint circumradius", 0.5, "m", 0.0, 100.0),
+        real("avoid.activation", "parameter", "Start avoiding when the orbit circle is this "
+             "close", 15.0, "m", 0.0, 1000.0),
+        real("avoid.K_h", "parameter", "Heading-tracking gain while avoiding", 2.0, "1/s",
+             1e-3, 100.0),
     ]
     v += [
         real("pose.x", "input", "Measured pose x (rear-axle midpoint)", 0.0, "m"),
@@ -261,8 +271,12 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "the analysis (-1: none)"),
         integer("risk.last", "output", "Moving obstacle entered: last overlapping sample"),
         real("K_theta_used", "output", "K_theta the controller uses for the current segment"),
-        integer("mode", "output", "Driving mode: 0 nominal, 2 slow (reduced set-point speed), "
-                "3 stop (1 is reserved for obstacle avoidance)"),
+        integer("mode", "output", "Driving mode: 0 nominal, 1 avoid (limit cycle), 2 slow "
+                "(reduced set-point speed), 3 stop"),
+        integer("avoid.dir", "output", "Orbit direction while avoiding: +1 counter-clockwise, "
+                "-1 clockwise, 0 not avoiding"),
+        integer("avoid.obstacle", "output", "Obstacle slot being avoided (-1: none)"),
+        real("avoid.radius", "output", "Orbit radius in use (0: not avoiding)", unit="m"),
         real("speed_setpoint", "output", "Set-point speed in use (V_T times the fallback "
              "factor)", unit="m/s"),
         integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),
@@ -321,6 +335,7 @@ UNITS = {
     "rad": '<BaseUnit rad="1"/>',
     "rad/s": '<BaseUnit rad="1" s="-1"/>',
     "m/s2": '<BaseUnit m="1" s="-2"/>',
+    "1/s": '<BaseUnit s="-1"/>',
 }
 
 

@@ -48,7 +48,8 @@ from .world import Obstacle, ScenarioWorld, SumoWorld, World
 
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used",
                  "speed_setpoint"]
-CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes", "mode"]
+CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes", "mode",
+                "avoid.dir"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
              "risk.obstacle", "adapt.tried", "risk.count"]
@@ -88,6 +89,9 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
         for j, (k, r) in enumerate(zip(K, rot)):
             p[f"adapt.table[{j}].K"] = k
             p[f"adapt.table[{j}].rotation"] = r
+    a = scn.avoidance
+    p.update({"avoid.mode": a.enabled, "avoid.mu": a.mu, "avoid.margin": a.margin,
+              "avoid.activation": a.activation, "avoid.K_h": a.K_h})
     for key, vals in (("x0", m.x0), ("w", m.w), ("n", m.n)):
         p.update({f"unc.{key}.x": vals[0], f"unc.{key}.y": vals[1], f"unc.{key}.theta": vals[2]})
     return p
@@ -270,7 +274,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             pose_in.set(meas)
             ctrl.do_step(t, scn.dt)
             V, gamma, V_L, e_d, e_th, e_VT, K_th, v_set = c_real.get()
-            target, switches, r_status, r_count, gain_changes, mode = c_int.get()
+            target, switches, r_status, r_count, gain_changes, mode, a_dir = c_int.get()
             done, sat = c_bool.get()
             if r_count != seen:  # a new analysis: keep its result and hull
                 seen = r_count
@@ -305,7 +309,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 "gamma": gamma, "V_L": V_L, "e_d": e_d, "e_theta": e_th, "e_VT": e_VT,
                 "steer_saturated": bool(sat), "reach_status": r_status,
                 "reach_count": r_count, "K_theta": K_th, "gain_changes": gain_changes,
-                "mode": MODES[mode], "speed_setpoint": v_set,
+                "mode": MODES[mode], "speed_setpoint": v_set, "avoid_dir": a_dir,
                 "n_obstacles": len(obs), "nearest_obstacle": near,
                 "collision": bool(ev.collisions), "world_time": ev.time})
             for c in ev.collisions:

@@ -50,7 +50,10 @@ SCHEMA: tuple[Column, ...] = (
     Column("reach_count", "int32", "", "analyses so far (details in reach.json)"),
     Column("K_theta", "float64", "", "K_theta the controller uses (adapted per segment)"),
     Column("gain_changes", "int32", "", "segments run with an adapted K_theta so far"),
-    Column("mode", "str", "", "driving mode: nominal, slow or stop (speed fallback)"),
+    Column("mode", "str", "", "driving mode: nominal, avoid (limit cycle), slow or stop "
+           "(speed fallback)"),
+    Column("avoid_dir", "int32", "", "orbit direction while avoiding: +1 counter-clockwise, "
+           "-1 clockwise, 0 not avoiding"),
     Column("speed_setpoint", "float64", "m/s", "set-point speed in use (0 when stopped)"),
     Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
     Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "

@@ -147,6 +147,30 @@ ADAPT_MODES = {"off": 0, "table": 1, "online": 2}  # the values of adapt.mode in
 
 
 @dataclass(frozen=True)
+class Avoidance:
+    """Limit-cycle obstacle avoidance of NSbSWR.fmu (fmu/src/avoid.h): ``enabled``, the
+    radial gain ``mu`` [1/(m^2 s)], the clearance ``margin`` added to the orbit radius [m],
+    the ``activation`` distance [m] and the heading-tracking gain ``K_h`` [1/s]. Static
+    obstacles only; off by default (the monitor's analysis covers the nominal law)."""
+
+    enabled: bool = False
+    mu: float = 0.05
+    margin: float = 0.5
+    activation: float = 15.0
+    K_h: float = 2.0
+
+
+def _avoidance(t: _Table | None) -> Avoidance:
+    if t is None:
+        return Avoidance()
+    d = Avoidance()
+    return Avoidance(t.boolean("enabled", d.enabled), t.num("mu", d.mu, lo=1e-6, hi=100.0),
+                     t.num("margin", d.margin, lo=0.0, hi=100.0),
+                     t.num("activation", d.activation, lo=0.0, hi=1000.0),
+                     t.num("K_h", d.K_h, lo=1e-3, hi=100.0))
+
+
+@dataclass(frozen=True)
 class SumoSetup:
     """How the scenario runs in SUMO: the configuration (and its net file), the ego
     vehicle id, the edges of its route (for the road boundaries), the radius within which
@@ -190,6 +214,7 @@ class Scenario:
     monitor: Monitor
     sumo: SumoSetup | None
     raw: dict[str, Any] = field(repr=False, compare=False)
+    avoidance: Avoidance = Avoidance()
 
 
 class _Table:
@@ -453,7 +478,7 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
-        sumo=sumo, raw=data)
+        sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)))
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:

@@ -305,7 +305,6 @@ def test_speed_fallback_for_a_crossing_vehicle(nsbswr_fmu, vehicle_fmu) -> None:
         c.enter_initialization(0.0, params)
         c.set({"pose.x": 0.0, "pose.y": 0.0, "pose.theta": 0.0, **car_inputs(0.0)})
         c.exit_initialization()
-        assert c.get(["risk"])["risk"] is False or True  # the first check may already act
         modes, gap = [], math.inf
         for k in range(700):
             t = k * 0.02

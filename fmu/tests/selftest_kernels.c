@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "avoid.h"
 #include "nsbswr_capi.h"
 
 #include "check.h"
@@ -123,6 +124,22 @@ int main(void)
     CHECK(nsb_geo_polyline_offset(left, 2, 1.0, off) == NSB_OK && fabs(off[1] - 4.0) < 1e-12);
     double o2[2];
     CHECK(nsb_iv_eval(NSB_OP_SIN, (const double[]){0.1, 0.2}, NULL, o2) == NSB_OK && o2[0] < o2[1]);
+
+    /* Limit-cycle avoidance (avoid.h): obstruction, side, the orbit heading on the circle is
+     * tangential and points inward outside it, the steering is clipped. */
+    const nsb_pose q0 = {0.0, 0.0, 0.0};
+    CHECK(nsb_avoid_obstructs(&q0, 60.0, 0.0, 30.0, 0.4, 7.0));
+    CHECK(!nsb_avoid_obstructs(&q0, 60.0, 0.0, 30.0, 9.0, 7.0));
+    CHECK(!nsb_avoid_obstructs(&q0, 60.0, 0.0, -10.0, 0.0, 7.0)); /* behind the vehicle */
+    CHECK(nsb_avoid_dir(&q0, 60.0, 0.0, 30.0, 0.4) == 1 && nsb_avoid_dir(&q0, 60.0, 0.0, 30.0, -0.4) == -1);
+    const nsb_pose on = {30.0, -7.0, 0.0};
+    CHECK(fabs(nsb_avoid_heading(&on, 30.0, 0.0, 7.0, 0.05, 1)) < 1e-12);
+    const nsb_pose outside = {30.0, -20.0, 0.0};
+    const double hin = nsb_avoid_heading(&outside, 30.0, 0.0, 7.0, 0.05, 1);
+    CHECK(hin > 0.0 && hin < 3.14159265358979323846 / 2); /* towards the circle, turning ccw */
+    int clipped = 0;
+    const double gs = nsb_avoid_steer(&lim, &q0, 1.0, 2.0, 1.0, &clipped);
+    CHECK(clipped && fabs(gs - lim.gamma_max) < 1e-15);
 
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);

@@ -9,5 +9,6 @@
 #include "reach.c"
 #include "risk.c"
 #include "adapt.c"
+#include "avoid.c"
 #include "model.c"
 #include "fmi2_wrapper.c"

@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "assign.h"
+#include "avoid.h"
 #include "controller.h"
 #include "reach.h"
 #include "adapt.h"
@@ -78,6 +79,11 @@ static void read_monitor(ModelState *s)
     m->adapt_tries = s->i[I_adapt_tries];
     m->slow_on = s->b[B_slow_mode] != 0;
     m->slow_recheck = s->i[I_slow_recheck];
+    m->avoid_on = s->b[B_avoid_mode] != 0;
+    m->avoid.mu = s->r[R_avoid_mu];
+    m->avoid.margin = s->r[R_avoid_margin];
+    m->avoid.activation = s->r[R_avoid_activation];
+    m->avoid.K_h = s->r[R_avoid_K_h];
     m->table_n = s->i[I_adapt_table_count];
     for (int j = 0; j < m->table_n; j++) {
         m->table_K[j] = s->r[R_TAB_K(j)];
@@ -414,6 +420,79 @@ static void write_outputs(ModelState *s, const nsb_control_out *o)
     s->b[B_steer_saturated] = o->steer_sat;
 }
 
+/* Limit-cycle avoidance (avoid.h), after the nominal law: starts when a static obstacle's
+ * orbit circle obstructs the way to the target within avoid.activation, ends when it no
+ * longer does (or the obstacle leaves the inputs, or the target changes); while it holds,
+ * the vehicle tracks the orbit heading at the set-point speed (out is overridden). */
+static void avoid_sample(Instance *inst, ModelState *s, const nsb_pose *p, double V_set,
+                         int switched, nsb_control_out *out)
+{
+    ModelData *m = &s->m;
+    if (!m->avoid_on || m->cur >= m->n || V_set <= 0.0) {
+        m->avoid_dir = 0;
+        return;
+    }
+    Env env;
+    gather(s, &env);
+    const nsb_waypoint *w = &m->wp[m->cur];
+    const nsb_footprint *fp = &m->reach.fp;
+    const double fx = fp->rear > fp->length - fp->rear ? fp->rear : fp->length - fp->rear;
+    const double r_fp = hypot(fx, 0.5 * fp->width);
+    const double t = s->t_start + (double)s->steps * s->r[R_dt];
+    int found = -1;
+    double R = 0.0;
+    if (m->avoid_dir != 0 && !switched) { /* keep the obstacle being avoided while it obstructs */
+        for (int j = 0; j < env.no; j++) {
+            const nsb_obstacle *o = &env.obs[j];
+            if (env.slot[j] == m->avoid_slot) {
+                R = m->avoid_R;
+                found = nsb_avoid_obstructs(p, w->x, w->y, o->x, o->y, R) ? j : -1;
+            }
+        }
+    } else { /* the nearest static obstacle that obstructs within the activation distance */
+        double best = INFINITY;
+        for (int j = 0; j < env.no; j++) {
+            const nsb_obstacle *o = &env.obs[j];
+            if (fabs(o->speed) > 0.1) {
+                continue; /* moving obstacles are left to the monitor and the speed fallback */
+            }
+            const double Rj = 0.5 * hypot(o->length, o->width) + env.LD + r_fp + m->avoid.margin;
+            const double gap = hypot(p->x - o->x, p->y - o->y) - Rj;
+            if (gap < m->avoid.activation && gap < best &&
+                nsb_avoid_obstructs(p, w->x, w->y, o->x, o->y, Rj)) {
+                best = gap, found = j, R = Rj;
+            }
+        }
+    }
+    if (found < 0) {
+        if (m->avoid_dir != 0) {
+            nsb_log(inst, fmi2OK, "logEvents",
+                    "t = %.3f s: wp[%d] no longer obstructed by obstacle slot %d: back to the "
+                    "nominal law", t, m->cur, m->avoid_slot);
+        }
+        m->avoid_dir = 0;
+        m->avoid_slot = -1;
+        return;
+    }
+    const nsb_obstacle *o = &env.obs[found];
+    if (m->avoid_dir == 0) {
+        m->avoid_dir = nsb_avoid_dir(p, w->x, w->y, o->x, o->y);
+        m->avoid_slot = env.slot[found];
+        m->avoid_R = R;
+        nsb_log(inst, fmi2OK, "logEvents",
+                "t = %.3f s: obstacle slot %d obstructs the way to wp[%d]: limit-cycle avoidance, "
+                "%s orbit of radius %.3f m (the monitor's last analysis covers the nominal law "
+                "only)", t, m->avoid_slot, m->cur,
+                m->avoid_dir > 0 ? "counter-clockwise" : "clockwise", R);
+    }
+    const double th_d = nsb_avoid_heading(p, o->x, o->y, R, m->avoid.mu, m->avoid_dir);
+    const double V = V_set < m->lim.V_max ? V_set : m->lim.V_max;
+    int sat = 0;
+    out->gamma = nsb_avoid_steer(&m->lim, p, th_d, m->avoid.K_h, V, &sat);
+    out->V = V;
+    out->steer_sat = sat;
+}
+
 static void sample(Instance *inst, ModelState *s)
 {
     ModelData *m = &s->m;
@@ -444,6 +523,11 @@ static void sample(Instance *inst, ModelState *s)
         out.gamma = 0.0;
     }
     s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? wp_now[m->cur].V_T : 0.0;
+    avoid_sample(inst, s, &p, s->r[R_speed_setpoint], m->cur != before, &out);
+    s->i[I_mode] = m->avoid_dir != 0 ? 1 : (f == 1.0 ? 0 : (f > 0.0 ? 2 : 3));
+    s->i[I_avoid_dir] = m->avoid_dir;
+    s->i[I_avoid_obstacle] = m->avoid_dir != 0 ? m->avoid_slot : -1;
+    s->r[R_avoid_radius] = m->avoid_dir != 0 ? m->avoid_R : 0.0;
     if (m->cur != before) {
         m->switches += m->cur - before;
         const double t = s->t_start + (double)s->steps * s->r[R_dt];
@@ -493,6 +577,8 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     }
     m->analyses = 0;
     m->speed_factor = 1.0;
+    m->avoid_dir = 0;
+    m->avoid_slot = -1;
     s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",

@@ -2,6 +2,7 @@
 #ifndef NSB_MODEL_DATA_H
 #define NSB_MODEL_DATA_H
 
+#include "avoid.h"
 #include "geometry.h"
 #include "reach.h"
 #include "sizes.h"
@@ -26,6 +27,11 @@ typedef struct {
     int adapt_tries;
     int slow_on, slow_recheck;
     double speed_factor; /* 1 nominal, 0.5 / 0.25 slow, 0 stop (speed fallback) */
+    int avoid_on;           /* limit-cycle avoidance enabled */
+    nsb_avoid_params avoid; /* its parameters */
+    int avoid_dir;          /* 0 not avoiding, +1 / -1 orbit direction */
+    int avoid_slot;         /* obstacle slot avoided (-1: none) */
+    double avoid_R;         /* orbit radius [m] */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;
