@@ -4,9 +4,8 @@ and the waypoint is still reached."""
 
 from __future__ import annotations
 
-import math
-
 import pytest
+from conftest import drive_past
 
 from nsbswr_cosim import road
 
@@ -16,41 +15,12 @@ LD = 1.0
 
 def drive(nsbswr_fmu, vehicle_fmu, car: dict, avoid: bool, steps: int = 1500) -> dict:
     """Close the loop controller -> vehicle with one static obstacle; return the trace."""
-    from nsbswr_cosim.fmu import FMU
-
     params = {"wp.count": 1, "wp[0].x": 60.0, "wp[0].y": 0.0, "wp[0].fixed_theta": True,
               "wp[0].theta": 0.0, "wp[0].V_T": 4.0, "LD": LD, "avoid.mode": avoid,
               "reach.mode": 0}
-    obs = {"obs.count": 1, "obs[0].valid": True, **{f"obs[0].{k}": v for k, v in car.items()}}
-    grown = road.rectangle(car["x"], car["y"], car["theta"], car["length"],
-                           car["width"]).buffer(LD, join_style=2)
-    tr: dict = {"x": [], "y": [], "mode": [], "dir": [], "gap": math.inf, "done": False}
-    with FMU(nsbswr_fmu, "c", debug_logging=True) as c, FMU(vehicle_fmu, "v") as v:
-        v.initialize(0.0, {"x0": 0.0, "y0": 0.0, "theta0": 0.0})
-        c.enter_initialization(0.0, params)
-        c.set({"pose.x": 0.0, "pose.y": 0.0, "pose.theta": 0.0, **obs})
-        c.exit_initialization()
-        for k in range(steps):
-            t = k * 0.02
-            pose = v.get(["pose.x", "pose.y", "pose.theta"])
-            c.set({**pose, **obs})
-            c.do_step(t, 0.02)
-            out = c.get(["V", "gamma", "mode", "avoid.dir", "avoid.radius", "done"])
-            ego = road.rectangle(pose["pose.x"], pose["pose.y"], pose["pose.theta"], 4.0, 1.8,
-                                 back=0.7)
-            tr["gap"] = min(tr["gap"], ego.distance(grown) if not ego.intersects(grown)
-                            else -1.0)
-            tr["x"].append(pose["pose.x"])
-            tr["y"].append(pose["pose.y"])
-            tr["mode"].append(out["mode"])
-            tr["dir"].append(out["avoid.dir"])
-            tr["R"] = max(tr.get("R", 0.0), out["avoid.radius"])
-            if out["done"]:
-                tr["done"] = True
-                break
-            v.set({"V": out["V"], "gamma": out["gamma"]})
-            v.do_step(t, 0.02)
-        tr["log"] = "\n".join(r.message for r in c.records)
+    tr = drive_past(nsbswr_fmu, vehicle_fmu, params, lambda t: car,
+                    ["mode", "avoid.dir", "avoid.radius"], steps, grow=LD)
+    tr["dir"], tr["R"] = tr["avoid.dir"], max(tr["avoid.radius"])
     return tr
 
 

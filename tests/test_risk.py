@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import drive_past
 from shapely.geometry import LineString, MultiPoint, Point, Polygon
 
 from nsbswr_cosim import core, cosim, road
@@ -285,8 +286,6 @@ def test_speed_fallback_for_a_crossing_vehicle(nsbswr_fmu, vehicle_fmu) -> None:
     """A car crossing the ego's straight path ahead: K_theta cannot turn the reachable space
     away from its occupancy, so the ego slows (or stops) with a re-verified result, lets it
     pass, and recovers the nominal speed; the ego never overlaps the car."""
-    from nsbswr_cosim.fmu import FMU
-
     D = math.pi / 180
     params = {"wp.count": 1, "wp[0].x": 40.0, "wp[0].y": 0.0, "wp[0].fixed_theta": True,
               "wp[0].theta": 0.0, "wp[0].V_T": 5.0, "reach.horizon": 600,
@@ -294,34 +293,9 @@ def test_speed_fallback_for_a_crossing_vehicle(nsbswr_fmu, vehicle_fmu) -> None:
               "unc.w.x": 0.05, "unc.w.y": 0.05, "unc.w.theta": 0.5 * D, "obs.a_max": 0.5}
     car = {"x": 20.0, "y": -20.0, "theta": math.pi / 2, "length": 4.5, "width": 1.8,
            "speed": 5.0}
-
-    def car_inputs(t: float) -> dict:
-        c = dict(car, y=car["y"] + car["speed"] * t)
-        return {"obs.count": 1, "obs[0].valid": True,
-                **{f"obs[0].{k}": v for k, v in c.items()}}
-
-    with FMU(nsbswr_fmu, "c", debug_logging=True) as c, FMU(vehicle_fmu, "v") as v:
-        v.initialize(0.0, {"x0": 0.0, "y0": 0.0, "theta0": 0.0})
-        c.enter_initialization(0.0, params)
-        c.set({"pose.x": 0.0, "pose.y": 0.0, "pose.theta": 0.0, **car_inputs(0.0)})
-        c.exit_initialization()
-        modes, gap = [], math.inf
-        for k in range(700):
-            t = k * 0.02
-            pose = v.get(["pose.x", "pose.y", "pose.theta"])
-            c.set({**pose, **car_inputs(t)})
-            c.do_step(t, 0.02)
-            out = c.get(["V", "gamma", "mode", "speed_setpoint", "done"])
-            modes.append(out["mode"])
-            if out["done"]:
-                break
-            v.set({"V": out["V"], "gamma": out["gamma"]})
-            v.do_step(t, 0.02)
-            ego = road.rectangle(pose["pose.x"], pose["pose.y"], pose["pose.theta"], 4.0, 1.8,
-                                 back=0.7)
-            cy = car["y"] + car["speed"] * t
-            gap = min(gap, ego.distance(road.rectangle(car["x"], cy, car["theta"], 4.5, 1.8)))
-        log = "\n".join(r.message for r in c.records)
+    tr = drive_past(nsbswr_fmu, vehicle_fmu, params,
+                    lambda t: dict(car, y=car["y"] + car["speed"] * t), ["mode"], 700)
+    modes, gap, log = tr["mode"], tr["gap"], tr["log"]
     assert any(m in (2, 3) for m in modes), "the ego slowed or stopped"
     assert modes[-1] == 0, "and recovered the nominal speed"
     assert "speed x0.50" in log or "stop for obstacle" in log

@@ -425,7 +425,7 @@ static void write_outputs(ModelState *s, const nsb_control_out *o)
  * longer does (or the obstacle leaves the inputs, or the target changes); while it holds,
  * the vehicle tracks the orbit heading at the set-point speed (out is overridden). */
 static void avoid_sample(Instance *inst, ModelState *s, const nsb_pose *p, double V_set,
-                         int switched, nsb_control_out *out)
+                         nsb_control_out *out)
 {
     ModelData *m = &s->m;
     if (!m->avoid_on || m->cur >= m->n || V_set <= 0.0) {
@@ -441,7 +441,7 @@ static void avoid_sample(Instance *inst, ModelState *s, const nsb_pose *p, doubl
     const double t = s->t_start + (double)s->steps * s->r[R_dt];
     int found = -1;
     double R = 0.0;
-    if (m->avoid_dir != 0 && !switched) { /* keep the obstacle being avoided while it obstructs */
+    if (m->avoid_dir != 0) { /* keep the obstacle being avoided while it obstructs */
         for (int j = 0; j < env.no; j++) {
             const nsb_obstacle *o = &env.obs[j];
             if (env.slot[j] == m->avoid_slot) {
@@ -523,7 +523,10 @@ static void sample(Instance *inst, ModelState *s)
         out.gamma = 0.0;
     }
     s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? wp_now[m->cur].V_T : 0.0;
-    avoid_sample(inst, s, &p, s->r[R_speed_setpoint], m->cur != before, &out);
+    if (m->cur != before) {
+        m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
+    }
+    avoid_sample(inst, s, &p, s->r[R_speed_setpoint], &out);
     s->i[I_mode] = m->avoid_dir != 0 ? 1 : (f == 1.0 ? 0 : (f > 0.0 ? 2 : 3));
     s->i[I_avoid_dir] = m->avoid_dir;
     s->i[I_avoid_obstacle] = m->avoid_dir != 0 ? m->avoid_slot : -1;
