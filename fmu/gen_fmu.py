@@ -195,11 +195,12 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "stopped", 25, 1, 10000),
         boolean("avoid.mode", "parameter", "Limit-cycle obstacle avoidance: orbit a static "
                 "obstacle that obstructs the way to the target (avoid.h)", False),
-        real("avoid.mu", "parameter", "Radial gain of the limit cycle [1/(m2 s)]", 0.05, None,
-             1e-6, 100.0),
-        real("avoid.margin", "parameter", "Clearance added to the orbit radius beyond the "
-             "obstacle circumradius + LD + footprint circumradius", 0.5, "m", 0.0, 100.0),
-        real("avoid.activation", "parameter", "Start avoiding when the orbit circle is this "
+        real("avoid.mu", "parameter", "Radial gain of the elliptic limit cycle (in the frame "
+             "where the ellipse is the unit circle)", 0.5, "1/s", 1e-6, 100.0),
+        real("avoid.margin", "parameter", "Clearance around the obstacle rectangle beyond LD "
+             "and half the footprint width (the orbit ellipse passes the grown corners)", 0.3,
+             "m", 0.0, 100.0),
+        real("avoid.activation", "parameter", "Start avoiding when the orbit ellipse is this "
              "close", 15.0, "m", 0.0, 1000.0),
         real("avoid.K_h", "parameter", "Heading-tracking gain while avoiding", 2.0, "1/s",
              1e-3, 100.0),
@@ -276,7 +277,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         integer("avoid.dir", "output", "Orbit direction while avoiding: +1 counter-clockwise, "
                 "-1 clockwise, 0 not avoiding"),
         integer("avoid.obstacle", "output", "Obstacle slot being avoided (-1: none)"),
-        real("avoid.radius", "output", "Orbit radius in use (0: not avoiding)", unit="m"),
+        real("avoid.radius", "output", "Semi-minor axis of the orbit ellipse in use, its clearance "
+             "beside the obstacle centre (0: not avoiding)", unit="m"),
         real("speed_setpoint", "output", "Set-point speed in use (V_T times the fallback "
              "factor)", unit="m/s"),
         integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),

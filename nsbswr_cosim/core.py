@@ -80,6 +80,15 @@ class CReachResult(C.Structure):
                 ("message", C.c_char * 200)]
 
 
+class COrbit(C.Structure):
+    """nsb_orbit (fmu/src/avoid.h): the limit-cycle ellipse and its tracking law."""
+
+    _fields_ = [("cx", C.c_double), ("cy", C.c_double), ("phi", C.c_double), ("a", C.c_double),
+                ("b", C.c_double), ("cphi", C.c_double), ("sphi", C.c_double),
+                ("ia", C.c_double), ("ib", C.c_double), ("mu", C.c_double), ("K_h", C.c_double),
+                ("V", C.c_double), ("dir", C.c_int)]
+
+
 class CRisk(C.Structure):
     _fields_ = [("risk", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int), ("depth", C.c_double),
                 ("clear", C.c_double * 3), ("a", CPt * 3), ("b", CPt * 3), ("hit", C.c_int * 3),
@@ -88,7 +97,8 @@ class CRisk(C.Structure):
 
 _STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,
             "nsb_waypoint": CWaypoint, "nsb_control_out": CControlOut, "nsb_sim_spec": CSimSpec,
-            "nsb_reach_spec": CReachSpec, "nsb_reach_result": CReachResult, "nsb_risk": CRisk}
+            "nsb_reach_spec": CReachSpec, "nsb_reach_result": CReachResult, "nsb_risk": CRisk,
+            "nsb_orbit": COrbit}
 _dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 _ip = np.ctypeslib.ndpointer(dtype=np.int32, flags="C_CONTIGUOUS")
 
@@ -114,6 +124,14 @@ def library() -> C.CDLL:
     lib.nsb_reach_segment.argtypes = [C.POINTER(CReachSpec), C.POINTER(CWaypoint),
                                       C.POINTER(C.c_double), C.POINTER(CReachResult),
                                       C.c_void_p, C.c_void_p]
+    lib.nsb_reach_avoid_segment.argtypes = [C.POINTER(CReachSpec), C.POINTER(CWaypoint),
+                                            C.POINTER(COrbit), C.c_int, C.POINTER(C.c_double),
+                                            C.POINTER(CReachResult), C.c_void_p, C.c_void_p]
+    lib.nsb_orbit_api.argtypes = [C.POINTER(C.c_double), C.c_double, C.c_double, C.c_double,
+                                  C.c_double, C.c_int, C.POINTER(COrbit)]
+    lib.nsb_avoid_api.argtypes = [C.POINTER(COrbit), C.POINTER(CLimits), C.POINTER(CPose),
+                                  C.c_double, C.c_double, C.POINTER(C.c_double),
+                                  C.POINTER(C.c_int)]
     lib.nsb_adversarial.argtypes = [C.POINTER(CSimSpec), C.POINTER(CWaypoint), C.POINTER(CPose),
                                     C.c_int, C.POINTER(C.c_double), C.c_int, C.c_void_p,
                                     C.POINTER(C.c_double)]
@@ -270,20 +288,48 @@ def reach_spec(g: CGains, lim: CLimits, dt: float = 0.02, mode: str = "enhanced"
                       CFootprint(*footprint))
 
 
-def reach(spec: CReachSpec, target: CWaypoint, x0: Sequence[Sequence[float]]) -> ReachResult:
-    """Analyse one segment from the initial box x0 = [[x_lo, x_hi], [y..], [th..]]."""
+def reach(spec: CReachSpec, target: CWaypoint, x0: Sequence[Sequence[float]],
+          orbit: COrbit | None = None, fixed: int = 0) -> ReachResult:
+    """Analyse one segment from the initial box x0 = [[x_lo, x_hi], [y..], [th..]]; with an
+    orbit, while avoiding on it (over ``fixed`` steps, or with 0 until avoid.h's exit rule
+    and then with the nominal law: nsb_reach_avoid)."""
     res = CReachResult()
     h = max(int(spec.horizon), 1)
     boxes = np.full((h + 1, 3, 2), np.nan)
     apri = np.full((h, 3, 2), np.nan)
     flat = (C.c_double * 6)(*[float(v) for pair in x0 for v in pair])
-    _check(library().nsb_reach_segment(C.byref(spec), C.byref(target), flat, C.byref(res),
-                                       boxes.ctypes.data, apri.ctypes.data))
+    if orbit is None:
+        _check(library().nsb_reach_segment(C.byref(spec), C.byref(target), flat, C.byref(res),
+                                           boxes.ctypes.data, apri.ctypes.data))
+    else:
+        _check(library().nsb_reach_avoid_segment(C.byref(spec), C.byref(target), C.byref(orbit),
+                                                 fixed, flat, C.byref(res), boxes.ctypes.data,
+                                                 apri.ctypes.data))
     n = res.steps
     return ReachResult(STATUS.get(res.status, str(res.status)), res.reason,
                        res.message.decode(errors="replace"), n, res.t_f, boxes[: n + 1],
                        apri[:n], np.array([[b.lo, b.hi] for b in res.exit_box]),
                        np.array([[p.x, p.y] for p in res.hull[: res.hull_n]]), res.cpu_us)
+
+
+def orbit(obstacle: Sequence[float], clearance: float, mu: float, K_h: float, V: float,
+          direction: int) -> COrbit:
+    """The avoidance orbit of an obstacle (x, y, heading, length, width) for a clearance
+    (LD + half the footprint width + margin) [m], as NSbSWR.fmu builds it."""
+    o = COrbit()
+    _check(library().nsb_orbit_api((C.c_double * 5)(*obstacle), clearance, mu, K_h, V,
+                                   direction, C.byref(o)))
+    return o
+
+
+def avoid_control(o: COrbit, lim: CLimits, pose: Sequence[float],
+                  target: Sequence[float]) -> tuple[float, bool]:
+    """The avoidance controller's steering at pose and whether o obstructs the way to the
+    target point: (gamma [rad], obstructs)."""
+    g, ob = C.c_double(), C.c_int()
+    _check(library().nsb_avoid_api(C.byref(o), C.byref(lim), C.byref(CPose(*pose)),
+                                   float(target[0]), float(target[1]), C.byref(g), C.byref(ob)))
+    return g.value, bool(ob.value)
 
 
 def adversarial(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[float], K: int,

@@ -149,13 +149,13 @@ ADAPT_MODES = {"off": 0, "table": 1, "online": 2}  # the values of adapt.mode in
 @dataclass(frozen=True)
 class Avoidance:
     """Limit-cycle obstacle avoidance of NSbSWR.fmu (fmu/src/avoid.h): ``enabled``, the
-    radial gain ``mu`` [1/(m^2 s)], the clearance ``margin`` added to the orbit radius [m],
+    radial gain ``mu`` [1/s], the clearance ``margin`` beyond LD and half the footprint width [m],
     the ``activation`` distance [m] and the heading-tracking gain ``K_h`` [1/s]. Static
-    obstacles only; off by default (the monitor's analysis covers the nominal law)."""
+    obstacles only; off by default. The monitor verifies each orbit before it is driven."""
 
     enabled: bool = False
-    mu: float = 0.05
-    margin: float = 0.5
+    mu: float = 0.5
+    margin: float = 0.3
     activation: float = 15.0
     K_h: float = 2.0
 

@@ -1,6 +1,8 @@
 """Limit-cycle obstacle avoidance in NSbSWR.fmu (issue 6): a parked car on the straight line
-to the waypoint is passed around on an orbit, the footprint stays outside the LD-grown car,
-and the waypoint is still reached."""
+to the waypoint is passed around on an elliptic orbit, the footprint stays outside the
+LD-grown car, and the waypoint is still reached; with the monitor on, every stretch of the
+orbit is verified before it is driven, and the reachable set of the avoidance law contains
+Monte Carlo runs of the real controller (through the C API)."""
 
 from __future__ import annotations
 
@@ -40,7 +42,7 @@ def test_limit_cycle_goes_around_the_parked_car(nsbswr_fmu, vehicle_fmu, tmp_pat
     assert {d for d in tr["dir"] if d} == {1}
     passing = [y for x, y in zip(tr["x"], tr["y"]) if abs(x - CAR["x"]) < 1.0]
     assert passing and max(passing) < CAR["y"] - CAR["width"] / 2 - LD
-    assert "limit-cycle avoidance, counter-clockwise orbit" in tr["log"]
+    assert "limit-cycle avoidance around an ellipse" in tr["log"]
     assert "no longer obstructed" in tr["log"]
     import numpy as np
 
@@ -121,3 +123,88 @@ def test_bad_avoidance_value_names_file_and_key(tmp_path) -> None:
     f.write_text(SCENARIO.replace("{enabled}", "true") + "mu = -1.0\n")
     with pytest.raises(scenario.ScenarioError, match=r"scenario\.toml.*avoidance\.mu"):
         scenario.load(str(f))
+
+
+def drive_monitored(nsbswr_fmu, vehicle_fmu, car: dict, w: float = 0.05, **extra) -> dict:
+    """The detour with the enhanced monitor on (waypoints at 45 and 60 m)."""
+    params = {"wp.count": 2, "wp[0].x": 45.0, "wp[0].y": 0.0, "wp[1].x": 60.0, "wp[1].y": 0.0,
+              "wp[1].fixed_theta": True, "wp[1].theta": 0.0, "wp[0].V_T": 4.0,
+              "wp[1].V_T": 4.0, "LD": LD, "avoid.mode": True, "reach.mode": 2,
+              "unc.w.x": w, "unc.w.y": w, **extra}
+    return drive_past(nsbswr_fmu, vehicle_fmu, params, lambda t: car,
+                      ["mode", "avoid.dir", "reach.status"], 2500, grow=LD)
+
+
+def test_monitored_detour_is_verified_stretch_by_stretch(nsbswr_fmu, vehicle_fmu) -> None:
+    tr = drive_monitored(nsbswr_fmu, vehicle_fmu, CAR)
+    assert tr["done"] and tr["gap"] > 0.5
+    log = tr["log"]
+    assert log.count("counter-clockwise: VERIFIED: avoiding over 75 steps, clear") >= 5
+    assert "enters" not in log.split("limit-cycle avoidance")[1]
+    assert "the nominal law is verified clear" in log and "leaving the orbit" in log
+    assert 3 not in tr["mode"], "never stopped"
+
+
+def test_no_room_on_either_side_stops_before_the_car(nsbswr_fmu, vehicle_fmu) -> None:
+    """A corridor too narrow for the orbit (road borders 2.5 m from the line on both sides):
+    neither direction verifies, the ego stops and never touches the grown car."""
+    import numpy as np
+
+    bnd = {"bnd_left.count": 2, "bnd_right.count": 2}
+    for k, x in enumerate((-10.0, 80.0)):
+        bnd |= {f"bnd_left[{k}].x": x, f"bnd_left[{k}].y": 2.5 + LD,
+                f"bnd_right[{k}].x": x, f"bnd_right[{k}].y": -2.5 - LD}
+    tr = drive_monitored(nsbswr_fmu, vehicle_fmu, CAR, **bnd)
+    assert not tr["done"] and tr["gap"] > 0.5
+    assert 3 in tr["mode"] and "no verified way around obstacle slot 0: stop" in tr["log"]
+    assert np.ptp(tr["x"][-100:]) < 1e-9, "standing still"
+
+
+@pytest.mark.parametrize("exit_rule", [False, True])
+def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool) -> None:
+    """Soundness of nsb_reach_avoid: 200 runs of the real controller (avoidance steering
+    from the C API, then the nominal law once the obstruction test ends it) with random
+    initial states in the box and random disturbances within the bounds stay inside the
+    step boxes, with the steps right (fixed horizon, and the exit into the nominal law)."""
+    import math
+
+    import numpy as np
+
+    from nsbswr_cosim import core
+
+    D = math.pi / 180
+    g = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
+    lim = core.CLimits(2.5, 20 * D, 10.0)
+    o = core.orbit((30.0, 0.4, 0.0, 4.5, 1.8), LD + 0.9 + 0.3, 0.5, 2.0, 4.0, 1)
+    target = (45.0, 0.0)
+    tgt = core.waypoint_array([(*target, 0.0, 4.0, 1.0, 15 * D)])[0]
+    wb = (0.01, 0.01, 0.1 * D)
+    spec = core.reach_spec(g, lim, w_bound=wb, horizon=900)
+    start, half = (12.0, -1.0, -0.25), (0.05, 0.05, 0.5 * D)
+    x0 = [[c - h, c + h] for c, h in zip(start, half)]
+    fixed = 0 if exit_rule else 150
+    r = core.reach(spec, tgt, x0, orbit=o, fixed=fixed)
+    assert r.verified, r.message
+    rng = np.random.default_rng(6)
+    outside = 0
+    for run in range(200):
+        p = [c + rng.uniform(-h, h) for c, h in zip(start, half)]
+        avoiding = True
+        for k in range(r.steps + 1):
+            lo, hi = r.boxes[k, :, 0], r.boxes[k, :, 1]
+            outside += int(not all(lo[i] - 1e-12 <= p[i] <= hi[i] + 1e-12 for i in range(3)))
+            e = core.control(g, lim, tgt, p)
+            if k == r.steps or e.xP >= 0.0 or (e.d <= 1.0 and abs(e.e_th) <= 15 * D):
+                break  # the switch rule: the run leaves the segment
+            gam, obstructs = core.avoid_control(o, lim, p, target)
+            avoiding = avoiding and (obstructs or fixed > 0)
+            if avoiding:
+                V = o.V
+            else:
+                V, gam = e.V, e.gamma
+            # extreme disturbances half of the time: the corners are where sets are missed
+            w = [b * (rng.choice([-1.0, 1.0]) if run % 2 else rng.uniform(-1, 1)) for b in wb]
+            p = list(core.plant_step(lim, p, V, gam, w))
+            if not exit_rule and k + 1 >= fixed:
+                break
+    assert outside == 0

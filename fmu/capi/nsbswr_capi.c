@@ -38,6 +38,7 @@ API int nsb_sizeof(const char *type_name)
         {"nsb_control_out", (int)sizeof(nsb_control_out)},
         {"nsb_sim_spec", (int)sizeof(nsb_sim_spec)},
         {"nsb_reach_spec", (int)sizeof(nsb_reach_spec)},
+        {"nsb_orbit", (int)sizeof(nsb_orbit)},
         {"nsb_reach_result", (int)sizeof(nsb_reach_result)},
         {"nsb_risk", (int)sizeof(nsb_risk)},
     };
@@ -230,6 +231,58 @@ API int nsb_reach_segment(const nsb_reach_spec *spec, const nsb_waypoint *t, con
     }
     nsb_reach(spec, t, x0 ? box : NULL, acc, res, boxes, apriori);
     free(acc);
+    return NSB_OK;
+}
+
+API int nsb_reach_avoid_segment(const nsb_reach_spec *spec, const nsb_waypoint *t,
+                                const nsb_orbit *o, int fixed, const double x0[6],
+                                nsb_reach_result *res,
+                                double *boxes, double *apriori)
+{
+    if (!res || !spec) {
+        return NSB_E_NULL;
+    }
+    nsb_hull_acc *acc = malloc(sizeof *acc);
+    const int h = spec->horizon > 0 && spec->horizon <= 1000000 ? spec->horizon : 1;
+    double *work = malloc(sizeof(double) * 6 * (2 * (size_t)h + 1));
+    if (!acc || !work) {
+        free(acc);
+        free(work);
+        return NSB_E_NULL;
+    }
+    nsb_iv box[3] = {{0.0, 0.0}, {0.0, 0.0}, {0.0, 0.0}};
+    if (x0) {
+        for (int i = 0; i < 3; i++) {
+            box[i] = iv(x0[2 * i], x0[2 * i + 1]);
+        }
+    }
+    nsb_reach_avoid(spec, t, o, fixed, x0 ? box : NULL, acc, res, boxes, apriori, work);
+    free(acc);
+    free(work);
+    return NSB_OK;
+}
+
+API int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h, double V,
+                      int dir, nsb_orbit *o)
+{
+    if (!obstacle || !o) {
+        return NSB_E_NULL;
+    }
+    const nsb_obstacle ob = {obstacle[0], obstacle[1], obstacle[2], obstacle[3], obstacle[4], 0.0};
+    nsb_orbit_make(o, &ob, q, mu, K_h, V);
+    o->dir = dir;
+    return NSB_OK;
+}
+
+API int nsb_avoid_api(const nsb_orbit *o, const nsb_limits *lim, const nsb_pose *p, double tx,
+                      double ty, double *gamma, int *obstructs)
+{
+    if (!o || !lim || !p || !gamma || !obstructs) {
+        return NSB_E_NULL;
+    }
+    int sat = 0;
+    *gamma = nsb_avoid_steer(o, lim, p, &sat);
+    *obstructs = nsb_avoid_obstructs(o, p, tx, ty);
     return NSB_OK;
 }
 

@@ -71,6 +71,22 @@ int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
 int nsb_reach_segment(const nsb_reach_spec *spec, const nsb_waypoint *t, const double x0[6],
                       nsb_reach_result *res, double *boxes, double *apriori);
 
+/* The same while avoiding on orbit o (nsb_reach_avoid). */
+int nsb_reach_avoid_segment(const nsb_reach_spec *spec, const nsb_waypoint *t,
+                            const nsb_orbit *o, int fixed, const double x0[6],
+                            nsb_reach_result *res,
+                            double *boxes, double *apriori);
+
+/* The avoidance orbit of an obstacle [x, y, heading, length, width] for clearance q
+ * (nsb_orbit_make), direction dir. */
+int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h, double V, int dir,
+                  nsb_orbit *o);
+
+/* The avoidance controller at pose p: its steering and whether o obstructs the way to
+ * (tx, ty) (avoid.h). */
+int nsb_avoid_api(const nsb_orbit *o, const nsb_limits *lim, const nsb_pose *p, double tx,
+                  double ty, double *gamma, int *obstructs);
+
 /* Adversarial inner bound (SPEC section 6): maximise dir . x_K over the initial box
  * (start +- spec->x0_half) and bang-bang disturbance and perception sequences, by a
  * discrete costate (Pontryagin) iteration under target t without switching. Every point

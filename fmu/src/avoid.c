@@ -1,47 +1,89 @@
-/* Limit-cycle obstacle avoidance: the orbit field and its heading tracking (avoid.h). */
+/* Limit-cycle avoidance: the orbit, the obstruction test and the double instantiation of
+ * the tracking law (avoid.h, avoid.inc). */
 #include "avoid.h"
 
 #include <math.h>
 
 #include "nsb_math.h"
 
-int nsb_avoid_obstructs(const nsb_pose *p, double tx, double ty, double cx, double cy,
-                        double R)
+#define ASPECT 1.25 /* b over the grown half-width (avoid.h) */
+
+void nsb_orbit_make(nsb_orbit *o, const nsb_obstacle *ob, double q, double mu, double K_h,
+                    double V)
 {
-    const double dx = tx - p->x, dy = ty - p->y;
-    const double px = p->x - cx, py = p->y - cy;
-    const double along = dx * px + dy * py; /* d/ds |P + s (T - P) - C|^2 / 2 at s = 0 */
+    o->cx = ob->x;
+    o->cy = ob->y;
+    o->phi = ob->th;
+    o->b = ASPECT * (0.5 * ob->width + q);
+    o->a = (0.5 * ob->length + q) / sqrt(1.0 - 1.0 / (ASPECT * ASPECT));
+    o->cphi = cos(o->phi);
+    o->sphi = sin(o->phi);
+    o->ia = 1.0 / o->a;
+    o->ib = 1.0 / o->b;
+    o->mu = mu;
+    o->K_h = K_h;
+    o->V = V;
+    o->dir = 1;
+}
+
+/* p in the normalised obstacle frame (the ellipse is the unit circle there). */
+static void normalise(const nsb_orbit *o, double px, double py, double *un, double *vn)
+{
+    const double dx = px - o->cx, dy = py - o->cy;
+    *un = (o->cphi * dx + o->sphi * dy) * o->ia;
+    *vn = (o->cphi * dy - o->sphi * dx) * o->ib;
+}
+
+double nsb_orbit_gap(const nsb_orbit *o, double px, double py)
+{
+    double un, vn;
+    normalise(o, px, py, &un, &vn);
+    const double r = hypot(un, vn);
+    const double d = hypot(px - o->cx, py - o->cy);
+    return r > 0.0 ? d * (1.0 - 1.0 / r) : -o->b;
+}
+
+int nsb_avoid_obstructs(const nsb_orbit *o, const nsb_pose *p, double tx, double ty)
+{
+    double px, py, qx, qy;
+    normalise(o, p->x, p->y, &px, &py);
+    normalise(o, tx, ty, &qx, &qy);
+    const double dx = qx - px, dy = qy - py;
+    const double along = dx * px + dy * py; /* d/ds |P' + s (T' - P')|^2 / 2 at s = 0 */
     if (along >= 0.0) {
         return 0;
     }
     const double L2 = dx * dx + dy * dy;
     double s = L2 > 0.0 ? -along / L2 : 0.0;
     s = s > 1.0 ? 1.0 : s;
-    const double qx = px + s * dx, qy = py + s * dy;
-    return qx * qx + qy * qy < R * R;
+    const double cx = px + s * dx, cy = py + s * dy;
+    return cx * cx + cy * cy < 1.0;
 }
 
-int nsb_avoid_dir(const nsb_pose *p, double tx, double ty, double cx, double cy)
+int nsb_avoid_dir(const nsb_orbit *o, const nsb_pose *p, double tx, double ty)
 {
-    const double cross = (tx - p->x) * (cy - p->y) - (ty - p->y) * (cx - p->x);
+    const double cross = (tx - p->x) * (o->cy - p->y) - (ty - p->y) * (o->cx - p->x);
     return cross > 0.0 ? 1 : -1;
 }
 
-double nsb_avoid_heading(const nsb_pose *p, double cx, double cy, double R, double mu, int dir)
-{
-    const double xs = p->x - cx, ys = p->y - cy;
-    const double g = mu * (R * R - xs * xs - ys * ys);
-    return atan2(dir * xs + g * ys, -dir * ys + g * xs);
-}
+#define NUM double
+#define LAW(name) law_##name##_d
+#define ADD(a, b) ((a) + (b))
+#define SUB(a, b) ((a) - (b))
+#define MUL(a, b) ((a) * (b))
+#define SQR(a) ((a) * (a))
+#define SIN(a) sin(a)
+#define COS(a) cos(a)
+#define KON(c) (c)
+#define CLIP(a, lo, hi) nsb_clip((a), (lo), (hi))
+#define HEADING_ERR(cross, dot) atan2((cross), (dot))
+#include "avoid.inc"
+#include "law_undef.inc"
 
-double nsb_avoid_steer(const nsb_limits *lim, const nsb_pose *p, double theta_d, double K_h,
-                       double V, int *saturated)
+double nsb_avoid_steer(const nsb_orbit *o, const nsb_limits *lim, const nsb_pose *p,
+                       int *saturated)
 {
-    const double e = nsb_wrap(theta_d - p->th);
-    double g = atan(lim->l_b * K_h * e / (V > 1e-3 ? V : 1e-3));
-    *saturated = fabs(g) > lim->gamma_max;
-    if (*saturated) {
-        g = g > 0.0 ? lim->gamma_max : -lim->gamma_max;
-    }
-    return g;
+    const double tg = law_avoid_tg_d(o, lim, p->x, p->y, p->th);
+    *saturated = fabs(tg) >= tan(lim->gamma_max);
+    return atan(tg);
 }

@@ -1,44 +1,74 @@
-/* Limit-cycle obstacle avoidance (paper Fig. 1 "Obstacle avoidance", its ref. [43]).
+/* Limit-cycle obstacle avoidance (paper Fig. 1 "Obstacle avoidance", its ref. [43], with
+ * the elliptic limit cycles of that line of work).
  *
- * An obstacle is enclosed in a circle of centre C and radius R = (obstacle circumradius) +
- * LD + (vehicle footprint circumradius about the reference point) + margin, so a reference
- * point outside the circle keeps the whole footprint outside the LD-grown obstacle. In
- * obstacle-centred coordinates (xs, ys) = P - C the orbit field is
- *     xs' = -dir ys + mu xs (R^2 - r^2),   ys' = dir xs + mu ys (R^2 - r^2),
- * dir = +1 counter-clockwise, -1 clockwise. Its radial part is r' = mu r (R^2 - r^2), so for
- * mu > 0 the circle r = R is the only, globally attracting, limit cycle (r > 0), and the
- * angular part turns at a constant rate dir. The vehicle tracks the field's heading
- * theta_d = atan2(ys', xs') with theta' = K_h wrap(theta_d - theta) (tan gamma = l_b K_h e /
- * V, clipped): with W = e^2 / 2, W' = -K_h e^2 + e theta_d', so the heading error is
- * input-to-state stable with |e| <= max|theta_d'| / K_h ultimately; the margin absorbs it.
+ * Orbit. An obstacle rectangle (centre C, heading phi, length L, width W) grown by the
+ * clearance q = LD + (half the ego footprint width) + margin is enclosed in the ellipse
+ * aligned with it, semi-axes b = 1.25 (W/2 + q) across and a through the grown rectangle's
+ * corners, a = (L/2 + q) / sqrt(1 - 1/1.25^2). Alongside the obstacle, a reference point
+ * on the ellipse heading along it keeps the footprint's inner side at least margin outside
+ * the LD-grown obstacle; the ellipse fits a car where a circle (radius = circumradius +
+ * clearance) would leave the lane. In the obstacle frame normalised by the semi-axes, (un, vn) =
+ * (u / a, v / b), the field
+ *     un' = -dir vn + mu un (1 - r^2),   vn' = dir un + mu vn (1 - r^2),   r^2 = un^2 + vn^2
+ * has r' = mu r (1 - r^2): for mu > 0 the ellipse r = 1 is the only, globally attracting,
+ * limit cycle (r > 0), run counter-clockwise for dir = +1. Back in the plane, the field's
+ * vector is (a un', b vn') rotated by phi.
  *
- * dir passes the obstacle on the side away from it: an obstacle left of the line from the
- * vehicle to the target is passed on the right (counter-clockwise). The target is obstructed
- * while the segment P -> T comes closer than R to C and distance to C still decreases from
- * P towards T (dot(T - P, P - C) < 0); once it increases, the straight line to the target
- * never comes closer to C than the vehicle is now, and avoidance ends. */
+ * Tracking. The vehicle holds the orbit speed V and steers to the field's heading with
+ * theta' = K_h e, e = the angle from the heading to the field vector (tan gamma = l_b K_h e
+ * / V, clipped to the steering limit). With W = e^2 / 2, W' = -K_h e^2 + e theta_d', so e is
+ * input-to-state stable, |e| <= max |theta_d'| / K_h ultimately (unsaturated). This is an
+ * argument for the nominal behaviour only; what is claimed for a run is what the
+ * reachability monitor proves: it encloses this closed loop (law avoid_tg below, the same
+ * equations on intervals) from the moment avoidance starts until the whole set has left it
+ * and then the nominal law to the target (reach.h nsb_reach_avoid), and checks the space
+ * against the road and every obstacle.
+ *
+ * Obstruction. In the normalised frame the ellipse is the unit circle; the target is
+ * obstructed while the segment P -> T comes closer than 1 to the centre and the distance
+ * to the centre still decreases from P towards T (dot(T' - P', P') < 0); once it increases
+ * the line to the target never comes closer than now, and avoidance ends. dir passes on the
+ * side away from the obstacle: an obstacle left of the line P -> T is orbited
+ * counter-clockwise (passed on its right), else clockwise. The FMU tries the other
+ * direction when the monitor cannot verify this one (the road may leave no room). */
 #ifndef NSB_AVOID_H
 #define NSB_AVOID_H
 
+#include "risk.h"
 #include "types.h"
 
 typedef struct {
-    double mu;         /* radial gain of the limit cycle [1/(m^2 s)] */
-    double margin;     /* extra clearance added to the radius [m] */
-    double activation; /* start avoiding when the circle is this close [m] */
+    double mu;         /* radial gain of the limit cycle [1/s] */
+    double margin;     /* extra clearance added to the grown rectangle [m] */
+    double activation; /* start avoiding when the ellipse is this close [m] */
     double K_h;        /* heading-tracking gain [1/s] */
 } nsb_avoid_params;
 
-/* 1 when the circle (cx, cy, R) obstructs the way from p to (tx, ty) (see above). */
-int nsb_avoid_obstructs(const nsb_pose *p, double tx, double ty, double cx, double cy,
-                        double R);
+typedef struct {
+    double cx, cy, phi; /* centre and major-axis direction [m, m, rad] */
+    double a, b;        /* semi-axes along and across phi [m] */
+    /* cos phi, sin phi, 1/a, 1/b: the one set of constants every evaluation of the law uses
+     * (the controller's doubles and the monitor's intervals) */
+    double cphi, sphi, ia, ib;
+    double mu, K_h, V; /* radial gain [1/s], heading gain [1/s], orbit speed [m/s] */
+    int dir;           /* +1 counter-clockwise, -1 clockwise */
+} nsb_orbit;
+
+/* The orbit around obstacle ob for clearance q (see above); dir is set later. */
+void nsb_orbit_make(nsb_orbit *o, const nsb_obstacle *ob, double q, double mu, double K_h,
+                    double V);
+
+/* Distance from p to the ellipse, along the ray from its centre (<= 0 inside) [m]. */
+double nsb_orbit_gap(const nsb_orbit *o, double px, double py);
+
+/* 1 when the orbit obstructs the way from p to (tx, ty) (see above). */
+int nsb_avoid_obstructs(const nsb_orbit *o, const nsb_pose *p, double tx, double ty);
 
 /* Orbit direction: +1 counter-clockwise (obstacle left of the line p -> target), else -1. */
-int nsb_avoid_dir(const nsb_pose *p, double tx, double ty, double cx, double cy);
+int nsb_avoid_dir(const nsb_orbit *o, const nsb_pose *p, double tx, double ty);
 
-/* The orbit field's heading at p and the steering that tracks it at speed V (> 0). */
-double nsb_avoid_heading(const nsb_pose *p, double cx, double cy, double R, double mu, int dir);
-double nsb_avoid_steer(const nsb_limits *lim, const nsb_pose *p, double theta_d, double K_h,
-                       double V, int *saturated);
+/* The steering that tracks the orbit field at p (speed o->V); *saturated when clipped. */
+double nsb_avoid_steer(const nsb_orbit *o, const nsb_limits *lim, const nsb_pose *p,
+                       int *saturated);
 
 #endif

@@ -27,3 +27,4 @@
 #undef REG
 #undef SIN2_VT
 #undef LAW_DYNAMICS_ONLY
+#undef HEADING_ERR

@@ -74,6 +74,103 @@ static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad 
     return ok;
 }
 
+/* Z - c lies in [-rz, rz] (rounded up). */
+static void zono_radius(const nsb_zono *z, double rz[3])
+{
+    rz[0] = rz[1] = rz[2] = 0.0;
+    for (int j = 0; j < z->m; j++) {
+        for (int i = 0; i < 3; i++) {
+            rz[i] = iv_add_up(rz[i], fabs(z->g[j][i]));
+        }
+    }
+}
+
+/* The Lagrange remainder 1/2 (x - c)' H(X) (x - c) of one component over x - c in
+ * [-rz, rz]. */
+static nsb_iv lagrange(const nsb_ad2 *F, const double rz[3])
+{
+    const nsb_iv dl[3] = {iv(-rz[0], rz[0]), iv(-rz[1], rz[1]), iv(-rz[2], rz[2])};
+    nsb_iv R = iv_pt(0.0);
+    for (int j = 0; j < 3; j++) {
+        const nsb_iv sq = iv(0.0, iv_mul_up(rz[j], rz[j]));
+        R = iv_add(R, iv_mul(iv_scale(F->h[AD2_H[j][j]], 0.5), sq));
+        for (int k = j + 1; k < 3; k++) {
+            R = iv_add(R, iv_mul(F->h[AD2_H[j][k]], iv_mul(dl[j], dl[k])));
+        }
+    }
+    return R;
+}
+
+/* The image of zonotope z under a map enclosed, for x in z and inputs |v_l| <= bnd[l], by
+ *     base + L (x - c) + sum_l D_l v_l      (L row i: lin[i][0..2]; D_l column l of F[].d)
+ * as a zonotope: the generators through mid(L), fresh inputs as new generators mid(D_l)
+ * bnd_l, and the width of base, rad(L) |g|, rad(D_l) bnd_l and the rounding of the products
+ * in an axis box; then reduced to at most max_gen generators. */
+static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const lin[3],
+                       const nsb_ad F[3], const double bnd[NSB_AD_N], int max_gen)
+{
+    double Jm[3][3], Jr[3][3], r[3];
+    nsb_zono out;
+    out.m = 0;
+    for (int i = 0; i < 3; i++) {
+        out.c[i] = iv_mid(base[i]);
+        const double a = iv_add_up(base[i].hi, -out.c[i]), b = iv_add_up(out.c[i], -base[i].lo);
+        r[i] = iv_add_up(a > b ? a : b, SLACK * (1.0 + fabs(out.c[i])));
+        for (int j = 0; j < 3; j++) {
+            Jm[i][j] = iv_mid(lin[i][j]);
+            Jr[i][j] = iv_rad(lin[i][j]);
+        }
+    }
+    for (int j = 0; j < z->m; j++) {
+        const double *g = z->g[j];
+        double ng[3];
+        for (int i = 0; i < 3; i++) {
+            ng[i] = Jm[i][0] * g[0] + Jm[i][1] * g[1] + Jm[i][2] * g[2];
+            double e = 0.0, a = 0.0;
+            for (int k = 0; k < 3; k++) {
+                e = iv_add_up(e, iv_mul_up(Jr[i][k], fabs(g[k])));
+                a = iv_add_up(a, iv_mul_up(fabs(Jm[i][k]), fabs(g[k])));
+            }
+            r[i] = iv_add_up(r[i], iv_add_up(e, iv_mul_up(a, 4e-15)));
+        }
+        zono_push(&out, ng[0], ng[1], ng[2]);
+    }
+    for (int l = 0; l < NSB_AD_N; l++) {
+        if (bnd[l] == 0.0) {
+            continue;
+        }
+        double ng[3];
+        for (int i = 0; i < 3; i++) {
+            ng[i] = iv_mid(F[i].d[l]) * bnd[l];
+            const double e = iv_add_up(iv_mul_up(iv_rad(F[i].d[l]), bnd[l]),
+                                       iv_mul_up(fabs(ng[i]), 4e-15));
+            r[i] = iv_add_up(r[i], e);
+        }
+        zono_push(&out, ng[0], ng[1], ng[2]);
+    }
+    zono_push(&out, r[0], 0.0, 0.0);
+    zono_push(&out, 0.0, r[1], 0.0);
+    zono_push(&out, 0.0, 0.0, r[2]);
+    zono_reduce(&out, max_gen);
+    *z = out;
+}
+
+/* The box of a step: the zonotope's hull met with the last box, unless that loses the
+ * centre (the expansions need it inside). */
+static void step_box(const nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
+{
+    nsb_iv H[3];
+    zono_hull(z, H);
+    int centre_in = 1;
+    for (int i = 0; i < 3; i++) {
+        X[i] = iv_meet(H[i], B[i]);
+        centre_in = centre_in && iv_contains(X[i], z->c[i]);
+    }
+    if (!centre_in) {
+        memcpy(X, H, sizeof(nsb_iv) * 3);
+    }
+}
+
 /* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
  *   F(x, w, n) = F(x, 0, 0) + [F(x, w, n) - F(x, 0, 0)]
  *   F(x, 0, 0) in F(c) + J(c) (x - c) + 1/2 (x - c)' H(X) (x - c)   (Lagrange remainder)
@@ -85,16 +182,8 @@ static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad 
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
 {
     const nsb_reach_spec *sp = c->sp;
-    nsb_iv H[3], X[3];
-    zono_hull(z, H);
-    int centre_in = 1;
-    for (int i = 0; i < 3; i++) {
-        X[i] = iv_meet(H[i], B[i]);
-        centre_in = centre_in && iv_contains(X[i], z->c[i]);
-    }
-    if (!centre_in) { /* the expansions need the centre inside X */
-        memcpy(X, H, sizeof X);
-    }
+    nsb_iv X[3];
+    step_box(z, B, X);
     /* the regularisation terms relaxed over the seen headings of this step */
     nsb_relax relax;
     memset(&relax, 0, sizeof relax);
@@ -152,90 +241,25 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
         return;
     }
 
-    double rz[3] = {0.0, 0.0, 0.0}; /* Z - c lies in [-rz, rz] */
-    for (int j = 0; j < z->m; j++) {
-        for (int i = 0; i < 3; i++) {
-            rz[i] = iv_add_up(rz[i], fabs(z->g[j][i]));
-        }
-    }
-    const nsb_iv dl[3] = {iv(-rz[0], rz[0]), iv(-rz[1], rz[1]), iv(-rz[2], rz[2])};
-
-    double Jm[3][3], Jr[3][3], r[3];
-    nsb_zono out;
-    out.m = 0;
+    double rz[3];
+    zono_radius(z, rz);
+    nsb_iv base[3];
+    const nsb_iv *lin[3];
     for (int i = 0; i < 3; i++) {
-        nsb_iv base = p[i].v;
-        const nsb_iv *lin = q.kink ? q.F[i].d : p[i].d;
+        base[i] = p[i].v;
+        lin[i] = q.kink ? q.F[i].d : p[i].d;
         if (!q.kink) {
-            nsb_iv R = iv_pt(0.0);
-            for (int j = 0; j < 3; j++) {
-                const nsb_iv sq = iv(0.0, iv_mul_up(rz[j], rz[j]));
-                R = iv_add(R, iv_mul(iv_scale(q.F[i].h[AD2_H[j][j]], 0.5), sq));
-                for (int k = j + 1; k < 3; k++) {
-                    R = iv_add(R, iv_mul(q.F[i].h[AD2_H[j][k]], iv_mul(dl[j], dl[k])));
-                }
-            }
-            base = iv_add(base, R);
-#ifdef NSB_REACH_DEBUG
-            fprintf(stderr, "i=%d R=[%.3e %.3e] ", i, R.lo, R.hi);
-#endif
-        }
-        out.c[i] = iv_mid(base);
-        const double a = iv_add_up(base.hi, -out.c[i]), b = iv_add_up(out.c[i], -base.lo);
-        r[i] = iv_add_up(a > b ? a : b, SLACK * (1.0 + fabs(out.c[i])));
-        for (int j = 0; j < 3; j++) {
-            Jm[i][j] = iv_mid(lin[j]);
-            Jr[i][j] = iv_rad(lin[j]);
+            base[i] = iv_add(base[i], lagrange(&q.F[i], rz));
         }
     }
-#ifdef NSB_REACH_DEBUG
-    fprintf(stderr, "kink=%d rz=%.3e %.3e %.3e r0=%.2e %.2e %.2e d=%.2e %.2e %d:%.2e %d:%.2e sig=%d\n",
-            q.kink, rz[0], rz[1], rz[2], r[0], r[1], r[2], rx->f[0].delta, rx->f[1].delta,
-            rx->f[2].on, rx->f[2].delta, rx->f[3].on, rx->f[3].delta, rx->sigma_on);
-#endif
-    /* the state generators through mid(J); rad(J) |g| and the rounding into the box */
-    for (int j = 0; j < z->m; j++) {
-        const double *g = z->g[j];
-        double ng[3];
-        for (int i = 0; i < 3; i++) {
-            ng[i] = Jm[i][0] * g[0] + Jm[i][1] * g[1] + Jm[i][2] * g[2];
-            double e = 0.0, a = 0.0;
-            for (int k = 0; k < 3; k++) {
-                e = iv_add_up(e, iv_mul_up(Jr[i][k], fabs(g[k])));
-                a = iv_add_up(a, iv_mul_up(fabs(Jm[i][k]), fabs(g[k])));
-            }
-            r[i] = iv_add_up(r[i], iv_add_up(e, iv_mul_up(a, 4e-15)));
-        }
-        zono_push(&out, ng[0], ng[1], ng[2]);
-    }
-    /* fresh noise: w (AD columns 0-2), the relaxation errors (3-4) and n (5-7) */
+    /* fresh noise: w (AD columns 0-2), the relaxation errors (3-6), n (7-9), sigma (10) */
     double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
                             c->N[0].hi, c->N[1].hi, c->N[2].hi,
                             rx && rx->sigma_on ? rx->sigma_rad : 0.0};
     for (int k = 0; rx && k < NSB_NRELAX; k++) {
         bnd[NSB_ADD_RELAX + k] = rx->f[k].on && rx->f[k].delta > 0.0 ? rx->f[k].delta : 0.0;
     }
-    for (int l = 0; l < NSB_AD_N; l++) {
-        if (bnd[l] == 0.0) {
-            continue;
-        }
-        double ng[3];
-        for (int i = 0; i < 3; i++) {
-            ng[i] = iv_mid(s.F[i].d[l]) * bnd[l];
-            const double e = iv_add_up(iv_mul_up(iv_rad(s.F[i].d[l]), bnd[l]),
-                                       iv_mul_up(fabs(ng[i]), 4e-15));
-            r[i] = iv_add_up(r[i], e);
-        }
-        zono_push(&out, ng[0], ng[1], ng[2]);
-    }
-#ifdef NSB_REACH_DEBUG
-    fprintf(stderr, "   rtot=%.2e %.2e %.2e\n", r[0], r[1], r[2]);
-#endif
-    zono_push(&out, r[0], 0.0, 0.0);
-    zono_push(&out, 0.0, r[1], 0.0);
-    zono_push(&out, 0.0, 0.0, r[2]);
-    zono_reduce(&out, sp->generators);
-    *z = out;
+    zono_image(z, base, lin, s.F, bnd, sp->generators);
 
     nsb_iv Z[3];
     zono_hull(z, Z);
@@ -505,22 +529,31 @@ static void store(double *rows, int k, const nsb_iv b[3])
     }
 }
 
+/* The context of an analysis, its first box and zonotope x0, and the footprint there. */
+static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                  nsb_hull_acc *acc, ctx_t *c, nsb_iv B[3], nsb_zono *z)
+{
+    c->sp = sp;
+    c->t = t;
+    for (int i = 0; i < 3; i++) {
+        c->W[i] = iv(-sp->w_bound[i], sp->w_bound[i]);
+        c->N[i] = iv(-sp->n_bound[i], sp->n_bound[i]);
+        B[i] = x0[i];
+    }
+    zono_from_box(z, B);
+    nsb_pt pts[32];
+    geo_acc_add(acc, pts, geo_footprint_points(&sp->fp, B[0], B[1], B[2], pts));
+}
+
 static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
                    nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
 {
     ctx_t c;
-    c.sp = sp;
-    c.t = t;
-    for (int i = 0; i < 3; i++) {
-        c.W[i] = iv(-sp->w_bound[i], sp->w_bound[i]);
-        c.N[i] = iv(-sp->n_bound[i], sp->n_bound[i]);
-    }
-    nsb_iv B[3] = {x0[0], x0[1], x0[2]}, A[3];
+    nsb_iv B[3], A[3];
     nsb_zono z;
-    zono_from_box(&z, B);
     nsb_pt pts[32];
-    int np = geo_footprint_points(&sp->fp, B[0], B[1], B[2], pts);
-    geo_acc_add(acc, pts, np);
+    begin(sp, t, x0, acc, &c, B, &z);
+    int np;
     int have_exit = 0;
     char why[160];
     for (int k = 0;; k++) {
@@ -590,10 +623,10 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
     }
 }
 
-int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
-              nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
+/* Common argument checks of the drivers; 0 (and res an ERROR) when they fail. */
+static int start(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                 const nsb_hull_acc *acc, nsb_reach_result *res)
 {
-    const clock_t c0 = clock();
     memset(res, 0, sizeof *res);
     res->t_f = -1;
     res->fail_step = -1;
@@ -602,7 +635,7 @@ int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3
         res->status = NSB_RS_ERROR;
         res->reason = NSB_RR_BAD_INPUT;
         snprintf(res->message, sizeof res->message, "ERROR: a required pointer was NULL");
-        return res->status;
+        return 0;
     }
     for (int i = 0; i < 3 && !why[0]; i++) {
         if (!iv_is_finite(x0[i])) {
@@ -614,14 +647,17 @@ int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3
         res->status = NSB_RS_ERROR;
         res->reason = NSB_RR_BAD_INPUT;
         snprintf(res->message, sizeof res->message, "ERROR: %s", why);
-        return res->status;
+        return 0;
     }
-    geo_acc_reset(acc);
-    const int st = analyse(sp, t, x0, acc, res, boxes, apriori);
+    return 1;
+}
+
+/* The hull of the footprints accumulated, the final status and the CPU time. */
+static int finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, clock_t c0)
+{
     res->status = st;
     if (st == NSB_RS_VERIFIED) {
         res->reason = NSB_RR_OK;
-        snprintf(res->message, sizeof res->message, "VERIFIED: t_f at step %d", res->t_f);
     }
     res->hull_n = geo_acc_hull(acc, res->hull, NSB_MAX_HULL);
     if (res->hull_n < 0) {
@@ -632,4 +668,285 @@ int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3
     }
     res->cpu_us = 1e6 * (double)(clock() - c0) / CLOCKS_PER_SEC;
     return res->status;
+}
+
+int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+              nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
+{
+    const clock_t c0 = clock();
+    if (!start(sp, t, x0, acc, res)) {
+        return res->status;
+    }
+    geo_acc_reset(acc);
+    const int st = analyse(sp, t, x0, acc, res, boxes, apriori);
+    if (st == NSB_RS_VERIFIED) {
+        snprintf(res->message, sizeof res->message, "VERIFIED: t_f at step %d", res->t_f);
+    }
+    return finish(st, acc, res, c0);
+}
+
+/* ---------------------------------------------------------------- avoidance mode */
+
+/* One sample of the avoidance closed loop, as step_enhanced does it for the nominal law:
+ *   F(x, 0, 0) in F(c) + J(c) (x - c) + 1/2 (x - c)' H(X) (x - c),
+ *   F(x, w, n) - F(x, 0, 0) in J_wn(X, W, N) (w, n),
+ * (the first-order form F(c) + J(X) (x - c) where the steering clip straddles its limit),
+ * on the zonotope; the box is intersected with the natural extension. 0 when a derivative
+ * is not finite (the heading error may reach pi/2, where the law's atan form no longer
+ * holds). */
+static int step_avoid(const ctx_t *c, const nsb_orbit *o, nsb_zono *z, nsb_iv B[3],
+                      nsb_iv A[3])
+{
+    const nsb_reach_spec *sp = c->sp;
+    nsb_iv X[3];
+    step_box(z, B, X);
+    nsb_ad F[3], P[3];
+    nsb_step_ad2 q;
+    nsb_iv tg, tgc;
+    rl_avoid_ad(o, &sp->lim, X, c->W, c->N, sp->dt, F, &tg);
+    const nsb_iv zero[3] = {iv_pt(0.0), iv_pt(0.0), iv_pt(0.0)};
+    const nsb_iv cp[3] = {iv_pt(z->c[0]), iv_pt(z->c[1]), iv_pt(z->c[2])};
+    rl_avoid_ad(o, &sp->lim, cp, zero, zero, sp->dt, P, &tgc);
+    rl_avoid_ad2(o, &sp->lim, X, sp->dt, &q);
+    for (int i = 0; i < 3; i++) {
+        int ok = iv_is_finite(F[i].v) && iv_is_finite(P[i].v);
+        for (int j = 0; j < NSB_AD_N; j++) {
+            ok = ok && iv_is_finite(F[i].d[j]) && iv_is_finite(P[i].d[j]);
+        }
+        for (int j = 0; j < 6 && !q.kink; j++) {
+            ok = ok && iv_is_finite(q.F[i].h[j]);
+        }
+        if (!ok) {
+            return 0;
+        }
+    }
+    double rz[3], bnd[NSB_AD_N] = {0.0};
+    zono_radius(z, rz);
+    nsb_iv base[3];
+    const nsb_iv *lin[3];
+    for (int i = 0; i < 3; i++) {
+        bnd[NSB_AVD_W + i] = c->W[i].hi;
+        bnd[NSB_AVD_N + i] = c->N[i].hi;
+        base[i] = q.kink ? P[i].v : iv_add(P[i].v, lagrange(&q.F[i], rz));
+        lin[i] = (q.kink ? F[i].d : P[i].d) + NSB_AVD_X;
+    }
+    zono_image(z, base, lin, F, bnd, sp->generators);
+    nsb_iv Z[3];
+    zono_hull(z, Z);
+    for (int i = 0; i < 3; i++) {
+        const nsb_iv m = iv_meet(Z[i], F[i].v);
+        B[i] = iv_is_empty(m) ? Z[i] : m;
+    }
+    apriori_box(c, X, iv_pt(o->V), tg, A);
+    return 1;
+}
+
+#define EXIT_TOL 1e-9 /* decided only this far from the guard (the controller's rounding) */
+
+/* Where box B stands against the end of avoidance (avoid.h's obstruction test on the poses
+ * the controller sees): 2 when every pose is past it, 0 when none is, 1 otherwise. */
+static int avoid_left(const ctx_t *c, const nsb_orbit *o, const nsb_iv B[3])
+{
+    const nsb_iv dx = iv_sub(iv_add(B[0], c->N[0]), iv_pt(o->cx));
+    const nsb_iv dy = iv_sub(iv_add(B[1], c->N[1]), iv_pt(o->cy));
+    const nsb_iv ca = iv_pt(o->cphi), sa = iv_pt(o->sphi);
+    const nsb_iv pu = iv_mul(iv_add(iv_mul(ca, dx), iv_mul(sa, dy)), iv_pt(o->ia));
+    const nsb_iv pv = iv_mul(iv_sub(iv_mul(ca, dy), iv_mul(sa, dx)), iv_pt(o->ib));
+    const nsb_iv tx = iv_sub(iv_pt(c->t->x), iv_pt(o->cx)), ty = iv_sub(iv_pt(c->t->y), iv_pt(o->cy));
+    const nsb_iv tu = iv_mul(iv_add(iv_mul(ca, tx), iv_mul(sa, ty)), iv_pt(o->ia));
+    const nsb_iv tv = iv_mul(iv_sub(iv_mul(ca, ty), iv_mul(sa, tx)), iv_pt(o->ib));
+    const nsb_iv du = iv_sub(tu, pu), dv = iv_sub(tv, pv);
+    /* along = (T' - P') . P' = |T'|^2 / 4 - |P' - T'/2|^2: each of pu, pv once */
+    const nsb_iv hu = iv_sub(pu, iv_scale(tu, 0.5)), hv = iv_sub(pv, iv_scale(tv, 0.5));
+    const nsb_iv along = iv_sub(iv_scale(iv_add(iv_sqr(tu), iv_sqr(tv)), 0.25),
+                                iv_add(iv_sqr(hu), iv_sqr(hv)));
+    if (along.lo > EXIT_TOL) {
+        return 2;
+    }
+    if (along.hi >= -EXIT_TOL) {
+        return 1;
+    }
+    const nsb_iv sq = iv_clip(iv_div(iv_neg(along), iv_add(iv_sqr(du), iv_sqr(dv))), 0.0, 1.0);
+    const nsb_iv qu = iv_add(pu, iv_mul(sq, du)), qv = iv_add(pv, iv_mul(sq, dv));
+    const nsb_iv r2 = iv_add(iv_sqr(qu), iv_sqr(qv));
+    return r2.lo > 1.0 + EXIT_TOL ? 2 : (r2.hi < 1.0 - EXIT_TOL ? 0 : 1);
+}
+
+/* Rows src[0..n) of a phase that starts at any step of [k1, k2] into dst (rows of the whole
+ * analysis, have of them already written): row tau gets the hull of src[j] for every start
+ * that puts j at tau (and of its own row when it has one). */
+static void merge_rows(double *dst, int have, const double *src, int n, int k1, int k2)
+{
+    if (!dst) {
+        return;
+    }
+    for (int tau = k1; tau < k2 + n; tau++) {
+        const int j0 = tau - k2 > 0 ? tau - k2 : 0, j1 = tau - k1 < n - 1 ? tau - k1 : n - 1;
+        for (int i = 0; i < 6; i += 2) {
+            double lo = tau < have ? dst[6 * tau + i] : INFINITY;
+            double hi = tau < have ? dst[6 * tau + i + 1] : -INFINITY;
+            for (int j = j0; j <= j1; j++) {
+                lo = src[6 * j + i] < lo ? src[6 * j + i] : lo;
+                hi = src[6 * j + i + 1] > hi ? src[6 * j + i + 1] : hi;
+            }
+            dst[6 * tau + i] = lo;
+            dst[6 * tau + i + 1] = hi;
+        }
+    }
+}
+
+static int orbit_ok(const nsb_orbit *o, const nsb_limits *lim, char *why, size_t n)
+{
+    const double v[9] = {o->cx, o->cy, o->phi, o->a, o->b, o->ia, o->ib, o->mu, o->K_h};
+    for (int i = 0; i < 9; i++) {
+        if (!isfinite(v[i])) {
+            snprintf(why, n, "expected a finite orbit");
+            return 0;
+        }
+    }
+    if (!(o->a > 0.0 && o->b > 0.0 && o->mu >= 0.0 && o->K_h > 0.0 && o->V > 0.0 &&
+          o->V <= lim->V_max && (o->dir == 1 || o->dir == -1))) {
+        snprintf(why, n, "expected an orbit with a, b, K_h > 0, mu >= 0, 0 < V <= V_max and "
+                         "dir +-1 (V %g, dir %d)", o->V, o->dir);
+        return 0;
+    }
+    return 1;
+}
+
+int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_orbit *o,
+                    int fixed, const nsb_iv x0[3], nsb_hull_acc *acc, nsb_reach_result *res,
+                    double *boxes, double *apriori, double *work)
+{
+    const clock_t c0 = clock();
+    if (!start(sp, t, x0, acc, res)) {
+        return res->status;
+    }
+    char why[160];
+    if (!o || !orbit_ok(o, &sp->lim, why, sizeof why) || ((boxes || apriori) && !work)) {
+        res->status = NSB_RS_ERROR;
+        res->reason = NSB_RR_BAD_INPUT;
+        snprintf(res->message, sizeof res->message, "ERROR: %s",
+                 !o ? "the orbit was NULL" : ((boxes || apriori) && !work) ? "rows need work"
+                                                                          : why);
+        return res->status;
+    }
+    geo_acc_reset(acc);
+    ctx_t c;
+    nsb_iv B[3], A[3];
+    nsb_zono z;
+    nsb_pt pts[32];
+    begin(sp, t, x0, acc, &c, B, &z);
+    /* the states that may leave avoidance, in chunks of at most CHUNK consecutive steps
+     * (one box over all of them would be too wide for the nominal part) */
+    enum { CHUNK = 8, MAX_CHUNKS = 64 };
+    struct { nsb_iv E[3]; int k1, k2; } ch[MAX_CHUNKS];
+    int nch = 0, have_exit = 0, k = 0;
+    for (;; k++) {
+        store(boxes, k, B);
+        memcpy(res->last_box, B, sizeof B);
+        res->steps = k;
+        if (!box_finite(B)) {
+            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k,
+                               "a bound is not finite (avoidance)"), acc, res, c0);
+        }
+        if (B[2].hi - B[2].lo > HALF_PI) {
+            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
+                               "heading width exceeds pi/2 (avoidance)"), acc, res, c0);
+        }
+        int all, any;
+        nsb_law_iv e;
+        rule(&c, B, &all, &any, &e);
+        if (any) {
+            add_exit(res, &have_exit, B); /* these leave the segment (at the target) */
+        }
+        if (all) {
+            res->t_f = k;
+            break;
+        }
+        if (fixed > 0 && k >= fixed) {
+            break; /* the avoidance law alone, over fixed steps */
+        }
+        const int left = fixed > 0 ? 0 : avoid_left(&c, o, B);
+        if (left) {
+            const int open = nch > 0 && ch[nch - 1].k2 == k - 1 &&
+                             (k - ch[nch - 1].k1 < CHUNK || nch == MAX_CHUNKS);
+            if (!open && nch == MAX_CHUNKS) {
+                return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k,
+                                   "leaves avoidance over too many steps"), acc, res, c0);
+            }
+            if (!open) {
+                memcpy(ch[nch].E, B, sizeof B);
+                ch[nch].k1 = k;
+                nch++;
+            }
+            for (int i = 0; i < 3; i++) {
+                ch[nch - 1].E[i] = iv_hull(ch[nch - 1].E[i], B[i]);
+            }
+            ch[nch - 1].k2 = k;
+        }
+        if (left == 2) {
+            break;
+        }
+        if (k >= sp->horizon) {
+            snprintf(why, sizeof why, "still avoiding at the horizon of %d steps", sp->horizon);
+            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why), acc, res, c0);
+        }
+        if (!step_avoid(&c, o, &z, B, A)) {
+            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
+                               "the heading error may reach pi/2 (avoidance)"), acc, res, c0);
+        }
+        store(apriori, k, A);
+        const int np = geo_footprint_points(&sp->fp, A[0], A[1], A[2], pts);
+        if (np == 0) {
+            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1,
+                               "inter-sample box not finite or too wide (avoidance)"), acc, res, c0);
+        }
+        geo_acc_add(acc, pts, np);
+    }
+    /* the nominal law from every state that left avoidance, chunk by chunk, each entering
+     * at any step of its window */
+    int nb = k + 1, na = k, t_f = res->t_f;
+    double *wb = work, *wa = work ? work + 6 * (sp->horizon + 1) : NULL;
+    for (int j = 0; j < nch; j++) {
+        nsb_reach_spec s2 = *sp;
+        s2.horizon = sp->horizon - ch[j].k2;
+        nsb_reach_result r2;
+        memset(&r2, 0, sizeof r2);
+        r2.t_f = -1;
+        int st = NSB_RS_UNVERIFIED;
+        if (s2.horizon >= 1) {
+            st = analyse(&s2, t, ch[j].E, acc, &r2, boxes ? wb : NULL, apriori ? wa : NULL);
+        } else {
+            fail(&r2, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, 0, "no horizon left after avoidance");
+        }
+        merge_rows(boxes, nb, wb, r2.steps + 1, ch[j].k1, ch[j].k2);
+        merge_rows(apriori, na, wa, r2.steps, ch[j].k1, ch[j].k2);
+        nb = ch[j].k2 + r2.steps + 1 > nb ? ch[j].k2 + r2.steps + 1 : nb;
+        na = ch[j].k2 + r2.steps > na ? ch[j].k2 + r2.steps : na;
+        res->steps = na;
+        memcpy(res->last_box, r2.last_box, sizeof r2.last_box);
+        if (st != NSB_RS_VERIFIED) {
+            res->status = r2.status;
+            res->reason = r2.reason;
+            res->fail_step = ch[j].k2 + r2.fail_step;
+            snprintf(res->message, sizeof res->message,
+                     "UNVERIFIED after avoidance (left at steps %d..%d): %.120s", ch[j].k1,
+                     ch[j].k2, r2.message);
+            return finish(st, acc, res, c0);
+        }
+        add_exit(res, &have_exit, r2.exit_box);
+        t_f = ch[j].k2 + r2.t_f > t_f ? ch[j].k2 + r2.t_f : t_f;
+    }
+    res->t_f = t_f;
+    if (fixed > 0 && res->t_f < 0) {
+        snprintf(res->message, sizeof res->message, "VERIFIED: avoiding over %d steps", k);
+    } else if (nch == 0) {
+        snprintf(res->message, sizeof res->message,
+                 "VERIFIED: t_f at step %d, still avoiding", res->t_f);
+    } else {
+        snprintf(res->message, sizeof res->message,
+                 "VERIFIED: avoidance left at steps %d..%d, t_f at step %d", ch[0].k1,
+                 ch[nch - 1].k2, res->t_f);
+    }
+    return finish(NSB_RS_VERIFIED, acc, res, c0);
 }

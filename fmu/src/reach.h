@@ -10,6 +10,7 @@
 #ifndef NSB_REACH_H
 #define NSB_REACH_H
 
+#include "avoid.h"
 #include "geometry.h"
 #include "interval.h"
 #include "sizes.h"
@@ -68,5 +69,17 @@ int nsb_reach_check(const nsb_reach_spec *spec, const nsb_waypoint *t, char *why
  * untouched. Returns res->status. */
 int nsb_reach(const nsb_reach_spec *spec, const nsb_waypoint *t, const nsb_iv x0[3],
               nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori);
+
+/* The same while the vehicle avoids an obstacle on orbit o (avoid.h). With fixed > 0: the
+ * avoidance closed loop alone from x0 over fixed steps (or until the switch rule holds for
+ * the whole set), VERIFIED when every step is enclosed. With fixed = 0: until every state
+ * has left avoidance by avoid.h's obstruction test on the seen poses, then the nominal law
+ * from the states that left, in chunks of consecutive steps, each entering at any step of
+ * its chunk (so the rows of a sample cover every such entry time), to the switch rule; the
+ * hull covers both parts. work: 6 (2 horizon + 1) doubles, needed when boxes or apriori
+ * are given. */
+int nsb_reach_avoid(const nsb_reach_spec *spec, const nsb_waypoint *t, const nsb_orbit *o,
+                    int fixed, const nsb_iv x0[3], nsb_hull_acc *acc, nsb_reach_result *res,
+                    double *boxes, double *apriori, double *work);
 
 #endif

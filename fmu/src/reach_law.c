@@ -4,6 +4,27 @@
 #include <stddef.h>
 
 /* ---------------------------------------------------------------- intervals */
+#define PI_UP 3.1415926535897936 /* > pi */
+
+/* The avoidance law's heading error, the angle of (dot, cross) (avoid.inc): the atan of the
+ * ratio while dot > 0 over the box (|e| < pi/2), else all of [-pi, pi]. */
+static nsb_iv iv_heading_err(nsb_iv cross, nsb_iv dot)
+{
+    return dot.lo > 0.0 ? iv_atan(iv_div(cross, dot)) : iv(-PI_UP, PI_UP);
+}
+
+static nsb_ad ad_heading_err(nsb_ad cross, nsb_ad dot)
+{
+    if (dot.v.lo > 0.0) {
+        return ad_atan(ad_div(cross, dot));
+    }
+    nsb_ad r = ad_var(iv(-PI_UP, PI_UP), 0); /* no bounded derivative: the caller detects */
+    for (int i = 0; i < NSB_AD_N; i++) {
+        r.d[i] = iv_entire();
+    }
+    r.n = NSB_AD_N;
+    return r;
+}
 #define NUM nsb_iv
 #define LAW(name) law_##name##_iv
 #define LAW_OUT nsb_law_iv
@@ -31,7 +52,9 @@
 #define RECIP_SIN(s) iv_div(iv_pt(1.0), (s))
 #define REG(s, e2, k) ((k) == 0 ? iv_reg_inv((s), (e2)) : iv_reg_sg((s), (e2)))
 #define SIN2_VT(a, d2) iv_meet(iv_div(iv_sqr(a), (d2)), iv(0.0, 1.0))
+#define HEADING_ERR(cross, dot) iv_heading_err((cross), (dot))
 #include "law.inc"
+#include "avoid.inc"
 #include "law_undef.inc"
 
 /* sin^2 e_VT is in [0, 1] whatever the box: clamp the value (the derivatives stay as they
@@ -160,10 +183,27 @@ typedef struct {
 #define RECIP_SIN(s) ad_div(ad_const(iv_pt(1.0)), (s))
 #define REG(s, e2, k) ad_reg((s), (e2), (k), (const nsb_relax *)rx)
 #define SIN2_VT(a, d2) ad_sin2((a), (d2), (const nsb_relax *)rx)
+#define HEADING_ERR(cross, dot) ad_heading_err((cross), (dot))
 #include "law.inc"
+#include "avoid.inc"
 #include "law_undef.inc"
 
 /* ---------------------------------------------------------------- second-order AD (state directions) */
+static nsb_ad2 ad2_heading_err(nsb_ad2 cross, nsb_ad2 dot)
+{
+    if (dot.v.lo > 0.0) {
+        return ad2_atan(ad2_div(cross, dot));
+    }
+    nsb_ad2 r = ad2_var(iv(-PI_UP, PI_UP), 0); /* no bounded derivatives: the caller detects */
+    for (int i = 0; i < 3; i++) {
+        r.d[i] = iv_entire();
+    }
+    for (int i = 0; i < 6; i++) {
+        r.h[i] = iv_entire();
+    }
+    return r;
+}
+
 typedef struct {
     nsb_ad2 d, e_VT, e_th, e_x, e_y, xP, V_L, B, c_c, V_raw, V, tg, gamma;
 } law_out_ad2;
@@ -196,7 +236,9 @@ typedef struct {
 #define RECIP_SIN(s) ad2_div(ad2_const(iv_pt(1.0)), (s))
 #define REG(s, e2, k) ad2_reg((s), (e2), (k), (const nsb_relax *)rx)
 #define SIN2_VT(a, d2) ad2_sin2((a), (d2), (const nsb_relax *)rx)
+#define HEADING_ERR(cross, dot) ad2_heading_err((cross), (dot))
 #include "law.inc"
+#include "avoid.inc"
 #include "law_undef.inc"
 
 void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
@@ -365,4 +407,49 @@ nsb_iv rl_sin2_vt(const nsb_waypoint *t, const nsb_iv seen[3])
     const nsb_iv dx = iv_sub(iv_pt(t->x), seen[0]), dy = iv_sub(iv_pt(t->y), seen[1]);
     const nsb_iv a = iv_sub(iv_mul(iv_sin(iv_pt(t->th)), dx), iv_mul(iv_cos(iv_pt(t->th)), dy));
     return iv_meet(iv_div(iv_sqr(a), iv_add(iv_sqr(dx), iv_sqr(dy))), iv(0.0, 1.0));
+}
+
+/* ---------------------------------------------------------------- the avoidance map */
+
+void rl_avoid_iv(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3],
+                 const nsb_iv w[3], const nsb_iv n[3], double h, nsb_iv F[3], nsb_iv *tg)
+{
+    const nsb_iv s0 = iv_add(x[0], n[0]), s1 = iv_add(x[1], n[1]), s2 = iv_add(x[2], n[2]);
+    *tg = law_avoid_tg_iv(o, lim, s0, s1, s2);
+    F[0] = x[0], F[1] = x[1], F[2] = x[2];
+    law_arc_iv(lim, &F[0], &F[1], &F[2], iv_pt(o->V), *tg, w[0], w[1], w[2], h);
+}
+
+void rl_avoid_ad(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3],
+                 const nsb_iv w[3], const nsb_iv n[3], double h, nsb_ad F[3], nsb_iv *tg)
+{
+    nsb_ad X[3], Wd[3], S[3];
+    for (int i = 0; i < 3; i++) {
+        X[i] = ad_var(x[i], NSB_AVD_X + i);
+        Wd[i] = w[i].lo == 0.0 && w[i].hi == 0.0 ? ad_const(w[i]) : ad_var(w[i], NSB_AVD_W + i);
+        S[i] = n[i].lo == 0.0 && n[i].hi == 0.0
+                   ? X[i]
+                   : ad_add(X[i], ad_var(n[i], NSB_AVD_N + i));
+    }
+    const nsb_ad t = law_avoid_tg_ad(o, lim, S[0], S[1], S[2]);
+    *tg = t.v;
+    F[0] = X[0], F[1] = X[1], F[2] = X[2];
+    law_arc_ad(lim, &F[0], &F[1], &F[2], ad_const(iv_pt(o->V)), t, Wd[0], Wd[1], Wd[2], h);
+}
+
+void rl_avoid_ad2(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3], double h,
+                  nsb_step_ad2 *out)
+{
+    nsb_ad2 X[3];
+    for (int i = 0; i < 3; i++) {
+        X[i] = ad2_var(x[i], i);
+    }
+    const nsb_ad2 t = law_avoid_tg_ad2(o, lim, X[0], X[1], X[2]);
+    const nsb_ad2 zero = ad2_const(iv_pt(0.0));
+    law_arc_ad2(lim, &X[0], &X[1], &X[2], ad2_const(iv_pt(o->V)), t, zero, zero, zero, h);
+    out->kink = 0;
+    for (int i = 0; i < 3; i++) {
+        out->F[i] = X[i];
+        out->kink |= X[i].kink;
+    }
 }

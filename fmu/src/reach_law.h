@@ -6,6 +6,7 @@
 
 #include "ad.h"
 #include "ad2.h"
+#include "avoid.h"
 #include "types.h"
 
 /* Interval errors and controls at a box of seen poses (natural extension). */
@@ -82,5 +83,22 @@ typedef struct {
 
 void rl_step_ad2(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                  const nsb_iv x[3], double h, const nsb_relax *rx, nsb_step_ad2 *out);
+
+/* The avoidance closed loop (avoid.inc) over one sample, speed o->V held: F(x, w, n) =
+ * arc(x, tg(x + n), w). rl_avoid_iv: its natural extension over boxes (and the tan gamma
+ * enclosure); rl_avoid_ad: the same on AD numbers seeded in x (directions NSB_AVD_X..+2),
+ * w (NSB_AVD_W..) and n (NSB_AVD_N..; a w or n of exactly [0, 0] is not seeded), whose
+ * value part is the natural extension and derivative part the Jacobian over the boxes. */
+#define NSB_AVD_X 0
+#define NSB_AVD_W 3
+#define NSB_AVD_N 6
+void rl_avoid_iv(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3],
+                 const nsb_iv w[3], const nsb_iv n[3], double h, nsb_iv F[3], nsb_iv *tg);
+void rl_avoid_ad(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3],
+                 const nsb_iv w[3], const nsb_iv n[3], double h, nsb_ad F[3], nsb_iv *tg);
+/* F(x, 0, 0) of the avoidance loop on second-order AD numbers over box x (kink set when
+ * the steering clip straddles its limit). */
+void rl_avoid_ad2(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3], double h,
+                  nsb_step_ad2 *out);
 
 #endif

@@ -125,21 +125,46 @@ int main(void)
     double o2[2];
     CHECK(nsb_iv_eval(NSB_OP_SIN, (const double[]){0.1, 0.2}, NULL, o2) == NSB_OK && o2[0] < o2[1]);
 
-    /* Limit-cycle avoidance (avoid.h): obstruction, side, the orbit heading on the circle is
-     * tangential and points inward outside it, the steering is clipped. */
+    /* Limit-cycle avoidance (avoid.h): the ellipse, obstruction, side, the steering is
+     * clipped, and the monitor's avoidance analysis runs (fixed horizon) and rejects a bad
+     * orbit. */
     const nsb_pose q0 = {0.0, 0.0, 0.0};
-    CHECK(nsb_avoid_obstructs(&q0, 60.0, 0.0, 30.0, 0.4, 7.0));
-    CHECK(!nsb_avoid_obstructs(&q0, 60.0, 0.0, 30.0, 9.0, 7.0));
-    CHECK(!nsb_avoid_obstructs(&q0, 60.0, 0.0, -10.0, 0.0, 7.0)); /* behind the vehicle */
-    CHECK(nsb_avoid_dir(&q0, 60.0, 0.0, 30.0, 0.4) == 1 && nsb_avoid_dir(&q0, 60.0, 0.0, 30.0, -0.4) == -1);
-    const nsb_pose on = {30.0, -7.0, 0.0};
-    CHECK(fabs(nsb_avoid_heading(&on, 30.0, 0.0, 7.0, 0.05, 1)) < 1e-12);
-    const nsb_pose outside = {30.0, -20.0, 0.0};
-    const double hin = nsb_avoid_heading(&outside, 30.0, 0.0, 7.0, 0.05, 1);
-    CHECK(hin > 0.0 && hin < 3.14159265358979323846 / 2); /* towards the circle, turning ccw */
+    const nsb_obstacle parked = {30.0, 0.4, 0.0, 4.5, 1.8, 0.0};
+    nsb_orbit ob;
+    nsb_orbit_make(&ob, &parked, 2.2, 0.5, 2.0, 4.0);
+    CHECK(ob.a > ob.b && fabs(ob.b - 1.25 * 3.1) < 1e-12);
+    CHECK(fabs(nsb_orbit_gap(&ob, 30.0, 0.4 - ob.b)) < 1e-9);
+    CHECK(nsb_avoid_obstructs(&ob, &q0, 60.0, 0.0));
+    CHECK(!nsb_avoid_obstructs(&ob, &(nsb_pose){0.0, 9.0, 0.0}, 60.0, 9.0));
+    CHECK(!nsb_avoid_obstructs(&ob, &(nsb_pose){50.0, 0.0, 0.0}, 60.0, 0.0)); /* behind */
+    CHECK(nsb_avoid_dir(&ob, &q0, 60.0, 0.0) == 1);
     int clipped = 0;
-    const double gs = nsb_avoid_steer(&lim, &q0, 1.0, 2.0, 1.0, &clipped);
-    CHECK(clipped && fabs(gs - lim.gamma_max) < 1e-15);
+    const double gs = nsb_avoid_steer(&ob, &lim, &(nsb_pose){20.0, 0.0, 1.5}, &clipped);
+    CHECK(clipped && fabs(fabs(gs) - lim.gamma_max) < 1e-12);
+    {
+        nsb_reach_spec ra = rs;
+        ra.lim.V_max = 10.0;
+        ra.horizon = 100;
+        nsb_waypoint ta = {45.0, 0.0, 0.0, 4.0, 0.0, 1.0, 0.26};
+        const nsb_iv xa[3] = {iv(11.95, 12.05), iv(-1.05, -0.95), iv(-0.26, -0.24)};
+        nsb_hull_acc *acc = malloc(sizeof *acc);
+        double *work = malloc(sizeof(double) * 6 * (2 * 100 + 1));
+        nsb_reach_result ar;
+        double ap[6 * 100];
+        CHECK(acc && work);
+        if (acc && work) {
+            CHECK(nsb_reach_avoid(&ra, &ta, &ob, 75, xa, acc, &ar, NULL, ap, work) ==
+                  NSB_RS_VERIFIED && ar.steps == 75 && ar.hull_n >= 3);
+            nsb_orbit bad = ob;
+            bad.V = -1.0;
+            CHECK(nsb_reach_avoid(&ra, &ta, &bad, 75, xa, acc, &ar, NULL, NULL, NULL) ==
+                  NSB_RS_ERROR);
+            CHECK(nsb_reach_avoid(&ra, &ta, NULL, 75, xa, acc, &ar, NULL, NULL, NULL) ==
+                  NSB_RS_ERROR);
+        }
+        free(acc);
+        free(work);
+    }
 
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);

@@ -143,6 +143,47 @@ static void check(const Env *e, const nsb_reach_result *res, const nsb_motion *m
     }
 }
 
+/* The check while avoiding: the one hull of the segment would cover the obstacle it goes
+ * around, so the road limits are checked on the hull and every obstacle step by step on the
+ * footprints of the inter-sample boxes (a static one as it stands). */
+static void check_avoid(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
+                        nsb_risk *rk)
+{
+    nsb_motion m = *mv;
+    m.steps = res->steps < NSB_MAX_HORIZON ? res->steps : NSB_MAX_HORIZON;
+    const Env road = {.nl = e->nl, .nr = e->nr, .no = 0, .LD = e->LD};
+    Env *r = (Env *)&road;
+    memcpy(r->left, e->left, sizeof e->left);
+    memcpy(r->right, e->right, sizeof e->right);
+    check(r, res, mv, rk);
+    rk->obstacle = -1;
+    for (int j = 0; j < e->no; j++) {
+        nsb_obstacle o = e->obs[j];
+        nsb_motion mj = m;
+        const int moving = fabs(o.speed) > 0.1;
+        if (!moving) {
+            o.speed = 0.0;
+            mj.a_max = 0.0;
+        }
+        int f, l;
+        double cl;
+        nsb_pt a, b;
+        if (nsb_risk_moving(&mj, &o, e->LD, &f, &l, &cl, &a, &b) > 0) {
+            if (!rk->risk || -cl > rk->depth) {
+                rk->kind = NSB_RISK_OBSTACLE;
+                rk->depth = -cl;
+                rk->first_step = moving ? f : -1;
+                rk->last_step = moving ? l : -1;
+            }
+            rk->risk = 1;
+        }
+        if (rk->obstacle < 0 || cl < rk->clear[2]) {
+            rk->obstacle = j;
+            rk->clear[2] = cl, rk->a[2] = a, rk->b[2] = b;
+        }
+    }
+}
+
 /* theta_R of a prediction: the border the deepest entry crossed (LD-offset boundary, or the
  * grown obstacle rectangle), I2 its deepest hull vertex. */
 static double theta_R(const Env *e, const nsb_reach_result *res, const nsb_risk *rk,
@@ -224,6 +265,97 @@ static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result 
 static const char *const WHAT[] = {"nothing", "the left border", "the right border",
                                    "an obstacle"};
 
+/* The analysis settings of the current period and the initial box about pose p (Table 3
+ * overrides per waypoint). */
+static void monitor_setup(const ModelData *m, const nsb_pose *p, nsb_reach_spec *sp,
+                          nsb_iv x0[3])
+{
+    *sp = m->reach;
+    sp->gains = m->gains;
+    const double c[3] = {p->x, p->y, p->th};
+    for (int j = 0; j < 3; j++) {
+        const double u = m->unc[m->cur][j];
+        const double half = u >= 0.0 ? u : m->x0_half[j];
+        sp->w_bound[j] = u >= 0.0 ? u : m->reach.w_bound[j];
+        x0[j] = iv(c[j] - half, c[j] + half);
+    }
+}
+
+/* The monitor while avoiding. First the nominal law from here: when it is verified clear,
+ * avoidance is not needed (any more) and ends. Else the orbit over the next 3 slow.recheck
+ * samples (re-checked every slow.recheck samples, so a verified stretch is always ahead):
+ * when avoidance starts or the vehicle is stopped, in the direction avoid_update chose and
+ * else in the other one, otherwise in the current one. When none is clear of the road
+ * limits and the obstacles, stop (and re-check). */
+static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *sp,
+                          const nsb_iv x0[3], const Env *env, const nsb_motion *mv, double t)
+{
+    ModelData *m = &s->m;
+    ModelScratch *scr = nsb_scratch(inst);
+    nsb_reach_result res, best_res;
+    nsb_risk rk, best_rk;
+    const nsb_waypoint *w = &m->wp[m->cur];
+    m->last_analysis = s->steps;
+    nsb_reach(sp, w, x0, &scr->acc, &res, NULL, scr->apriori);
+    check(env, &res, mv, &rk);
+    m->analyses++;
+    if (res.status == NSB_RS_VERIFIED && !rk.risk) {
+        nsb_log(inst, fmi2OK, "logEvents",
+                "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
+                t, m->cur, res.message, m->avoid_new ? "no need to avoid" : "leaving the orbit of",
+                m->avoid_slot);
+        m->avoid_dir = 0;
+        m->avoid_slot = -1;
+        m->avoid_new = 0;
+        m->speed_factor = 1.0;
+        write_monitor(inst, s, &res, &rk, env, sp->dt);
+        return;
+    }
+    const int fixed = 3 * m->slow_recheck < sp->horizon ? 3 * m->slow_recheck : sp->horizon;
+    const int both = m->avoid_new || m->speed_factor == 0.0;
+    int ok = 0, tried = 0;
+    best_res = res, best_rk = rk;
+    for (int c = 0; c < (both ? 2 : 1) && !ok; c++) {
+        nsb_orbit o = m->orbit;
+        o.dir = c == 0 ? m->orbit.dir : -m->orbit.dir;
+        nsb_reach_avoid(sp, w, &o, fixed, x0, &scr->acc, &res, NULL, scr->apriori, scr->work);
+        check_avoid(env, &res, mv, &rk);
+        m->analyses++;
+        tried++;
+        const int clear = !rk.risk && res.status == NSB_RS_VERIFIED;
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: avoiding obstacle slot %d %s: %s, %s%s", t, m->cur,
+                m->avoid_slot, o.dir > 0 ? "counter-clockwise" : "clockwise", res.message,
+                rk.risk ? "enters " : (clear ? "clear" : "not verified"),
+                rk.risk ? WHAT[rk.kind] : "");
+        if (clear || c == 0) {
+            best_res = res, best_rk = rk;
+        }
+        if (clear) {
+            ok = 1;
+            m->orbit = o;
+            m->avoid_dir = o.dir;
+        }
+    }
+    m->avoid_new = 0;
+    m->speed_factor = ok ? 1.0 : 0.0;
+    if (!ok) {
+        s->i[I_risk_unmitigated]++;
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: no verified way around obstacle slot %d: stop (re-check "
+                "every %d samples)", t, m->cur, m->avoid_slot, m->slow_recheck);
+    }
+    if (best_rk.risk) {
+        s->i[I_risk_count]++;
+    }
+    s->r[R_risk_theta_R] = 0.0;
+    s->i[I_risk_first] = best_rk.first_step;
+    s->i[I_risk_last] = best_rk.last_step;
+    s->b[B_risk_mitigated] = ok && tried > 1; /* the other direction cleared it */
+    s->i[I_adapt_tried] = tried;
+    write_monitor(inst, s, &best_res, &best_rk, env, sp->dt);
+}
+
 /* The monitor for the current target from pose p (Algorithm 3): analyse with the nominal
  * K_theta; on a predicted intersection (and adapt.mode online) estimate theta_R, build the
  * segment's K_theta -> rotation table, re-verify up to adapt.tries candidates and keep the
@@ -236,16 +368,9 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     if (m->reach.mode == NSB_REACH_OFF || m->cur >= m->n) {
         return;
     }
-    nsb_reach_spec sp = m->reach;
-    sp.gains = m->gains;
-    double half[3];
-    for (int j = 0; j < 3; j++) {
-        const double u = m->unc[m->cur][j];
-        half[j] = u >= 0.0 ? u : m->x0_half[j];
-        sp.w_bound[j] = u >= 0.0 ? u : m->reach.w_bound[j];
-    }
-    const nsb_iv x0[3] = {iv(p->x - half[0], p->x + half[0]), iv(p->y - half[1], p->y + half[1]),
-                          iv(p->th - half[2], p->th + half[2])};
+    nsb_reach_spec sp;
+    nsb_iv x0[3];
+    monitor_setup(m, p, &sp, x0);
     const double t = s->t_start + (double)s->steps * s->r[R_dt];
     Env env;
     gather(s, &env);
@@ -253,6 +378,10 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     nsb_risk rk, best_rk;
     ModelScratch *scr = nsb_scratch(inst);
     const nsb_motion mv = {scr->apriori, 0, sp.dt, sp.fp, s->r[R_obs_a_max]};
+    if (m->avoid_dir != 0) {
+        monitor_avoid(inst, s, &sp, x0, &env, &mv, t);
+        return;
+    }
     nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
     check(&env, &res, &mv, &rk);
     m->analyses++;
@@ -420,77 +549,68 @@ static void write_outputs(ModelState *s, const nsb_control_out *o)
     s->b[B_steer_saturated] = o->steer_sat;
 }
 
-/* Limit-cycle avoidance (avoid.h), after the nominal law: starts when a static obstacle's
- * orbit circle obstructs the way to the target within avoid.activation, ends when it no
- * longer does (or the obstacle leaves the inputs, or the target changes); while it holds,
- * the vehicle tracks the orbit heading at the set-point speed (out is overridden). */
-static void avoid_sample(Instance *inst, ModelState *s, const nsb_pose *p, double V_set,
-                         nsb_control_out *out)
+/* Limit-cycle avoidance (avoid.h), decided before the monitor: it starts when a static
+ * obstacle's orbit obstructs the way to the target within avoid.activation and ends when it
+ * no longer does (or the obstacle leaves the inputs, or the target changes). Returns +1 when
+ * it starts (the monitor then verifies the orbit), -1 when it ends, 0 otherwise. */
+static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
 {
     ModelData *m = &s->m;
-    if (!m->avoid_on || m->cur >= m->n || V_set <= 0.0) {
+    const double t = s->t_start + (double)s->steps * s->r[R_dt];
+    if (!m->avoid_on || m->cur >= m->n) {
+        const int was = m->avoid_dir != 0;
         m->avoid_dir = 0;
-        return;
+        return was ? -1 : 0;
     }
     Env env;
     gather(s, &env);
     const nsb_waypoint *w = &m->wp[m->cur];
-    const nsb_footprint *fp = &m->reach.fp;
-    const double fx = fp->rear > fp->length - fp->rear ? fp->rear : fp->length - fp->rear;
-    const double r_fp = hypot(fx, 0.5 * fp->width);
-    const double t = s->t_start + (double)s->steps * s->r[R_dt];
-    int found = -1;
-    double R = 0.0;
-    if (m->avoid_dir != 0) { /* keep the obstacle being avoided while it obstructs */
+    if (m->avoid_dir != 0) {
+        /* keep the obstacle being avoided while it is in the inputs and, with the monitor
+         * on, until the monitor verifies the nominal law clear (monitor_avoid); without
+         * the monitor, while it obstructs */
         for (int j = 0; j < env.no; j++) {
-            const nsb_obstacle *o = &env.obs[j];
-            if (env.slot[j] == m->avoid_slot) {
-                R = m->avoid_R;
-                found = nsb_avoid_obstructs(p, w->x, w->y, o->x, o->y, R) ? j : -1;
+            if (env.slot[j] == m->avoid_slot &&
+                (m->reach.mode != NSB_REACH_OFF || nsb_avoid_obstructs(&m->orbit, p, w->x, w->y))) {
+                return 0;
             }
         }
-    } else { /* the nearest static obstacle that obstructs within the activation distance */
-        double best = INFINITY;
-        for (int j = 0; j < env.no; j++) {
-            const nsb_obstacle *o = &env.obs[j];
-            if (fabs(o->speed) > 0.1) {
-                continue; /* moving obstacles are left to the monitor and the speed fallback */
-            }
-            const double Rj = 0.5 * hypot(o->length, o->width) + env.LD + r_fp + m->avoid.margin;
-            const double gap = hypot(p->x - o->x, p->y - o->y) - Rj;
-            if (gap < m->avoid.activation && gap < best &&
-                nsb_avoid_obstructs(p, w->x, w->y, o->x, o->y, Rj)) {
-                best = gap, found = j, R = Rj;
-            }
+        nsb_log(inst, fmi2OK, "logEvents",
+                "t = %.3f s: wp[%d] no longer obstructed by obstacle slot %d: back to the "
+                "nominal law", t, m->cur, m->avoid_slot);
+        m->avoid_dir = 0;
+        m->avoid_slot = -1;
+        return -1;
+    }
+    /* the nearest static obstacle that obstructs within the activation distance */
+    const double q = env.LD + 0.5 * m->reach.fp.width + m->avoid.margin;
+    const double V = w->V_T < m->lim.V_max ? w->V_T : m->lim.V_max;
+    double best = INFINITY;
+    int found = -1;
+    nsb_orbit ob;
+    for (int j = 0; j < env.no; j++) {
+        if (fabs(env.obs[j].speed) > 0.1) {
+            continue; /* moving obstacles are left to the monitor and the speed fallback */
+        }
+        nsb_orbit_make(&ob, &env.obs[j], q, m->avoid.mu, m->avoid.K_h, V);
+        const double gap = nsb_orbit_gap(&ob, p->x, p->y);
+        if (gap < m->avoid.activation && gap < best && nsb_avoid_obstructs(&ob, p, w->x, w->y)) {
+            best = gap, found = j;
+            m->orbit = ob;
         }
     }
     if (found < 0) {
-        if (m->avoid_dir != 0) {
-            nsb_log(inst, fmi2OK, "logEvents",
-                    "t = %.3f s: wp[%d] no longer obstructed by obstacle slot %d: back to the "
-                    "nominal law", t, m->cur, m->avoid_slot);
-        }
-        m->avoid_dir = 0;
-        m->avoid_slot = -1;
-        return;
+        return 0;
     }
-    const nsb_obstacle *o = &env.obs[found];
-    if (m->avoid_dir == 0) {
-        m->avoid_dir = nsb_avoid_dir(p, w->x, w->y, o->x, o->y);
-        m->avoid_slot = env.slot[found];
-        m->avoid_R = R;
-        nsb_log(inst, fmi2OK, "logEvents",
-                "t = %.3f s: obstacle slot %d obstructs the way to wp[%d]: limit-cycle avoidance, "
-                "%s orbit of radius %.3f m (the monitor's last analysis covers the nominal law "
-                "only)", t, m->avoid_slot, m->cur,
-                m->avoid_dir > 0 ? "counter-clockwise" : "clockwise", R);
-    }
-    const double th_d = nsb_avoid_heading(p, o->x, o->y, R, m->avoid.mu, m->avoid_dir);
-    const double V = V_set < m->lim.V_max ? V_set : m->lim.V_max;
-    int sat = 0;
-    out->gamma = nsb_avoid_steer(&m->lim, p, th_d, m->avoid.K_h, V, &sat);
-    out->V = V;
-    out->steer_sat = sat;
+    m->orbit.dir = nsb_avoid_dir(&m->orbit, p, w->x, w->y);
+    m->avoid_dir = m->orbit.dir;
+    m->avoid_new = 1;
+    m->avoid_slot = env.slot[found];
+    nsb_log(inst, fmi2OK, "logEvents",
+            "t = %.3f s: obstacle slot %d obstructs the way to wp[%d]: limit-cycle avoidance "
+            "around an ellipse of semi-axes %.3f x %.3f m", t, m->avoid_slot, m->cur, m->orbit.a,
+            m->orbit.b);
+    return 1;
 }
 
 static void sample(Instance *inst, ModelState *s)
@@ -498,14 +618,20 @@ static void sample(Instance *inst, ModelState *s)
     ModelData *m = &s->m;
     const nsb_pose p = {s->r[R_pose_x], s->r[R_pose_y], s->r[R_pose_theta]};
     nsb_control_out out;
-    /* Algorithm 1 first; then the monitor (at an assignment, every reach.rerun samples, or
-     * every slow.recheck samples while the speed fallback holds), which may adapt K_theta
-     * and the set-point speed; then the control law with them, in this same sample */
+    /* Algorithm 1 first; then whether avoidance starts or ends; then the monitor (at an
+     * assignment, when avoidance starts or ends, every reach.rerun samples, or every
+     * slow.recheck samples while the speed is reduced), which may adapt K_theta, the orbit
+     * direction and the set-point speed; then the control law with them, in this sample */
     const int before = m->cur;
     m->cur = nsb_assign(m->wp, m->n, m->cur, &p);
-    if (m->cur != before || m->analyses == 0 ||
+    if (m->cur != before) {
+        m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
+    }
+    const int avoid_event = avoid_update(inst, s, &p);
+    if (m->cur != before || m->analyses == 0 || avoid_event != 0 ||
         (m->rerun > 0 && s->steps - m->last_analysis >= m->rerun) ||
-        (m->speed_factor < 1.0 && s->steps - m->last_analysis >= m->slow_recheck)) {
+        ((m->speed_factor < 1.0 || m->avoid_dir != 0) &&
+         s->steps - m->last_analysis >= m->slow_recheck)) {
         monitor_run(inst, s, &p);
     }
     nsb_waypoint wp_now[NSB_MAX_WP];
@@ -518,19 +644,22 @@ static void sample(Instance *inst, ModelState *s)
     }
     nsb_nav nav = {wp_now, m->n, m->gains, lim_now, m->cur};
     nsb_nav_sample(&nav, &p, &out);
+    const int avoiding = m->avoid_dir != 0 && f > 0.0 && m->cur < m->n;
+    if (avoiding) { /* the orbit the monitor verified, at its speed */
+        int sat = 0;
+        out.gamma = nsb_avoid_steer(&m->orbit, &m->lim, &p, &sat);
+        out.V = m->orbit.V;
+        out.steer_sat = sat;
+    }
     if (f == 0.0 && m->cur < m->n) {
         out.V = 0.0; /* stopped: hold still until a re-check clears */
         out.gamma = 0.0;
     }
-    s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? wp_now[m->cur].V_T : 0.0;
-    if (m->cur != before) {
-        m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
-    }
-    avoid_sample(inst, s, &p, s->r[R_speed_setpoint], &out);
-    s->i[I_mode] = m->avoid_dir != 0 ? 1 : (f == 1.0 ? 0 : (f > 0.0 ? 2 : 3));
-    s->i[I_avoid_dir] = m->avoid_dir;
+    s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? (avoiding ? m->orbit.V : wp_now[m->cur].V_T) : 0.0;
+    s->i[I_mode] = f == 0.0 ? 3 : (avoiding ? 1 : (f == 1.0 ? 0 : 2));
+    s->i[I_avoid_dir] = avoiding ? m->avoid_dir : 0;
     s->i[I_avoid_obstacle] = m->avoid_dir != 0 ? m->avoid_slot : -1;
-    s->r[R_avoid_radius] = m->avoid_dir != 0 ? m->avoid_R : 0.0;
+    s->r[R_avoid_radius] = m->avoid_dir != 0 ? m->orbit.b : 0.0;
     if (m->cur != before) {
         m->switches += m->cur - before;
         const double t = s->t_start + (double)s->steps * s->r[R_dt];

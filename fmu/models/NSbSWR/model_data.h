@@ -31,7 +31,8 @@ typedef struct {
     nsb_avoid_params avoid; /* its parameters */
     int avoid_dir;          /* 0 not avoiding, +1 / -1 orbit direction */
     int avoid_slot;         /* obstacle slot avoided (-1: none) */
-    double avoid_R;         /* orbit radius [m] */
+    nsb_orbit orbit;        /* the orbit while avoid_dir != 0 */
+    int avoid_new;          /* avoidance just started: the monitor tries both directions */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;
@@ -43,6 +44,7 @@ typedef struct {
 typedef struct {
     nsb_hull_acc acc;
     double apriori[NSB_MAX_HORIZON * 6];
+    double work[(2 * NSB_MAX_HORIZON + 1) * 6]; /* nsb_reach_avoid's rows of its second part */
 } ModelScratch;
 
 #endif
