@@ -196,13 +196,13 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         boolean("avoid.mode", "parameter", "Limit-cycle obstacle avoidance: orbit a static "
                 "obstacle that obstructs the way to the target (avoid.h)", False),
         real("avoid.mu", "parameter", "Radial gain of the elliptic limit cycle (in the frame "
-             "where the ellipse is the unit circle)", 0.5, "1/s", 1e-6, 100.0),
+             "where the ellipse is the unit circle)", 1.0, "1/s", 1e-6, 100.0),
         real("avoid.margin", "parameter", "Clearance around the obstacle rectangle beyond LD "
              "and half the footprint width (the orbit ellipse passes the grown corners)", 0.3,
              "m", 0.0, 100.0),
         real("avoid.activation", "parameter", "Start avoiding when the orbit ellipse is this "
              "close", 15.0, "m", 0.0, 1000.0),
-        real("avoid.K_h", "parameter", "Heading-tracking gain while avoiding", 2.0, "1/s",
+        real("avoid.K_h", "parameter", "Heading-tracking gain while avoiding", 3.0, "1/s",
              1e-3, 100.0),
     ]
     v += [

@@ -199,17 +199,21 @@ def gain_table(K: np.ndarray, curves: dict[str, np.ndarray], K_nom: float, path:
 
 
 def avoidance(x: np.ndarray, y: np.ndarray, avoiding: np.ndarray, obstacle: dict, LD: float,
-              radius: float, target: tuple[float, float], path: Path) -> Path:
+              axes: tuple[float, float], target: tuple[float, float], path: Path) -> Path:
     """Plan view of a limit-cycle detour: the path (avoid-mode samples highlighted), the
-    obstacle, its LD-grown outline the footprint must stay out of, and the orbit circle."""
+    obstacle, its LD-grown outline the footprint must stay out of, and the orbit ellipse of
+    semi-axes ``axes`` (from ``core.orbit``, as NSbSWR.fmu builds it)."""
     fig, ax = plt.subplots(figsize=(9, 4))
     car = road.rectangle(obstacle["x"], obstacle["y"], obstacle["theta"], obstacle["length"],
                          obstacle["width"])
     ax.fill(*car.exterior.xy, color="0.4", label="obstacle")
     ax.plot(*car.buffer(LD, join_style=2).exterior.xy, "r--", lw=1, label=f"grown by LD {LD} m")
     phi = np.linspace(0.0, 2.0 * math.pi, 200)
-    ax.plot(obstacle["x"] + radius * np.cos(phi), obstacle["y"] + radius * np.sin(phi), ":",
-            color="tab:orange", label=f"limit cycle R = {radius:.2f} m")
+    a, b = axes
+    c, s = math.cos(obstacle["theta"]), math.sin(obstacle["theta"])
+    u, v = a * np.cos(phi), b * np.sin(phi)
+    ax.plot(obstacle["x"] + c * u - s * v, obstacle["y"] + s * u + c * v, ":", color="tab:orange",
+            label=f"limit cycle {a:.2f} x {b:.2f} m")
     ax.plot(x, y, color="tab:blue", lw=1, label="rear-axle path")
     ax.plot(x[avoiding], y[avoiding], ".", color="tab:orange", ms=2, label="avoid mode")
     ax.plot(*target, "k*", ms=12, label="waypoint")

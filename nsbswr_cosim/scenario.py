@@ -154,10 +154,10 @@ class Avoidance:
     obstacles only; off by default. The monitor verifies each orbit before it is driven."""
 
     enabled: bool = False
-    mu: float = 0.5
+    mu: float = 1.0
     margin: float = 0.3
     activation: float = 15.0
-    K_h: float = 2.0
+    K_h: float = 3.0
 
 
 def _avoidance(t: _Table | None) -> Avoidance:

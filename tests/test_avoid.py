@@ -46,10 +46,13 @@ def test_limit_cycle_goes_around_the_parked_car(nsbswr_fmu, vehicle_fmu, tmp_pat
     assert "no longer obstructed" in tr["log"]
     import numpy as np
 
-    from nsbswr_cosim import plots
+    from nsbswr_cosim import core, plots
 
+    o = core.orbit([CAR[k] for k in ("x", "y", "theta", "length", "width")], LD + 0.9 + 0.3,
+                   1.0, 3.0, 4.0, 1)
+    assert abs(o.b - tr["R"]) < 1e-9, "the FMU's orbit is the C API's"
     png = plots.avoidance(np.array(tr["x"]), np.array(tr["y"]), np.array(tr["mode"]) == 1, CAR,
-                          LD, tr["R"], (60.0, 0.0), tmp_path / "avoid.png")
+                          LD, (o.a, o.b), (60.0, 0.0), tmp_path / "avoid.png")
     assert png.stat().st_size > 10_000
 
 
@@ -175,7 +178,7 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool) -> None:
     D = math.pi / 180
     g = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
     lim = core.CLimits(2.5, 20 * D, 10.0)
-    o = core.orbit((30.0, 0.4, 0.0, 4.5, 1.8), LD + 0.9 + 0.3, 0.5, 2.0, 4.0, 1)
+    o = core.orbit((30.0, 0.4, 0.0, 4.5, 1.8), LD + 0.9 + 0.3, 1.0, 3.0, 4.0, 1)
     target = (45.0, 0.0)
     tgt = core.waypoint_array([(*target, 0.0, 4.0, 1.0, 15 * D)])[0]
     wb = (0.01, 0.01, 0.1 * D)

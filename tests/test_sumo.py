@@ -206,3 +206,43 @@ def test_hulls_can_be_drawn_as_sumo_polygons(two_bends) -> None:
         assert len(ls.polygon.getShape("hull1")) == 5
     finally:
         world.close()
+
+
+def test_lane_blocked_goes_around_the_car_on_the_waypoints_line(tmp_path: Path) -> None:
+    """A car stopped on the waypoints' line in SUMO: the ego orbits it through the left lane
+    on stretches the monitor verified, never stops, and keeps the footprint outside the
+    LD-grown car and inside the LD-offset road."""
+    scn = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"))
+    res = cosim.run(scn, tmp_path, progress=False, sumo=True)
+    assert res.stop_reason == "done" and res.switches == 13, res.error
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    avoid = df[df["mode"] == "avoid"]
+    assert len(avoid) > 100 and "stop" not in set(df["mode"])
+    assert set(avoid["avoid_dir"]) == {-1}, "clockwise: passed on its left, in the left lane"
+    car = scn.obstacles[0]
+    beside = df[(df.x > car.x - car.length / 2) & (df.x < car.x + car.length / 2)]
+    assert len(beside) and beside.y.min() > 0.0, "beside the car the ego is in the left lane"
+    grown = road.rectangle(car.x, car.y, car.heading, car.length, car.width).buffer(
+        scn.road.LD, join_style=2)
+    ego = [road.rectangle(x, y, th, 4.0, 1.8, back=0.7) for x, y, th in
+           zip(df.x, df.y, df.theta)]
+    assert min(e.distance(grown) for e in ego) > 0.3
+    assert max(abs(y) for e in ego for _, y in e.exterior.coords) < 3.5 - scn.road.LD
+    log = (tmp_path / "fmu.log").read_text()
+    assert "clockwise: VERIFIED: avoiding over 75 steps, clear" in log
+    assert "enters" not in log and "leaving the orbit" in log
+
+
+def test_a_placement_left_at_close_does_not_leak_into_the_next_run(two_bends) -> None:
+    """libsumo applies a moveToXY no step consumed to the next simulation's ego: a session
+    closed right after placing the ego must not make the next scenario's ego vanish."""
+    world = SumoWorld(two_bends, seed=1)
+    world.start(two_bends.start.x, two_bends.start.y, two_bends.start.theta)  # places the ego
+    world.close()
+    other = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"))
+    nxt = SumoWorld(other, seed=1)
+    try:
+        nxt.start(other.start.x, other.start.y, other.start.theta)
+        assert nxt.step().ego_present
+    finally:
+        nxt.close()

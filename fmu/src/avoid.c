@@ -6,7 +6,7 @@
 
 #include "nsb_math.h"
 
-#define ASPECT 1.25 /* b over the grown half-width (avoid.h) */
+#define ASPECT 1.1 /* b over the grown half-width (avoid.h) */
 
 void nsb_orbit_make(nsb_orbit *o, const nsb_obstacle *ob, double q, double mu, double K_h,
                     double V)

@@ -3,8 +3,9 @@
  *
  * Orbit. An obstacle rectangle (centre C, heading phi, length L, width W) grown by the
  * clearance q = LD + (half the ego footprint width) + margin is enclosed in the ellipse
- * aligned with it, semi-axes b = 1.25 (W/2 + q) across and a through the grown rectangle's
- * corners, a = (L/2 + q) / sqrt(1 - 1/1.25^2). Alongside the obstacle, a reference point
+ * aligned with it, semi-axes b = 1.1 (W/2 + q) across and a through the grown rectangle's
+ * corners, a = (L/2 + q) / sqrt(1 - 1/1.1^2) (about 2.4 (L/2 + q): a long ellipse, so a car
+ * with a 20 deg steering limit can follow it into the next lane). Alongside the obstacle, a reference point
  * on the ellipse heading along it keeps the footprint's inner side at least margin outside
  * the LD-grown obstacle; the ellipse fits a car where a circle (radius = circumradius +
  * clearance) would leave the lane. In the obstacle frame normalised by the semi-axes, (un, vn) =

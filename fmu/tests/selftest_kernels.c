@@ -132,7 +132,7 @@ int main(void)
     const nsb_obstacle parked = {30.0, 0.4, 0.0, 4.5, 1.8, 0.0};
     nsb_orbit ob;
     nsb_orbit_make(&ob, &parked, 2.2, 0.5, 2.0, 4.0);
-    CHECK(ob.a > ob.b && fabs(ob.b - 1.25 * 3.1) < 1e-12);
+    CHECK(ob.a > ob.b && fabs(ob.b - 1.1 * 3.1) < 1e-12);
     CHECK(fabs(nsb_orbit_gap(&ob, 30.0, 0.4 - ob.b)) < 1e-9);
     CHECK(nsb_avoid_obstructs(&ob, &q0, 60.0, 0.0));
     CHECK(!nsb_avoid_obstructs(&ob, &(nsb_pose){0.0, 9.0, 0.0}, 60.0, 9.0));

@@ -66,6 +66,7 @@ class SumoSession:
         self._edge = ""
         self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
         self.ls = None
+        self._placed = False  # a moveToXY waits for the next step
 
     def start(self) -> None:
         if not self.config.is_file():
@@ -106,6 +107,7 @@ class SumoSession:
         # the ego's current edge as a hint makes the search ~1.5x faster; mode 2 still
         # places it exactly (and anywhere) if another edge is closer
         self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2)
+        self._placed = True
         if speed is not None:
             self.ls.vehicle.setSpeed(self.ego, max(0.0, speed))
 
@@ -118,6 +120,7 @@ class SumoSession:
             ls.simulationStep()
         except Exception as exc:
             raise SumoError(f"SUMO step failed: {exc}") from None
+        self._placed = False
         ev = StepEvents(ls.simulation.getTime())
         ev.ego_present = self.ego in ls.vehicle.getIDList()
         self._edge = ls.vehicle.getRoadID(self.ego) if ev.ego_present else ""
@@ -159,6 +162,14 @@ class SumoSession:
     def close(self) -> None:
         if self.ls is not None and SumoSession._active:
             try:
+                if self._placed:
+                    # libsumo keeps a placement that no step applied past close() and
+                    # applies it to the next simulation's ego (measured: the ego of the
+                    # next run vanished at its insertion step): apply it here
+                    try:
+                        self.ls.simulationStep()
+                    except Exception:  # noqa: BLE001  (closing anyway)
+                        pass
                 self.ls.close()
             finally:
                 SumoSession._active = False

@@ -304,6 +304,7 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
                 "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
                 t, m->cur, res.message, m->avoid_new ? "no need to avoid" : "leaving the orbit of",
                 m->avoid_slot);
+        m->avoid_cleared = m->avoid_slot;
         m->avoid_dir = 0;
         m->avoid_slot = -1;
         m->avoid_new = 0;
@@ -589,8 +590,10 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     int found = -1;
     nsb_orbit ob;
     for (int j = 0; j < env.no; j++) {
-        if (fabs(env.obs[j].speed) > 0.1) {
-            continue; /* moving obstacles are left to the monitor and the speed fallback */
+        if (fabs(env.obs[j].speed) > 0.1 || env.slot[j] == m->avoid_cleared) {
+            continue; /* moving obstacles are left to the monitor and the speed fallback; one
+                       * the monitor verified the nominal law clear of stays so until the
+                       * next target */
         }
         nsb_orbit_make(&ob, &env.obs[j], q, m->avoid.mu, m->avoid.K_h, V);
         const double gap = nsb_orbit_gap(&ob, p->x, p->y);
@@ -626,6 +629,7 @@ static void sample(Instance *inst, ModelState *s)
     m->cur = nsb_assign(m->wp, m->n, m->cur, &p);
     if (m->cur != before) {
         m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
+        m->avoid_cleared = -1;
     }
     const int avoid_event = avoid_update(inst, s, &p);
     if (m->cur != before || m->analyses == 0 || avoid_event != 0 ||
@@ -711,6 +715,7 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     m->speed_factor = 1.0;
     m->avoid_dir = 0;
     m->avoid_slot = -1;
+    m->avoid_cleared = -1;
     s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",

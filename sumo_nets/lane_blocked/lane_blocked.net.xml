@@ -1,0 +1,43 @@
+<?xml version="1.0" encoding="UTF-8"?>
+
+<!-- generated on 2026-12-12T21:50:16.283180+00:00 by Eclipse SUMO netconvert 1.28.0
+<netconvertConfiguration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
+
+    <input>
+        <node-files value="sumo_nets/lane_blocked/lane_blocked.nod.xml"/>
+        <edge-files value="sumo_nets/lane_blocked/lane_blocked.edg.xml"/>
+    </input>
+
+    <output>
+        <output-file value="sumo_nets/lane_blocked/lane_blocked.net.xml"/>
+    </output>
+
+    <processing>
+        <geometry.remove value="false"/>
+        <offset.disable-normalization value="true"/>
+    </processing>
+
+    <junctions>
+        <no-turnarounds value="true"/>
+    </junctions>
+
+    <report>
+        <no-warnings value="true"/>
+    </report>
+
+</netconvertConfiguration>
+-->
+
+<net version="1.20" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
+
+    <location netOffset="0.00,0.00" convBoundary="0.00,0.00,150.00,0.00" origBoundary="0.00,0.00,150.00,0.00" projParameter="!"/>
+
+    <edge id="road" from="west" to="east" priority="-1" spreadType="center">
+        <lane id="road_0" index="0" speed="13.89" length="150.00" width="3.50" shape="0.00,-1.75 150.00,-1.75"/>
+        <lane id="road_1" index="1" speed="13.89" length="150.00" width="3.50" shape="0.00,1.75 150.00,1.75"/>
+    </edge>
+
+    <junction id="east" type="dead_end" x="150.00" y="0.00" incLanes="road_0 road_1" intLanes="" shape="150.00,-3.50 150.00,3.50"/>
+    <junction id="west" type="dead_end" x="0.00" y="0.00" incLanes="" intLanes="" shape="0.00,3.50 0.00,-3.50"/>
+
+</net>
