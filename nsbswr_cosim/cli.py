@@ -35,6 +35,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,
                          geom=geom, obstacles=obstacles)
         plots.errors(scn, df, out / "plots" / "errors.png")
+        plots.avoidance_run(scn, df, obstacles, out / "plots" / "avoidance.png", geom=geom)
     print(f"{scn.id} ({res.extra.get('world')}): {res.stop_reason} after {res.sim_time:.2f} s "
           f"simulated ({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")
     for k, v in res.extra.items():

@@ -199,10 +199,12 @@ def gain_table(K: np.ndarray, curves: dict[str, np.ndarray], K_nom: float, path:
 
 
 def avoidance(x: np.ndarray, y: np.ndarray, avoiding: np.ndarray, obstacle: dict, LD: float,
-              axes: tuple[float, float], target: tuple[float, float], path: Path) -> Path:
+              axes: tuple[float, float], targets: list[tuple[float, float]], path: Path,
+              geom: road.RoadGeometry | None = None) -> Path:
     """Plan view of a limit-cycle detour: the path (avoid-mode samples highlighted), the
-    obstacle, its LD-grown outline the footprint must stay out of, and the orbit ellipse of
-    semi-axes ``axes`` (from ``core.orbit``, as NSbSWR.fmu builds it)."""
+    obstacle, its LD-grown outline the footprint must stay out of, the orbit ellipse of
+    semi-axes ``axes`` (from ``core.orbit``, as NSbSWR.fmu builds it), the waypoints and,
+    given the road geometry, its LD lines within the view."""
     fig, ax = plt.subplots(figsize=(9, 4))
     car = road.rectangle(obstacle["x"], obstacle["y"], obstacle["theta"], obstacle["length"],
                          obstacle["width"])
@@ -216,5 +218,35 @@ def avoidance(x: np.ndarray, y: np.ndarray, avoiding: np.ndarray, obstacle: dict
             label=f"limit cycle {a:.2f} x {b:.2f} m")
     ax.plot(x, y, color="tab:blue", lw=1, label="rear-axle path")
     ax.plot(x[avoiding], y[avoiding], ".", color="tab:orange", ms=2, label="avoid mode")
-    ax.plot(*target, "k*", ms=12, label="waypoint")
+    ax.plot([t[0] for t in targets], [t[1] for t in targets], "k*", ms=10, label="waypoints")
+    if geom is not None:
+        for k, line in enumerate((geom.left_LD, geom.right_LD)):
+            ax.plot(line[:, 0], line[:, 1], "g--", lw=1, label="LD lines" if k == 0 else None)
+        ax.set_xlim(float(x.min()) - 2.0, float(x.max()) + 2.0)
     return _finish_plan(fig, ax, "Limit-cycle avoidance of a static obstacle", path)
+
+
+def avoidance_run(scn: Scenario, df: pd.DataFrame, obstacles: pd.DataFrame, path: Path,
+                  geom: road.RoadGeometry | None = None) -> Path | None:
+    """The detour of a run (the avoid-mode samples and 15 m around them): the obstacle
+    nearest to them, its orbit ellipse as NSbSWR.fmu builds it (core.orbit) and the road's
+    LD lines when known. None when the run never avoided."""
+    from . import core
+
+    av = df[df["mode"] == "avoid"]
+    if av.empty or obstacles.empty:
+        return None
+    cx, cy = float(av.x.mean()), float(av.y.mean())
+    first = obstacles.groupby("id").first().reset_index()
+    o = first.iloc[int(np.argmin(np.hypot(first.x - cx, first.y - cy)))]
+    car = {"x": o.x, "y": o.y, "theta": o.theta, "length": o.length, "width": o.width}
+    LD = scn.road.LD if scn.road else 1.0
+    a = scn.avoidance
+    orb = core.orbit((o.x, o.y, o.theta, o.length, o.width), LD + scn.vehicle.width / 2 + a.margin,
+                     a.mu, a.K_h, 1.0, 1)
+    lo, hi = float(av.x.min()) - 15.0, float(av.x.max()) + 15.0
+    near = df[(df.x > lo) & (df.x < hi)]
+    wps = [(w.x, w.y) for w in scn.waypoints if lo < w.x < hi]
+    out = avoidance(near.x.to_numpy(), near.y.to_numpy(), (near["mode"] == "avoid").to_numpy(),
+                    car, LD, (orb.a, orb.b), wps, path, geom)
+    return out

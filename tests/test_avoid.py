@@ -52,7 +52,7 @@ def test_limit_cycle_goes_around_the_parked_car(nsbswr_fmu, vehicle_fmu, tmp_pat
                    1.0, 3.0, 4.0, 1)
     assert abs(o.b - tr["R"]) < 1e-9, "the FMU's orbit is the C API's"
     png = plots.avoidance(np.array(tr["x"]), np.array(tr["y"]), np.array(tr["mode"]) == 1, CAR,
-                          LD, (o.a, o.b), (60.0, 0.0), tmp_path / "avoid.png")
+                          LD, (o.a, o.b), [(60.0, 0.0)], tmp_path / "avoid.png")
     assert png.stat().st_size > 10_000
 
 

@@ -231,6 +231,11 @@ def test_lane_blocked_goes_around_the_car_on_the_waypoints_line(tmp_path: Path) 
     log = (tmp_path / "fmu.log").read_text()
     assert "clockwise: VERIFIED: avoiding over 75 steps, clear" in log
     assert "enters" not in log and "leaving the orbit" in log
+    from nsbswr_cosim import plots
+
+    png = plots.avoidance_run(scn, df, pd.read_csv(tmp_path / "obstacles.csv"),
+                              tmp_path / "avoidance.png")
+    assert png is not None and png.stat().st_size > 10_000
 
 
 def test_a_placement_left_at_close_does_not_leak_into_the_next_run(two_bends) -> None:
