@@ -8,6 +8,7 @@ carries the function, the status and what the FMU said.
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import functools
 import shutil
@@ -128,6 +129,26 @@ class Channel:
                     self._set(self._fmu._slave.component, self._vr, self._n, buf))
 
 
+_FREE_DIRS: dict[tuple[str, int], list[str]] = {}  # extracted FMUs no live instance uses
+
+
+def _take_dir(path: str, mtime_ns: int) -> str:
+    """An extracted copy of the FMU file for one live instance: a free one from an earlier
+    instance of the same file version, else a new extraction (extracting costs ~7 ms, a
+    tenth of a short run). Each live instance has its own copy, so its shared library is
+    its own; copies are removed at exit."""
+    free = _FREE_DIRS.setdefault((path, mtime_ns), [])
+    if free:
+        return free.pop()
+    folder = extract(path)
+    atexit.register(shutil.rmtree, folder, True)
+    return folder
+
+
+def _give_dir(path: str, mtime_ns: int, folder: str) -> None:
+    _FREE_DIRS.setdefault((path, mtime_ns), []).append(folder)
+
+
 @functools.lru_cache(maxsize=16)
 def _model_description(path: str, mtime_ns: int) -> Any:
     """modelDescription.xml parsed once per FMU file version (parsing costs ~20 ms)."""
@@ -166,7 +187,8 @@ class FMU:
         self.path = Path(path)
         self.name = instance_name
         self.model = _model_description(str(self.path), self.path.stat().st_mtime_ns)
-        self._unzipdir = extract(str(self.path))
+        self._key = (str(self.path), self.path.stat().st_mtime_ns)
+        self._unzipdir = _take_dir(*self._key)
         self._vars: dict[str, _Var] = {
             v.name: _Var(v.valueReference, v.type, v.causality)
             for v in self.model.modelVariables
@@ -325,7 +347,8 @@ class FMU:
         self._call("fmi2Terminate")
 
     def close(self) -> None:
-        """Free the instance and remove the extracted files (safe to call twice)."""
+        """Free the instance (safe to call twice); its extracted copy goes back to the pool
+        for the next instance of the same FMU."""
         ref = _INSTANCES.get(self.name)
         if ref is not None and ref() is self:
             del _INSTANCES[self.name]
@@ -336,7 +359,7 @@ class FMU:
             finally:
                 self._slave.freeLibrary()
         if self._unzipdir:
-            shutil.rmtree(self._unzipdir, ignore_errors=True)
+            _give_dir(*self._key, self._unzipdir)
             self._unzipdir = ""
 
     def __enter__(self) -> FMU:

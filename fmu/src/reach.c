@@ -1,3 +1,6 @@
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 199309L /* clock_gettime: the analysis' own thread CPU time */
+#endif
 #include "reach.h"
 
 #include <stdio.h>
@@ -653,7 +656,21 @@ static int start(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x
 }
 
 /* The hull of the footprints accumulated, the final status and the CPU time. */
-static int finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, clock_t c0)
+/* CPU time of the calling thread [us] (process CPU time where there is no thread clock):
+ * what an analysis costs, not counting other threads of the importer (an idle BLAS pool
+ * spinning on the other core doubled clock()'s figure). */
+static double cpu_now(void)
+{
+#ifdef CLOCK_THREAD_CPUTIME_ID
+    struct timespec ts;
+    if (clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) == 0) {
+        return 1e6 * (double)ts.tv_sec + 1e-3 * (double)ts.tv_nsec;
+    }
+#endif
+    return 1e6 * (double)clock() / CLOCKS_PER_SEC;
+}
+
+static int finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, double c0)
 {
     res->status = st;
     if (st == NSB_RS_VERIFIED) {
@@ -666,14 +683,14 @@ static int finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, clock_t c0)
             fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, res->steps, "hull reduction failed");
         }
     }
-    res->cpu_us = 1e6 * (double)(clock() - c0) / CLOCKS_PER_SEC;
+    res->cpu_us = cpu_now() - c0;
     return res->status;
 }
 
 int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
               nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
 {
-    const clock_t c0 = clock();
+    const double c0 = cpu_now();
     if (!start(sp, t, x0, acc, res)) {
         return res->status;
     }
@@ -817,7 +834,7 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
                     int fixed, const nsb_iv x0[3], nsb_hull_acc *acc, nsb_reach_result *res,
                     double *boxes, double *apriori, double *work)
 {
-    const clock_t c0 = clock();
+    const double c0 = cpu_now();
     if (!start(sp, t, x0, acc, res)) {
         return res->status;
     }

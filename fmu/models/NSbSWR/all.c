@@ -1,4 +1,7 @@
 /* Single translation unit of NSbSWR.fmu (the <SourceFiles> entry of the FMU). */
+#ifndef _POSIX_C_SOURCE
+#define _POSIX_C_SOURCE 199309L /* before any system header: reach.c's thread CPU clock */
+#endif
 #include "assign.c"
 #include "law.c"
 #include "rng.c"
