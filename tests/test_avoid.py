@@ -7,7 +7,7 @@ Monte Carlo runs of the real controller (through the C API)."""
 from __future__ import annotations
 
 import pytest
-from conftest import drive_past
+from conftest import REPO, drive_past
 
 from nsbswr_cosim import road
 
@@ -211,3 +211,20 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool) -> None:
             if not exit_rule and k + 1 >= fixed:
                 break
     assert outside == 0
+
+
+def test_weaving_past_parked_cars_on_both_sides(tmp_path) -> None:
+    """straight_parked with avoidance on: seven cars, whose input slots reorder as the ego
+    passes them (the avoided car is known by where it stands), several of them close enough
+    that the ego starts inside their ellipse (no orbit from there): every waypoint is
+    reached without a stop."""
+    import pandas as pd
+
+    from nsbswr_cosim import cosim, scenario
+
+    scn = scenario.load(str(REPO / "sumo_nets" / "straight_parked"),
+                        overrides=["avoidance.enabled=true"])
+    res = cosim.run(scn, tmp_path, progress=False, sumo=False)
+    assert res.stop_reason == "done" and res.switches == 18
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    assert (df["mode"] == "avoid").sum() > 100 and "stop" not in set(df["mode"])

@@ -304,7 +304,9 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
                 "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
                 t, m->cur, res.message, m->avoid_new ? "no need to avoid" : "leaving the orbit of",
                 m->avoid_slot);
-        m->avoid_cleared = m->avoid_slot;
+        m->avoid_cleared = 1;
+        m->cleared_x = m->orbit.cx;
+        m->cleared_y = m->orbit.cy;
         m->avoid_dir = 0;
         m->avoid_slot = -1;
         m->avoid_new = 0;
@@ -550,6 +552,13 @@ static void write_outputs(ModelState *s, const nsb_control_out *o)
     s->b[B_steer_saturated] = o->steer_sat;
 }
 
+/* The same static obstacle as the one at (cx, cy): input slots are in distance order, so a
+ * parked car is known by where it stands. */
+static int same_obstacle(const nsb_obstacle *o, double cx, double cy)
+{
+    return fabs(o->speed) <= 0.1 && hypot(o->x - cx, o->y - cy) < 0.5;
+}
+
 /* Limit-cycle avoidance (avoid.h), decided before the monitor: it starts when a static
  * obstacle's orbit obstructs the way to the target within avoid.activation and ends when it
  * no longer does (or the obstacle leaves the inputs, or the target changes). Returns +1 when
@@ -571,8 +580,9 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
          * on, until the monitor verifies the nominal law clear (monitor_avoid); without
          * the monitor, while it obstructs */
         for (int j = 0; j < env.no; j++) {
-            if (env.slot[j] == m->avoid_slot &&
+            if (same_obstacle(&env.obs[j], m->orbit.cx, m->orbit.cy) &&
                 (m->reach.mode != NSB_REACH_OFF || nsb_avoid_obstructs(&m->orbit, p, w->x, w->y))) {
+                m->avoid_slot = env.slot[j]; /* slots follow the distance order: it may move */
                 return 0;
             }
         }
@@ -590,14 +600,18 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     int found = -1;
     nsb_orbit ob;
     for (int j = 0; j < env.no; j++) {
-        if (fabs(env.obs[j].speed) > 0.1 || env.slot[j] == m->avoid_cleared) {
+        if (fabs(env.obs[j].speed) > 0.1 ||
+            (m->avoid_cleared && same_obstacle(&env.obs[j], m->cleared_x, m->cleared_y))) {
             continue; /* moving obstacles are left to the monitor and the speed fallback; one
                        * the monitor verified the nominal law clear of stays so until the
                        * next target */
         }
         nsb_orbit_make(&ob, &env.obs[j], q, m->avoid.mu, m->avoid.K_h, V);
         const double gap = nsb_orbit_gap(&ob, p->x, p->y);
-        if (gap < m->avoid.activation && gap < best && nsb_avoid_obstructs(&ob, p, w->x, w->y)) {
+        /* only from outside the ellipse: inside it the field points away from the obstacle
+         * and may point backwards (the orbit does not fit where the vehicle is) */
+        if (gap > 0.0 && gap < m->avoid.activation && gap < best &&
+            nsb_avoid_obstructs(&ob, p, w->x, w->y)) {
             best = gap, found = j;
             m->orbit = ob;
         }
@@ -629,7 +643,7 @@ static void sample(Instance *inst, ModelState *s)
     m->cur = nsb_assign(m->wp, m->n, m->cur, &p);
     if (m->cur != before) {
         m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
-        m->avoid_cleared = -1;
+        m->avoid_cleared = 0;
     }
     const int avoid_event = avoid_update(inst, s, &p);
     if (m->cur != before || m->analyses == 0 || avoid_event != 0 ||
@@ -715,7 +729,7 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     m->speed_factor = 1.0;
     m->avoid_dir = 0;
     m->avoid_slot = -1;
-    m->avoid_cleared = -1;
+    m->avoid_cleared = 0;
     s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",

@@ -33,7 +33,8 @@ typedef struct {
     int avoid_slot;         /* obstacle slot avoided (-1: none) */
     nsb_orbit orbit;        /* the orbit while avoid_dir != 0 */
     int avoid_new;          /* avoidance just started: the monitor tries both directions */
-    int avoid_cleared;      /* slot the monitor verified the nominal law clear of (-1) */
+    int avoid_cleared;      /* the monitor verified the nominal law clear of the obstacle */
+    double cleared_x, cleared_y; /* standing at (cleared_x, cleared_y), until the next target */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;
