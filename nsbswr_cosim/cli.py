@@ -47,6 +47,50 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 1 if res.stop_reason in ("fmu_error", "sumo_error", "collision", "ego_removed") else 0
 
 
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    from . import batch
+
+    try:
+        seeds = batch.parse_seeds(args.seeds)
+    except ValueError as exc:
+        print(f"nsbswr-cosim batch: --seeds: {exc}", file=sys.stderr)
+        return 2
+    names = args.scenarios or batch.all_scenarios()
+    if not names:
+        print("nsbswr-cosim batch: no scenarios given and none under ./sumo_nets",
+              file=sys.stderr)
+        return 2
+    for n in names:
+        scenario.load(n)  # fail before starting anything, naming the file and field
+    tasks = [batch.Task(n, s, sumo=not args.no_sumo) for n in names for s in seeds]
+    out = Path(args.out)
+    bar = tqdm(total=len(tasks), desc="batch", unit="run", disable=args.no_progress)
+
+    def done(row: dict) -> None:
+        bar.update(1)
+        if not row["passed"]:
+            bar.write(f"FAIL {row['scenario']} seed {row['seed']}: {row['failure']}")
+
+    try:
+        outcomes = batch.run_batch(tasks, out, workers=args.workers, scheduler=args.scheduler,
+                                   resume=args.resume, on_result=done)
+    except RuntimeError as exc:
+        bar.close()
+        print(f"nsbswr-cosim batch: {exc}", file=sys.stderr)
+        return 2
+    bar.close()
+    failed = [o for o in outcomes if not o.passed]
+    resumed = sum(o.resumed for o in outcomes)
+    print(f"{len(outcomes) - len(failed)}/{len(outcomes)} runs passed"
+          + (f" ({resumed} resumed)" if resumed else "")
+          + f"; results in {out}/ (results.csv, results.parquet, junit.xml)")
+    for o in failed:
+        print(f"  FAIL {o.scenario} seed {o.seed}: {o.failure}")
+    return 1 if failed else 0
+
+
 def _cmd_build_net(args: argparse.Namespace) -> int:
     from .sumo import netbuild
 
@@ -172,6 +216,28 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_cmd_run)
+
+    b = sub.add_parser("batch", help="regression batch: many scenarios x seeds, JUnit XML",
+                       description="Run every (scenario, seed) pair, each in its own worker "
+                       "process (a local pool, or a Dask cluster with --scheduler), judge each "
+                       "against its scenario's [expected] table (stop reason done, no "
+                       "collision, waypoints, finish time) and write results.csv (row by row), "
+                       "results.parquet and junit.xml. Exit code 1 if any run failed.")
+    b.add_argument("scenarios", nargs="*",
+                   help="scenario ids, folders or files (default: every folder of sumo_nets/)")
+    b.add_argument("--seeds", default="1", help="disturbance seeds, e.g. 1-5 or 1,3,7 "
+                   "(default: 1)")
+    b.add_argument("--out", default="runs/batch", help="output folder (default: runs/batch)")
+    b.add_argument("--workers", type=int, help="worker processes (default: one per core, at "
+                   "most one per run)")
+    b.add_argument("--scheduler", help="run on Dask: a scheduler address (tcp://host:8786), "
+                   "or 'local' for a Dask LocalCluster here")
+    b.add_argument("--resume", action="store_true",
+                   help="judge runs whose summary.json is already in --out instead of "
+                   "running them again")
+    b.add_argument("--no-sumo", action="store_true", help="the scenario world, no SUMO")
+    b.add_argument("--no-progress", action="store_true", help="no progress bar")
+    b.set_defaults(func=_cmd_batch)
 
     a = sub.add_parser("reach", help="analyse the Section 3.2 segment, plot boxes and hull",
                        description="One segment's reachability (SPEC section 6): step boxes, "

@@ -1,0 +1,297 @@
+"""Scenario regression batches: many (scenario, seed) runs of the co-simulation.
+
+Each run goes to its own worker process (libsumo runs one simulation per process, and a
+crash of one run must not take the others with it): a local process pool by default, or a
+Dask cluster when one machine is not enough (``scheduler``: a scheduler address, or
+``"local"`` for a Dask LocalCluster on this machine). Every finished run is judged against
+its scenario's ``[expected]`` table and appended to ``results.csv`` as it completes (so an
+interrupted batch keeps its rows); at the end ``results.parquet`` and ``junit.xml`` (one
+test case per run, for CI) are written. With ``resume`` a run whose ``summary.json`` is
+already in the output folder is judged from it instead of being run again.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import time
+import traceback
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, fields
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any
+from xml.etree import ElementTree as ET
+
+from . import scenario
+
+
+@dataclass(frozen=True)
+class Task:
+    """One run: a scenario (id or path), a disturbance seed, SUMO or the scenario world."""
+
+    scenario: str
+    seed: int
+    sumo: bool = True
+
+
+@dataclass
+class Outcome:
+    """One row of the results table: what the run did and whether it passed."""
+
+    scenario: str
+    seed: int
+    passed: bool
+    failure: str  # why it failed ("" when it passed)
+    stop_reason: str
+    switches: int
+    waypoints: int
+    expected_waypoints: int  # -1: not checked
+    finish_time: float  # NaN when the mission was not completed
+    sim_time: float
+    wall_time: float
+    collisions: int
+    min_road_clearance: float
+    min_obstacle_clearance: float
+    unmitigated: int
+    world: str
+    resumed: bool
+    out_dir: str
+
+
+def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
+    """Why a run's summary fails its scenario's expectations ("" when it passes): any stop
+    other than ``done``, a collision, or ``[expected]`` waypoints / finish time missed."""
+    why = []
+    extra = summary.get("extra", {})
+    if summary["stop_reason"] != "done":
+        why.append(f"stopped by {summary['stop_reason']}"
+                   + (f" ({summary['error']})" if summary.get("error") else ""))
+    if extra.get("collisions", 0):
+        why.append(f"{extra['collisions']} collision(s) in SUMO")
+    exp = scn.expected
+    if exp.waypoints_reached is not None and summary["switches"] != exp.waypoints_reached:
+        why.append(f"expected {exp.waypoints_reached} waypoints, reached {summary['switches']}")
+    t = summary.get("finish_time")
+    if exp.time_min is not None and (t is None or t < exp.time_min):
+        why.append(f"finish time {t} below the expected minimum {exp.time_min} s")
+    if exp.time_max is not None and (t is None or t > exp.time_max):
+        why.append(f"finish time {t} above the expected maximum {exp.time_max} s")
+    return "; ".join(why)
+
+
+def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: Path,
+             resumed: bool) -> Outcome:
+    extra = summary.get("extra", {})
+    failure = judge(scn, summary)
+    nan = float("nan")
+    return Outcome(
+        scenario=scn.id, seed=task.seed, passed=not failure, failure=failure,
+        stop_reason=summary["stop_reason"], switches=int(summary["switches"]),
+        waypoints=int(summary["waypoints"]),
+        expected_waypoints=-1 if scn.expected.waypoints_reached is None
+        else int(scn.expected.waypoints_reached),
+        finish_time=nan if summary.get("finish_time") is None else float(summary["finish_time"]),
+        sim_time=float(summary["sim_time"]), wall_time=float(summary["wall_time"]),
+        collisions=int(extra.get("collisions", 0)),
+        min_road_clearance=float(extra.get("min_road_clearance", nan)),
+        min_obstacle_clearance=float(extra.get("min_obstacle_clearance", nan)),
+        unmitigated=int(extra.get("unmitigated", 0)), world=str(extra.get("world", "")),
+        resumed=resumed, out_dir=str(out))
+
+
+def run_dir(out_root: Path, task: Task) -> Path:
+    """Where a task writes its run: <out_root>/<scenario id>/<seed>."""
+    try:
+        sid = scenario.resolve(task.scenario).parent.name
+    except scenario.ScenarioError:
+        sid = Path(task.scenario).name  # the run reports the error
+    return Path(out_root) / sid / str(task.seed)
+
+
+def run_task(task: Task, out_root: str) -> dict[str, Any]:
+    """Run one task (in a worker process) and return its outcome as a dict. A failure of the
+    run itself (an exception) becomes a failed outcome with the traceback's last line."""
+    from . import cosim
+
+    t0 = time.perf_counter()
+    out = run_dir(Path(out_root), task)
+    try:
+        scn = scenario.load(task.scenario)
+        cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo)
+        summary = json.loads((out / "summary.json").read_text())
+        return asdict(_outcome(task, scn, summary, out, resumed=False))
+    except Exception as exc:  # noqa: BLE001  (any failure of one run is that run's result)
+        last = traceback.format_exception_only(type(exc), exc)[-1].strip()
+        return asdict(Outcome(
+            scenario=Path(task.scenario).name, seed=task.seed, passed=False,
+            failure=f"error: {last}", stop_reason="error", switches=0, waypoints=0,
+            expected_waypoints=-1, finish_time=float("nan"), sim_time=0.0,
+            wall_time=time.perf_counter() - t0, collisions=0,
+            min_road_clearance=float("nan"), min_obstacle_clearance=float("nan"),
+            unmitigated=0, world="", resumed=False, out_dir=str(out)))
+
+
+def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
+    out = run_dir(out_root, task)
+    f = out / "summary.json"
+    if not f.is_file():
+        return None
+    try:
+        summary = json.loads(f.read_text())
+        scn = scenario.load(task.scenario)
+    except (OSError, ValueError, scenario.ScenarioError):
+        return None  # unreadable: run it again
+    return asdict(_outcome(task, scn, summary, out, resumed=True))
+
+
+COLUMNS = [f.name for f in fields(Outcome)]
+
+
+class _Table:
+    """results.csv, a row appended (and flushed) as each run completes."""
+
+    def __init__(self, path: Path):
+        self.f = open(path, "w", newline="")
+        self.w = csv.DictWriter(self.f, fieldnames=COLUMNS)
+        self.w.writeheader()
+
+    def add(self, row: dict[str, Any]) -> None:
+        self.w.writerow(row)
+        self.f.flush()
+
+    def close(self) -> None:
+        self.f.close()
+
+
+def _local(tasks: list[Task], out_root: Path, workers: int) -> Iterable[dict[str, Any]]:
+    # spawn: a worker starts clean (no inherited libsumo, FMU or BLAS state)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
+        futures = [pool.submit(run_task, t, str(out_root)) for t in tasks]
+        for f in as_completed(futures):
+            yield f.result()
+
+
+def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
+          ) -> Iterable[dict[str, Any]]:
+    try:
+        from dask.distributed import Client, LocalCluster
+        from dask.distributed import as_completed as dask_completed
+    except ImportError:
+        raise RuntimeError("scheduler given but dask.distributed is not installed "
+                           "(pip install 'nsbswr-cosim[dask]')") from None
+    cluster = None
+    if scheduler == "local":
+        # one thread per worker process: a worker runs one simulation at a time
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    try:
+        futures = client.map(run_task, tasks, out_root=str(out_root), pure=False)
+        for f in dask_completed(futures):
+            yield f.result()
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
+              scheduler: str | None = None, resume: bool = False,
+              on_result: Callable[[dict[str, Any]], None] | None = None) -> list[Outcome]:
+    """Run the tasks and write results.csv, results.parquet and junit.xml in out_root.
+    Returns the outcomes in task order."""
+    out_root = Path(out_root)
+    out_root.mkdir(parents=True, exist_ok=True)
+    workers = workers or max(1, min(len(tasks), os.cpu_count() or 1))
+    rows: dict[tuple[str, int], dict[str, Any]] = {}
+    table = _Table(out_root / "results.csv")
+    try:
+        pending = []
+        for t in tasks:
+            row = _resumed(t, out_root) if resume else None
+            if row is None:
+                pending.append(t)
+            else:
+                rows[(t.scenario, t.seed)] = row
+                table.add(row)
+                if on_result:
+                    on_result(row)
+        by_dir = {str(run_dir(out_root, t)): t for t in pending}
+        stream = (_dask(pending, out_root, workers, scheduler) if scheduler
+                  else _local(pending, out_root, workers)) if pending else iter(())
+        for row in stream:
+            t = by_dir[row["out_dir"]]
+            rows[(t.scenario, t.seed)] = row
+            table.add(row)
+            if on_result:
+                on_result(row)
+    finally:
+        table.close()
+    outcomes = [Outcome(**rows[(t.scenario, t.seed)]) for t in tasks
+                if (t.scenario, t.seed) in rows]
+    _write_parquet(outcomes, out_root / "results.parquet")
+    write_junit(outcomes, out_root / "junit.xml")
+    return outcomes
+
+
+def _write_parquet(outcomes: list[Outcome], path: Path) -> None:
+    import pandas as pd
+
+    pd.DataFrame([asdict(o) for o in outcomes], columns=COLUMNS).to_parquet(path, index=False)
+
+
+def write_junit(outcomes: list[Outcome], path: Path) -> Path:
+    """JUnit XML: one test case per run (class = scenario, name = seed), a failure element
+    with the reason for every run that did not pass."""
+    failures = sum(not o.passed for o in outcomes)
+    suite = ET.Element("testsuite", name="nsbswr-cosim batch", tests=str(len(outcomes)),
+                       failures=str(failures), errors="0",
+                       time=f"{sum(o.wall_time for o in outcomes):.3f}")
+    for o in outcomes:
+        case = ET.SubElement(suite, "testcase", classname=o.scenario, name=f"seed {o.seed}",
+                             time=f"{o.wall_time:.3f}")
+        if not o.passed:
+            fail = ET.SubElement(case, "failure", message=o.failure)
+            fail.text = f"{o.scenario} seed {o.seed}: {o.failure} (outputs in {o.out_dir})"
+        ET.SubElement(case, "system-out").text = (
+            f"stop {o.stop_reason}, {o.switches}/{o.waypoints} waypoints, "
+            f"finish {o.finish_time} s, {o.collisions} collisions, world {o.world}"
+            + (", resumed" if o.resumed else ""))
+    ET.ElementTree(suite).write(path, encoding="utf-8", xml_declaration=True)
+    return path
+
+
+def parse_seeds(text: str) -> list[int]:
+    """Seeds as ``1,2,5`` or ``1-4`` (or both: ``1-3,7``)."""
+    seeds: list[int] = []
+    for part in text.split(","):
+        part = part.strip()
+        if not part:
+            continue
+        if "-" in part:
+            a, b = part.split("-", 1)
+            lo, hi = int(a), int(b)
+            if hi < lo:
+                raise ValueError(f"seed range {part!r}: the end is before the start")
+            seeds.extend(range(lo, hi + 1))
+        else:
+            seeds.append(int(part))
+    if not seeds:
+        raise ValueError(f"no seeds in {text!r}")
+    return seeds
+
+
+def all_scenarios() -> list[str]:
+    """The scenario folders under ./sumo_nets (else those installed with the package)."""
+    from importlib import resources
+
+    for base in (Path("sumo_nets"), Path(str(resources.files("nsbswr_cosim") / "sumo_nets"))):
+        found = sorted(str(p.parent) for p in base.glob("*/scenario.toml"))
+        if found:
+            return found
+    return []
