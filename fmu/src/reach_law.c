@@ -273,14 +273,17 @@ static nsb_relax1 fit(const fit_fn *fn, nsb_iv dom, double slope_c)
                                   iv_mid(fn_eval(fn, iv_pt(dom.lo)))) / w
                                : slope_c;
     const double cand[2] = {sec, 0.5 * (sec + slope_c)};
+    nsb_iv piece[RELAX_PIECES], fq[RELAX_PIECES]; /* f over each piece, for both slopes */
+    for (int q = 0; q < RELAX_PIECES; q++) {
+        const double a = q == 0 ? dom.lo : dom.lo + w * q / RELAX_PIECES;
+        const double b = q == RELAX_PIECES - 1 ? dom.hi : dom.lo + w * (q + 1) / RELAX_PIECES;
+        piece[q] = iv(a < b ? a : b, a < b ? b : a);
+        fq[q] = fn_eval(fn, piece[q]);
+    }
     for (int c = 0; c < 2; c++) {
         nsb_iv err = iv(INFINITY, -INFINITY);
         for (int q = 0; q < RELAX_PIECES; q++) {
-            const double a = q == 0 ? dom.lo : dom.lo + w * q / RELAX_PIECES;
-            const double b = q == RELAX_PIECES - 1 ? dom.hi : dom.lo + w * (q + 1) / RELAX_PIECES;
-            const nsb_iv piece = iv(a < b ? a : b, a < b ? b : a);
-            err = iv_hull(err, iv_sub(fn_eval(fn, piece),
-                                      iv_scale(iv_sub(piece, iv_pt(uc)), cand[c])));
+            err = iv_hull(err, iv_sub(fq[q], iv_scale(iv_sub(piece[q], iv_pt(uc)), cand[c])));
         }
         const double delta = iv_rad(err);
         if (delta < best.delta) {
