@@ -226,6 +226,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     events: list[dict[str, Any]] = []
     reason, error, k, t = "timeout", None, 0, 0.0
     switches, finish = 0, None
+    geom = None
     seed_used = scn.disturbance.seed if seed is None else seed
     try:
         if world is None:
@@ -353,7 +354,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                        time.perf_counter() - t_wall, error)
     (out_dir / "reach.json").write_text(json.dumps(analyses, indent=1) + "\n")
     (out_dir / "events.json").write_text(json.dumps(events, indent=1) + "\n")
-    result.extra = _clearances(scn, out_dir)
+    result.extra = _clearances(scn, out_dir, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
     result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
     if analyses:
@@ -379,32 +380,56 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     return result
 
 
-def _clearances(scn: Scenario, out_dir: Path) -> dict[str, Any]:
-    """Post-run figures of the driven trajectory: clearance to the road and obstacles
-    (vectorised shapely over all logged footprints)."""
+def _rectangles(x, y, th, u: np.ndarray, w: np.ndarray):
+    """Shapely polygons of rectangles (corner offsets u along, w across the heading)."""
+    import shapely
+
+    c, s_ = np.cos(th), np.sin(th)
+    px = x[:, None] + c[:, None] * u - s_[:, None] * w
+    py = y[:, None] + s_[:, None] * u + c[:, None] * w
+    return shapely.polygons(np.stack([px, py], axis=2))
+
+
+def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = None
+                ) -> dict[str, Any]:
+    """Post-run figures of the driven trajectory (vectorised shapely over all logged
+    footprints): clearance to the road borders (the scenario's road, else the world's, e.g.
+    SUMO's lanes of the route; negative outside) and to the obstacles, each compared at the
+    step it was logged at (obstacles.csv), so moving traffic counts where it was."""
     import pandas as pd
     import shapely
 
-    df = pd.read_parquet(out_dir / "steps.parquet")
+    df = pd.read_parquet(out_dir / "steps.parquet", columns=["step", "x", "y", "theta"])
     if df.empty:
         return {}
     v = scn.vehicle
-    c, s_ = np.cos(df.theta.to_numpy()), np.sin(df.theta.to_numpy())
-    u = np.array([-v.rear_overhang, v.length - v.rear_overhang, v.length - v.rear_overhang,
-                  -v.rear_overhang])
-    w = np.array([-0.5, -0.5, 0.5, 0.5]) * v.width
-    px = df.x.to_numpy()[:, None] + c[:, None] * u - s_[:, None] * w
-    py = df.y.to_numpy()[:, None] + s_[:, None] * u + c[:, None] * w
-    polys = shapely.polygons(np.stack([px, py], axis=2))
+    polys = _rectangles(df.x.to_numpy(), df.y.to_numpy(), df.theta.to_numpy(),
+                        np.array([-v.rear_overhang, v.length - v.rear_overhang,
+                                  v.length - v.rear_overhang, -v.rear_overhang]),
+                        np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
     out: dict[str, Any] = {}
     if scn.road is not None:
         geom = road.geometry(scn.road)
+    if geom is not None:
         borders = shapely.multilinestrings([geom.left, geom.right])
         d = shapely.distance(polys, borders)
         inside = shapely.contains(geom.area, polys)
         out["min_road_clearance"] = float(np.min(np.where(inside, d, -d)))
-    if scn.obstacles:
-        obs = shapely.union_all([road.obstacle_polygon(o) for o in scn.obstacles])
-        out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys, obs)))
+    f = out_dir / "obstacles.csv"
+    obs = pd.read_csv(f) if f.is_file() else pd.DataFrame()
+    if not obs.empty:
+        steps = df.step.to_numpy()
+        i = np.searchsorted(steps, obs.step.to_numpy())
+        ok = (i < len(steps)) & (steps[np.minimum(i, len(steps) - 1)] == obs.step.to_numpy())
+        o = obs[ok]
+        half = np.array([-0.5, 0.5, 0.5, -0.5])
+        rect = _rectangles(o.x.to_numpy(), o.y.to_numpy(), o.theta.to_numpy(),
+                           half[None, :] * o.length.to_numpy()[:, None],
+                           np.array([-0.5, -0.5, 0.5, 0.5])[None, :] * o.width.to_numpy()[:, None])
+        if len(rect):
+            out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys[i[ok]], rect)))
+    elif scn.obstacles:
+        static = shapely.union_all([road.obstacle_polygon(o) for o in scn.obstacles])
+        out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys, static)))
     return {k: (round(val, 4) if isinstance(val, float) and math.isfinite(val) else val)
             for k, val in out.items()}

@@ -251,3 +251,22 @@ def test_a_placement_left_at_close_does_not_leak_into_the_next_run(two_bends) ->
         assert nxt.step().ego_present
     finally:
         nxt.close()
+
+
+def test_clearance_to_moving_traffic_is_taken_step_by_step(tmp_path: Path) -> None:
+    """curve_traffic: summary.json's clearances are finite for a SUMO-only road (the route's
+    lanes) and the obstacle figure is the smallest ego-to-vehicle distance at equal steps
+    (recomputed here row by row with shapely)."""
+    scn = scenario.load(str(REPO / "sumo_nets" / "curve_traffic"))
+    res = cosim.run(scn, tmp_path, progress=False, sumo=True)
+    assert math.isfinite(res.extra["min_road_clearance"])
+    df = pd.read_parquet(tmp_path / "steps.parquet").set_index("step")
+    obs = pd.read_csv(tmp_path / "obstacles.csv")
+    v = scn.vehicle
+    best = min(
+        road.rectangle(df.x[r.step], df.y[r.step], df.theta[r.step], v.length, v.width,
+                       back=v.rear_overhang).distance(
+            road.rectangle(r.x, r.y, r.theta, r.length, r.width))
+        for r in obs.itertuples())
+    assert abs(res.extra["min_obstacle_clearance"] - best) < 1e-3
+    assert best < 5.0, "the slower car ahead comes close: the figure is about moving traffic"
