@@ -160,7 +160,7 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
 
 /* The box of a step: the zonotope's hull met with the last box, unless that loses the
  * centre (the expansions need it inside). */
-static void step_box(const nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
+static void step_box(nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
 {
     nsb_iv H[3];
     zono_hull(z, H);
@@ -170,7 +170,11 @@ static void step_box(const nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
         centre_in = centre_in && iv_contains(X[i], z->c[i]);
     }
     if (!centre_in) {
-        memcpy(X, H, sizeof(nsb_iv) * 3);
+        /* the natural extension cut the zonotope so much that its centre is outside the
+         * box: B encloses the states too and is far smaller, so restart from it (the
+         * zonotope's hull would blow the next step up) */
+        zono_from_box(z, B);
+        memcpy(X, B, sizeof(nsb_iv) * 3);
     }
 }
 
