@@ -137,6 +137,7 @@ def library() -> C.CDLL:
                                     C.POINTER(C.c_double)]
     P = C.POINTER(C.c_double)
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
+    lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
     lib.nsb_geo_seg_dist.argtypes = [P, P, P]
     lib.nsb_geo_seg_dist.restype = C.c_double
     lib.nsb_geo_convex_intersect.argtypes = [P, C.c_int, P, C.c_int]
@@ -369,6 +370,17 @@ def iv_eval(op: str, a: Sequence[float], b: Sequence[float] = (0.0, 0.0),
 def _arr(pts) -> C.Array:
     flat = [float(v) for p in pts for v in p]
     return (C.c_double * max(len(flat), 2))(*flat)
+
+
+def zono_reduce(centre: Sequence[float], generators: np.ndarray, max_gen: int) -> np.ndarray:
+    """The C core's zonotope order reduction: at most max_gen generators (rows) enclosing
+    the zonotope centre + generators' xi, xi in [-1, 1]^m (the centre is unchanged)."""
+    g = np.ascontiguousarray(generators, dtype=np.float64).copy()
+    buf = (C.c_double * max(3 * len(g), 3 * (max_gen + 3)))(*g.ravel())
+    k = library().nsb_zono_reduce_api((C.c_double * 3)(*centre), buf, len(g), max_gen)
+    if k < 0:
+        _check(k)
+    return np.array(buf[: 3 * k]).reshape(-1, 3)
 
 
 def convex_hull(points) -> np.ndarray:

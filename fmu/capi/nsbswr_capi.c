@@ -6,6 +6,7 @@
 #include <stdlib.h>
 
 #include "assign.h"
+#include "zonotope.h"
 #include "nsb_math.h"
 #include "reach_law.h"
 #include "controller.h"
@@ -426,6 +427,25 @@ API int nsb_iv_eval(int op, const double a[2], const double b[2], double out[2])
     out[0] = r.lo;
     out[1] = r.hi;
     return NSB_OK;
+}
+
+API int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen)
+{
+    if (!centre || !gens || m < 0 || m > NSB_MAX_GEN + 12 || max_gen < 4 ||
+        max_gen > NSB_MAX_GEN) {
+        return NSB_E_RANGE;
+    }
+    nsb_zono z;
+    memcpy(z.c, centre, sizeof z.c);
+    z.m = 0;
+    for (int j = 0; j < m; j++) {
+        zono_push(&z, gens[3 * j], gens[3 * j + 1], gens[3 * j + 2]);
+    }
+    zono_reduce(&z, max_gen);
+    for (int j = 0; j < z.m; j++) {
+        memcpy(&gens[3 * j], z.g[j], sizeof z.g[j]);
+    }
+    return z.m;
 }
 
 API int nsb_geo_hull(const double *pts, int n, double *out)

@@ -87,6 +87,11 @@ int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h, dou
 int nsb_avoid_api(const nsb_orbit *o, const nsb_limits *lim, const nsb_pose *p, double tx,
                   double ty, double *gamma, int *obstructs);
 
+/* Reduce the zonotope (centre, m generators as m x 3 doubles, m <= NSB_MAX_GEN + 12) to at
+ * most max_gen generators in place (zonotope.h); returns the new count, or a negative
+ * NSB_E_ code. */
+int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen);
+
 /* Adversarial inner bound (SPEC section 6): maximise dir . x_K over the initial box
  * (start +- spec->x0_half) and bang-bang disturbance and perception sequences, by a
  * discrete costate (Pontryagin) iteration under target t without switching. Every point

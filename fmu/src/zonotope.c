@@ -48,41 +48,133 @@ static double score(const double g[3])
     return a + b + c - mx;
 }
 
+#ifndef WT_POW
+#define WT_POW 1.0
+#endif
+#ifndef MERGE_WINDOW
+#define MERGE_WINDOW 2
+#endif
+
+static double l1(const double g[3])
+{
+    return fabs(g[0]) + fabs(g[1]) + fabs(g[2]);
+}
+
+/* The box a merge of g and s h leaves: |g - s h| per axis, rounded up, plus the rounding of
+ * the merged generator g + s h (at most 2^-52 of it per axis). */
+static void merge_rest(const double g[3], const double h[3], double s, double rest[3])
+{
+    for (int i = 0; i < 3; i++) {
+        const double d = fabs(g[i] - s * h[i]), m = fabs(g[i] + s * h[i]);
+        rest[i] = iv_add_up(iv_add_up(d, d * 0x1p-52), m * 0x1p-51);
+    }
+}
+
+static double align(const double g[3], const double h[3])
+{
+    return g[0] * h[0] + g[1] * h[1] + g[2] * h[2] >= 0.0 ? 1.0 : -1.0;
+}
+
 void zono_reduce(nsb_zono *z, int max_gen)
 {
     if (z->m <= max_gen) {
         return;
     }
-    const int keep = max_gen - 3;
-    /* partial selection sort of the keep largest scores to the front (m <= 76) */
-    double s[NSB_MAX_GEN + 12];
-    for (int j = 0; j < z->m; j++) {
-        s[j] = score(z->g[j]);
+    /* Remove m - (max_gen - 3) generators (the box takes 3 slots), cheapest first, by two
+     * moves: box a generator (Girard: costs |g|_1 - |g|_inf, nothing for an axis-aligned
+     * one), or merge two nearly parallel generators g, h into g + s h (s = +-1):
+     *   g a + h b = (g + s h) (a + s b)/2 + (g - s h) (a - s b)/2,  both factors in [-1, 1],
+     * so the set is inside (g + s h) e1 + box(|g - s h|), which costs |g - s h|_1. Generators
+     * made by the same noise at neighbouring samples have gone through nearly the same maps
+     * and are nearly parallel: merging them loses far less than boxing them (on the
+     * Section 3.2 segment the y width at step 250 over the inner bound: 1.35 with boxing
+     * alone). Candidates for a merge are neighbours in the order of their direction in the
+     * (x, y) plane. */
+    const int n = z->m;
+    /* costs are compared in units of each axis' hull half-width (metres and radians do not
+     * compare, and a cost is what it adds relative to the set's extent) */
+    double wt[3] = {0.0, 0.0, 0.0};
+    for (int j = 0; j < n; j++) {
+        for (int i = 0; i < 3; i++) {
+            wt[i] += fabs(z->g[j][i]);
+        }
     }
-    for (int a = 0; a < keep; a++) {
-        int best = a;
-        for (int b = a + 1; b < z->m; b++) {
-            if (s[b] > s[best]) {
-                best = b;
-            }
+    for (int i = 0; i < 3; i++) {
+        wt[i] = wt[i] > 0.0 ? pow(wt[i], -WT_POW) : 0.0;
+    }
+    int order[NSB_MAX_GEN + 12], alive[NSB_MAX_GEN + 12];
+    double key[NSB_MAX_GEN + 12];
+    for (int j = 0; j < n; j++) {
+        double *g = z->g[j];
+        const double k = atan2(g[1], g[0]); /* a generator and its negative are the same */
+        key[j] = k > 1.5707963267948966 ? k - 3.141592653589793
+                                        : (k <= -1.5707963267948966 ? k + 3.141592653589793 : k);
+        order[j] = j;
+        alive[j] = 1;
+    }
+    for (int a = 1; a < n; a++) { /* insertion sort by key (n <= NSB_MAX_GEN + 12) */
+        const int v = order[a];
+        int b = a - 1;
+        while (b >= 0 && key[order[b]] > key[v]) {
+            order[b + 1] = order[b];
+            b--;
         }
-        if (best != a) {
-            double t[3];
-            memcpy(t, z->g[a], sizeof t);
-            memcpy(z->g[a], z->g[best], sizeof t);
-            memcpy(z->g[best], t, sizeof t);
-            const double ts = s[a];
-            s[a] = s[best];
-            s[best] = ts;
-        }
+        order[b + 1] = v;
     }
     double box[3] = {0.0, 0.0, 0.0};
-    for (int j = keep; j < z->m; j++) {
-        for (int i = 0; i < 3; i++) {
-            box[i] = iv_add_up(box[i], fabs(z->g[j][i]));
+    for (int left = n - (max_gen - 3); left > 0; left--) {
+        double best = INFINITY;
+        int bi = -1, bj = -1; /* bj < 0: box order[bi]; else merge order[bj] into order[bi] */
+        for (int a = 0; a < n; a++) {
+            if (!alive[order[a]]) {
+                continue;
+            }
+            const double *g = z->g[order[a]];
+            const double gw[3] = {g[0] * wt[0], g[1] * wt[1], g[2] * wt[2]};
+            const double cb = score(gw);
+            if (cb < best) {
+                best = cb, bi = a, bj = -1;
+            }
+            for (int b = a + 1, seen = 0; b < n && seen < MERGE_WINDOW; b++) {
+                if (!alive[order[b]]) {
+                    continue;
+                }
+                seen++;
+                const double *h = z->g[order[b]];
+                double rest[3];
+                merge_rest(g, h, align(g, h), rest);
+                const double cm = rest[0] * wt[0] + rest[1] * wt[1] + rest[2] * wt[2];
+                if (cm < best) {
+                    best = cm, bi = a, bj = b;
+                }
+            }
+        }
+        double *g = z->g[order[bi]];
+        if (bj < 0) {
+            for (int i = 0; i < 3; i++) {
+                box[i] = iv_add_up(box[i], fabs(g[i]));
+            }
+            alive[order[bi]] = 0;
+        } else {
+            const double *h = z->g[order[bj]];
+            const double sg = align(g, h);
+            double rest[3];
+            merge_rest(g, h, sg, rest);
+            for (int i = 0; i < 3; i++) {
+                box[i] = iv_add_up(box[i], rest[i]);
+                g[i] = g[i] + sg * h[i];
+            }
+            alive[order[bj]] = 0;
         }
     }
-    z->m = keep;
+    int m = 0;
+    for (int j = 0; j < n; j++) {
+        if (alive[j] && l1(z->g[j]) > 0.0) {
+            memmove(z->g[m], z->g[j], sizeof z->g[j]);
+            m++;
+        }
+    }
+    z->m = m;
     zono_push(z, box[0], 0.0, 0.0);
     zono_push(z, 0.0, box[1], 0.0);
     zono_push(z, 0.0, 0.0, box[2]);
