@@ -129,7 +129,7 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
     out = Path(args.out)
     rep = validate.run(out, runs=args.runs, seed=args.seed, ekf=not args.no_ekf,
-                       progress=not args.no_progress)
+                       progress=not args.no_progress, generators=args.generators)
     print((out / "report.md").read_text())
     bad = any(m["mc_points_outside"] or m["adversarial_points_outside"]
               for m in rep.modes.values())
@@ -257,6 +257,8 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--no-ekf", action="store_true", help="skip the EKF batch")
     v.add_argument("--no-progress", action="store_true")
     v.add_argument("--out", default="runs/validate", help="output folder")
+    v.add_argument("--generators", type=int, default=20,
+                   help="zonotope generators of the enhanced mode (4..64; default 20)")
     v.set_defaults(func=_cmd_validate)
 
     n = sub.add_parser("build-net", help="regenerate a scenario's .net.xml with netconvert",

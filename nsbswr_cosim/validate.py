@@ -140,17 +140,19 @@ class Report:
 
 
 def run(out_dir: Path, runs: int = 200, seed: int = 1, steps: tuple[int, ...] = (50, 250, 500),
-        ekf: bool = True, progress: bool = True) -> Report:
-    """The whole validation; writes report.json, report.md and plots into out_dir."""
+        ekf: bool = True, progress: bool = True, generators: int = 20) -> Report:
+    """The whole validation; writes report.json, report.md and plots into out_dir
+    (``generators``: kept by the enhanced mode's zonotope)."""
     from . import plots
 
     out_dir.mkdir(parents=True, exist_ok=True)
     seg = SECTION_32
-    res = {m: analyse(seg, m) for m in ("enhanced", "paper")}
+    res = {m: analyse(seg, m, generators) for m in ("enhanced", "paper")}
     mc = monte_carlo(seg, runs, seed)
     mc_ekf = monte_carlo_ekf(seg, runs, seed, progress) if ekf else None
     report = Report({"centre": seg.centre, "half": seg.half, "target": seg.target,
-                     "V_T": seg.V_T, "V_max": seg.V_max, "w": seg.w, "horizon": seg.horizon},
+                     "V_T": seg.V_T, "V_max": seg.V_max, "w": seg.w, "horizon": seg.horizon,
+                     "generators": generators},
                     runs)
     grid = sorted(set(list(steps) + list(range(25, seg.horizon + 1, 25))))
     inner: dict[int, tuple[np.ndarray, np.ndarray]] = {}
@@ -189,7 +191,8 @@ def markdown(rep: Report, steps: tuple[int, ...]) -> str:
     lines = ["# Reachability validation: the Section 3.2 segment", "",
              f"Start box centre {rep.segment['centre']}, half-widths {rep.segment['half']} "
              f"(m, m, rad); target {rep.segment['target']}; V_T = {rep.segment['V_T']} m/s, "
-             f"V_max = {rep.segment['V_max']} m/s; w bounds {rep.segment['w']}; "
+             f"V_max = {rep.segment['V_max']} m/s; w bounds {rep.segment['w']}; enhanced mode "
+             f"with {rep.segment.get('generators', 20)} generators; "
              f"{rep.runs} Monte Carlo runs.", "",
              "| mode | status | steps | t_f | CPU [ms] | MC outside | MC+EKF outside | "
              "adversarial outside |", "|---|---|---:|---:|---:|---:|---:|---:|"]

@@ -19,7 +19,8 @@ from nsbswr_cosim.fmu import FMU, FMUError
 def test_help_lists_the_commands() -> None:
     out = subprocess.run([sys.executable, "-m", "nsbswr_cosim.cli", "--help"],
                          capture_output=True, text=True, check=True).stdout
-    for cmd in ("run", "reach", "validate", "gain-table", "build-net", "build-fmu", "info"):
+    for cmd in ("run", "batch", "reach", "validate", "gain-table", "build-net", "build-fmu",
+                "info"):
         assert cmd in out
 
 
@@ -140,6 +141,16 @@ def test_validate_command_report(tmp_path: Path) -> None:
     assert rep["modes"]["enhanced"]["width_ratio"]["50"][0] < 1.05
     for f in ("report.md", "fig7_batch_2d.png", "fig8_x.png", "fig9_y.png", "fig10_theta.png"):
         assert (tmp_path / f).is_file(), f
+
+
+def test_validate_with_more_generators_is_tighter_at_step_250(tmp_path: Path) -> None:
+    """--generators reaches the enhanced mode: with 40 the step-250 widths are within 1.15
+    of the inner bound on every axis (20, the default: theta 1.22)."""
+    assert cli.main(["validate", "--runs", "5", "--no-ekf", "--no-progress", "--generators",
+                     "40", "--out", str(tmp_path)]) == 0
+    rep = json.loads((tmp_path / "report.json").read_text())
+    assert rep["segment"]["generators"] == 40
+    assert max(rep["modes"]["enhanced"]["width_ratio"]["250"]) <= 1.15
 
 
 def test_gain_table_command(tmp_path: Path) -> None:
