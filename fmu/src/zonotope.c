@@ -75,6 +75,31 @@ static double align(const double g[3], const double h[3])
     return g[0] * h[0] + g[1] * h[1] + g[2] * h[2] >= 0.0 ? 1.0 : -1.0;
 }
 
+/* The cheapest move of the generator at position p of the direction order: boxing it
+ * (Girard's cost), or merging the next MERGE_WINDOW live ones into it; costs in units of the
+ * axes' hull half-widths (wt). */
+static void best_move(const nsb_zono *z, const int *order, const int *alive, int n, int p,
+                      const double wt[3], double *cost, int *with)
+{
+    const double *g = z->g[order[p]];
+    const double gw[3] = {g[0] * wt[0], g[1] * wt[1], g[2] * wt[2]};
+    *cost = score(gw);
+    *with = -1;
+    for (int b = p + 1, seen = 0; b < n && seen < MERGE_WINDOW; b++) {
+        if (!alive[order[b]]) {
+            continue;
+        }
+        seen++;
+        const double *h = z->g[order[b]];
+        double rest[3];
+        merge_rest(g, h, align(g, h), rest);
+        const double cm = rest[0] * wt[0] + rest[1] * wt[1] + rest[2] * wt[2];
+        if (cm < *cost) {
+            *cost = cm, *with = b;
+        }
+    }
+}
+
 void zono_reduce(nsb_zono *z, int max_gen)
 {
     if (z->m <= max_gen) {
@@ -121,34 +146,23 @@ void zono_reduce(nsb_zono *z, int max_gen)
         }
         order[b + 1] = v;
     }
+    /* each position's cheapest move, kept up to date for the positions a move touches (its
+     * own and the MERGE_WINDOW live ones before each changed one) */
+    double cost[NSB_MAX_GEN + 12];
+    int with[NSB_MAX_GEN + 12]; /* -1: box; else the position to merge into this one */
+    for (int p = 0; p < n; p++) {
+        best_move(z, order, alive, n, p, wt, &cost[p], &with[p]);
+    }
     double box[3] = {0.0, 0.0, 0.0};
     for (int left = n - (max_gen - 3); left > 0; left--) {
         double best = INFINITY;
-        int bi = -1, bj = -1; /* bj < 0: box order[bi]; else merge order[bj] into order[bi] */
-        for (int a = 0; a < n; a++) {
-            if (!alive[order[a]]) {
-                continue;
-            }
-            const double *g = z->g[order[a]];
-            const double gw[3] = {g[0] * wt[0], g[1] * wt[1], g[2] * wt[2]};
-            const double cb = score(gw);
-            if (cb < best) {
-                best = cb, bi = a, bj = -1;
-            }
-            for (int b = a + 1, seen = 0; b < n && seen < MERGE_WINDOW; b++) {
-                if (!alive[order[b]]) {
-                    continue;
-                }
-                seen++;
-                const double *h = z->g[order[b]];
-                double rest[3];
-                merge_rest(g, h, align(g, h), rest);
-                const double cm = rest[0] * wt[0] + rest[1] * wt[1] + rest[2] * wt[2];
-                if (cm < best) {
-                    best = cm, bi = a, bj = b;
-                }
+        int bi = -1;
+        for (int p = 0; p < n; p++) {
+            if (alive[order[p]] && cost[p] < best) {
+                best = cost[p], bi = p;
             }
         }
+        const int bj = with[bi];
         double *g = z->g[order[bi]];
         if (bj < 0) {
             for (int i = 0; i < 3; i++) {
@@ -165,6 +179,16 @@ void zono_reduce(nsb_zono *z, int max_gen)
                 g[i] = g[i] + sg * h[i];
             }
             alive[order[bj]] = 0;
+            best_move(z, order, alive, n, bi, wt, &cost[bi], &with[bi]);
+        }
+        const int changed[2] = {bi, bj};
+        for (int c = 0; c < 2; c++) {
+            for (int p = changed[c] - 1, seen = 0; changed[c] >= 0 && p >= 0 && seen < MERGE_WINDOW; p--) {
+                if (alive[order[p]]) {
+                    best_move(z, order, alive, n, p, wt, &cost[p], &with[p]);
+                    seen++;
+                }
+            }
         }
     }
     int m = 0;
