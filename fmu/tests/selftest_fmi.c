@@ -31,6 +31,24 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     (void)category;
 }
 
+static int has_var(const char *name)
+{
+    for (int k = 0; k < NSB_NVARS; k++) {
+        if (strcmp(NSB_VARS[k].name, name) == 0) {
+            return 1;
+        }
+    }
+    return 0;
+}
+
+static fmi2ValueReference vr_of(const char *name);
+
+static void set_real(fmi2Component c, const char *name, double v)
+{
+    const fmi2ValueReference vr = vr_of(name);
+    CHECK(fmi2SetReal(c, &vr, 1, &v) == fmi2OK);
+}
+
 static fmi2ValueReference vr_of(const char *name)
 {
     for (int k = 0; k < NSB_NVARS; k++) {
@@ -105,6 +123,47 @@ int main(void)
     CHECK(fmi2ExitInitializationMode(b) <= fmi2Warning);
     CHECK(fmi2DoStep(b, 0.0, 0.02, fmi2True) == fmi2OK);
 
+    if (has_var("avoid.mode")) {
+        /* NSbSWR.fmu: a car on the line to the waypoint with avoidance and the monitor on,
+         * the pose moved along the commanded speed and steering (a crude plant): the
+         * avoidance analysis and its per-step obstacle check run under the sanitizers */
+        fmi2Component c = fmi2Instantiate("c", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+        CHECK(c != NULL);
+        CHECK(fmi2EnterInitializationMode(c) == fmi2OK);
+        const fmi2ValueReference av = vr_of("avoid.mode"), ov = vr_of("obs[0].valid");
+        const fmi2Boolean on = fmi2True;
+        const fmi2ValueReference cnt[2] = {vr_of("wp.count"), vr_of("obs.count")};
+        const fmi2Integer ones[2] = {1, 1};
+        CHECK(fmi2SetBoolean(c, &av, 1, &on) == fmi2OK && fmi2SetBoolean(c, &ov, 1, &on) == fmi2OK);
+        CHECK(fmi2SetInteger(c, cnt, 2, ones) == fmi2OK);
+        set_real(c, "wp[0].x", 45.0);
+        set_real(c, "wp[0].V_T", 4.0);
+        set_real(c, "LD", 1.0);
+        const char *on_names[5] = {"obs[0].x", "obs[0].y", "obs[0].length", "obs[0].width",
+                                   "obs[0].theta"};
+        const double on_vals[5] = {30.0, 0.4, 4.5, 1.8, 0.0};
+        for (int k = 0; k < 5; k++) {
+            set_real(c, on_names[k], on_vals[k]);
+        }
+        CHECK(fmi2ExitInitializationMode(c) <= fmi2Warning);
+        const fmi2ValueReference pose[3] = {vr_of("pose.x"), vr_of("pose.y"), vr_of("pose.theta")};
+        const fmi2ValueReference cmd[2] = {vr_of("V"), vr_of("gamma")}, mode_vr = vr_of("mode");
+        double p[3] = {0.0, 0.0, 0.0}, u[2];
+        int avoided = 0;
+        for (int k = 0; k < 400; k++) {
+            CHECK(fmi2SetReal(c, pose, 3, p) == fmi2OK);
+            CHECK(fmi2DoStep(c, k * 0.02, 0.02, fmi2True) == fmi2OK);
+            CHECK(fmi2GetReal(c, cmd, 2, u) == fmi2OK);
+            fmi2Integer mode = 0;
+            CHECK(fmi2GetInteger(c, &mode_vr, 1, &mode) == fmi2OK);
+            avoided |= mode == 1;
+            p[2] += 0.02 * u[0] * tan(u[1]) / 2.5;
+            p[0] += 0.02 * u[0] * cos(p[2]);
+            p[1] += 0.02 * u[0] * sin(p[2]);
+        }
+        CHECK(avoided);
+        fmi2FreeInstance(c);
+    }
     fmi2FreeInstance(a);
     fmi2FreeInstance(b);
     fmi2FreeInstance(NULL);

@@ -151,11 +151,9 @@ static void check_avoid(const Env *e, const nsb_reach_result *res, const nsb_mot
 {
     nsb_motion m = *mv;
     m.steps = res->steps < NSB_MAX_HORIZON ? res->steps : NSB_MAX_HORIZON;
-    const Env road = {.nl = e->nl, .nr = e->nr, .no = 0, .LD = e->LD};
-    Env *r = (Env *)&road;
-    memcpy(r->left, e->left, sizeof e->left);
-    memcpy(r->right, e->right, sizeof e->right);
-    check(r, res, mv, rk);
+    Env road = *e; /* the road alone: its obstacles are checked below */
+    road.no = 0;
+    check(&road, res, mv, rk);
     rk->obstacle = -1;
     for (int j = 0; j < e->no; j++) {
         nsb_obstacle o = e->obs[j];
