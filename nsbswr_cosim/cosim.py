@@ -421,13 +421,21 @@ def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = N
         steps = df.step.to_numpy()
         i = np.searchsorted(steps, obs.step.to_numpy())
         ok = (i < len(steps)) & (steps[np.minimum(i, len(steps) - 1)] == obs.step.to_numpy())
-        o = obs[ok]
+        o, k = obs[ok], i[ok]
+        # only rows that can hold the minimum: a footprint's distance lies within the sum of
+        # the two circumradii of the distance between their reference points, each inside
+        # its own rectangle, so the smallest reference distance bounds the minimum
+        ref = np.hypot(o.x.to_numpy() - df.x.to_numpy()[k], o.y.to_numpy() - df.y.to_numpy()[k])
+        r_ego = math.hypot(max(v.rear_overhang, v.length - v.rear_overhang), v.width / 2)
+        r_obs = 0.5 * np.hypot(o.length.to_numpy(), o.width.to_numpy())
+        near = ref - (r_ego + r_obs) <= (ref.min() if len(ref) else 0.0)
+        o, k = o[near], k[near]
         half = np.array([-0.5, 0.5, 0.5, -0.5])
         rect = _rectangles(o.x.to_numpy(), o.y.to_numpy(), o.theta.to_numpy(),
                            half[None, :] * o.length.to_numpy()[:, None],
                            np.array([-0.5, -0.5, 0.5, 0.5])[None, :] * o.width.to_numpy()[:, None])
         if len(rect):
-            out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys[i[ok]], rect)))
+            out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys[k], rect)))
     elif scn.obstacles:
         static = shapely.union_all([road.obstacle_polygon(o) for o in scn.obstacles])
         out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys, static)))
