@@ -124,14 +124,18 @@ def run_task(task: Task, out_root: str) -> dict[str, Any]:
         summary = json.loads((out / "summary.json").read_text())
         return asdict(_outcome(task, scn, summary, out, resumed=False))
     except Exception as exc:  # noqa: BLE001  (any failure of one run is that run's result)
-        last = traceback.format_exception_only(type(exc), exc)[-1].strip()
-        return asdict(Outcome(
-            scenario=Path(task.scenario).name, seed=task.seed, passed=False,
-            failure=f"error: {last}", stop_reason="error", switches=0, waypoints=0,
-            expected_waypoints=-1, finish_time=float("nan"), sim_time=0.0,
-            wall_time=time.perf_counter() - t0, collisions=0,
-            min_road_clearance=float("nan"), min_obstacle_clearance=float("nan"),
-            unmitigated=0, world="", resumed=False, out_dir=str(out)))
+        return _error_row(task, out, exc, time.perf_counter() - t0)
+
+
+def _error_row(task: Task, out: Path, exc: BaseException, wall: float) -> dict[str, Any]:
+    """The row of a run that raised, or whose worker process died."""
+    last = traceback.format_exception_only(type(exc), exc)[-1].strip()
+    return asdict(Outcome(
+        scenario=out.parent.name, seed=task.seed, passed=False, failure=f"error: {last}",
+        stop_reason="error", switches=0, waypoints=0, expected_waypoints=-1,
+        finish_time=float("nan"), sim_time=0.0, wall_time=wall, collisions=0,
+        min_road_clearance=float("nan"), min_obstacle_clearance=float("nan"), unmitigated=0,
+        world="", resumed=False, out_dir=str(out)))
 
 
 def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
@@ -169,9 +173,13 @@ class _Table:
 def _local(tasks: list[Task], out_root: Path, workers: int) -> Iterable[dict[str, Any]]:
     # spawn: a worker starts clean (no inherited libsumo, FMU or BLAS state)
     with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        futures = [pool.submit(run_task, t, str(out_root)) for t in tasks]
+        futures = {pool.submit(run_task, t, str(out_root)): t for t in tasks}
         for f in as_completed(futures):
-            yield f.result()
+            try:
+                yield f.result()
+            except Exception as exc:  # noqa: BLE001  (a worker that died: that run failed)
+                t = futures[f]
+                yield _error_row(t, run_dir(out_root, t), exc, 0.0)
 
 
 def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
@@ -192,8 +200,13 @@ def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
         client = Client(scheduler)
     try:
         futures = client.map(run_task, tasks, out_root=str(out_root), pure=False)
+        owner = {f.key: t for f, t in zip(futures, tasks)}
         for f in dask_completed(futures):
-            yield f.result()
+            try:
+                yield f.result()
+            except Exception as exc:  # noqa: BLE001  (a lost worker: that run failed)
+                t = owner[f.key]
+                yield _error_row(t, run_dir(out_root, t), exc, 0.0)
     finally:
         client.close()
         if cluster is not None:
