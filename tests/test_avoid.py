@@ -163,12 +163,13 @@ def test_no_room_on_either_side_stops_before_the_car(nsbswr_fmu, vehicle_fmu) ->
     assert np.ptp(tr["x"][-100:]) < 1e-9, "standing still"
 
 
-@pytest.mark.parametrize("exit_rule", [False, True])
-def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool) -> None:
+@pytest.mark.parametrize("exit_rule,seen", [(False, False), (True, False), (False, True)])
+def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool, seen: bool) -> None:
     """Soundness of nsb_reach_avoid: 200 runs of the real controller (avoidance steering
     from the C API, then the nominal law once the obstruction test ends it) with random
     initial states in the box and random disturbances within the bounds stay inside the
-    step boxes, with the steps right (fixed horizon, and the exit into the nominal law)."""
+    step boxes, with the steps right (fixed horizon, and the exit into the nominal law);
+    with ``seen`` the controller works on the pose plus a perception error within n."""
     import math
 
     import numpy as np
@@ -182,7 +183,8 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool) -> None:
     target = (45.0, 0.0)
     tgt = core.waypoint_array([(*target, 0.0, 4.0, 1.0, 15 * D)])[0]
     wb = (0.01, 0.01, 0.1 * D)
-    spec = core.reach_spec(g, lim, w_bound=wb, horizon=900)
+    nb = (0.02, 0.02, 0.2 * D) if seen else (0.0, 0.0, 0.0)
+    spec = core.reach_spec(g, lim, w_bound=wb, n_bound=nb, horizon=900)
     start, half = (12.0, -1.0, -0.25), (0.05, 0.05, 0.5 * D)
     x0 = [[c - h, c + h] for c, h in zip(start, half)]
     fixed = 0 if exit_rule else 150
@@ -196,10 +198,11 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool) -> None:
         for k in range(r.steps + 1):
             lo, hi = r.boxes[k, :, 0], r.boxes[k, :, 1]
             outside += int(not all(lo[i] - 1e-12 <= p[i] <= hi[i] + 1e-12 for i in range(3)))
-            e = core.control(g, lim, tgt, p)
+            q = [p[i] + nb[i] * rng.uniform(-1, 1) for i in range(3)]  # the pose it sees
+            e = core.control(g, lim, tgt, q)
             if k == r.steps or e.xP >= 0.0 or (e.d <= 1.0 and abs(e.e_th) <= 15 * D):
                 break  # the switch rule: the run leaves the segment
-            gam, obstructs = core.avoid_control(o, lim, p, target)
+            gam, obstructs = core.avoid_control(o, lim, q, target)
             avoiding = avoiding and (obstructs or fixed > 0)
             if avoiding:
                 V = o.V
