@@ -183,7 +183,7 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool, seen: bo
     target = (45.0, 0.0)
     tgt = core.waypoint_array([(*target, 0.0, 4.0, 1.0, 15 * D)])[0]
     wb = (0.01, 0.01, 0.1 * D)
-    nb = (0.02, 0.02, 0.2 * D) if seen else (0.0, 0.0, 0.0)
+    nb = (0.04, 0.04, 0.5 * D) if seen else (0.0, 0.0, 0.0)
     spec = core.reach_spec(g, lim, w_bound=wb, n_bound=nb, horizon=900)
     start, half = (12.0, -1.0, -0.25), (0.05, 0.05, 0.5 * D)
     x0 = [[c - h, c + h] for c, h in zip(start, half)]
@@ -198,7 +198,8 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool, seen: bo
         for k in range(r.steps + 1):
             lo, hi = r.boxes[k, :, 0], r.boxes[k, :, 1]
             outside += int(not all(lo[i] - 1e-12 <= p[i] <= hi[i] + 1e-12 for i in range(3)))
-            q = [p[i] + nb[i] * rng.uniform(-1, 1) for i in range(3)]  # the pose it sees
+            sgn = rng.choice([-1.0, 1.0], 3) if run % 2 else rng.uniform(-1, 1, 3)
+            q = [p[i] + nb[i] * sgn[i] for i in range(3)]  # the pose it sees
             e = core.control(g, lim, tgt, q)
             if k == r.steps or e.xP >= 0.0 or (e.d <= 1.0 and abs(e.e_th) <= 15 * D):
                 break  # the switch rule: the run leaves the segment
