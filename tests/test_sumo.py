@@ -231,6 +231,8 @@ def test_lane_blocked_goes_around_the_car_on_the_waypoints_line(tmp_path: Path) 
     log = (tmp_path / "fmu.log").read_text()
     assert "clockwise: VERIFIED: avoiding over 75 steps, clear" in log
     assert "enters" not in log and "leaving the orbit" in log
+    assert "mode nominal -> avoid (speed set-point 4.00 m/s)" in log
+    assert "mode avoid -> nominal" in log  # every mode change is a logger event
     from nsbswr_cosim import plots
 
     png = plots.avoidance_run(scn, df, pd.read_csv(tmp_path / "obstacles.csv"),

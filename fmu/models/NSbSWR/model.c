@@ -339,6 +339,12 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
         }
     }
     m->avoid_new = 0;
+    if (ok && m->speed_factor == 0.0) {
+        nsb_log(inst, fmi2OK, "logRisk",
+                "t = %.3f s: wp[%d]: a way around obstacle slot %d is verified: moving again "
+                "(%s)", t, m->cur, m->avoid_slot, m->avoid_dir > 0 ? "counter-clockwise"
+                                                                     : "clockwise");
+    }
     m->speed_factor = ok ? 1.0 : 0.0;
     if (!ok) {
         s->i[I_risk_unmitigated]++;
@@ -637,7 +643,7 @@ static void sample(Instance *inst, ModelState *s)
      * assignment, when avoidance starts or ends, every reach.rerun samples, or every
      * slow.recheck samples while the speed is reduced), which may adapt K_theta, the orbit
      * direction and the set-point speed; then the control law with them, in this sample */
-    const int before = m->cur;
+    const int before = m->cur, prev_mode = s->i[I_mode];
     m->cur = nsb_assign(m->wp, m->n, m->cur, &p);
     if (m->cur != before) {
         m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
@@ -673,6 +679,12 @@ static void sample(Instance *inst, ModelState *s)
     }
     s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? (avoiding ? m->orbit.V : wp_now[m->cur].V_T) : 0.0;
     s->i[I_mode] = f == 0.0 ? 3 : (avoiding ? 1 : (f == 1.0 ? 0 : 2));
+    if (s->i[I_mode] != prev_mode && m->cur < m->n) {
+        static const char *const MODE[4] = {"nominal", "avoid", "slow", "stop"};
+        nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: mode %s -> %s (speed set-point %.2f m/s)",
+                s->t_start + (double)s->steps * s->r[R_dt], MODE[prev_mode & 3],
+                MODE[s->i[I_mode]], s->r[R_speed_setpoint]);
+    }
     s->i[I_avoid_dir] = avoiding ? m->avoid_dir : 0;
     s->i[I_avoid_obstacle] = m->avoid_dir != 0 ? m->avoid_slot : -1;
     s->r[R_avoid_radius] = m->avoid_dir != 0 ? m->orbit.b : 0.0;
