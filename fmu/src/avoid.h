@@ -20,10 +20,10 @@
  * / V, clipped to the steering limit). With W = e^2 / 2, W' = -K_h e^2 + e theta_d', so e is
  * input-to-state stable, |e| <= max |theta_d'| / K_h ultimately (unsaturated). This is an
  * argument for the nominal behaviour only; what is claimed for a run is what the
- * reachability monitor proves: it encloses this closed loop (law avoid_tg below, the same
- * equations on intervals) from the moment avoidance starts until the whole set has left it
- * and then the nominal law to the target (reach.h nsb_reach_avoid), and checks the space
- * against the road and every obstacle.
+ * reachability monitor proves (reach.h nsb_reach_avoid, the same equations on intervals):
+ * NSbSWR.fmu encloses this closed loop over the next stretch of the orbit before driving
+ * it, re-checks every few samples, leaves the orbit once the nominal law from the current
+ * pose is verified clear, and checks every stretch against the road and every obstacle.
  *
  * Obstruction. In the normalised frame the ellipse is the unit circle; the target is
  * obstructed while the segment P -> T comes closer than 1 to the centre and the distance
