@@ -8,13 +8,13 @@ The schema is written once beside them as ``schema.json``.
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
 import pyarrow as pa
+import pyarrow.csv as pacsv
 import pyarrow.parquet as pq
 
 
@@ -78,9 +78,13 @@ class StepLog:
         (self.out_dir / "schema.json").write_text(
             json.dumps([asdict(c) for c in SCHEMA], indent=1) + "\n")
         self.names = [c.name for c in SCHEMA]
-        self._csv_file = open(self.out_dir / "steps.csv", "w", newline="")
-        self._csv = csv.writer(self._csv_file)
-        self._csv.writerow(self.names)
+        # both files get the same Arrow table per flush (Arrow's CSV writer is ~10x faster
+        # than the csv module on these rows); the header is written at once, so a run that
+        # fails before the first flush still leaves a valid (empty) table
+        self._csv_file = open(self.out_dir / "steps.csv", "wb")
+        self._csv = pacsv.CSVWriter(self._csv_file, arrow_schema(),
+                                    write_options=pacsv.WriteOptions(quoting_style="none"))
+        self._csv_file.flush()
         self._pq = pq.ParquetWriter(self.out_dir / "steps.parquet", arrow_schema())
         self._buf: list[dict[str, Any]] = []
         self.flush_every = flush_every
@@ -96,11 +100,11 @@ class StepLog:
     def flush(self) -> None:
         if not self._buf:
             return
-        for r in self._buf:
-            self._csv.writerow([r[n] for n in self.names])
-        self._csv_file.flush()
         cols = {n: [r[n] for r in self._buf] for n in self.names}
-        self._pq.write_table(pa.table(cols, schema=arrow_schema()))
+        table = pa.table(cols, schema=arrow_schema())
+        self._csv.write_table(table)
+        self._csv_file.flush()
+        self._pq.write_table(table)
         self.rows += len(self._buf)
         self._buf = []
 
@@ -112,5 +116,6 @@ class StepLog:
         try:
             self.flush()
         finally:
+            self._csv.close()
             self._csv_file.close()
             self._pq.close()
