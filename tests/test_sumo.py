@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import math
 import shutil
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -58,34 +59,41 @@ def test_sumo_run_matches_the_scenario_run(two_bends, tmp_path: Path) -> None:
     assert np.abs(da.nearest_obstacle - expect).max() < 0.01
 
 
-def test_obstacles_reach_the_fmu_inputs_at_sumo_positions(two_bends) -> None:
-    world = SumoWorld(two_bends, seed=1)
+@contextmanager
+def sumo_and_controller(scn: scenario.Scenario):
+    """A started SUMO world of scn and an initialized NSbSWR.fmu with the master's input
+    writer: (world, ctrl, inputs); both closed afterwards."""
+    world = SumoWorld(scn, seed=1)
     try:
         with FMU(cosim.fmu_path("NSbSWR"), "c") as ctrl:
-            ctrl.initialize(0.0, cosim.nsbswr_parameters(two_bends))
-            inputs = cosim._Inputs(ctrl)
-            s = two_bends.start
-            world.start(s.x, s.y, s.theta)
-            for _ in range(3):
-                world.step()
-            obs = world.obstacles(s.x, s.y)
-            inputs.set_obstacles(obs)
-            inputs.set_boundaries(world.road(), s.x, s.y)
-            got = ctrl.get(["obs.count", "obs[0].x", "obs[0].y", "obs[0].theta",
-                            "obs[0].length", "obs[0].valid", "obs[1].valid",
-                            "bnd_left.count", "bnd_right.count"])
-            ls = world.session.ls
-            fx, fy = ls.vehicle.getPosition("parked0")
-            th = math.radians(90.0 - ls.vehicle.getAngle("parked0"))
-            assert got["obs.count"] == 1 and got["obs[0].valid"] and not got["obs[1].valid"]
-            # the centre is 2.25 m behind SUMO's front bumper along the heading
-            assert got["obs[0].x"] == pytest.approx(fx - 2.25 * math.cos(th), abs=1e-9)
-            assert got["obs[0].y"] == pytest.approx(fy - 2.25 * math.sin(th), abs=1e-9)
-            assert got["obs[0].length"] == 4.5
-            assert math.hypot(got["obs[0].x"] - 16.449, got["obs[0].y"] - 6.876) < 0.01
-            assert got["bnd_left.count"] == 32 and got["bnd_right.count"] == 32
+            ctrl.initialize(0.0, cosim.nsbswr_parameters(scn))
+            world.start(scn.start.x, scn.start.y, scn.start.theta)
+            yield world, ctrl, cosim._Inputs(ctrl)
     finally:
         world.close()
+
+
+def test_obstacles_reach_the_fmu_inputs_at_sumo_positions(two_bends) -> None:
+    with sumo_and_controller(two_bends) as (world, ctrl, inputs):
+        s = two_bends.start
+        for _ in range(3):
+            world.step()
+        obs = world.obstacles(s.x, s.y)
+        inputs.set_obstacles(obs)
+        inputs.set_boundaries(world.road(), s.x, s.y)
+        got = ctrl.get(["obs.count", "obs[0].x", "obs[0].y", "obs[0].theta",
+                        "obs[0].length", "obs[0].valid", "obs[1].valid",
+                        "bnd_left.count", "bnd_right.count"])
+        ls = world.session.ls
+        fx, fy = ls.vehicle.getPosition("parked0")
+        th = math.radians(90.0 - ls.vehicle.getAngle("parked0"))
+        assert got["obs.count"] == 1 and got["obs[0].valid"] and not got["obs[1].valid"]
+        # the centre is 2.25 m behind SUMO's front bumper along the heading
+        assert got["obs[0].x"] == pytest.approx(fx - 2.25 * math.cos(th), abs=1e-9)
+        assert got["obs[0].y"] == pytest.approx(fy - 2.25 * math.sin(th), abs=1e-9)
+        assert got["obs[0].length"] == 4.5
+        assert math.hypot(got["obs[0].x"] - 16.449, got["obs[0].y"] - 6.876) < 0.01
+        assert got["bnd_left.count"] == 32 and got["bnd_right.count"] == 32
 
 
 def test_ego_removed_mid_run_keeps_the_log(two_bends, tmp_path: Path, monkeypatch) -> None:
@@ -162,37 +170,30 @@ def test_moving_vehicles_in_the_fmu_inputs(sid: str) -> None:
     """Over a few steps, every moving SUMO vehicle within the radius is in the obstacle
     slots at the position and heading SUMO reports (front bumper -> centre)."""
     scn = scenario.load(str(REPO / "sumo_nets" / sid))
-    world = SumoWorld(scn, seed=1)
-    try:
-        with FMU(cosim.fmu_path("NSbSWR"), "c") as ctrl:
-            ctrl.initialize(0.0, cosim.nsbswr_parameters(scn))
-            inputs = cosim._Inputs(ctrl)
-            s = scn.start
-            world.start(s.x, s.y, s.theta)
-            ls = world.session.ls
-            moving = 0
-            for k in range(200):
-                world.step()
-                if k % 50:
-                    continue
-                obs = world.obstacles(s.x, s.y)
-                inputs.set_obstacles(obs)
-                n = ctrl.get(["obs.count"])["obs.count"]
-                assert n == min(len(obs), cosim.NSB_MAX_OBS) and n > 0
-                for j in range(n):
-                    got = ctrl.get([f"obs[{j}].{f}" for f in ("x", "y", "theta", "speed")])
-                    vid = obs[j].id
-                    fx, fy = ls.vehicle.getPosition(vid)
-                    th = math.radians(90.0 - ls.vehicle.getAngle(vid))
-                    L = ls.vehicle.getLength(vid)
-                    assert got[f"obs[{j}].x"] == pytest.approx(fx - L / 2 * math.cos(th), abs=1e-9)
-                    assert got[f"obs[{j}].y"] == pytest.approx(fy - L / 2 * math.sin(th), abs=1e-9)
-                    assert math.cos(got[f"obs[{j}].theta"] - th) == pytest.approx(1.0, abs=1e-12)
-                    assert got[f"obs[{j}].speed"] == pytest.approx(ls.vehicle.getSpeed(vid))
-                    moving += ls.vehicle.getSpeed(vid) > 1.0
-            assert moving >= 3
-    finally:
-        world.close()
+    with sumo_and_controller(scn) as (world, ctrl, inputs):
+        s = scn.start
+        ls = world.session.ls
+        moving = 0
+        for k in range(200):
+            world.step()
+            if k % 50:
+                continue
+            obs = world.obstacles(s.x, s.y)
+            inputs.set_obstacles(obs)
+            n = ctrl.get(["obs.count"])["obs.count"]
+            assert n == min(len(obs), cosim.NSB_MAX_OBS) and n > 0
+            for j in range(n):
+                got = ctrl.get([f"obs[{j}].{f}" for f in ("x", "y", "theta", "speed")])
+                vid = obs[j].id
+                fx, fy = ls.vehicle.getPosition(vid)
+                th = math.radians(90.0 - ls.vehicle.getAngle(vid))
+                L = ls.vehicle.getLength(vid)
+                assert got[f"obs[{j}].x"] == pytest.approx(fx - L / 2 * math.cos(th), abs=1e-9)
+                assert got[f"obs[{j}].y"] == pytest.approx(fy - L / 2 * math.sin(th), abs=1e-9)
+                assert math.cos(got[f"obs[{j}].theta"] - th) == pytest.approx(1.0, abs=1e-12)
+                assert got[f"obs[{j}].speed"] == pytest.approx(ls.vehicle.getSpeed(vid))
+                moving += ls.vehicle.getSpeed(vid) > 1.0
+        assert moving >= 3
 
 
 def test_hulls_can_be_drawn_as_sumo_polygons(two_bends) -> None:

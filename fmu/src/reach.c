@@ -552,27 +552,58 @@ static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv 
     geo_acc_add(acc, pts, geo_footprint_points(&sp->fp, B[0], B[1], B[2], pts));
 }
 
+/* Every step of a driver starts here: the step's box stored and checked (finite, heading
+ * width at most pi/2). Returns 0, or the failure status (what is appended to the reason
+ * names the phase, "" for the nominal law). */
+static int open_step(nsb_reach_result *res, double *boxes, int k, const nsb_iv B[3],
+                     const char *phase)
+{
+    char why[160];
+    store(boxes, k, B);
+    memcpy(res->last_box, B, sizeof(nsb_iv) * 3);
+    res->steps = k;
+    if (!box_finite(B)) {
+        snprintf(why, sizeof why, "a bound is not finite%s", phase);
+        return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k, why);
+    }
+    if (B[2].hi - B[2].lo > HALF_PI) {
+        snprintf(why, sizeof why, "heading width %.4g rad exceeds pi/2%s", B[2].hi - B[2].lo,
+                 phase);
+        return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k, why);
+    }
+    return 0;
+}
+
+/* ... and ends here: the inter-sample box stored and its footprint added to the hull.
+ * Returns 0, or the failure status. */
+static int close_step(const nsb_reach_spec *sp, nsb_reach_result *res, double *apriori, int k,
+                      const nsb_iv A[3], nsb_hull_acc *acc, const char *phase)
+{
+    store(apriori, k, A);
+    nsb_pt pts[32];
+    const int np = geo_footprint_points(&sp->fp, A[0], A[1], A[2], pts);
+    if (np == 0) {
+        char why[160];
+        snprintf(why, sizeof why, "inter-sample box not finite or too wide%s", phase);
+        return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1, why);
+    }
+    geo_acc_add(acc, pts, np);
+    return 0;
+}
+
 static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
                    nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
 {
     ctx_t c;
     nsb_iv B[3], A[3];
     nsb_zono z;
-    nsb_pt pts[32];
     begin(sp, t, x0, acc, &c, B, &z);
-    int np;
     int have_exit = 0;
     char why[160];
     for (int k = 0;; k++) {
-        store(boxes, k, B);
-        memcpy(res->last_box, B, sizeof B);
-        res->steps = k;
-        if (!box_finite(B)) {
-            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k, "a bound is not finite");
-        }
-        if (B[2].hi - B[2].lo > HALF_PI) {
-            snprintf(why, sizeof why, "heading width %.4g rad exceeds pi/2", B[2].hi - B[2].lo);
-            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k, why);
+        const int bad = open_step(res, boxes, k, B, "");
+        if (bad) {
+            return bad;
         }
         /* the switch rule on the poses the controller sees */
         int all, any;
@@ -620,13 +651,10 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
             return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
                         "no a priori enclosure (Picard iteration did not converge)");
         }
-        store(apriori, k, A);
-        np = geo_footprint_points(&sp->fp, A[0], A[1], A[2], pts);
-        if (np == 0) {
-            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1,
-                        "inter-sample box not finite or too wide");
+        const int lost = close_step(sp, res, apriori, k, A, acc, "");
+        if (lost) {
+            return lost;
         }
-        geo_acc_add(acc, pts, np);
     }
 }
 
@@ -855,7 +883,6 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     ctx_t c;
     nsb_iv B[3], A[3];
     nsb_zono z;
-    nsb_pt pts[32];
     begin(sp, t, x0, acc, &c, B, &z);
     /* the states that may leave avoidance, in chunks of at most CHUNK consecutive steps
      * (one box over all of them would be too wide for the nominal part) */
@@ -863,16 +890,9 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     struct { nsb_iv E[3]; int k1, k2; } ch[MAX_CHUNKS];
     int nch = 0, have_exit = 0, k = 0;
     for (;; k++) {
-        store(boxes, k, B);
-        memcpy(res->last_box, B, sizeof B);
-        res->steps = k;
-        if (!box_finite(B)) {
-            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k,
-                               "a bound is not finite (avoidance)"), acc, res, c0);
-        }
-        if (B[2].hi - B[2].lo > HALF_PI) {
-            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
-                               "heading width exceeds pi/2 (avoidance)"), acc, res, c0);
+        const int bad = open_step(res, boxes, k, B, " (avoidance)");
+        if (bad) {
+            return finish(bad, acc, res, c0);
         }
         int all, any;
         nsb_law_iv e;
@@ -916,13 +936,10 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
             return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
                                "the heading error may reach pi/2 (avoidance)"), acc, res, c0);
         }
-        store(apriori, k, A);
-        const int np = geo_footprint_points(&sp->fp, A[0], A[1], A[2], pts);
-        if (np == 0) {
-            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1,
-                               "inter-sample box not finite or too wide (avoidance)"), acc, res, c0);
+        const int lost = close_step(sp, res, apriori, k, A, acc, " (avoidance)");
+        if (lost) {
+            return finish(lost, acc, res, c0);
         }
-        geo_acc_add(acc, pts, np);
     }
     /* the nominal law from every state that left avoidance, chunk by chunk, each entering
      * at any step of its window */
