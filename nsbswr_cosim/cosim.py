@@ -380,14 +380,49 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     return result
 
 
+def _corners(x, y, th, u: np.ndarray, w: np.ndarray) -> np.ndarray:
+    """Corners (n, 4, 2) of rectangles (corner offsets u along, w across the heading)."""
+    c, s_ = np.cos(th)[:, None], np.sin(th)[:, None]
+    return np.stack([x[:, None] + c * u - s_ * w, y[:, None] + s_ * u + c * w], axis=2)
+
+
 def _rectangles(x, y, th, u: np.ndarray, w: np.ndarray):
     """Shapely polygons of rectangles (corner offsets u along, w across the heading)."""
     import shapely
 
-    c, s_ = np.cos(th), np.sin(th)
-    px = x[:, None] + c[:, None] * u - s_[:, None] * w
-    py = y[:, None] + s_[:, None] * u + c[:, None] * w
-    return shapely.polygons(np.stack([px, py], axis=2))
+    return shapely.polygons(_corners(x, y, th, u, w))
+
+
+def _road_clearance(geom: road.RoadGeometry, corners: np.ndarray, stride: int = 8) -> float:
+    """Smallest signed distance of the footprints (corners (n, 4, 2)) to the road borders
+    (negative outside), measured exactly only where it can be the minimum. The signed figure
+    of a rectangle moves by at most the largest displacement of its corners (a rigid motion
+    moves a convex polygon's points most at a vertex, and the figure is continuous through
+    the border), so every stride-th footprint is measured and another one needs measuring
+    only if that bound from its measured neighbours does not put it above their minimum
+    (631 two_bends footprints: 26 -> ~5 ms, the same figure)."""
+    import shapely
+
+    borders = shapely.MultiLineString([geom.left, geom.right])
+    polys = shapely.polygons(corners)
+
+    def signed(rows: np.ndarray) -> np.ndarray:
+        d = shapely.distance(polys[rows], borders)
+        return np.where(shapely.contains(geom.area, polys[rows]), d, -d)
+
+    n = len(corners)
+    probe = np.unique(np.append(np.arange(0, n, stride), n - 1))
+    s = np.full(n, np.nan)
+    s[probe] = signed(probe)
+    best = float(np.min(s[probe]))
+    # each row's lower bound from the measured row before and after it
+    k = np.searchsorted(probe, np.arange(n))
+    lower = np.full(n, -np.inf)
+    for j in (np.maximum(k - 1, 0), np.minimum(k, len(probe) - 1)):
+        shift = np.linalg.norm(corners - corners[probe[j]], axis=2).max(axis=1)
+        lower = np.maximum(lower, s[probe[j]] - shift)
+    rest = np.flatnonzero(np.isnan(s) & (lower < best))
+    return min(best, float(np.min(signed(rest)))) if len(rest) else best
 
 
 def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = None
@@ -403,18 +438,16 @@ def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = N
     if df.empty:
         return {}
     v = scn.vehicle
-    polys = _rectangles(df.x.to_numpy(), df.y.to_numpy(), df.theta.to_numpy(),
-                        np.array([-v.rear_overhang, v.length - v.rear_overhang,
-                                  v.length - v.rear_overhang, -v.rear_overhang]),
-                        np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
+    corners = _corners(df.x.to_numpy(), df.y.to_numpy(), df.theta.to_numpy(),
+                       np.array([-v.rear_overhang, v.length - v.rear_overhang,
+                                 v.length - v.rear_overhang, -v.rear_overhang]),
+                       np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
+    polys = shapely.polygons(corners)
     out: dict[str, Any] = {}
     if scn.road is not None:
         geom = road.geometry(scn.road)
     if geom is not None:
-        borders = shapely.multilinestrings([geom.left, geom.right])
-        d = shapely.distance(polys, borders)
-        inside = shapely.contains(geom.area, polys)
-        out["min_road_clearance"] = float(np.min(np.where(inside, d, -d)))
+        out["min_road_clearance"] = _road_clearance(geom, corners)
     f = out_dir / "obstacles.csv"
     obs = pd.read_csv(f) if f.is_file() else pd.DataFrame()
     if not obs.empty:

@@ -46,6 +46,21 @@ def test_every_scenario_runs_in_sumo_without_collision(sid: str, tmp_path: Path)
         assert res.switches == scn.expected.waypoints_reached
 
 
+def test_sumo_reports_the_ego_driving_into_a_stopped_car(tmp_path: Path) -> None:
+    """With avoidance and the monitor off, the ego of lane_blocked drives into the car on its
+    lane: SUMO's collision check (on the lane it matched the ego to) ends the run within a
+    few steps of the first geometric overlap of the footprints."""
+    scn = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"),
+                        overrides=["avoidance.enabled=false", "monitor.mode=off"])
+    res = cosim.run(scn, tmp_path, progress=False, sumo=True)
+    assert res.stop_reason == "collision" and res.extra["collisions"] == 1
+    df = pd.read_parquet(tmp_path / "steps.parquet")
+    car = road.obstacle_polygon(scn.obstacles[0])
+    touch = next(r.t for r in df.itertuples()
+                 if road.footprint(scn.vehicle, r.x, r.y, r.theta).distance(car) <= 0.0)
+    assert touch <= res.sim_time <= touch + 3 * scn.dt
+
+
 def test_sumo_run_matches_the_scenario_run(two_bends, tmp_path: Path) -> None:
     """The parked car stands where the scenario says, so the loop does not change."""
     a = cosim.run(two_bends, tmp_path / "sumo", progress=False, sumo=True)
@@ -257,15 +272,18 @@ def test_a_placement_left_at_close_does_not_leak_into_the_next_run(two_bends) ->
 
 
 def test_clearance_to_moving_traffic_is_taken_step_by_step(tmp_path: Path) -> None:
-    """curve_traffic: summary.json's clearances are finite for a SUMO-only road (the route's
-    lanes) and the obstacle figure is the smallest ego-to-vehicle distance at equal steps
+    """curve_traffic: summary.json's clearances, for a SUMO-only road (the route's lanes),
+    are the smallest footprint-to-border and ego-to-vehicle distances at equal steps
     (recomputed here row by row with shapely)."""
     scn = scenario.load(str(REPO / "sumo_nets" / "curve_traffic"))
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
-    assert math.isfinite(res.extra["min_road_clearance"])
     df = pd.read_parquet(tmp_path / "steps.parquet").set_index("step")
     obs = pd.read_csv(tmp_path / "obstacles.csv")
     v = scn.vehicle
+    geom = route_geometry(scn.sumo.net, list(scn.sumo.route), 0.5)
+    border = min(road.clearance(road.footprint(v, r.x, r.y, r.theta), geom)
+                 for r in df.itertuples())
+    assert res.extra["min_road_clearance"] == round(border, 4)
     best = min(
         road.rectangle(df.x[r.step], df.y[r.step], df.theta[r.step], v.length, v.width,
                        back=v.rear_overhang).distance(

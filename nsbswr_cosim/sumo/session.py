@@ -7,6 +7,10 @@ parked car keeps its lateral offset). The ego is a routed vehicle of its own vTy
 the master places every step with ``vehicle.moveToXY(..., keepRoute=2)``: mode 2 places
 it exactly where the vehicle model says, even off the lanes, and must be repeated every
 step (the route collapses to the current edge), with speed and lane-change control off.
+Its lane-matching radius is ``MATCH_RADIUS`` (SUMO's default is 100 m): the ego is always
+within half a lane of its lane's centre line, and a lane search of 100 m around every
+placement was 3/4 of the time SUMO took per step (44 -> 13 ms per two_bends run). Further
+off, mode 2 still places it exactly (measured 20 m off the road) and keeps its last lane.
 
 libsumo runs one simulation per process: parallel runs need processes, not threads.
 """
@@ -20,6 +24,8 @@ from pathlib import Path
 
 from .. import frames
 from ..world import Obstacle
+
+MATCH_RADIUS = 5.0  # [m] lanes searched around each placement of the ego (moveToXY)
 
 
 class SumoError(RuntimeError):
@@ -106,7 +112,8 @@ class SumoSession:
         fx, fy = frames.front_from_rear(x, y, theta, length, rear_overhang)
         # the ego's current edge as a hint makes the search ~1.5x faster; mode 2 still
         # places it exactly (and anywhere) if another edge is closer
-        self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2)
+        self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2,
+                                 MATCH_RADIUS)
         self._placed = True
         if speed is not None:
             self.ls.vehicle.setSpeed(self.ego, max(0.0, speed))
