@@ -186,23 +186,36 @@ static void step_box(nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
  * new generators, and every interval radius and the remainder go into an axis box. When a
  * clip straddles a limit over X (no second derivative), the first-order mean-value form
  * F(c) + J(X) (x - c) is used instead. The box is intersected with the natural extension. */
-static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3])
+/* The regularisation terms relaxed over the seen headings of box X (clips off). */
+static void heading_relax(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax)
+{
+    memset(relax, 0, sizeof *relax);
+    if (!c->sp->gains.literal) {
+        const nsb_iv u = iv_sin(iv_wrap(iv_sub(iv_pt(c->t->th), iv_add(X[2], c->N[2]))));
+        rl_relax(&u, c->sp->gains.eps * c->sp->gains.eps, relax);
+    }
+}
+
+/* heading: the heading_relax of this step's box when the caller has it (the cells of a
+ * guard step share their headings), else NULL. */
+static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
+                          const nsb_relax *heading)
 {
     const nsb_reach_spec *sp = c->sp;
     nsb_iv X[3];
     step_box(z, B, X);
     /* the regularisation terms relaxed over the seen headings of this step */
     nsb_relax relax;
-    memset(&relax, 0, sizeof relax);
+    if (heading) {
+        relax = *heading;
+    } else {
+        heading_relax(c, X, &relax);
+    }
     nsb_relax *rx = NULL;
     {
         nsb_iv seen[3];
         for (int i = 0; i < 3; i++) {
             seen[i] = iv_add(X[i], c->N[i]);
-        }
-        if (!sp->gains.literal) {
-            const nsb_iv u = iv_sin(iv_wrap(iv_sub(iv_pt(c->t->th), seen[2])));
-            rl_relax(&u, sp->gains.eps * sp->gains.eps, &relax);
         }
         rx = &relax;
         /* the controller's clips, relaxed where they straddle a limit over this box (their
@@ -421,6 +434,9 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
     enum { G = 4 };
     nsb_iv nb[3], na[3];
     int going = 0;
+    /* every cell has B's headings: one relaxation of the heading terms for all */
+    nsb_relax heading;
+    int have_heading = 0;
     for (int a = 0; a < G; a++) {
         for (int b = 0; b < G; b++) {
             nsb_iv X[3] = {
@@ -443,7 +459,11 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
             if (c->sp->mode == NSB_REACH_ENHANCED) {
                 nsb_zono z;
                 zono_from_box(&z, X);
-                step_enhanced(c, &z, X, A);
+                if (!have_heading) {
+                    heading_relax(c, B, &heading);
+                    have_heading = 1;
+                }
+                step_enhanced(c, &z, X, A, &heading);
             } else if (!step_paper(c, X, A)) {
                 return -NSB_RR_PICARD;
             }
@@ -646,7 +666,7 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
             continue;
         }
         if (sp->mode == NSB_REACH_ENHANCED) {
-            step_enhanced(&c, &z, B, A);
+            step_enhanced(&c, &z, B, A, NULL);
         } else if (!step_paper(&c, B, A)) {
             return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
                         "no a priori enclosure (Picard iteration did not converge)");
