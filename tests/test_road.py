@@ -1,0 +1,58 @@
+"""The master's road geometry: the boundary windows fed to the FMU (they must keep the
+forbidden side covered) and the post-run clearance figures of summary.json against
+row-by-row shapely."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from nsbswr_cosim import cosim, road, scenario
+
+
+@pytest.mark.parametrize("closest", [0, 13, 37, 63])
+def test_road_clearance_finds_a_minimum_between_the_measured_rows(closest: int) -> None:
+    """Footprints drift towards the right border and away again, weaving in heading, with
+    the closest one at any row (not only at the stride the exact figure starts from)."""
+    scn = scenario.load("lane_blocked")  # a straight road along x, borders at y = +-3.5 m
+    geom, v = road.geometry(scn.road), scn.vehicle
+    i = np.arange(64)
+    x = 10.0 + 0.3 * i
+    y = -2.0 + 0.02 * np.abs(i - closest) + 0.05 * np.sin(i)
+    th = 0.03 * np.cos(0.7 * i)
+    u = np.array([-v.rear_overhang, v.length - v.rear_overhang,
+                  v.length - v.rear_overhang, -v.rear_overhang])
+    corners = cosim._corners(x, y, th, u, np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
+    exact = min(road.clearance(road.footprint(v, a, b, c), geom) for a, b, c in zip(x, y, th))
+    assert cosim._road_clearance(geom, corners) == pytest.approx(exact, abs=1e-12)
+
+
+def _side(line: np.ndarray, p: np.ndarray) -> float:
+    """Signed distance of p to a polyline by its nearest segment (> 0: on its left)."""
+    best, side = np.inf, 0.0
+    for a, b in zip(line[:-1], line[1:]):
+        ab, ap = b - a, p - a
+        t = np.clip(ap @ ab / (ab @ ab), 0.0, 1.0)
+        d = float(np.hypot(*(ap - t * ab)))
+        if d < best:
+            best, side = d, float(np.sign(ab[0] * ap[1] - ab[1] * ap[0]))
+    return side * best
+
+
+@pytest.mark.parametrize("at", [0.0, 15.0, 30.0, 45.0, 60.0])
+def test_boundary_window_keeps_the_border_on_its_forbidden_side(at: float) -> None:
+    """Along two_bends (bends of radius 10 m), the 32-point window of each border (10 m
+    back, 60 m ahead), shifted inward by the chords' deviation, leaves every original border
+    point it spans on the forbidden side: left of the left window, right of the right one."""
+    g = road.geometry(scenario.load("two_bends").road)
+    x, y = g.centre[int(at / 0.25)]  # the centre line is sampled every 0.25 m
+    cut = []
+    for line, inward, sign in ((g.left, -1.0, 1.0), (g.right, 1.0, -1.0)):
+        w = road.window(line, x, y, n=32, inward=inward)
+        seg = np.diff(line, axis=0)
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+        i = int(np.argmin(np.hypot(line[:, 0] - x, line[:, 1] - y)))
+        spanned = line[(s >= s[i] - 10.0) & (s <= s[i] + 60.0)]
+        assert min(sign * _side(w, p) for p in spanned) >= 0.0
+        cut.append(min(sign * _side(road.window(line, x, y, n=32), p) for p in spanned))
+    assert min(cut) < -0.02  # every window spans a bend, where the chords alone cut in
