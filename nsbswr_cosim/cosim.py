@@ -29,6 +29,7 @@ import csv
 import json
 import math
 import time
+from collections import Counter
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -226,6 +227,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     events: list[dict[str, Any]] = []
     reason, error, k, t = "timeout", None, 0, 0.0
     switches, finish = 0, None
+    modes: Counter[str] = Counter()  # logged samples per driving mode
     geom = None
     seed_used = scn.disturbance.seed if seed is None else seed
     try:
@@ -313,6 +315,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 "mode": MODES[mode], "speed_setpoint": v_set, "avoid_dir": a_dir,
                 "n_obstacles": len(obs), "nearest_obstacle": near,
                 "collision": bool(ev.collisions), "world_time": ev.time})
+            modes[MODES[mode]] += 1
             for c in ev.collisions:
                 events.append({"step": k, "t": t, "event": "collision", "with": c})
             for tp in ev.teleports:
@@ -369,13 +372,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             "mitigated": sum(a["mitigated"] for a in analyses),
             "unmitigated": sum(a["predicted"] and not a["mitigated"] for a in analyses),
             "predicted_in_periods": [a["target"] for a in analyses if a["predicted"]]})
-    try:
-        import pandas as pd
-
-        modes = pd.read_parquet(out_dir / "steps.parquet", columns=["mode"]).value_counts()
-        result.extra["samples_by_mode"] = {str(k[0]): int(v) for k, v in modes.items()}
-    except Exception:  # an empty or missing log: nothing to count
-        pass
+    if modes:
+        result.extra["samples_by_mode"] = dict(modes.most_common())
     (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
     return result
 

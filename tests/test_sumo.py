@@ -42,6 +42,7 @@ def test_every_scenario_runs_in_sumo_without_collision(sid: str, tmp_path: Path)
     assert json.loads((tmp_path / "events.json").read_text()) == []
     df = pd.read_parquet(tmp_path / "steps.parquet")
     assert len(df) == res.steps + 1 and not df.collision.any()
+    assert res.extra["samples_by_mode"] == df["mode"].value_counts().to_dict()
     if scn.expected.waypoints_reached is not None:
         assert res.switches == scn.expected.waypoints_reached
 

@@ -73,6 +73,7 @@ class SumoSession:
         self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
         self.ls = None
         self._placed = False  # a moveToXY waits for the next step
+        self._dims: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
 
     def start(self) -> None:
         if not self.config.is_file():
@@ -136,6 +137,8 @@ class SumoSession:
                 ev.collisions.append(c.victim if c.collider == self.ego else c.collider)
         ev.teleports = list(ls.simulation.getStartingTeleportIDList())
         ev.arrived = list(ls.simulation.getArrivedIDList())
+        for vid in ev.arrived:  # an id may come back as another vehicle
+            self._dims.pop(vid, None)
         return ev
 
     def obstacles(self, x: float, y: float, radius: float) -> list[Obstacle]:
@@ -148,10 +151,12 @@ class SumoSession:
                 continue
             fx, fy = ls.vehicle.getPosition(vid)
             th = frames.heading(ls.vehicle.getAngle(vid))
-            length = ls.vehicle.getLength(vid)
-            cx, cy = frames.centre_from_front(fx, fy, th, length)
+            dims = self._dims.get(vid)
+            if dims is None:  # a vehicle's size is fixed: read once
+                dims = self._dims[vid] = (ls.vehicle.getLength(vid), ls.vehicle.getWidth(vid))
+            cx, cy = frames.centre_from_front(fx, fy, th, dims[0])
             if math.hypot(cx - x, cy - y) <= radius:
-                out.append(Obstacle(vid, cx, cy, th, length, ls.vehicle.getWidth(vid),
+                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1],
                                     ls.vehicle.getSpeed(vid)))
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
@@ -165,6 +170,7 @@ class SumoSession:
     def remove(self, vid: str) -> None:
         """Remove a vehicle (fault injection and scenario scripting)."""
         self.ls.vehicle.remove(vid)
+        self._dims.pop(vid, None)
 
     def close(self) -> None:
         if self.ls is not None and SumoSession._active:
