@@ -7,10 +7,9 @@ parked car keeps its lateral offset). The ego is a routed vehicle of its own vTy
 the master places every step with ``vehicle.moveToXY(..., keepRoute=2)``: mode 2 places
 it exactly where the vehicle model says, even off the lanes, and must be repeated every
 step (the route collapses to the current edge), with speed and lane-change control off.
-Its lane-matching radius is ``MATCH_RADIUS`` (SUMO's default is 100 m): the ego is always
-within half a lane of its lane's centre line, and a lane search of 100 m around every
-placement was 3/4 of the time SUMO took per step (44 -> 13 ms per two_bends run). Further
-off, mode 2 still places it exactly (measured 20 m off the road) and keeps its last lane.
+Its cost (~35 ms per two_bends run, ~55 us a call on the road) is the lane matching: a
+smaller search radius than SUMO's 100 m default only helps off the road (measured), so the
+default stays.
 
 libsumo runs one simulation per process: parallel runs need processes, not threads.
 """
@@ -24,9 +23,6 @@ from pathlib import Path
 
 from .. import frames
 from ..world import Obstacle
-
-MATCH_RADIUS = 5.0  # [m] lanes searched around each placement of the ego (moveToXY)
-
 
 class SumoError(RuntimeError):
     """SUMO could not start or went wrong: the run cannot go on."""
@@ -113,8 +109,7 @@ class SumoSession:
         fx, fy = frames.front_from_rear(x, y, theta, length, rear_overhang)
         # the ego's current edge as a hint makes the search ~1.5x faster; mode 2 still
         # places it exactly (and anywhere) if another edge is closer
-        self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2,
-                                 MATCH_RADIUS)
+        self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2)
         self._placed = True
         if speed is not None:
             self.ls.vehicle.setSpeed(self.ego, max(0.0, speed))
