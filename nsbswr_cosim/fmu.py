@@ -156,6 +156,14 @@ def _model_description(path: str, mtime_ns: int) -> Any:
     return read_model_description(path)
 
 
+@functools.lru_cache(maxsize=16)
+def _variables(path: str, mtime_ns: int) -> dict[str, _Var]:
+    """Name -> (value reference, type, causality), built once per FMU file version (~6 ms
+    for NSbSWR.fmu's variables; read-only, shared by the instances)."""
+    return {v.name: _Var(v.valueReference, v.type, v.causality)
+            for v in _model_description(path, mtime_ns).modelVariables}
+
+
 def describe(path: Path | str) -> dict[str, Any]:
     """Identity of an FMU file without instantiating it: model, GUID, variable counts."""
     md = read_model_description(str(path))
@@ -186,13 +194,10 @@ class FMU:
                  debug_logging: bool = False):
         self.path = Path(path)
         self.name = instance_name
-        self.model = _model_description(str(self.path), self.path.stat().st_mtime_ns)
         self._key = (str(self.path), self.path.stat().st_mtime_ns)
+        self.model = _model_description(*self._key)
         self._unzipdir = _take_dir(*self._key)
-        self._vars: dict[str, _Var] = {
-            v.name: _Var(v.valueReference, v.type, v.causality)
-            for v in self.model.modelVariables
-        }
+        self._vars = _variables(*self._key)
         self.records: list[LogRecord] = []
         self._pending: list[str] = []
         self._sink = log_sink

@@ -24,6 +24,7 @@ from pathlib import Path
 from .. import frames
 from ..world import Obstacle
 
+
 class SumoError(RuntimeError):
     """SUMO could not start or went wrong: the run cannot go on."""
 
