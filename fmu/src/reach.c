@@ -178,14 +178,6 @@ static void step_box(nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
     }
 }
 
-/* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
- *   F(x, w, n) = F(x, 0, 0) + [F(x, w, n) - F(x, 0, 0)]
- *   F(x, 0, 0) in F(c) + J(c) (x - c) + 1/2 (x - c)' H(X) (x - c)   (Lagrange remainder)
- *   [...] in J_wn(X, W, N) (w, n)                                   (mean value)
- * so the state generators go through the point Jacobian J(c), the fresh noise enters as
- * new generators, and every interval radius and the remainder go into an axis box. When a
- * clip straddles a limit over X (no second derivative), the first-order mean-value form
- * F(c) + J(X) (x - c) is used instead. The box is intersected with the natural extension. */
 /* The regularisation terms relaxed over the seen headings of box X (clips off). */
 static void heading_relax(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax)
 {
@@ -196,8 +188,19 @@ static void heading_relax(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax)
     }
 }
 
-/* heading: the heading_relax of this step's box when the caller has it (the cells of a
- * guard step share their headings), else NULL. */
+/* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
+ *   F(x, w, n) = F(x, 0, 0) + [F(x, w, n) - F(x, 0, 0)]
+ *   F(x, 0, 0) in F(c) + J(c) (x - c) + 1/2 (x - c)' H(X) (x - c)   (Lagrange remainder)
+ *   [...] in J_wn(X, W, N) (w, n)                                   (mean value)
+ * so the state generators go through the point Jacobian J(c), the fresh noise enters as
+ * new generators, and every interval radius and the remainder go into an axis box. When a
+ * clip straddles a limit over X (no second derivative), the first-order mean-value form
+ * F(c) + J(X) (x - c) is used instead. The box is intersected with the natural extension.
+ * heading: NULL for a step of the set; for a cell of a guard step, the heading_relax of the
+ * set's box (every cell has its headings). A cell takes the first-order form
+ * F(c) + J(X) (x - c) (as for a kink): its box is a sixteenth of the set, so the second
+ * order adds little there, and a cell costs ~20 % less (two_bends: 3 in 4 step
+ * evaluations are cells; the same segments verify). */
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
                           const nsb_relax *heading)
 {
@@ -243,10 +246,23 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
             relax.sigma_mid = iv_mid(sv);
             relax.sigma_rad = iv_rad(sv);
         }
-        /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) */
+        /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) (a
+         * cell: J_x over X and F(c)) */
         rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &s);
-        rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, &q);
-        rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
+        if (heading) {
+            nsb_ad J[3];
+            rl_state_ad(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, 1, J);
+            const nsb_iv cp[3] = {iv_pt(z->c[0]), iv_pt(z->c[1]), iv_pt(z->c[2])};
+            rl_state_ad(&sp->gains, &sp->lim, c->t, cp, sp->dt, rx, 0, p);
+            q.kink = 1;
+            for (int i = 0; i < 3; i++) {
+                q.F[i] = ad2_const(J[i].v);
+                memcpy(q.F[i].d, J[i].d, sizeof q.F[i].d);
+            }
+        } else {
+            rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, &q);
+            rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
+        }
         if (jac_finite(&s, &q, p)) {
             break;
         }

@@ -379,8 +379,8 @@ void rl_step_ad2(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *
     }
 }
 
-void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
-                  const double c[3], double h, const nsb_relax *rx, nsb_ad F[3])
+void rl_state_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                 const nsb_iv x[3], double h, const nsb_relax *rx, int jac, nsb_ad F[3])
 {
     nsb_relax r0;
     const nsb_relax *use = NULL;
@@ -394,7 +394,7 @@ void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint 
     }
     nsb_ad X[3];
     for (int i = 0; i < 3; i++) {
-        X[i] = ad_var(iv_pt(c[i]), i);
+        X[i] = jac ? ad_var(x[i], i) : ad_const(x[i]);
     }
     law_out_ad o;
     law_control_ad(g, lim, t, X[0], X[1], X[2], &o, use);
@@ -403,6 +403,13 @@ void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint 
     for (int i = 0; i < 3; i++) {
         F[i] = X[i];
     }
+}
+
+void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                  const double c[3], double h, const nsb_relax *rx, nsb_ad F[3])
+{
+    const nsb_iv x[3] = {iv_pt(c[0]), iv_pt(c[1]), iv_pt(c[2])};
+    rl_state_ad(g, lim, t, x, h, rx, 1, F);
 }
 
 nsb_iv rl_sin2_vt(const nsb_waypoint *t, const nsb_iv seen[3])

@@ -68,9 +68,12 @@ void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t
                 const nsb_iv x[3], const nsb_iv w[3], const nsb_iv n[3], double h,
                 const nsb_relax *rx, int seed_all, nsb_step_ad *out);
 
-/* F(c, 0, 0) at a point c on first-order AD numbers seeded in the state directions (0-2):
- * an enclosure of F(c) and the Jacobian J_x(c), for the same (relaxed) function as
- * rl_step_ad2 with the relaxation errors at zero. */
+/* F(x, 0, 0) over box x on first-order AD numbers, for the same (relaxed) function as
+ * rl_step_ad2 with the relaxation errors at zero: with jac, seeded in the state directions
+ * (0-2), an enclosure of F(x) and of the Jacobian J_x over x; without, the value alone
+ * (the derivative parts are zero). rl_point_jac: the same at a point c, with jac. */
+void rl_state_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                 const nsb_iv x[3], double h, const nsb_relax *rx, int jac, nsb_ad F[3]);
 void rl_point_jac(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
                   const double c[3], double h, const nsb_relax *rx, nsb_ad F[3]);
 
