@@ -1,4 +1,5 @@
-/* Instantiations of law.inc on intervals and on interval-AD numbers (see reach_law.h). */
+/* Instantiations of law.inc on intervals, on interval-AD numbers of order 1 and 2, and on
+ * intervals with the AD's relaxations (see reach_law.h). */
 #include "reach_law.h"
 
 #include <stddef.h>
@@ -55,6 +56,58 @@ static nsb_ad ad_heading_err(nsb_ad cross, nsb_ad dot)
 #define HEADING_ERR(cross, dot) iv_heading_err((cross), (dot))
 #include "law.inc"
 #include "avoid.inc"
+
+/* ---------------------------------------------------------------- relaxed intervals */
+/* The value parts of the first-order AD instantiation on plain intervals: the relaxed
+ * function at Delta = 0 (regularisation terms and straddled clips by their fitted affine
+ * parts where usable, sin^2 e_VT by its pseudo-input's midpoint when that is on), the
+ * arc's clips as the AD's meets. Every operation is the one the AD takes for its value, so
+ * F(c) comes out bit for bit as rl_point_jac's value, without the derivative work. */
+static int usable(const nsb_relax *rx, int k, nsb_iv u)
+{
+    return rx && rx->f[k].on && iv_subset(u, rx->f[k].dom);
+}
+
+static nsb_iv rv_affine(nsb_iv u, const nsb_relax1 *f)
+{
+    const nsb_iv r = iv_add(iv_pt(f->alpha), iv_mul(iv_pt(f->beta), iv_sub(u, iv_pt(f->uc))));
+    return iv_meet(r, iv_hull(f->range, r));
+}
+
+static nsb_iv rv_clipr(nsb_iv a, double lo, double hi, int k, const nsb_relax *rx)
+{
+    return usable(rx, k, a) ? rv_affine(a, &rx->f[k]) : iv_clip(a, lo, hi);
+}
+
+static nsb_iv rv_reg(nsb_iv s, double e2, int k, const nsb_relax *rx)
+{
+    if (!usable(rx, k, s)) {
+        return k == 0 ? iv_reg_inv(s, e2) : iv_reg_sg(s, e2);
+    }
+    return rv_affine(s, &rx->f[k]);
+}
+
+static nsb_iv rv_sin2(nsb_iv a, nsb_iv d2, const nsb_relax *rx)
+{
+    if (rx && rx->sigma_on) {
+        return iv_pt(rx->sigma_mid);
+    }
+    return iv_meet(iv_div(iv_sqr(a), d2), iv(0.0, 1.0));
+}
+
+/* the interval macros above, but these: */
+#undef LAW
+#undef CLIPR
+#undef CLIP_IN
+#undef REG
+#undef SIN2_VT
+#define LAW_DYNAMICS_ONLY
+#define LAW(name) law_##name##_rv
+#define CLIPR(a, lo, hi, k) rv_clipr((a), (lo), (hi), (k), (const nsb_relax *)rx)
+#define CLIP_IN(a, lo, hi) iv_meet((a), iv((lo), (hi)))
+#define REG(s, e2, k) rv_reg((s), (e2), (k), (const nsb_relax *)rx)
+#define SIN2_VT(a, d2) rv_sin2((a), (d2), (const nsb_relax *)rx)
+#include "law.inc"
 #include "law_undef.inc"
 
 /* sin^2 e_VT is in [0, 1] whatever the box: clamp the value (the derivatives stay as they
@@ -104,11 +157,6 @@ static nsb_ad2 relaxed2(nsb_ad2 u, const nsb_relax1 *f)
 {
     return ad2_add(ad2_const(iv_pt(f->alpha)),
                    ad2_mul(ad2_const(iv_pt(f->beta)), ad2_sub(u, ad2_const(iv_pt(f->uc)))));
-}
-
-static int usable(const nsb_relax *rx, int k, nsb_iv u)
-{
-    return rx && rx->f[k].on && iv_subset(u, rx->f[k].dom);
 }
 
 static nsb_ad ad_in(nsb_ad a, double lo, double hi)
@@ -392,9 +440,20 @@ void rl_state_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *
         r0.sigma_rad = 0.0;
         use = &r0;
     }
+    if (!jac) {
+        nsb_iv X[3] = {x[0], x[1], x[2]};
+        nsb_law_iv o;
+        law_control_rv(g, lim, t, X[0], X[1], X[2], &o, use);
+        const nsb_iv zero = iv_pt(0.0);
+        law_arc_rv(lim, &X[0], &X[1], &X[2], o.V, o.tg, zero, zero, zero, h);
+        for (int i = 0; i < 3; i++) {
+            F[i] = ad_const(X[i]);
+        }
+        return;
+    }
     nsb_ad X[3];
     for (int i = 0; i < 3; i++) {
-        X[i] = jac ? ad_var(x[i], i) : ad_const(x[i]);
+        X[i] = ad_var(x[i], i);
     }
     law_out_ad o;
     law_control_ad(g, lim, t, X[0], X[1], X[2], &o, use);
