@@ -37,13 +37,15 @@ static inline void ad_tail(nsb_ad *r)
     }
 }
 
+static inline nsb_iv ad_d(const nsb_ad *a, int i)
+{
+    return i < a->n ? a->d[i] : iv_pt(0.0);
+}
+
 static inline nsb_ad ad_const(nsb_iv c)
 {
     nsb_ad r;
     r.v = c;
-    for (int i = 0; i < NSB_AD_N; i++) {
-        r.d[i] = iv_pt(0.0);
-    }
     r.constant = 1;
     r.n = 0;
     return r;
@@ -52,6 +54,9 @@ static inline nsb_ad ad_const(nsb_iv c)
 static inline nsb_ad ad_var(nsb_iv v, int i)
 {
     nsb_ad r = ad_const(v);
+    for (int j = 0; j < i; j++) {
+        r.d[j] = iv_pt(0.0);
+    }
     r.d[i] = iv_pt(1.0);
     r.constant = 0;
     r.n = i + 1;
@@ -73,9 +78,8 @@ static inline nsb_ad ad_add(nsb_ad a, nsb_ad b)
     r.n = ad_nmax(&a, &b);
     r.v = iv_add(a.v, b.v);
     for (int i = 0; i < r.n; i++) {
-        r.d[i] = iv_add(a.d[i], b.d[i]);
+        r.d[i] = iv_add(ad_d(&a, i), ad_d(&b, i));
     }
-    ad_tail(&r);
     return r;
 }
 
@@ -97,9 +101,8 @@ static inline nsb_ad ad_sub(nsb_ad a, nsb_ad b)
     r.n = ad_nmax(&a, &b);
     r.v = iv_sub(a.v, b.v);
     for (int i = 0; i < r.n; i++) {
-        r.d[i] = iv_sub(a.d[i], b.d[i]);
+        r.d[i] = iv_sub(ad_d(&a, i), ad_d(&b, i));
     }
-    ad_tail(&r);
     return r;
 }
 
@@ -112,7 +115,6 @@ static inline nsb_ad ad_neg(nsb_ad a)
     for (int i = 0; i < r.n; i++) {
         r.d[i] = iv_neg(a.d[i]);
     }
-    ad_tail(&r);
     return r;
 }
 
@@ -127,9 +129,8 @@ static inline nsb_ad ad_chain(nsb_iv v, nsb_iv df, const nsb_ad *a)
     r.n = a->n;
     r.v = v;
     for (int i = 0; i < r.n; i++) {
-        r.d[i] = iv_mul(df, a->d[i]);
+        r.d[i] = iv_mul(df, ad_d(a, i));
     }
-    ad_tail(&r);
     return r;
 }
 
@@ -146,9 +147,8 @@ static inline nsb_ad ad_mul(nsb_ad a, nsb_ad b)
     r.n = ad_nmax(&a, &b);
     r.v = iv_mul(a.v, b.v);
     for (int i = 0; i < r.n; i++) {
-        r.d[i] = iv_add(iv_mul(a.v, b.d[i]), iv_mul(b.v, a.d[i]));
+        r.d[i] = iv_add(iv_mul(a.v, ad_d(&b, i)), iv_mul(b.v, ad_d(&a, i)));
     }
-    ad_tail(&r);
     return r;
 }
 
@@ -163,9 +163,8 @@ static inline nsb_ad ad_div(nsb_ad a, nsb_ad b)
     r.v = iv_div(a.v, b.v);
     for (int i = 0; i < r.n; i++) {
         /* (a' b - a b') / b^2, evaluated as (a' - r b') / b */
-        r.d[i] = iv_div(iv_sub(a.d[i], iv_mul(r.v, b.d[i])), b.v);
+        r.d[i] = iv_div(iv_sub(ad_d(&a, i), iv_mul(r.v, ad_d(&b, i))), b.v);
     }
-    ad_tail(&r);
     return r;
 }
 
@@ -209,9 +208,8 @@ static inline nsb_ad ad_atan2(nsb_ad y, nsb_ad x)
     r.v = iv_atan2(y.v, x.v);
     const nsb_iv den = iv_add(iv_sqr(x.v), iv_sqr(y.v));
     for (int i = 0; i < r.n; i++) {
-        r.d[i] = iv_div(iv_sub(iv_mul(x.v, y.d[i]), iv_mul(y.v, x.d[i])), den);
+        r.d[i] = iv_div(iv_sub(iv_mul(x.v, ad_d(&y, i)), iv_mul(y.v, ad_d(&x, i))), den);
     }
-    ad_tail(&r);
     return r;
 }
 

@@ -406,6 +406,7 @@ void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t
     law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.tg, W[0], W[1], W[2], h);
     for (int i = 0; i < 3; i++) {
         out->F[i] = X[i];
+        ad_tail(&out->F[i]);
     }
 }
 
@@ -448,6 +449,7 @@ void rl_state_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *
         law_arc_rv(lim, &X[0], &X[1], &X[2], o.V, o.tg, zero, zero, zero, h);
         for (int i = 0; i < 3; i++) {
             F[i] = ad_const(X[i]);
+            ad_tail(&F[i]);
         }
         return;
     }
@@ -461,6 +463,7 @@ void rl_state_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *
     law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.tg, zero, zero, zero, h);
     for (int i = 0; i < 3; i++) {
         F[i] = X[i];
+        ad_tail(&F[i]);
     }
 }
 
@@ -504,6 +507,9 @@ void rl_avoid_ad(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3],
     *tg = t.v;
     F[0] = X[0], F[1] = X[1], F[2] = X[2];
     law_arc_ad(lim, &F[0], &F[1], &F[2], ad_const(iv_pt(o->V)), t, Wd[0], Wd[1], Wd[2], h);
+    for (int i = 0; i < 3; i++) {
+        ad_tail(&F[i]);
+    }
 }
 
 void rl_avoid_ad2(const nsb_orbit *o, const nsb_limits *lim, const nsb_iv x[3], double h,
