@@ -4,7 +4,8 @@ in one run:
 * the whole loop with SUMO and logging (``cosim.run(..., sumo=True)``), monitor on,
 * the same with the monitor off (what the loop itself costs),
 * the loop without SUMO (scenario world), monitor on,
-* SUMO stepping alone (libsumo, the ego moved by moveToXY every step),
+* SUMO stepping alone (libsumo, the ego moved by moveToXY every step along the path of
+  the run),
 * the two FMUs stepping alone (fmpy, no logs, monitor off).
 
 Target (issue): >= 100x real time for the whole loop with logging on one core.
@@ -14,12 +15,12 @@ Usage: ``python benchmarks/cosim.py [--repeat N]`` after ``pip install .``.
 from __future__ import annotations
 
 import argparse
-import math
 import platform
 import tempfile
 from dataclasses import replace
 from pathlib import Path
 
+import pandas as pd
 from _timing import best
 
 from nsbswr_cosim import cosim, scenario
@@ -32,14 +33,16 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 
-def sumo_alone(scn: scenario.Scenario, steps: int) -> None:
+def sumo_alone(scn: scenario.Scenario, path: list[tuple[float, float, float, float]]) -> None:
+    """SUMO's part of the loop: the ego placed along a logged run's path (x, y, theta, V)
+    every step (on the road, where moveToXY's lane matching costs what it costs in the
+    loop; a path off the road is ~3x cheaper), the obstacles read around it."""
+    v = scn.vehicle
     with SumoSession(scn.sumo.config, scn.sumo.ego) as s:
-        x, y, th = scn.start.x, scn.start.y, scn.start.theta
-        for k in range(steps):
-            s.place_ego(x + 5.0 * scn.dt * k * math.cos(th), y + 5.0 * scn.dt * k * math.sin(th),
-                        th, 4.0, 0.7, 5.0)
+        for x, y, th, V in path:
+            s.place_ego(x, y, th, v.length, v.rear_overhang, V)
             s.step()
-            s.obstacles(x, y, 60.0)
+            s.obstacles(x, y, scn.sumo.radius)
 
 
 def fmus_alone(scn: scenario.Scenario, steps: int) -> None:
@@ -70,6 +73,8 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         res = cosim.run(scn, Path(tmp) / "warm", progress=False, sumo=True)
         steps = res.steps
+        log = pd.read_parquet(Path(tmp) / "warm" / "steps.parquet")
+        path = list(zip(log.x, log.y, log.theta, log.V))[:steps]
         sim = steps * scn.dt
         for name, s, sumo in (("whole loop: SUMO + FMUs + logs, monitor on", scn, True),
                               ("whole loop: SUMO + FMUs + logs, monitor off", off, True),
@@ -77,8 +82,8 @@ def main() -> None:
             t = best(lambda s=s, sumo=sumo: cosim.run(s, Path(tmp) / "r", progress=False,
                                                       sumo=sumo), args.repeat)
             rows.append((name, t))
-    rows.append(("SUMO alone (libsumo, moveToXY + obstacles)",
-                 best(lambda: sumo_alone(scn, steps), args.repeat)))
+    rows.append(("SUMO alone (libsumo, moveToXY along the run's path + obstacles)",
+                 best(lambda: sumo_alone(scn, path), args.repeat)))
     rows.append(("FMUs alone (fmpy, no logs, monitor off)",
                  best(lambda: fmus_alone(scn, steps), args.repeat)))
     print(f"two_bends, {steps} samples ({sim:.2f} s simulated); {platform.machine()}, "
