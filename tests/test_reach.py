@@ -152,6 +152,26 @@ def test_two_bends_segments_sound(two_bends, mode: str) -> None:
         assert verified >= 9  # measured: 9 of 12 segments verified
 
 
+@pytest.mark.parametrize("mode", ["enhanced", "paper"])
+def test_two_bends_segments_hold_the_adversarial_trajectories(two_bends, mode: str) -> None:
+    """Each segment of the Section 4.2 scenario with its Table 3 bounds: the bang-bang
+    trajectories that push x, y and theta furthest either way (the inner bound's) stay in
+    the boxes over the first half of the analysis (before any state can switch)."""
+    lim = core.limits_struct(two_bends.vehicle)
+    for i, centre, unc, t in two_bends_segments(two_bends):
+        x0 = [[centre[j] - unc[j], centre[j] + unc[j]] for j in range(3)]
+        r = core.reach(core.reach_spec(GAINS, lim, mode=mode, w_bound=unc, horizon=400), t, x0)
+        K = max(5, r.steps // 2)
+        for a in range(3):
+            for sign in (1.0, -1.0):
+                d = [0.0, 0.0, 0.0]
+                d[a] = sign
+                traj, _, _ = core.adversarial(GAINS, lim, t, tuple(centre), K, d, unc, unc)
+                traj[:, 2] = centre[2] + np.unwrap(traj[:, 2] - centre[2])
+                ok = inside(traj, r.boxes[: K + 1])
+                assert ok.all(), f"segment {i}, direction {d}: outside at step {np.argmin(ok)}"
+
+
 def test_footprint_hull_encloses_every_heading_in_the_box() -> None:
     """The hull of one short analysis contains the rectangle at many poses sampled in the
     initial box (corner-arc bulge included)."""
