@@ -368,8 +368,12 @@ def iv_eval(op: str, a: Sequence[float], b: Sequence[float] = (0.0, 0.0),
 # ---------------------------------------------------------------- geometry and risk
 
 def _arr(pts) -> C.Array:
-    flat = [float(v) for p in pts for v in p]
-    return (C.c_double * max(len(flat), 2))(*flat)
+    """Points as a C double array (x0, y0, x1, ...; at least 2 slots); the array owns a copy
+    (numpy does the flattening: a list comprehension cost ~10 us per 32-point window)."""
+    flat = np.array(pts, dtype=np.float64).reshape(-1)
+    if flat.size < 2:
+        flat = np.resize(flat, 2) if flat.size else np.zeros(2)
+    return (C.c_double * flat.size).from_buffer(flat)
 
 
 def zono_reduce(centre: Sequence[float], generators: np.ndarray, max_gen: int) -> np.ndarray:
@@ -418,7 +422,7 @@ def polyline_offset(line, d: float) -> np.ndarray:
     n = len(line)
     out = (C.c_double * (2 * n))()
     _check(library().nsb_geo_polyline_offset(_arr(line), n, d, out))
-    return np.array(out[:]).reshape(-1, 2)
+    return np.frombuffer(out, dtype=np.float64).reshape(-1, 2).copy()
 
 
 RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
