@@ -196,21 +196,21 @@ static void heading_relax(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax)
  * new generators, and every interval radius and the remainder go into an axis box. When a
  * clip straddles a limit over X (no second derivative), the first-order mean-value form
  * F(c) + J(X) (x - c) is used instead. The box is intersected with the natural extension.
- * heading: NULL for a step of the set; for a cell of a guard step, the heading_relax of the
- * set's box (every cell has its headings). A cell takes the first-order form
+ * cell_heading: NULL for a step of the set; for a cell of a guard step, the heading_relax of
+ * the set's box (every cell has its headings). A cell takes the first-order form
  * F(c) + J(X) (x - c) (as for a kink): its box is a sixteenth of the set, so the second
  * order adds little there, and a cell costs ~20 % less (two_bends: 3 in 4 step
  * evaluations are cells; the same segments verify). */
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
-                          const nsb_relax *heading)
+                          const nsb_relax *cell_heading)
 {
     const nsb_reach_spec *sp = c->sp;
     nsb_iv X[3];
     step_box(z, B, X);
     /* the regularisation terms relaxed over the seen headings of this step */
     nsb_relax relax;
-    if (heading) {
-        relax = *heading;
+    if (cell_heading) {
+        relax = *cell_heading;
     } else {
         heading_relax(c, X, &relax);
     }
@@ -249,7 +249,7 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
         /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) (a
          * cell: J_x over X and F(c)) */
         rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &s);
-        if (heading) {
+        if (cell_heading) {
             nsb_ad J[3];
             rl_state_ad(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, 1, J);
             const nsb_iv cp[3] = {iv_pt(z->c[0]), iv_pt(z->c[1]), iv_pt(z->c[2])};
