@@ -98,16 +98,17 @@ def clearance(poly: Polygon, geom: RoadGeometry) -> float:
     return d if geom.area.contains(poly) else -d
 
 
-def _max_distance(pts: np.ndarray, poly: np.ndarray) -> float:
-    """Largest distance of points to a polyline (vectorised point-to-segment, coordinates
-    kept apart: 5x faster than on stacked (n, m, 2) arrays)."""
-    ax, ay = poly[:-1, 0], poly[:-1, 1]
-    bx, by = poly[1:, 0] - ax, poly[1:, 1] - ay
-    L2 = np.maximum(bx * bx + by * by, 1e-300)
-    px, py = pts[:, 0:1] - ax, pts[:, 1:2] - ay
-    t = np.clip((px * bx + py * by) / L2, 0.0, 1.0)
-    dx, dy = px - t * bx, py - t * by
-    return float(np.sqrt((dx * dx + dy * dy).min(axis=1).max()))
+def _chord_deviation(pts: np.ndarray, arc: np.ndarray, w: np.ndarray, t: np.ndarray) -> float:
+    """Largest distance of points (at arc lengths arc along the original polyline) to the
+    chord of the resampled polyline w (vertices at arc lengths t) that spans them: at least
+    their distance to w, in one pass instead of one per segment."""
+    j = np.clip(np.searchsorted(t, arc, side="right") - 1, 0, len(w) - 2)
+    a, ab = w[j], w[j + 1] - w[j]
+    ap = pts - a
+    L2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
+    u = np.clip((ap * ab).sum(axis=1) / L2, 0.0, 1.0)
+    d = ap - u[:, None] * ab
+    return float(np.sqrt((d * d).sum(axis=1).max()))
 
 
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,
@@ -115,9 +116,10 @@ def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: floa
     """The part of a polyline from ``back`` metres behind to ``ahead`` metres in front of
     its point nearest (x, y), resampled to at most n points (for the FMU's boundary
     slots). With ``inward`` = +1 (-1) the resampled polyline is then shifted to its left
-    (right) by the largest distance of the original points from it, so that the
-    forbidden side it bounds still contains the original one (chords of a bend otherwise
-    cut into it). Empty when the polyline has fewer than 2 points."""
+    (right) by the largest distance of the original points from their chords (at least
+    their distance from it), so that the forbidden side it bounds still contains the
+    original one (chords of a bend otherwise cut into it). Empty when the polyline has
+    fewer than 2 points."""
     if len(line) < 2:
         return np.zeros((0, 2))
     seg = np.diff(line, axis=0)
@@ -128,8 +130,8 @@ def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: floa
     w = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
     if inward == 0.0 or len(w) < 2:
         return w
-    inside = line[(s >= lo) & (s <= hi)]
-    dev = _max_distance(inside, w) if len(inside) else 0.0
+    sel = (s >= lo) & (s <= hi)
+    dev = _chord_deviation(line[sel], s[sel], w, t) if sel.any() else 0.0
     if dev <= 0.0:
         return w
     from .core import polyline_offset
