@@ -108,11 +108,17 @@ static nsb_iv lagrange(const nsb_ad2 *F, const double rz[3])
  *     base + L (x - c) + sum_l D_l v_l      (L row i: lin[i][0..2]; D_l column l of F[].d)
  * as a zonotope: the generators through mid(L), fresh inputs as new generators mid(D_l)
  * bnd_l, and the width of base, rad(L) |g|, rad(D_l) bnd_l and the rounding of the products
- * in an axis box; then reduced to at most max_gen generators. */
+ * in an axis box; then reduced to at most max_gen generators.
+ * The box terms are sums of non-negative products, summed in round-to-nearest and bounded
+ * once per axis: with at most N roundings on any path of such a sum, the exact value is at
+ * most the computed one times 1/(1 - u)^N <= 1 + 1.01 N u (u = 2^-53, N <= 100 here:
+ * < 1 + 2^-46), plus 2^-1060 for underflow. (One outward rounding per operation cost ~40
+ * per generator.) */
+#define SUM_UP(s) iv_add_up(iv_mul_up((s), 1.0 + 0x1p-46), 0x1p-1060)
 static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const lin[3],
                        const nsb_ad F[3], const double bnd[NSB_AD_N], int max_gen)
 {
-    double Jm[3][3], Jr[3][3], r[3];
+    double Jm[3][3], Jr[3][3], Ja[3][3], r[3];
     nsb_zono out;
     out.m = 0;
     for (int i = 0; i < 3; i++) {
@@ -122,19 +128,20 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
         for (int j = 0; j < 3; j++) {
             Jm[i][j] = iv_mid(lin[i][j]);
             Jr[i][j] = iv_rad(lin[i][j]);
+            Ja[i][j] = fabs(Jm[i][j]);
         }
     }
+    /* e: sum rad(L) |g| (the interval part of L); a: sum |mid L| |g| (for the rounding of
+     * the new generators, at most 4e-15 of it) */
+    double e[3] = {0.0, 0.0, 0.0}, a[3] = {0.0, 0.0, 0.0};
     for (int j = 0; j < z->m; j++) {
         const double *g = z->g[j];
+        const double g0 = fabs(g[0]), g1 = fabs(g[1]), g2 = fabs(g[2]);
         double ng[3];
         for (int i = 0; i < 3; i++) {
             ng[i] = Jm[i][0] * g[0] + Jm[i][1] * g[1] + Jm[i][2] * g[2];
-            double e = 0.0, a = 0.0;
-            for (int k = 0; k < 3; k++) {
-                e = iv_add_up(e, iv_mul_up(Jr[i][k], fabs(g[k])));
-                a = iv_add_up(a, iv_mul_up(fabs(Jm[i][k]), fabs(g[k])));
-            }
-            r[i] = iv_add_up(r[i], iv_add_up(e, iv_mul_up(a, 4e-15)));
+            e[i] += Jr[i][0] * g0 + Jr[i][1] * g1 + Jr[i][2] * g2;
+            a[i] += Ja[i][0] * g0 + Ja[i][1] * g1 + Ja[i][2] * g2;
         }
         zono_push(&out, ng[0], ng[1], ng[2]);
     }
@@ -145,11 +152,13 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
         double ng[3];
         for (int i = 0; i < 3; i++) {
             ng[i] = iv_mid(F[i].d[l]) * bnd[l];
-            const double e = iv_add_up(iv_mul_up(iv_rad(F[i].d[l]), bnd[l]),
-                                       iv_mul_up(fabs(ng[i]), 4e-15));
-            r[i] = iv_add_up(r[i], e);
+            e[i] += iv_rad(F[i].d[l]) * bnd[l];
+            a[i] += fabs(ng[i]);
         }
         zono_push(&out, ng[0], ng[1], ng[2]);
+    }
+    for (int i = 0; i < 3; i++) {
+        r[i] = iv_add_up(r[i], iv_add_up(SUM_UP(e[i]), iv_mul_up(SUM_UP(a[i]), 4e-15)));
     }
     zono_push(&out, r[0], 0.0, 0.0);
     zono_push(&out, 0.0, r[1], 0.0);
@@ -157,6 +166,7 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
     zono_reduce(&out, max_gen);
     *z = out;
 }
+#undef SUM_UP
 
 /* The box of a step: the zonotope's hull met with the last box, unless that loses the
  * centre (the expansions need it inside). */
