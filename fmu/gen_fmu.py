@@ -156,7 +156,7 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         integer("reach.mode", "parameter", "Reachability monitor: 0 off, 1 paper (Algorithm 2), "
                 "2 enhanced (default)", 2, 0, 2),
         integer("reach.order", "parameter", "Paper mode: Taylor order k", 2, 1, 8),
-        integer("reach.generators", "parameter", "Enhanced mode: zonotope generators kept", 20,
+        integer("reach.generators", "parameter", "Enhanced mode: zonotope generators kept", 40,
                 4, sz["NSB_MAX_GEN"]),
         integer("reach.horizon", "parameter", "Analysis horizon [samples]", 1500, 1, 3000),
         integer("reach.rerun", "parameter", "Re-run the analysis every N samples (0: only when "

@@ -243,7 +243,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="One segment's reachability (SPEC section 6): step boxes, "
                        "the reachable-space hull and Monte Carlo runs in a PNG (Fig. 5).")
     a.add_argument("--mode", choices=["enhanced", "paper"], default="enhanced")
-    a.add_argument("--generators", type=int, default=20, help="enhanced mode (4..64)")
+    a.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,
+                   help="enhanced mode (4..64)")
     a.add_argument("--runs", type=int, default=100, help="Monte Carlo runs drawn (0: none)")
     a.add_argument("--out", default="runs/reach", help="output folder")
     a.set_defaults(func=_cmd_reach)
@@ -257,8 +258,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--no-ekf", action="store_true", help="skip the EKF batch")
     v.add_argument("--no-progress", action="store_true")
     v.add_argument("--out", default="runs/validate", help="output folder")
-    v.add_argument("--generators", type=int, default=20,
-                   help="zonotope generators of the enhanced mode (4..64; default 20)")
+    v.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,
+                   help="zonotope generators of the enhanced mode (4..64; default "
+                   f"{scenario.DEFAULT_GENERATORS})")
     v.set_defaults(func=_cmd_validate)
 
     n = sub.add_parser("build-net", help="regenerate a scenario's .net.xml with netconvert",

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .binaries import core_library
-from .scenario import Gains, Scenario, Vehicle, Waypoint
+from .scenario import DEFAULT_GENERATORS, Gains, Scenario, Vehicle, Waypoint
 
 
 class CoreError(ValueError):
@@ -278,7 +278,7 @@ class ReachResult:
 
 
 def reach_spec(g: CGains, lim: CLimits, dt: float = 0.02, mode: str = "enhanced",
-               order: int = 2, generators: int = 20, horizon: int = 750,
+               order: int = 2, generators: int = DEFAULT_GENERATORS, horizon: int = 750,
                w_bound: Sequence[float] = (0, 0, 0), n_bound: Sequence[float] = (0, 0, 0),
                footprint: tuple[float, float, float] = (4.0, 1.8, 0.7)) -> CReachSpec:
     """A reachability specification (footprint = length, width, rear overhang [m])."""

@@ -119,6 +119,13 @@ class Disturbance:
     seed: int
 
 
+# Zonotope generators the enhanced mode keeps by default (the FMU's reach.generators and
+# defaults.toml say the same; a test checks). 40 rather than 20 costs ~20 % on the Section
+# 3.2 segment and ~4 % on two_bends, and brings the step-250 widths there from 1.13 / 1.14 /
+# 1.22 to 1.07 / 1.08 / 1.13 times the adversarial inner bound.
+DEFAULT_GENERATORS = 40
+
+
 @dataclass(frozen=True)
 class Monitor:
     """Reachability monitor settings (SPEC section 6): ``mode`` off | paper | enhanced,
@@ -134,7 +141,7 @@ class Monitor:
     adapt: str = "online"
     table: Path | None = None
     order: int = 2
-    generators: int = 20
+    generators: int = DEFAULT_GENERATORS
     horizon: int = 1500
     rerun: int = 0
     x0: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)

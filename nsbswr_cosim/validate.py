@@ -24,6 +24,7 @@ from tqdm import tqdm
 
 from . import core
 from .estimation import EKF, truncated_normal
+from .scenario import DEFAULT_GENERATORS
 
 DEG = math.pi / 180.0
 
@@ -59,7 +60,8 @@ SECTION_32 = Segment()
 GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
 
 
-def analyse(seg: Segment, mode: str, generators: int = 20) -> core.ReachResult:
+def analyse(seg: Segment, mode: str, generators: int = DEFAULT_GENERATORS
+            ) -> core.ReachResult:
     spec = core.reach_spec(GAINS, seg.limits, mode=mode, generators=generators,
                            horizon=seg.horizon, w_bound=seg.w)
     return core.reach(spec, seg.waypoint, seg.box)
@@ -140,7 +142,8 @@ class Report:
 
 
 def run(out_dir: Path, runs: int = 200, seed: int = 1, steps: tuple[int, ...] = (50, 250, 500),
-        ekf: bool = True, progress: bool = True, generators: int = 20) -> Report:
+        ekf: bool = True, progress: bool = True,
+        generators: int = DEFAULT_GENERATORS) -> Report:
     """The whole validation; writes report.json, report.md and plots into out_dir
     (``generators``: kept by the enhanced mode's zonotope)."""
     from . import plots
@@ -192,7 +195,7 @@ def markdown(rep: Report, steps: tuple[int, ...]) -> str:
              f"Start box centre {rep.segment['centre']}, half-widths {rep.segment['half']} "
              f"(m, m, rad); target {rep.segment['target']}; V_T = {rep.segment['V_T']} m/s, "
              f"V_max = {rep.segment['V_max']} m/s; w bounds {rep.segment['w']}; enhanced mode "
-             f"with {rep.segment.get('generators', 20)} generators; "
+             f"with {rep.segment.get('generators', DEFAULT_GENERATORS)} generators; "
              f"{rep.runs} Monte Carlo runs.", "",
              "| mode | status | steps | t_f | CPU [ms] | MC outside | MC+EKF outside | "
              "adversarial outside |", "|---|---|---:|---:|---:|---:|---:|---:|"]

@@ -14,7 +14,7 @@ from fmpy import extract, read_model_description
 from fmpy.build import build_platform_binary
 from fmpy.validation import validate_fmu
 
-from nsbswr_cosim import core, cosim
+from nsbswr_cosim import core, cosim, scenario
 from nsbswr_cosim.fmu import FMU
 
 MODELS = ["NSbSWR", "Vehicle"]
@@ -75,6 +75,17 @@ def test_slot_sizes_agree_between_xml_c_and_python(nsbswr_fmu: Path) -> None:
             assert f.variable(name).type == "Real"
         for name in cosim.CTRL_OUT_INT:
             assert f.variable(name).type == "Integer"
+
+
+def test_default_generators_agree_between_fmu_defaults_and_python(nsbswr_fmu: Path) -> None:
+    """An FMU imported elsewhere keeps as many zonotope generators as a scenario run here:
+    the FMU's reach.generators start value, defaults.toml and scenario.DEFAULT_GENERATORS."""
+    md = read_model_description(str(nsbswr_fmu))
+    var = next(v for v in md.modelVariables if v.name == "reach.generators")
+    assert int(var.start) == scenario.DEFAULT_GENERATORS
+    assert scenario.load("two_bends").monitor.generators == scenario.DEFAULT_GENERATORS
+    assert core.reach_spec(core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0),
+                           core.CLimits(2.5, 0.35, 3.0)).generators == scenario.DEFAULT_GENERATORS
 
 
 def _short_run(path_ctrl: Path, path_veh: Path, scn, steps: int = 200) -> np.ndarray:

@@ -90,8 +90,9 @@ def test_adversarial_inner_bound_matches_spec_reference() -> None:
 
 
 def test_tightness_enhanced_and_paper(section32) -> None:
-    """Enhanced within 5 % of the inner bound at step 50 (measured: 1.011/1.017/1.016) and
-    within 1.5x at step 250 (measured: 1.14/1.35/1.16); paper mode wider on every axis."""
+    """Enhanced (default 40 generators) within 5 % of the inner bound at step 50 (measured:
+    1.007/1.005/1.013) and within the issue's 1.15 at step 250 (measured:
+    1.065/1.077/1.131; 20 generators: 1.13/1.14/1.22); paper mode wider on every axis."""
     enh, pap = section32["enhanced"], section32["paper"]
     w50 = inner_widths(50)
     ratio_e = (enh.boxes[50, :, 1] - enh.boxes[50, :, 0]) / w50
@@ -100,7 +101,7 @@ def test_tightness_enhanced_and_paper(section32) -> None:
     assert np.all(ratio_p > ratio_e), (ratio_p, ratio_e)
     w250 = inner_widths(250)
     r250 = (enh.boxes[250, :, 1] - enh.boxes[250, :, 0]) / w250
-    assert np.all(r250 >= 1.0) and np.all(r250 <= 1.5), r250
+    assert np.all(r250 >= 1.0) and np.all(r250 <= 1.15), r250
 
 
 def test_section32_status_is_explicit(section32) -> None:
