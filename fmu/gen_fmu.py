@@ -188,6 +188,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("adapt.margin", "parameter", "Rotation beyond |theta_R| a candidate K_theta must "
              "give", 2.0 * DEG, "rad", 0.0, math.pi / 2, deg=True),
         integer("adapt.tries", "parameter", "Re-verifications at most per assignment", 3, 0, 10),
+        boolean("adapt.early_stop", "parameter", "Stop a re-verification once its reachable "
+                "space so far enters a forbidden region at least as deep as the best result "
+                "so far (it can then be neither chosen nor clear)", True),
         boolean("slow.mode", "parameter", "Speed fallback: when a moving obstacle's predicted "
                 "intersection survives the K_theta adaptation, re-verify at half and a quarter "
                 "of the set-point speed, else stop; re-check every slow.recheck samples", True),
@@ -247,7 +250,7 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         integer("reach.status", "output", "Last analysis: 0 none, 1 VERIFIED, 2 UNVERIFIED, "
                 "3 ERROR"),
         integer("reach.reason", "output", "Why not verified (0 ok, 2 horizon, 3 heading, "
-                "4 non-finite, 6 Picard, 7 literal law)"),
+                "4 non-finite, 6 Picard, 7 literal law, 8 stopped early)"),
         integer("reach.count", "output", "Analyses run so far"),
         integer("reach.target", "output", "Waypoint index the last analysis was for"),
         integer("reach.steps", "output", "Samples integrated by the last analysis"),

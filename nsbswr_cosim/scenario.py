@@ -135,7 +135,8 @@ class Monitor:
     Taylor ``order`` (paper), zonotope ``generators`` (enhanced), ``horizon`` [samples],
     ``rerun`` every N samples (0: at each waypoint assignment only), default initial-box
     half-widths ``x0`` and disturbance bounds ``w`` (used where the scenario has no
-    [uncertainty] period), perception-error bounds ``n`` [m, m, rad]."""
+    [uncertainty] period), perception-error bounds ``n`` [m, m, rad], ``early_stop``: a
+    re-verification of a K_theta candidate ends once it can no longer be chosen."""
 
     mode: str = "enhanced"
     adapt: str = "online"
@@ -147,6 +148,7 @@ class Monitor:
     x0: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)
     w: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)
     n: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    early_stop: bool = True
 
 
 MONITOR_MODES = {"off": 0, "paper": 1, "enhanced": 2}
@@ -403,7 +405,8 @@ def _monitor(t: _Table | None) -> Monitor:
     m = Monitor(mode, adapt, table, t.integer("order", d.order, lo=1),
                 t.integer("generators", d.generators, lo=7),
                 t.integer("horizon", d.horizon, lo=1), t.integer("rerun", d.rerun, lo=0),
-                _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n))
+                _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n),
+                t.boolean("early_stop", d.early_stop))
     if m.order > 8:
         raise t.fail("order", f"expected an integer <= 8, got {m.order}")
     if m.generators > 64:

@@ -227,6 +227,27 @@ def test_adaptation_off_changes_no_gain(two_bends, tmp_path) -> None:
     assert len(periods) >= 4 and all(a["K_theta"] == 0.19 for a in analyses)
 
 
+def test_early_stop_of_re_verifications_changes_no_decision(adapted, two_bends,
+                                                            tmp_path) -> None:
+    """A re-verification that already enters as deep as the best result stops early, and the
+    run keeps every decision: the same analyses, K_theta, mitigations and trajectory as with
+    adapt.early_stop off."""
+    from dataclasses import replace
+
+    import pandas as pd
+
+    _, analyses, df, log = adapted
+    assert log.count("stopped: the reachable space so far enters") >= 3
+    scn = replace(two_bends, monitor=replace(two_bends.monitor, early_stop=False))
+    cosim.run(scn, tmp_path, progress=False, sumo=False)
+    full = json.loads((tmp_path / "reach.json").read_text())
+    keys = ("target", "status", "t_f", "hull", "risk", "risk_kind", "risk_depth", "tried",
+            "mitigated", "K_theta", "predicted")
+    assert [{k: a[k] for k in keys} for a in analyses] == [{k: a[k] for k in keys} for a in full]
+    assert df.equals(pd.read_parquet(tmp_path / "steps.parquet"))
+    assert "stopped:" not in (tmp_path / "fmu.log").read_text()
+
+
 def test_moving_obstacle_predicted_only_where_occupancies_overlap() -> None:
     """An ego going east to (40, 0) at 5 m/s and a car crossing northwards at x = 20 m
     (5 m/s, from y = -20 m) meet about 4 s in: the overlap is predicted in samples around

@@ -169,7 +169,7 @@ void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
         p = small;
     }
     if (acc->n + k > NSB_HULL_BUF) {
-        acc->n = geo_convex_hull(acc->pts, acc->n, acc->tmp);
+        geo_acc_compact(acc);
     }
     if (acc->n + k > NSB_HULL_BUF) {
         return; /* unreachable: a hull of buffered points is far smaller */
@@ -178,9 +178,14 @@ void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
     acc->n += k;
 }
 
-int geo_acc_hull(nsb_hull_acc *acc, nsb_pt *out, int max_n)
+void geo_acc_compact(nsb_hull_acc *acc)
 {
     acc->n = geo_convex_hull(acc->pts, acc->n, acc->tmp);
+}
+
+int geo_acc_hull(nsb_hull_acc *acc, nsb_pt *out, int max_n)
+{
+    geo_acc_compact(acc);
     int n = acc->n;
     if (n > max_n) {
         n = geo_hull_reduce(acc->pts, n, max_n);

@@ -72,6 +72,9 @@ typedef struct {
 void geo_acc_reset(nsb_hull_acc *acc);
 /* Add k points (k <= 64). */
 void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k);
+/* Replace the buffered points by their exact convex hull (counter-clockwise in pts[0..n));
+ * the final hull is the same. */
+void geo_acc_compact(nsb_hull_acc *acc);
 /* Final hull of everything added, reduced to at most max_n vertices, into out (room for
  * max_n points). */
 int geo_acc_hull(nsb_hull_acc *acc, nsb_pt *out, int max_n);

@@ -637,8 +637,24 @@ static int close_step(const nsb_reach_spec *sp, nsb_reach_result *res, double *a
     return 0;
 }
 
+/* The caller's early stop after `steps` steps, when it is due: 0, or the failure status. */
+static int stop_due(const nsb_reach_stop *stop, nsb_hull_acc *acc, nsb_reach_result *res,
+                    int steps)
+{
+    if (!stop || !stop->fn || stop->every < 1 || steps % stop->every != 0) {
+        return 0;
+    }
+    geo_acc_compact(acc);
+    char why[160] = "";
+    if (!stop->fn(stop->ctx, acc->pts, acc->n, steps, why, sizeof why)) {
+        return 0;
+    }
+    return fail(res, NSB_RS_UNVERIFIED, NSB_RR_STOPPED, steps, why[0] ? why : "stopped");
+}
+
 static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
-                   nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
+                   nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
+                   const nsb_reach_stop *stop)
 {
     ctx_t c;
     nsb_iv B[3], A[3];
@@ -689,17 +705,21 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
             }
             zono_from_box(&z, B);
             store(apriori, k, A);
-            continue;
+        } else {
+            if (sp->mode == NSB_REACH_ENHANCED) {
+                step_enhanced(&c, &z, B, A, NULL);
+            } else if (!step_paper(&c, B, A)) {
+                return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
+                            "no a priori enclosure (Picard iteration did not converge)");
+            }
+            const int lost = close_step(sp, res, apriori, k, A, acc, "");
+            if (lost) {
+                return lost;
+            }
         }
-        if (sp->mode == NSB_REACH_ENHANCED) {
-            step_enhanced(&c, &z, B, A, NULL);
-        } else if (!step_paper(&c, B, A)) {
-            return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
-                        "no a priori enclosure (Picard iteration did not converge)");
-        }
-        const int lost = close_step(sp, res, apriori, k, A, acc, "");
-        if (lost) {
-            return lost;
+        const int stopped = stop_due(stop, acc, res, k + 1);
+        if (stopped) {
+            return stopped;
         }
     }
 }
@@ -768,12 +788,19 @@ static int finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, double c0)
 int nsb_reach(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
               nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori)
 {
+    return nsb_reach_until(sp, t, x0, acc, res, boxes, apriori, NULL);
+}
+
+int nsb_reach_until(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                    nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
+                    const nsb_reach_stop *stop)
+{
     const double c0 = cpu_now();
     if (!start(sp, t, x0, acc, res)) {
         return res->status;
     }
     geo_acc_reset(acc);
-    const int st = analyse(sp, t, x0, acc, res, boxes, apriori);
+    const int st = analyse(sp, t, x0, acc, res, boxes, apriori, stop);
     if (st == NSB_RS_VERIFIED) {
         snprintf(res->message, sizeof res->message, "VERIFIED: t_f at step %d", res->t_f);
     }
@@ -999,7 +1026,8 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
         r2.t_f = -1;
         int st = NSB_RS_UNVERIFIED;
         if (s2.horizon >= 1) {
-            st = analyse(&s2, t, ch[j].E, acc, &r2, boxes ? wb : NULL, apriori ? wa : NULL);
+            st = analyse(&s2, t, ch[j].E, acc, &r2, boxes ? wb : NULL, apriori ? wa : NULL,
+                         NULL);
         } else {
             fail(&r2, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, 0, "no horizon left after avoidance");
         }

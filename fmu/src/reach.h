@@ -30,6 +30,7 @@ enum {
     NSB_RR_TARGET_INSIDE = 5, /* the target lies in the set: e_VT undefined */
     NSB_RR_PICARD = 6,        /* paper mode: no a priori enclosure found */
     NSB_RR_LITERAL = 7,       /* the literal 1/sin law has no enclosure at e_theta = 0 */
+    NSB_RR_STOPPED = 8,       /* the caller's early stop (nsb_reach_until) ended it */
 };
 
 typedef struct {
@@ -69,6 +70,24 @@ int nsb_reach_check(const nsb_reach_spec *spec, const nsb_waypoint *t, char *why
  * untouched. Returns res->status. */
 int nsb_reach(const nsb_reach_spec *spec, const nsb_waypoint *t, const nsb_iv x0[3],
               nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori);
+
+/* An early stop for nsb_reach_until: every `every` steps the analysis compacts its
+ * footprint accumulator to the exact convex hull of the reachable space so far (hull[0..n),
+ * counter-clockwise; contained in every later hull, the final one included) and asks fn,
+ * with the steps done (apriori rows 0..steps-1 are written); a nonzero answer ends the
+ * analysis UNVERIFIED with reason NSB_RR_STOPPED and fn's why (at most nwhy chars) in the
+ * message. For a caller that only needs to know whether the reachable space enters a
+ * region: once the partial hull does, the whole one does. */
+typedef struct {
+    int (*fn)(void *ctx, const nsb_pt *hull, int n, int steps, char *why, size_t nwhy);
+    void *ctx;
+    int every;
+} nsb_reach_stop;
+
+/* nsb_reach with an early stop (NULL: none). */
+int nsb_reach_until(const nsb_reach_spec *spec, const nsb_waypoint *t, const nsb_iv x0[3],
+                    nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
+                    const nsb_reach_stop *stop);
 
 /* The same while the vehicle avoids an obstacle on orbit o (avoid.h). With fixed > 0: the
  * avoidance closed loop alone from x0 over fixed steps (or until the switch rule holds for

@@ -5,18 +5,28 @@
 
 /* One side: the border is the boundary offset inward (towards the road) by LD; forbidden
  * is beyond it. sign = +1 for the left boundary (forbidden on its left), -1 for the right. */
-static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double LD, double sign,
-                 nsb_pt *border, double *clear, nsb_pt *pa, nsb_pt *pb, int *hit)
+/* The largest signed distance of the hull's vertices beyond the border (its index in
+ * *deepest); the border is line offset inward by LD, into border. */
+static double vertex_depth(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double LD,
+                           double sign, nsb_pt *border, int *deepest)
 {
     geo_polyline_offset(line, nl, -sign * LD, border);
     double depth = -INFINITY;
-    int deepest = 0;
+    *deepest = 0;
     for (int i = 0; i < n; i++) {
         const double s = sign * geo_polyline_side(border, nl, hull[i]);
         if (s > depth) {
-            depth = s, deepest = i;
+            depth = s, *deepest = i;
         }
     }
+    return depth;
+}
+
+static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double LD, double sign,
+                 nsb_pt *border, double *clear, nsb_pt *pa, nsb_pt *pb, int *hit)
+{
+    int deepest;
+    const double depth = vertex_depth(hull, n, line, nl, LD, sign, border, &deepest);
     /* a border vertex inside the hull also means entry (the border bulges into it) */
     int inside = 0;
     for (int k = 0; k < nl && n >= 3 && !inside; k++) {
@@ -154,4 +164,38 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
     out->risk = out->kind != NSB_RISK_NONE;
     out->depth = out->risk ? -worst : 0.0;
     return 0;
+}
+
+double nsb_risk_entry_depth(const nsb_pt *hull, int n, const nsb_pt *left, int nl,
+                            const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                            double LD)
+{
+    if (!hull || n < 1 || nl > NSB_MAX_BND || nr > NSB_MAX_BND || no > NSB_MAX_OBS) {
+        return 0.0;
+    }
+    nsb_pt border[NSB_MAX_BND];
+    double depth = 0.0;
+    int deepest;
+    if (nl >= 2) {
+        const double d = vertex_depth(hull, n, left, nl, LD, 1.0, border, &deepest);
+        depth = d > depth ? d : depth;
+    }
+    if (nr >= 2) {
+        const double d = vertex_depth(hull, n, right, nr, LD, -1.0, border, &deepest);
+        depth = d > depth ? d : depth;
+    }
+    for (int j = 0; j < no; j++) {
+        const nsb_obstacle *o = &obs[j];
+        if (!(isfinite(o->x) && isfinite(o->y) && isfinite(o->th) && o->length > 0.0 &&
+              o->width > 0.0) || fabs(o->speed) > 0.1) {
+            continue;
+        }
+        nsb_pt r[4], a, b;
+        geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
+        if (geo_convex_dist(hull, n, r, 4, &a, &b) == 0.0) {
+            const double pen = geo_convex_depth(hull, n, r, 4);
+            depth = pen > depth ? pen : depth;
+        }
+    }
+    return depth;
 }

@@ -53,4 +53,13 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
 int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
                     int *last, double *clear, nsb_pt *a, nsb_pt *b);
 
+/* The depth of the deepest entry the check above would find for this hull into the borders
+ * (the vertex furthest beyond one) and the static obstacles (|speed| <= 0.1 m/s), without
+ * the clearances and crossing tests: 0 when none is found this way (a hull that only
+ * crosses a border between its vertices is an entry of depth 0 there too). Cheap enough to
+ * ask while an analysis runs. */
+double nsb_risk_entry_depth(const nsb_pt *hull, int n, const nsb_pt *left, int nl,
+                            const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                            double LD);
+
 #endif

@@ -77,6 +77,7 @@ static void read_monitor(ModelState *s)
     m->adapt_mode = s->i[I_adapt_mode];
     m->adapt_margin = s->r[R_adapt_margin];
     m->adapt_tries = s->i[I_adapt_tries];
+    m->adapt_early_stop = s->b[B_adapt_early_stop] != 0;
     m->slow_on = s->b[B_slow_mode] != 0;
     m->slow_recheck = s->i[I_slow_recheck];
     m->avoid_on = s->b[B_avoid_mode] != 0;
@@ -363,6 +364,33 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     write_monitor(inst, s, &best_res, &best_rk, env, sp->dt);
 }
 
+/* The early stop of a re-verification (Algorithm 3's candidates): its analysis ends once
+ * the reachable space so far enters a border or a static obstacle at least as deep as the
+ * best result so far (every 16 steps; nsb_risk_entry_depth). The final hull contains the
+ * partial one, so the candidate could then be neither clear nor shallower than the best
+ * (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based depth
+ * could only understate a hull that already holds a vertex that deep). */
+typedef struct {
+    const Env *env;
+    double best;
+} StopCtx;
+
+static int stop_candidate(void *ctx, const nsb_pt *hull, int n, int steps, char *why,
+                          size_t nwhy)
+{
+    (void)steps;
+    const StopCtx *c = ctx;
+    const Env *e = c->env;
+    const double d = nsb_risk_entry_depth(hull, n, e->left, e->nl, e->right, e->nr, e->obs,
+                                          e->no, e->LD);
+    if (!(d > 0.0 && d >= c->best)) {
+        return 0;
+    }
+    snprintf(why, nwhy, "stopped: the reachable space so far enters %.3f m deep (best %.3f m)",
+             d, c->best);
+    return 1;
+}
+
 /* The monitor for the current target from pose p (Algorithm 3): analyse with the nominal
  * K_theta; on a predicted intersection (and adapt.mode online) estimate theta_R, build the
  * segment's K_theta -> rotation table, re-verify up to adapt.tries candidates and keep the
@@ -435,7 +463,10 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                                            m->adapt_tries);
         for (int c = 0; c < nc && !mitigated; c++) {
             sp.gains.K_th = Ks[idx[c]];
-            nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
+            StopCtx sc = {&env, best_rk.depth};
+            const nsb_reach_stop stop = {stop_candidate, &sc, 16};
+            nsb_reach_until(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori,
+                            m->adapt_early_stop ? &stop : NULL);
             check(&env, &res, &mv, &rk);
             tried++;
             m->analyses++;
@@ -443,6 +474,9 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                     "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s", t, m->cur,
                     Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
                     rk.risk ? "still enters " : "clear", rk.risk ? WHAT[rk.kind] : "");
+            if (res.reason == NSB_RR_STOPPED) {
+                continue; /* no better than the best: neither chosen nor clear */
+            }
             if (!rk.risk && res.status == NSB_RS_VERIFIED) {
                 mitigated = 1;
                 K = Ks[idx[c]];

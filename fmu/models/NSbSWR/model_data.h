@@ -25,6 +25,7 @@ typedef struct {
     int adapt_mode;   /* 0 off, 2 online */
     double adapt_margin;
     int adapt_tries;
+    int adapt_early_stop; /* re-verifications stop once no better than the best */
     int slow_on, slow_recheck;
     double speed_factor; /* 1 nominal, 0.5 / 0.25 slow, 0 stop (speed fallback) */
     int avoid_on;           /* limit-cycle avoidance enabled */
