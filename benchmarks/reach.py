@@ -184,7 +184,11 @@ def main() -> None:
     for mode in ("paper", "enhanced"):
         spec = core.reach_spec(G, lim32, mode=mode, w_bound=half, horizon=750)
         r, t = best(lambda spec=spec: core.reach(spec, t32, x0), args.repeat)
-        rows.append((f"C {mode}", r.steps, t, r.status))
+        rows.append((f"C {mode}" + (f" ({scenario.DEFAULT_GENERATORS} generators, default)"
+                                    if mode == "enhanced" else ""), r.steps, t, r.status))
+    spec = core.reach_spec(G, lim32, mode="enhanced", w_bound=half, horizon=750, generators=20)
+    r, t = best(lambda: core.reach(spec, t32, x0), args.repeat)
+    rows.append(("C enhanced, 20 generators", r.steps, t, r.status))
     n_py, t_py = best(lambda: python_paper(x0, (18.0, 3.0, 15 * DEG, 1.0), lim32, half, 750),
                       max(1, args.repeat // 2))
     rows.append(("Python paper (baseline)", n_py, t_py, "-"))
