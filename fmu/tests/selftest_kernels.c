@@ -7,8 +7,24 @@
 
 #include "avoid.h"
 #include "nsbswr_capi.h"
+#include "reach.h"
+#include "risk.h"
 
 #include "check.h"
+
+/* An early stop for the test below: once the reachable space reaches x > 6 m. */
+static int stop_past(void *ctx, const nsb_pt *hull, int n, int steps, char *why, size_t nwhy)
+{
+    int *asked = ctx;
+    (*asked)++;
+    for (int i = 0; i < n; i++) {
+        if (hull[i].x > 6.0) {
+            snprintf(why, nwhy, "past x = 6 m after %d steps", steps);
+            return 1;
+        }
+    }
+    return 0;
+}
 
 
 int main(void)
@@ -97,6 +113,26 @@ int main(void)
     const double xf[6] = {-0.1, 0.1, -0.1, 0.1, -0.5 * D, 0.5 * D};
     CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
     CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
+    {
+        /* an early stop, asked every 16 steps with the exact partial hull: ~5 m at step 16,
+         * past 6 m at step 32 (5 m/s) */
+        nsb_hull_acc *acc = malloc(sizeof *acc);
+        CHECK(acc != NULL);
+        int asked = 0;
+        const nsb_reach_stop stop = {stop_past, &asked, 16};
+        const nsb_iv xb[3] = {iv(-0.1, 0.1), iv(-0.1, 0.1), iv(-0.5 * D, 0.5 * D)};
+        nsb_reach_result r2;
+        CHECK(nsb_reach_until(&rf, &tf, xb, acc, &r2, NULL, NULL, &stop) == NSB_RS_UNVERIFIED);
+        CHECK(r2.reason == NSB_RR_STOPPED && r2.fail_step == 32 && asked == 2 && r2.hull_n >= 3);
+        free(acc);
+        /* the cheap entry depth: a 2 m square 0.5 m into the right border's forbidden side,
+         * and over a 1 m car it must move 1.5 m to leave */
+        const nsb_pt sq[4] = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}};
+        const nsb_pt right[2] = {{-5.0, 0.5}, {5.0, 0.5}};
+        CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, right, 2, NULL, 0, 0.0) - 0.5) < 1e-12);
+        const nsb_obstacle car = {1.0, 1.0, 0.0, 1.0, 1.0, 0.0};
+        CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, NULL, 0, &car, 1, 0.0) - 1.5) < 1e-12);
+    }
     const double nan_box[6] = {NAN, 0.0, 0.0, 0.0, 0.0, 0.0};
     CHECK(nsb_reach_segment(&rf, &tf, nan_box, &rr, NULL, NULL) == NSB_OK);
     CHECK(rr.status == NSB_RS_ERROR);
