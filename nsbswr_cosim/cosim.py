@@ -402,11 +402,12 @@ def _road_clearance(geom: road.RoadGeometry, corners: np.ndarray, stride: int = 
     import shapely
 
     borders = shapely.MultiLineString([geom.left, geom.right])
-    polys = shapely.polygons(corners)
+    area = geom.area
 
     def signed(rows: np.ndarray) -> np.ndarray:
-        d = shapely.distance(polys[rows], borders)
-        return np.where(shapely.contains(geom.area, polys[rows]), d, -d)
+        polys = shapely.polygons(corners[rows])
+        d = shapely.distance(polys, borders)
+        return np.where(shapely.contains(area, polys), d, -d)
 
     n = len(corners)
     probe = np.unique(np.append(np.arange(0, n, stride), n - 1))
@@ -440,7 +441,6 @@ def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = N
                        np.array([-v.rear_overhang, v.length - v.rear_overhang,
                                  v.length - v.rear_overhang, -v.rear_overhang]),
                        np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
-    polys = shapely.polygons(corners)
     out: dict[str, Any] = {}
     if scn.road is not None:
         geom = road.geometry(scn.road)
@@ -466,9 +466,11 @@ def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = N
                            half[None, :] * o.length.to_numpy()[:, None],
                            np.array([-0.5, -0.5, 0.5, 0.5])[None, :] * o.width.to_numpy()[:, None])
         if len(rect):
-            out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys[k], rect)))
+            out["min_obstacle_clearance"] = float(np.min(shapely.distance(
+                shapely.polygons(corners[k]), rect)))
     elif scn.obstacles:
         static = shapely.union_all([road.obstacle_polygon(o) for o in scn.obstacles])
-        out["min_obstacle_clearance"] = float(np.min(shapely.distance(polys, static)))
+        out["min_obstacle_clearance"] = float(np.min(shapely.distance(
+            shapely.polygons(corners), static)))
     return {k: (round(val, 4) if isinstance(val, float) and math.isfinite(val) else val)
             for k, val in out.items()}
