@@ -17,10 +17,10 @@ from __future__ import annotations
 import argparse
 import math
 import platform
-import time
 from pathlib import Path
 
 import numpy as np
+from _timing import best_with_result
 
 from nsbswr_cosim import core, scenario
 
@@ -161,17 +161,6 @@ def python_paper(x0, t, lim, w, steps: int) -> int:
     return steps
 
 
-# ---------------------------------------------------------------- measurements
-def best(fn, repeat: int):
-    """The result of fn and its smallest wall time over repeat calls."""
-    out, times = None, []
-    for _ in range(max(1, repeat)):
-        t0 = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - t0)
-    return out, min(times)
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
@@ -183,14 +172,15 @@ def main() -> None:
     rows = []
     for mode in ("paper", "enhanced"):
         spec = core.reach_spec(G, lim32, mode=mode, w_bound=half, horizon=750)
-        r, t = best(lambda spec=spec: core.reach(spec, t32, x0), args.repeat)
+        r, t = best_with_result(lambda spec=spec: core.reach(spec, t32, x0), args.repeat)
         rows.append((f"C {mode}" + (f" ({scenario.DEFAULT_GENERATORS} generators, default)"
                                     if mode == "enhanced" else ""), r.steps, t, r.status))
     spec = core.reach_spec(G, lim32, mode="enhanced", w_bound=half, horizon=750, generators=20)
-    r, t = best(lambda: core.reach(spec, t32, x0), args.repeat)
+    r, t = best_with_result(lambda: core.reach(spec, t32, x0), args.repeat)
     rows.append(("C enhanced, 20 generators", r.steps, t, r.status))
-    n_py, t_py = best(lambda: python_paper(x0, (18.0, 3.0, 15 * DEG, 1.0), lim32, half, 750),
-                      max(1, args.repeat // 2))
+    n_py, t_py = best_with_result(
+        lambda: python_paper(x0, (18.0, 3.0, 15 * DEG, 1.0), lim32, half, 750),
+        max(1, args.repeat // 2))
     rows.append(("Python paper (baseline)", n_py, t_py, "-"))
 
     scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
@@ -212,7 +202,7 @@ def main() -> None:
                 out.append(core.reach(core.reach_spec(G, lim, mode=mode, w_bound=u, horizon=400),
                                       t, box))
             return out
-        rs, t = best(all_segments, args.repeat)
+        rs, t = best_with_result(all_segments, args.repeat)
         tb[mode] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
 
     print(f"Reachability speed; {platform.machine()}, Python {platform.python_version()}, "

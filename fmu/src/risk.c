@@ -3,6 +3,24 @@
 #include <math.h>
 #include <string.h>
 
+/* Clearance of convex polygon P (np vertices) to rectangle r: the gap, or minus the
+ * penetration depth where they meet (closest points in a, b). */
+static double rect_clearance(const nsb_pt *P, int np, const nsb_pt r[4], nsb_pt *a, nsb_pt *b)
+{
+    const double d = geo_convex_dist(P, np, r, 4, a, b);
+    if (d != 0.0) {
+        return d;
+    }
+    const double pen = geo_convex_depth(P, np, r, 4);
+    return -(pen > 0.0 ? pen : 0.0);
+}
+
+static int obstacle_valid(const nsb_obstacle *o)
+{
+    return isfinite(o->x) && isfinite(o->y) && isfinite(o->th) && o->length > 0.0 &&
+           o->width > 0.0;
+}
+
 /* One side: the border is the boundary offset inward (towards the road) by LD; forbidden
  * is beyond it. sign = +1 for the left boundary (forbidden on its left), -1 for the right. */
 /* The largest signed distance of the hull's vertices beyond the border (its index in
@@ -86,10 +104,8 @@ int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int 
         const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
         nsb_pt r[4], a, b;
         geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
-        double d = geo_convex_dist(pts, np, r, 4, &a, &b);
-        if (d == 0.0) {
-            const double pen = geo_convex_depth(pts, np, r, 4);
-            d = -(pen > 0.0 ? pen : 0.0);
+        const double d = rect_clearance(pts, np, r, &a, &b);
+        if (d <= 0.0) {
             count++;
             *first = *first < 0 ? k : *first;
             *last = k;
@@ -128,8 +144,7 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
     double best = INFINITY;
     for (int j = 0; j < no; j++) {
         const nsb_obstacle *o = &obs[j];
-        if (!(isfinite(o->x) && isfinite(o->y) && isfinite(o->th) && o->length > 0.0 &&
-              o->width > 0.0)) {
+        if (!obstacle_valid(o)) {
             continue;
         }
         nsb_pt r[4], a, b;
@@ -139,11 +154,7 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
             nsb_risk_moving(mv, o, LD, &f, &l, &d, &a, &b);
         } else {
             geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
-            d = geo_convex_dist(hull, n, r, 4, &a, &b);
-            if (d == 0.0) {
-                const double pen = geo_convex_depth(hull, n, r, 4);
-                d = -(pen > 0.0 ? pen : 0.0);
-            }
+            d = rect_clearance(hull, n, r, &a, &b);
         }
         if (d < best) {
             best = d, out->a[2] = a, out->b[2] = b, out->obstacle = j;
@@ -186,16 +197,13 @@ double nsb_risk_entry_depth(const nsb_pt *hull, int n, const nsb_pt *left, int n
     }
     for (int j = 0; j < no; j++) {
         const nsb_obstacle *o = &obs[j];
-        if (!(isfinite(o->x) && isfinite(o->y) && isfinite(o->th) && o->length > 0.0 &&
-              o->width > 0.0) || fabs(o->speed) > 0.1) {
+        if (!obstacle_valid(o) || fabs(o->speed) > 0.1) {
             continue;
         }
         nsb_pt r[4], a, b;
         geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
-        if (geo_convex_dist(hull, n, r, 4, &a, &b) == 0.0) {
-            const double pen = geo_convex_depth(hull, n, r, 4);
-            depth = pen > depth ? pen : depth;
-        }
+        const double pen = -rect_clearance(hull, n, r, &a, &b);
+        depth = pen > depth ? pen : depth;
     }
     return depth;
 }
