@@ -62,6 +62,31 @@ def centreline(road: Road, step: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
     return np.array(pts), np.array(hs)
 
 
+def edge_shape(road: Road, sagitta: float = 0.005) -> np.ndarray:
+    """The fewest centreline points (N, 2) whose chords stay within ``sagitta`` of every
+    lane border: a straight by its end point, an arc by equal angles small enough for its
+    outer border. This is the SUMO edge shape of a scenario with ``[road]`` pieces: each
+    moveToXY of the ego costs time in proportion to the lane's shape points (a 0.5 m
+    sampling of two_bends, 173 points, made it twice as expensive as these 62)."""
+    x, y, h = road.start.x, road.start.y, road.start.theta
+    pts = [(x, y)]
+    for p in road.pieces:
+        if p.type == "straight":
+            x, y = x + p.length * math.cos(h), y + p.length * math.sin(h)
+            pts.append((x, y))
+            continue
+        step = 2.0 * math.acos(1.0 - sagitta / (p.radius + road.half_width))
+        n = max(1, math.ceil(abs(p.angle) / step))
+        sign = 1.0 if p.angle > 0 else -1.0
+        cx, cy = x - sign * p.radius * math.sin(h), y + sign * p.radius * math.cos(h)
+        for k in range(1, n + 1):
+            hk = h + p.angle * k / n
+            pts.append((cx + sign * p.radius * math.sin(hk), cy - sign * p.radius * math.cos(hk)))
+        x, y = pts[-1]
+        h += p.angle
+    return np.array(pts)
+
+
 def geometry(road: Road, step: float = 0.25) -> RoadGeometry:
     """Centreline, borders at +-half width and LD lines of a road."""
     c, h = centreline(road, step)

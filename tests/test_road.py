@@ -4,10 +4,14 @@ row-by-row shapely."""
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from nsbswr_cosim import cosim, road, scenario
+
+REPO = Path(__file__).resolve().parent.parent
 
 
 @pytest.mark.parametrize("closest", [0, 13, 37, 63])
@@ -56,3 +60,26 @@ def test_boundary_window_keeps_the_border_on_its_forbidden_side(at: float) -> No
         assert min(sign * _side(w, p) for p in spanned) >= 0.0
         cut.append(min(sign * _side(road.window(line, x, y, n=32), p) for p in spanned))
     assert min(cut) < -0.02  # every window spans a bend, where the chords alone cut in
+
+
+def test_two_bends_edge_shape_is_road_edge_shape_within_its_sagitta() -> None:
+    """two_bends.edg.xml's shape is road.edge_shape of the scenario's pieces (so it can be
+    regenerated), and its chords stay within 5 mm of the exact borders while using a third
+    of the points of a 0.5 m sampling (moveToXY's cost follows the point count)."""
+    import xml.etree.ElementTree as ET
+
+    from shapely.geometry import LineString, Point
+
+    scn = scenario.load("two_bends")
+    edge = ET.parse(REPO / "sumo_nets" / "two_bends" / "two_bends.edg.xml").find("edge")
+    shape = np.array([[float(c) for c in p.split(",")] for p in edge.get("shape").split()])
+    want = road.edge_shape(scn.road)
+    assert shape.shape == want.shape and np.abs(shape - want).max() < 1e-4
+    assert len(shape) < 173 / 2.5
+    exact = road.geometry(scn.road, step=0.02)
+    hw = scn.road.half_width
+    for side, sign in ((exact.left, 1.0), (exact.right, -1.0)):
+        # the chord polyline's border: each chord moved sideways by hw (a mitred offset)
+        chords = LineString(want).offset_curve(sign * hw, join_style="mitre")
+        dev = max(chords.distance(Point(p)) for p in side[::5])
+        assert dev <= 0.005 + 1e-9

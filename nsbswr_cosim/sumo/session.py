@@ -7,9 +7,10 @@ parked car keeps its lateral offset). The ego is a routed vehicle of its own vTy
 the master places every step with ``vehicle.moveToXY(..., keepRoute=2)``: mode 2 places
 it exactly where the vehicle model says, even off the lanes, and must be repeated every
 step (the route collapses to the current edge), with speed and lane-change control off.
-Its cost (~35 ms per two_bends run, ~55 us a call on the road) is the lane matching: a
-smaller search radius than SUMO's 100 m default only helps off the road (measured), so the
-default stays.
+Its cost is the lane matching, which walks the shape points of the candidate lanes: with
+two_bends' 0.5 m sampled edge (173 points) it was ~55 us a call, with the 62 points of
+``road.edge_shape`` (chords within 5 mm) ~28 us. A smaller search radius than SUMO's 100 m
+default only helps off the road (measured), so the default stays.
 
 libsumo runs one simulation per process: parallel runs need processes, not threads.
 """
