@@ -45,35 +45,53 @@ static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double L
 {
     int deepest;
     const double depth = vertex_depth(hull, n, line, nl, LD, sign, border, &deepest);
+    /* the hull's bounding box: what is outside it is outside the hull */
+    double bx0 = hull[0].x, bx1 = hull[0].x, by0 = hull[0].y, by1 = hull[0].y;
+    for (int i = 1; i < n; i++) {
+        bx0 = fmin(bx0, hull[i].x), bx1 = fmax(bx1, hull[i].x);
+        by0 = fmin(by0, hull[i].y), by1 = fmax(by1, hull[i].y);
+    }
     /* a border vertex inside the hull also means entry (the border bulges into it) */
     int inside = 0;
     for (int k = 0; k < nl && n >= 3 && !inside; k++) {
-        inside = geo_convex_intersect(hull, n, &border[k], 1);
-    }
-    int crossing = 0;
-    for (int k = 0; k + 1 < nl && !crossing; k++) {
-        for (int i = 0; i < n && !crossing; i++) {
-            crossing = geo_seg_dist(hull[i], hull[(i + 1) % n], border[k], border[k + 1], NULL,
-                                    NULL) == 0.0;
+        const nsb_pt q = border[k];
+        if (q.x >= bx0 && q.x <= bx1 && q.y >= by0 && q.y <= by1) {
+            inside = geo_convex_intersect(hull, n, &q, 1);
         }
     }
-    *hit = depth >= 0.0 || inside || crossing;
+    *hit = depth >= 0.0 || inside;
     if (*hit) {
         *clear = -(depth > 0.0 ? depth : 0.0);
         *pa = hull[deepest];
         *pb = hull[deepest];
         return;
     }
+    /* the clearance: the closest pair of hull edge and border segment (a pair at distance
+     * 0 is a crossing). A border segment whose bounding box is no closer to the hull's than
+     * the best pair so far is skipped (the box gap is a lower bound of every pair's
+     * distance; the factor covers the rounding of both): most of a 70 m window is far. */
     double best = INFINITY;
     for (int k = 0; k + 1 < nl; k++) {
+        const nsb_pt c = border[k], d = border[k + 1];
+        const double gx = fmax(fmax(fmin(c.x, d.x) - bx1, bx0 - fmax(c.x, d.x)), 0.0);
+        const double gy = fmax(fmax(fmin(c.y, d.y) - by1, by0 - fmax(c.y, d.y)), 0.0);
+        if (hypot(gx, gy) * (1.0 - 1e-9) >= best) {
+            continue;
+        }
         for (int i = 0; i < n; i++) {
             nsb_pt a, b;
-            const double d = geo_seg_dist(hull[i], hull[(i + 1) % n], border[k], border[k + 1],
-                                          &a, &b);
-            if (d < best) {
-                best = d, *pa = a, *pb = b;
+            const double dd = geo_seg_dist(hull[i], hull[(i + 1) % n], c, d, &a, &b);
+            if (dd < best) {
+                best = dd, *pa = a, *pb = b;
             }
         }
+    }
+    if (best == 0.0) { /* a crossing */
+        *hit = 1;
+        *clear = -0.0;
+        *pa = hull[deepest];
+        *pb = hull[deepest];
+        return;
     }
     *clear = best;
 }

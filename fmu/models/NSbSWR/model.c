@@ -366,10 +366,12 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
 
 /* The early stop of a re-verification (Algorithm 3's candidates): its analysis ends once
  * the reachable space so far enters a border or a static obstacle at least as deep as the
- * best result so far (every 16 steps; nsb_risk_entry_depth). The final hull contains the
- * partial one, so the candidate could then be neither clear nor shallower than the best
- * (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based depth
- * could only understate a hull that already holds a vertex that deep). */
+ * best result so far (asked every STOP_EVERY steps; nsb_risk_entry_depth). The final hull
+ * contains the partial one, so the candidate could then be neither clear nor shallower than
+ * the best (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based
+ * depth could only understate a hull that already holds a vertex that deep). */
+#define STOP_EVERY 4 /* steps; every 16: the two_bends re-verifications take 20 % longer */
+
 typedef struct {
     const Env *env;
     double best;
@@ -464,19 +466,22 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         for (int c = 0; c < nc && !mitigated; c++) {
             sp.gains.K_th = Ks[idx[c]];
             StopCtx sc = {&env, best_rk.depth};
-            const nsb_reach_stop stop = {stop_candidate, &sc, 16};
+            const nsb_reach_stop stop = {stop_candidate, &sc, STOP_EVERY};
             nsb_reach_until(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori,
                             m->adapt_early_stop ? &stop : NULL);
-            check(&env, &res, &mv, &rk);
             tried++;
             m->analyses++;
+            if (res.reason == NSB_RR_STOPPED) { /* neither clear nor better than the best */
+                nsb_log(inst, fmi2OK, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation "
+                        "%.2f deg): %s", t, m->cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI,
+                        res.message);
+                continue;
+            }
+            check(&env, &res, &mv, &rk);
             nsb_log(inst, fmi2OK, "logRisk",
                     "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s", t, m->cur,
                     Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
                     rk.risk ? "still enters " : "clear", rk.risk ? WHAT[rk.kind] : "");
-            if (res.reason == NSB_RR_STOPPED) {
-                continue; /* no better than the best: neither chosen nor clear */
-            }
             if (!rk.risk && res.status == NSB_RS_VERIFIED) {
                 mitigated = 1;
                 K = Ks[idx[c]];
