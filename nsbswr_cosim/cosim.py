@@ -175,6 +175,9 @@ class _Inputs:
                                  for a in ("x", "y") for k in range(NSB_MAX_BND)])
         self.n_bnd = (0, 0)
         self.n_obs = 0
+        self._geom: RoadGeometry | None = None
+        self._windows: tuple[road.Windows, road.Windows] | None = None
+        self._bnd_key: tuple[int, ...] | None = None
 
     def set_obstacles(self, obs: list[Obstacle]) -> None:
         """Write the used slots (nothing when they did not change: parked cars)."""
@@ -196,16 +199,27 @@ class _Inputs:
         self._last = rows
 
     def set_boundaries(self, geom: RoadGeometry, x: float, y: float) -> None:
+        """Write the boundary windows around (x, y) (nothing when they did not change)."""
+        windows = self._windows
+        if geom is not self._geom or windows is None:
+            self._geom = geom
+            windows = self._windows = (road.Windows(geom.left, -1.0, NSB_MAX_BND),
+                                       road.Windows(geom.right, 1.0, NSB_MAX_BND))
+            self._bnd_key = None
+        key = tuple(ws.nearest(x, y) for ws in windows)
+        if key == self._bnd_key:
+            return
         vals, counts = [], []
-        for line, inward in ((geom.left, -1.0), (geom.right, 1.0)):
-            w = road.window(line, x, y, n=NSB_MAX_BND, inward=inward)
+        for ws, i in zip(windows, key):
+            w = ws.at(i)
             pad = np.zeros((NSB_MAX_BND - len(w), 2))
             full = np.vstack([w, pad]) if len(w) else pad
-            vals += list(full[:, 0]) + list(full[:, 1])
+            vals += full[:, 0].tolist() + full[:, 1].tolist()
             counts.append(len(w))
         self.bnd.set(vals)
         self.n_bnd = (counts[0], counts[1])
         self.counts.set([self.n_obs, *self.n_bnd])
+        self._bnd_key = key
 
 
 def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = True,
@@ -228,6 +242,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     reason, error, k, t = "timeout", None, 0, 0.0
     switches, finish = 0, None
     modes: Counter[str] = Counter()  # logged samples per driving mode
+    # what the post-run clearances need, kept as logged (not read back from the files)
+    poses: list[tuple[int, float, float, float]] = []  # step, x, y, theta
+    obs_rows: list[tuple[int, float, float, float, float, float]] = []  # step, x, y, th, l, w
     geom = None
     seed_used = scn.disturbance.seed if seed is None else seed
     try:
@@ -271,6 +288,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             for o in obs:
                 obs_csv.writerow([k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width,
                                   o.speed])
+                obs_rows.append((k, o.x, o.y, o.theta, o.length, o.width))
             if geom is not None and k % BOUNDARY_EVERY == 0:
                 inputs.set_boundaries(geom, pose[0], pose[1])
             meas = pose  # perfect sensing in the loop (the EKF is in validate)
@@ -316,6 +334,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 "n_obstacles": len(obs), "nearest_obstacle": near,
                 "collision": bool(ev.collisions), "world_time": ev.time})
             modes[MODES[mode]] += 1
+            poses.append((k, pose[0], pose[1], pose[2]))
             for c in ev.collisions:
                 events.append({"step": k, "t": t, "event": "collision", "with": c})
             for tp in ev.teleports:
@@ -355,9 +374,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         sink.close()
     result = RunResult(scn.id, str(out_dir), reason, k, t, len(scn.waypoints), switches, finish,
                        time.perf_counter() - t_wall, error)
-    (out_dir / "reach.json").write_text(json.dumps(analyses, indent=1) + "\n")
+    # compact: the C encoder (indent makes json use its Python one, 3x slower)
+    (out_dir / "reach.json").write_text(json.dumps(analyses) + "\n")
     (out_dir / "events.json").write_text(json.dumps(events, indent=1) + "\n")
-    result.extra = _clearances(scn, out_dir, geom)
+    result.extra = _clearances(scn, poses, obs_rows, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
     result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
     if analyses:
@@ -424,20 +444,23 @@ def _road_clearance(geom: road.RoadGeometry, corners: np.ndarray, stride: int = 
     return min(best, float(np.min(signed(rest)))) if len(rest) else best
 
 
-def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = None
-                ) -> dict[str, Any]:
+def _clearances(scn: Scenario, poses: list[tuple[int, float, float, float]],
+                obs_rows: list[tuple[int, float, float, float, float, float]],
+                geom: road.RoadGeometry | None = None) -> dict[str, Any]:
     """Post-run figures of the driven trajectory (vectorised shapely over all logged
-    footprints): clearance to the road borders (the scenario's road, else the world's, e.g.
-    SUMO's lanes of the route; negative outside) and to the obstacles, each compared at the
-    step it was logged at (obstacles.csv), so moving traffic counts where it was."""
-    import pandas as pd
+    footprints; poses are the logged (step, x, y, theta), obs_rows the obstacles.csv rows
+    (step, x, y, theta, length, width)): clearance to the road borders (the scenario's road,
+    else the world's, e.g. SUMO's lanes of the route; negative outside) and to the
+    obstacles, each compared at the step it was logged at, so moving traffic counts where it
+    was."""
     import shapely
 
-    df = pd.read_parquet(out_dir / "steps.parquet", columns=["step", "x", "y", "theta"])
-    if df.empty:
+    if not poses:
         return {}
+    P = np.array(poses, dtype=float)
+    steps, px, py, pth = P[:, 0].astype(np.int64), P[:, 1], P[:, 2], P[:, 3]
     v = scn.vehicle
-    corners = _corners(df.x.to_numpy(), df.y.to_numpy(), df.theta.to_numpy(),
+    corners = _corners(px, py, pth,
                        np.array([-v.rear_overhang, v.length - v.rear_overhang,
                                  v.length - v.rear_overhang, -v.rear_overhang]),
                        np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
@@ -446,25 +469,24 @@ def _clearances(scn: Scenario, out_dir: Path, geom: road.RoadGeometry | None = N
         geom = road.geometry(scn.road)
     if geom is not None:
         out["min_road_clearance"] = _road_clearance(geom, corners)
-    f = out_dir / "obstacles.csv"
-    obs = pd.read_csv(f) if f.is_file() else pd.DataFrame()
-    if not obs.empty:
-        steps = df.step.to_numpy()
-        i = np.searchsorted(steps, obs.step.to_numpy())
-        ok = (i < len(steps)) & (steps[np.minimum(i, len(steps) - 1)] == obs.step.to_numpy())
-        o, k = obs[ok], i[ok]
+    if obs_rows:
+        rows = np.array(obs_rows, dtype=float)
+        ostep = rows[:, 0].astype(np.int64)
+        i = np.searchsorted(steps, ostep)
+        ok = (i < len(steps)) & (steps[np.minimum(i, len(steps) - 1)] == ostep)
+        o, k = rows[ok], i[ok]
+        ox, oy, oth, ol, ow = o[:, 1], o[:, 2], o[:, 3], o[:, 4], o[:, 5]
         # only rows that can hold the minimum: a footprint's distance lies within the sum of
         # the two circumradii of the distance between their reference points, each inside
         # its own rectangle, so the smallest reference distance bounds the minimum
-        ref = np.hypot(o.x.to_numpy() - df.x.to_numpy()[k], o.y.to_numpy() - df.y.to_numpy()[k])
+        ref = np.hypot(ox - px[k], oy - py[k])
         r_ego = math.hypot(max(v.rear_overhang, v.length - v.rear_overhang), v.width / 2)
-        r_obs = 0.5 * np.hypot(o.length.to_numpy(), o.width.to_numpy())
+        r_obs = 0.5 * np.hypot(ol, ow)
         near = ref - (r_ego + r_obs) <= (ref.min() if len(ref) else 0.0)
-        o, k = o[near], k[near]
+        k = k[near]
         half = np.array([-0.5, 0.5, 0.5, -0.5])
-        rect = _rectangles(o.x.to_numpy(), o.y.to_numpy(), o.theta.to_numpy(),
-                           half[None, :] * o.length.to_numpy()[:, None],
-                           np.array([-0.5, -0.5, 0.5, 0.5])[None, :] * o.width.to_numpy()[:, None])
+        rect = _rectangles(ox[near], oy[near], oth[near], half[None, :] * ol[near][:, None],
+                           np.array([-0.5, -0.5, 0.5, 0.5])[None, :] * ow[near][:, None])
         if len(rect):
             out["min_obstacle_clearance"] = float(np.min(shapely.distance(
                 shapely.polygons(corners[k]), rect)))

@@ -136,6 +136,53 @@ def _chord_deviation(pts: np.ndarray, arc: np.ndarray, w: np.ndarray, t: np.ndar
     return float(np.sqrt((d * d).sum(axis=1).max()))
 
 
+class Windows:
+    """The boundary windows of one polyline (see :func:`window`), each built once.
+
+    A window depends on the ego position only through the polyline's vertex nearest to it,
+    so windows are kept by that vertex: on a straight of a SUMO border (one long segment) the
+    ego stays nearest to the same vertex for many updates. The arc lengths are computed once
+    per polyline."""
+
+    def __init__(self, line: np.ndarray, inward: float = 0.0, n: int = 32, back: float = 10.0,
+                 ahead: float = 60.0):
+        self.line = np.asarray(line, dtype=float)
+        self.inward, self.n, self.back, self.ahead = inward, n, back, ahead
+        seg = np.diff(self.line, axis=0)
+        self.s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+        self._built: dict[int, np.ndarray] = {}
+
+    def nearest(self, x: float, y: float) -> int:
+        """Index of the vertex nearest (x, y) (-1: fewer than 2 points, no window)."""
+        if len(self.line) < 2:
+            return -1
+        return int(np.argmin(np.hypot(self.line[:, 0] - x, self.line[:, 1] - y)))
+
+    def at(self, i: int) -> np.ndarray:
+        """The window around vertex i (empty for i = -1)."""
+        w = self._built.get(i)
+        if w is None:
+            w = self._built[i] = self._build(i)
+        return w
+
+    def _build(self, i: int) -> np.ndarray:
+        if i < 0:
+            return np.zeros((0, 2))
+        line, s = self.line, self.s
+        lo, hi = max(0.0, s[i] - self.back), min(s[-1], s[i] + self.ahead)
+        t = np.linspace(lo, hi, self.n)
+        w = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
+        if self.inward == 0.0 or len(w) < 2:
+            return w
+        sel = (s >= lo) & (s <= hi)
+        dev = _chord_deviation(line[sel], s[sel], w, t) if sel.any() else 0.0
+        if dev <= 0.0:
+            return w
+        from .core import polyline_offset
+
+        return polyline_offset(w, float(np.sign(self.inward)) * (dev + 1e-9))
+
+
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,
            n: int = 32, inward: float = 0.0) -> np.ndarray:
     """The part of a polyline from ``back`` metres behind to ``ahead`` metres in front of
@@ -144,21 +191,6 @@ def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: floa
     (right) by the largest distance of the original points from their chords (at least
     their distance from it), so that the forbidden side it bounds still contains the
     original one (chords of a bend otherwise cut into it). Empty when the polyline has
-    fewer than 2 points."""
-    if len(line) < 2:
-        return np.zeros((0, 2))
-    seg = np.diff(line, axis=0)
-    s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
-    i = int(np.argmin(np.hypot(line[:, 0] - x, line[:, 1] - y)))
-    lo, hi = max(0.0, s[i] - back), min(s[-1], s[i] + ahead)
-    t = np.linspace(lo, hi, n)
-    w = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
-    if inward == 0.0 or len(w) < 2:
-        return w
-    sel = (s >= lo) & (s <= hi)
-    dev = _chord_deviation(line[sel], s[sel], w, t) if sel.any() else 0.0
-    if dev <= 0.0:
-        return w
-    from .core import polyline_offset
-
-    return polyline_offset(w, float(np.sign(inward)) * (dev + 1e-9))
+    fewer than 2 points. (The master keeps a :class:`Windows` per border instead.)"""
+    ws = Windows(line, inward, n, back, ahead)
+    return ws.at(ws.nearest(x, y))
