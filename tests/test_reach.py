@@ -150,7 +150,7 @@ def test_two_bends_segments_sound(two_bends, mode: str) -> None:
                 for x, y, th in st[:: max(1, n // 10)]:
                     assert hull.contains(road.footprint(v, x, y, th)), (i, k)
     if mode == "enhanced":
-        assert verified >= 9  # measured: 9 of 12 segments verified
+        assert verified >= 11  # measured: 11 of 12 (4 without the guard cells' natural extension)
 
 
 @pytest.mark.parametrize("mode", ["enhanced", "paper"])

@@ -168,6 +168,15 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
 }
 #undef SUM_UP
 
+/* An image box met with the natural extension nat, which is widened by the SLACK of the
+ * double controller's rounding as the image is (an empty meet keeps the image). */
+static nsb_iv meet_natural(nsb_iv img, nsb_iv nat)
+{
+    const double sl = SLACK * (1.0 + fabs(iv_mid(nat)));
+    const nsb_iv m = iv_meet(img, iv_add(nat, iv(-sl, sl)));
+    return iv_is_empty(m) ? img : m;
+}
+
 /* The box of a step: the zonotope's hull met with the last box, unless that loses the
  * centre (the expansions need it inside). */
 static void step_box(nsb_zono *z, const nsb_iv B[3], nsb_iv X[3])
@@ -310,8 +319,7 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
     nsb_iv Z[3];
     zono_hull(z, Z);
     for (int i = 0; i < 3; i++) {
-        const nsb_iv m = iv_meet(Z[i], s.F[i].v);
-        B[i] = iv_is_empty(m) ? Z[i] : m;
+        B[i] = meet_natural(Z[i], s.F[i].v);
     }
     apriori_box(c, X, s.V, s.tg, A);
 }
@@ -450,22 +458,111 @@ static void add_exit(nsb_reach_result *res, int *have, const nsb_iv B[3])
     *have = 1;
 }
 
+/* The going-on cells of a guard step in the enhanced mode, all at once: with G the hull of
+ * the cells (convex, it holds each cell and its centre), for x in cell X_i (centre c_i)
+ *   F(x, w, n) in F(c_i) + J_x(G) (x - c_i) + J_wn(G, W, N) (w, n)
+ * (the mean-value theorem over G for the state part, over W x N for the noise, as
+ * step_enhanced does per cell with the cell for G). The Jacobians, the clip relaxations and
+ * the speed/turn ranges of the a priori boxes come from one evaluation over G; each cell
+ * costs only F(c_i) (two_bends: 3 in 4 step evaluations were cells, each with its own
+ * Jacobians). X[i] becomes the image box of cell i, A[i] its a priori box. Returns 0 when
+ * the Jacobians over G are not finite (the caller then takes the cells one by one). */
+static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *heading,
+                       nsb_iv (*X)[3], nsb_iv (*A)[3], const nsb_iv (*VT)[2], int n)
+{
+    const nsb_reach_spec *sp = c->sp;
+    nsb_relax relax = *heading;
+    nsb_iv seen[3];
+    for (int i = 0; i < 3; i++) {
+        seen[i] = iv_add(G[i], c->N[i]);
+    }
+    nsb_law_iv pre;
+    rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
+    const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
+    rl_relax_clip(&relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
+    rl_relax_clip(&relax, 3, pre.c_c, -c_max, c_max);
+    nsb_step_ad s;
+    nsb_ad J[3];
+    int finite = 0;
+    for (int attempt = 0; attempt < 2 && !finite; attempt++) {
+        if (attempt == 1) { /* as in step_enhanced: sin^2 e_VT as a pseudo-input */
+            const nsb_iv sv = rl_sin2_vt(c->t, seen);
+            relax.sigma_on = 1;
+            relax.sigma_mid = iv_mid(sv);
+            relax.sigma_rad = iv_rad(sv);
+        }
+        rl_step_ad(&sp->gains, &sp->lim, c->t, G, c->W, c->N, sp->dt, &relax, 0, &s);
+        rl_state_ad(&sp->gains, &sp->lim, c->t, G, sp->dt, &relax, 1, J);
+        finite = 1;
+        for (int i = 0; i < 3; i++) {
+            finite = finite && iv_is_finite(s.F[i].v) && iv_is_finite(J[i].v);
+            for (int j = 0; j < 3; j++) {
+                finite = finite && iv_is_finite(J[i].d[j]);
+            }
+            for (int l = 0; l < NSB_AD_N; l++) {
+                finite = finite && iv_is_finite(s.F[i].d[l]);
+            }
+        }
+    }
+    if (!finite) {
+        return 0;
+    }
+    double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
+                            c->N[0].hi, c->N[1].hi, c->N[2].hi,
+                            relax.sigma_on ? relax.sigma_rad : 0.0};
+    for (int k = 0; k < NSB_NRELAX; k++) {
+        bnd[NSB_ADD_RELAX + k] = relax.f[k].on && relax.f[k].delta > 0.0 ? relax.f[k].delta : 0.0;
+    }
+    nsb_iv noise[3]; /* J_wn (w, n) */
+    for (int i = 0; i < 3; i++) {
+        noise[i] = iv_pt(0.0);
+        for (int l = 0; l < NSB_AD_N; l++) {
+            if (bnd[l] != 0.0) {
+                noise[i] = iv_add(noise[i], iv_mul(s.F[i].d[l], iv(-bnd[l], bnd[l])));
+            }
+        }
+    }
+    for (int k = 0; k < n; k++) {
+        const nsb_iv cp[3] = {iv_pt(iv_mid(X[k][0])), iv_pt(iv_mid(X[k][1])),
+                              iv_pt(iv_mid(X[k][2]))};
+        nsb_ad p[3];
+        rl_state_ad(&sp->gains, &sp->lim, c->t, cp, sp->dt, &relax, 0, p);
+        nsb_iv img[3];
+        for (int i = 0; i < 3; i++) {
+            nsb_iv v = iv_add(p[i].v, noise[i]);
+            for (int j = 0; j < 3; j++) {
+                v = iv_add(v, iv_mul(J[i].d[j], iv_sub(X[k][j], cp[j])));
+            }
+            const double sl = SLACK * (1.0 + fabs(iv_mid(v)));
+            img[i] = iv_add(v, iv(-sl, sl));
+        }
+        /* met with the cell's natural extension (its controls are the switch rule's): the
+         * Jacobians over G are wider than a cell's, and without it 4 of the 11 two_bends
+         * segments that verify with per-cell Jacobians still do */
+        nsb_iv nat[3] = {X[k][0], X[k][1], X[k][2]};
+        rl_arc_iv(&sp->lim, nat, VT[k][0], VT[k][1], c->W, sp->dt);
+        for (int i = 0; i < 3; i++) {
+            img[i] = meet_natural(img[i], nat[i]);
+        }
+        apriori_box(c, X[k], VT[k][0], VT[k][1], A[k]);
+        memcpy(X[k], img, sizeof img);
+    }
+    return 1;
+}
+
 /* One step of a set that straddles the switch guard (SPEC section 6): cut it into g x g
  * cells in (x, y); cells that switch as a whole leave (they are in the exit set), the
- * others are propagated one by one and B becomes the hull of their images. Returns 1 when
- * every cell switched, 0 when some go on, -reason when a going-on cell cannot be
- * propagated (the law undefined on it). */
+ * others are propagated (enhanced mode: together, guard_cells) and B becomes the hull of
+ * their images. Returns 1 when every cell switched, 0 when some go on, -reason when a
+ * going-on cell cannot be propagated (the law undefined on it). */
 static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aout[3])
 {
     enum { G = 4 };
-    nsb_iv nb[3], na[3];
-    int going = 0;
-    /* every cell has B's headings: one relaxation of the heading terms for all */
-    nsb_relax heading;
-    int have_heading = 0;
+    nsb_iv X[G * G][3], A[G * G][3], VT[G * G][2], hull[3];
+    int n = 0;
     for (int a = 0; a < G; a++) {
         for (int b = 0; b < G; b++) {
-            nsb_iv X[3] = {
+            const nsb_iv cell[3] = {
                 iv(B[0].lo + (B[0].hi - B[0].lo) * a / G,
                    a == G - 1 ? B[0].hi : B[0].lo + (B[0].hi - B[0].lo) * (a + 1) / G),
                 iv(B[1].lo + (B[1].hi - B[1].lo) * b / G,
@@ -473,7 +570,7 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
                 B[2]};
             int all, any;
             nsb_law_iv e;
-            rule(c, X, &all, &any, &e);
+            rule(c, cell, &all, &any, &e);
             if (all) {
                 continue;
             }
@@ -481,33 +578,47 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
             if (bad) {
                 return -bad;
             }
-            nsb_iv A[3];
-            if (c->sp->mode == NSB_REACH_ENHANCED) {
-                nsb_zono z;
-                zono_from_box(&z, X);
-                if (!have_heading) {
-                    heading_relax(c, B, &heading);
-                    have_heading = 1;
-                }
-                step_enhanced(c, &z, X, A, &heading);
-            } else if (!step_paper(c, X, A)) {
-                return -NSB_RR_PICARD;
-            }
-            nsb_pt pts[32];
-            const int np = geo_footprint_points(&c->sp->fp, A[0], A[1], A[2], pts);
-            if (np == 0) {
-                return -NSB_RR_NONFINITE;
-            }
-            geo_acc_add(acc, pts, np);
             for (int i = 0; i < 3; i++) {
-                nb[i] = going ? iv_hull(nb[i], X[i]) : X[i];
-                na[i] = going ? iv_hull(na[i], A[i]) : A[i];
+                hull[i] = n ? iv_hull(hull[i], cell[i]) : cell[i];
             }
-            going = 1;
+            VT[n][0] = e.V;
+            VT[n][1] = e.tg;
+            memcpy(X[n++], cell, sizeof cell);
         }
     }
-    if (!going) {
+    if (n == 0) {
         return 1;
+    }
+    if (c->sp->mode == NSB_REACH_ENHANCED) {
+        /* every cell has B's headings: one relaxation of the heading terms for all */
+        nsb_relax heading;
+        heading_relax(c, B, &heading);
+        if (!guard_cells(c, hull, &heading, X, A, (const nsb_iv(*)[2])VT, n)) {
+            for (int k = 0; k < n; k++) {
+                nsb_zono z;
+                zono_from_box(&z, X[k]);
+                step_enhanced(c, &z, X[k], A[k], &heading);
+            }
+        }
+    } else {
+        for (int k = 0; k < n; k++) {
+            if (!step_paper(c, X[k], A[k])) {
+                return -NSB_RR_PICARD;
+            }
+        }
+    }
+    nsb_iv nb[3], na[3];
+    for (int k = 0; k < n; k++) {
+        nsb_pt pts[32];
+        const int np = geo_footprint_points(&c->sp->fp, A[k][0], A[k][1], A[k][2], pts);
+        if (np == 0) {
+            return -NSB_RR_NONFINITE;
+        }
+        geo_acc_add(acc, pts, np);
+        for (int i = 0; i < 3; i++) {
+            nb[i] = k ? iv_hull(nb[i], X[k][i]) : X[k][i];
+            na[i] = k ? iv_hull(na[i], A[k][i]) : A[k][i];
+        }
     }
     memcpy(B, nb, sizeof nb);
     memcpy(Aout, na, sizeof na);
