@@ -207,6 +207,35 @@ static void heading_relax(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax)
     }
 }
 
+/* The controller's clips, relaxed where they straddle a limit over box X (their argument
+ * ranges from the natural extension over the seen poses X + N, returned in seen; the AD
+ * falls back to the exact clip should its own range leave the fitted domain). */
+static void relax_clips(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax, nsb_iv seen[3])
+{
+    const nsb_reach_spec *sp = c->sp;
+    for (int i = 0; i < 3; i++) {
+        seen[i] = iv_add(X[i], c->N[i]);
+    }
+    nsb_law_iv pre;
+    rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
+    const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
+    rl_relax_clip(relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
+    rl_relax_clip(relax, 3, pre.c_c, -c_max, c_max);
+}
+
+/* The bounds of the fresh inputs by AD column: w (0-2), the relaxation errors (3-6), n
+ * (7-9), sigma (10). */
+static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_N])
+{
+    const double b[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
+                                c->N[0].hi, c->N[1].hi, c->N[2].hi,
+                                rx->sigma_on ? rx->sigma_rad : 0.0};
+    memcpy(bnd, b, sizeof b);
+    for (int k = 0; k < NSB_NRELAX; k++) {
+        bnd[NSB_ADD_RELAX + k] = rx->f[k].on && rx->f[k].delta > 0.0 ? rx->f[k].delta : 0.0;
+    }
+}
+
 /* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
  *   F(x, w, n) = F(x, 0, 0) + [F(x, w, n) - F(x, 0, 0)]
  *   F(x, 0, 0) in F(c) + J(c) (x - c) + 1/2 (x - c)' H(X) (x - c)   (Lagrange remainder)
@@ -233,22 +262,9 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
     } else {
         heading_relax(c, X, &relax);
     }
-    nsb_relax *rx = NULL;
-    {
-        nsb_iv seen[3];
-        for (int i = 0; i < 3; i++) {
-            seen[i] = iv_add(X[i], c->N[i]);
-        }
-        rx = &relax;
-        /* the controller's clips, relaxed where they straddle a limit over this box (their
-         * argument ranges from the natural extension; the AD falls back to the exact clip
-         * should its own range leave the fitted domain) */
-        nsb_law_iv pre;
-        rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
-        const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
-        rl_relax_clip(&relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
-        rl_relax_clip(&relax, 3, pre.c_c, -c_max, c_max);
-    }
+    nsb_relax *rx = &relax;
+    nsb_iv seen[3];
+    relax_clips(c, X, &relax, seen);
     nsb_step_ad s;
     nsb_step_ad2 q;
     nsb_ad p[3];
@@ -256,10 +272,6 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
         if (attempt == 1) {
             /* no finite Jacobian: the set is near the target, where a^2 / d^2 has no bounded
              * derivative; take sin^2 e_VT over the set as a bounded pseudo-input instead */
-            nsb_iv seen[3];
-            for (int i = 0; i < 3; i++) {
-                seen[i] = iv_add(X[i], c->N[i]);
-            }
             const nsb_iv sv = rl_sin2_vt(c->t, seen);
             relax.sigma_on = 1;
             relax.sigma_mid = iv_mid(sv);
@@ -307,13 +319,8 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
             base[i] = iv_add(base[i], lagrange(&q.F[i], rz));
         }
     }
-    /* fresh noise: w (AD columns 0-2), the relaxation errors (3-6), n (7-9), sigma (10) */
-    double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
-                            c->N[0].hi, c->N[1].hi, c->N[2].hi,
-                            rx && rx->sigma_on ? rx->sigma_rad : 0.0};
-    for (int k = 0; rx && k < NSB_NRELAX; k++) {
-        bnd[NSB_ADD_RELAX + k] = rx->f[k].on && rx->f[k].delta > 0.0 ? rx->f[k].delta : 0.0;
-    }
+    double bnd[NSB_AD_N]; /* the fresh inputs */
+    input_bounds(c, rx, bnd);
     zono_image(z, base, lin, s.F, bnd, sp->generators);
 
     nsb_iv Z[3];
@@ -473,14 +480,7 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
     const nsb_reach_spec *sp = c->sp;
     nsb_relax relax = *heading;
     nsb_iv seen[3];
-    for (int i = 0; i < 3; i++) {
-        seen[i] = iv_add(G[i], c->N[i]);
-    }
-    nsb_law_iv pre;
-    rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
-    const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
-    rl_relax_clip(&relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
-    rl_relax_clip(&relax, 3, pre.c_c, -c_max, c_max);
+    relax_clips(c, G, &relax, seen);
     nsb_step_ad s;
     nsb_ad J[3];
     int finite = 0;
@@ -507,12 +507,8 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
     if (!finite) {
         return 0;
     }
-    double bnd[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
-                            c->N[0].hi, c->N[1].hi, c->N[2].hi,
-                            relax.sigma_on ? relax.sigma_rad : 0.0};
-    for (int k = 0; k < NSB_NRELAX; k++) {
-        bnd[NSB_ADD_RELAX + k] = relax.f[k].on && relax.f[k].delta > 0.0 ? relax.f[k].delta : 0.0;
-    }
+    double bnd[NSB_AD_N];
+    input_bounds(c, &relax, bnd);
     nsb_iv noise[3]; /* J_wn (w, n) */
     for (int i = 0; i < 3; i++) {
         noise[i] = iv_pt(0.0);
