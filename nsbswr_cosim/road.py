@@ -123,17 +123,23 @@ def clearance(poly: Polygon, geom: RoadGeometry) -> float:
     return d if geom.area.contains(poly) else -d
 
 
-def _chord_deviation(pts: np.ndarray, arc: np.ndarray, w: np.ndarray, t: np.ndarray) -> float:
-    """Largest distance of points (at arc lengths arc along the original polyline) to the
-    chord of the resampled polyline w (vertices at arc lengths t) that spans them: at least
-    their distance to w, in one pass instead of one per segment."""
-    j = np.clip(np.searchsorted(t, arc, side="right") - 1, 0, len(w) - 2)
-    a, ab = w[j], w[j + 1] - w[j]
-    ap = pts - a
-    L2 = np.maximum((ab * ab).sum(axis=1), 1e-300)
-    u = np.clip((ap * ab).sum(axis=1) / L2, 0.0, 1.0)
-    d = ap - u[:, None] * ab
-    return float(np.sqrt((d * d).sum(axis=1).max()))
+def _chord_deviation(px: np.ndarray, py: np.ndarray, arc: np.ndarray, wx: np.ndarray,
+                     wy: np.ndarray, t: np.ndarray) -> float:
+    """Largest distance of points (px, py) (at arc lengths arc along the original polyline)
+    to the chord of the resampled polyline (wx, wy) (vertices at arc lengths t) that spans
+    them: at least their distance to it, in one pass instead of one per segment (1-D
+    arrays: ~2x faster than (N, 2) ones and np.clip at these sizes)."""
+    j = np.searchsorted(t, arc, side="right") - 1
+    np.maximum(j, 0, out=j)
+    np.minimum(j, len(wx) - 2, out=j)
+    ax, ay = wx[j], wy[j]
+    bx, by = wx[j + 1] - ax, wy[j + 1] - ay
+    qx, qy = px - ax, py - ay
+    u = (qx * bx + qy * by) / np.maximum(bx * bx + by * by, 1e-300)
+    np.maximum(u, 0.0, out=u)
+    np.minimum(u, 1.0, out=u)
+    dx, dy = qx - u * bx, qy - u * by
+    return float(np.sqrt((dx * dx + dy * dy).max()))
 
 
 class Windows:
@@ -151,6 +157,7 @@ class Windows:
         seg = np.diff(self.line, axis=0)
         self.s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
         self._built: dict[int, np.ndarray] = {}
+        self._i = np.arange(n, dtype=float)
 
     def nearest(self, x: float, y: float) -> int:
         """Index of the vertex nearest (x, y) (-1: fewer than 2 points, no window)."""
@@ -170,12 +177,15 @@ class Windows:
             return np.zeros((0, 2))
         line, s = self.line, self.s
         lo, hi = max(0.0, s[i] - self.back), min(s[-1], s[i] + self.ahead)
-        t = np.linspace(lo, hi, self.n)
-        w = np.column_stack([np.interp(t, s, line[:, 0]), np.interp(t, s, line[:, 1])])
+        t = self._i * ((hi - lo) / max(self.n - 1, 1)) + lo  # = np.linspace(lo, hi, n)
+        t[-1] = hi
+        lx, ly = line[:, 0], line[:, 1]
+        wx, wy = np.interp(t, s, lx), np.interp(t, s, ly)
+        w = np.column_stack([wx, wy])
         if self.inward == 0.0 or len(w) < 2:
             return w
-        sel = (s >= lo) & (s <= hi)
-        dev = _chord_deviation(line[sel], s[sel], w, t) if sel.any() else 0.0
+        a, b = np.searchsorted(s, lo, side="left"), np.searchsorted(s, hi, side="right")
+        dev = _chord_deviation(lx[a:b], ly[a:b], s[a:b], wx, wy, t) if b > a else 0.0
         if dev <= 0.0:
             return w
         from .core import polyline_offset
