@@ -466,7 +466,9 @@ def _clearances(scn: Scenario, poses: list[tuple[int, float, float, float]],
                        np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
     out: dict[str, Any] = {}
     if scn.road is not None:
-        geom = road.geometry(scn.road)
+        # straights by their end points: the same borders, and shapely's distance (brute
+        # force over segments) takes a third of the time on two_bends
+        geom = road.geometry(scn.road, sample_straights=False)
     if geom is not None:
         out["min_road_clearance"] = _road_clearance(geom, corners)
     if obs_rows:

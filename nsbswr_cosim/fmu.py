@@ -104,29 +104,34 @@ class Channel:
         self._buf = (self._CTYPES[self.type] * max(n, 1))()
         self._get = fmu._slave._functions[f"fmi2Get{self.type}"]
         self._set = fmu._slave._functions[f"fmi2Set{self.type}"]
+        self._get_name, self._set_name = f"fmi2Get{self.type}", f"fmi2Set{self.type}"
+        self._bool = self.type == "Boolean"
 
-    def _check(self, function: str, status: int) -> None:
-        if status > 1:
-            raise FMUError(self._fmu.name, function, status, list(self._fmu._pending))
+    def _fail(self, function: str, status: int) -> None:
+        raise FMUError(self._fmu.name, function, status, list(self._fmu._pending))
 
     def get(self) -> list[Any]:
-        self._fmu._pending = []
-        self._check(f"fmi2Get{self.type}",
-                    self._get(self._fmu._slave.component, self._vr, self._n, self._buf))
+        fmu = self._fmu
+        fmu._pending = []
+        status = self._get(fmu._slave.component, self._vr, self._n, self._buf)
+        if status > 1:
+            self._fail(self._get_name, status)
         out = self._buf[: self._n]
-        return [bool(v) for v in out] if self.type == "Boolean" else out
+        return [bool(v) for v in out] if self._bool else out
 
     def set(self, values: Sequence[Any]) -> None:
         buf = self._buf
-        if self.type == "Boolean":
+        if self._bool:
             buf[: self._n] = [1 if v else 0 for v in values]
         elif self.type == "Integer":
             buf[: self._n] = [int(v) for v in values]
         else:
             buf[: self._n] = values
-        self._fmu._pending = []
-        self._check(f"fmi2Set{self.type}",
-                    self._set(self._fmu._slave.component, self._vr, self._n, buf))
+        fmu = self._fmu
+        fmu._pending = []
+        status = self._set(fmu._slave.component, self._vr, self._n, buf)
+        if status > 1:
+            self._fail(self._set_name, status)
 
 
 _FREE_DIRS: dict[tuple[str, int], list[str]] = {}  # extracted FMUs no live instance uses

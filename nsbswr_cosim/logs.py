@@ -9,6 +9,7 @@ The schema is written once beside them as ``schema.json``.
 from __future__ import annotations
 
 import json
+import operator
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -78,14 +79,16 @@ class StepLog:
         (self.out_dir / "schema.json").write_text(
             json.dumps([asdict(c) for c in SCHEMA], indent=1) + "\n")
         self.names = [c.name for c in SCHEMA]
+        self._row = operator.itemgetter(*self.names)
+        self._schema = arrow_schema()
         # both files get the same Arrow table per flush (Arrow's CSV writer is ~10x faster
         # than the csv module on these rows); the header is written at once, so a run that
         # fails before the first flush still leaves a valid (empty) table
         self._csv_file = open(self.out_dir / "steps.csv", "wb")
-        self._csv = pacsv.CSVWriter(self._csv_file, arrow_schema(),
+        self._csv = pacsv.CSVWriter(self._csv_file, self._schema,
                                     write_options=pacsv.WriteOptions(quoting_style="none"))
         self._csv_file.flush()
-        self._pq = pq.ParquetWriter(self.out_dir / "steps.parquet", arrow_schema())
+        self._pq = pq.ParquetWriter(self.out_dir / "steps.parquet", self._schema)
         self._buf: list[dict[str, Any]] = []
         self.flush_every = flush_every
         self.rows = 0
@@ -100,8 +103,10 @@ class StepLog:
     def flush(self) -> None:
         if not self._buf:
             return
-        cols = {n: [r[n] for r in self._buf] for n in self.names}
-        table = pa.table(cols, schema=arrow_schema())
+        # rows to columns through one C-level itemgetter per row (29 list comprehensions
+        # over the rows took ~3x as long)
+        cols = dict(zip(self.names, zip(*map(self._row, self._buf))))
+        table = pa.table(cols, schema=self._schema)
         self._csv.write_table(table)
         self._csv_file.flush()
         self._pq.write_table(table)

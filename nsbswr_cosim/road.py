@@ -37,13 +37,16 @@ class RoadGeometry:
         return Polygon(np.vstack([self.left_LD, self.right_LD[::-1]]))
 
 
-def centreline(road: Road, step: float = 0.25) -> tuple[np.ndarray, np.ndarray]:
-    """Points (N, 2) and headings (N,) of the centreline."""
+def centreline(road: Road, step: float = 0.25, sample_straights: bool = True
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2) and headings (N,) of the centreline (straights by their end points
+    alone when not sample_straights: the same polyline, with fewer vertices)."""
     x, y, h = road.start.x, road.start.y, road.start.theta
     pts, hs = [(x, y)], [h]
     for p in road.pieces:
         n = max(1, math.ceil(p.length / step))
         if p.type == "straight":
+            n = n if sample_straights else 1
             for k in range(1, n + 1):
                 s = p.length * k / n
                 pts.append((x + s * math.cos(h), y + s * math.sin(h)))
@@ -87,9 +90,9 @@ def edge_shape(road: Road, sagitta: float = 0.005) -> np.ndarray:
     return np.array(pts)
 
 
-def geometry(road: Road, step: float = 0.25) -> RoadGeometry:
-    """Centreline, borders at +-half width and LD lines of a road."""
-    c, h = centreline(road, step)
+def geometry(road: Road, step: float = 0.25, sample_straights: bool = True) -> RoadGeometry:
+    """Centreline, borders at +-half width and LD lines of a road (see centreline)."""
+    c, h = centreline(road, step, sample_straights)
     nrm = np.column_stack([-np.sin(h), np.cos(h)])  # left normal
     hw = road.half_width
     return RoadGeometry(c, c + hw * nrm, c - hw * nrm, c + (hw - road.LD) * nrm,
