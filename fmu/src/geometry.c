@@ -121,7 +121,12 @@ int geo_hull_reduce(nsb_pt *poly, int n, int max_n)
     return n;
 }
 
-int geo_footprint_points(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out)
+/* What geo_footprint_points' 32 points are made of: the box x * y grown by the bulge and
+ * the margin (bx, by) and the 8 corner offsets at the two heading bounds (off[4 a + k]);
+ * point (a, k, i, j) is (bx[i] + off.x, by[j] + off.y). 0 when the box is not finite or th
+ * too wide. */
+static int footprint_parts(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th,
+                           double bx[2], double by[2], nsb_pt off[8])
 {
     if (!iv_is_finite(x) || !iv_is_finite(y) || !iv_is_finite(th) || th.hi - th.lo >= 3.0) {
         return 0;
@@ -136,20 +141,85 @@ int geo_footprint_points(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th,
     const double dth = th.hi - th.lo;
     const double bulge = r * (1.0 - cos(0.5 * dth)) * (1.0 + 1e-9);
     const double e = bulge + FP_MARGIN;
-    const double bx[2] = {x.lo - e, x.hi + e}, by[2] = {y.lo - e, y.hi + e};
+    bx[0] = x.lo - e, bx[1] = x.hi + e;
+    by[0] = y.lo - e, by[1] = y.hi + e;
     const double ang[2] = {th.lo, th.hi};
-    int n = 0;
     for (int a = 0; a < 2; a++) {
         const double c = cos(ang[a]), s = sin(ang[a]);
         for (int k = 0; k < 4; k++) {
-            const double px = c * u[k] - s * v[k], py = s * u[k] + c * v[k];
-            for (int i = 0; i < 2; i++) {
-                for (int j = 0; j < 2; j++) {
-                    out[n].x = bx[i] + px;
-                    out[n].y = by[j] + py;
-                    n++;
-                }
+            off[4 * a + k].x = c * u[k] - s * v[k];
+            off[4 * a + k].y = s * u[k] + c * v[k];
+        }
+    }
+    return 1;
+}
+
+int geo_footprint_points(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out)
+{
+    double bx[2], by[2];
+    nsb_pt off[8];
+    if (!footprint_parts(fp, x, y, th, bx, by, off)) {
+        return 0;
+    }
+    int n = 0;
+    for (int m = 0; m < 8; m++) {
+        for (int i = 0; i < 2; i++) {
+            for (int j = 0; j < 2; j++) {
+                out[n].x = bx[i] + off[m].x;
+                out[n].y = by[j] + off[m].y;
+                n++;
             }
+        }
+    }
+    return n;
+}
+
+int geo_footprint_hull(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out)
+{
+    double bx[2], by[2];
+    nsb_pt off[8], tmp[16];
+    if (!footprint_parts(fp, x, y, th, bx, by, off)) {
+        return 0;
+    }
+    const int nh = geo_convex_hull(off, 8, tmp); /* counter-clockwise in off[0..nh) */
+    if (nh < 3) { /* a degenerate footprint: the hull of the points */
+        nsb_pt pts[32], t2[64];
+        const int np = geo_footprint_points(fp, x, y, th, pts);
+        const int k = geo_convex_hull(pts, np, t2);
+        memcpy(out, pts, sizeof *pts * (size_t)k);
+        return k;
+    }
+    /* the Minkowski sum box + hull(offsets) = hull of the points: merge the two polygons'
+     * edges by angle from their bottom-most (then leftmost) vertices */
+    int i0 = 0;
+    for (int i = 1; i < nh; i++) {
+        if (off[i].y < off[i0].y || (off[i].y == off[i0].y && off[i].x < off[i0].x)) {
+            i0 = i;
+        }
+    }
+    const double qx[5] = {bx[0], bx[1], bx[1], bx[0], bx[0]};
+    const double qy[5] = {by[0], by[0], by[1], by[1], by[0]};
+    int n = 0;
+    for (int i = 0, j = 0; i < nh || j < 4;) {
+        const nsb_pt p = off[(i0 + i) % nh], pn = off[(i0 + i + 1) % nh];
+        out[n].x = qx[j] + p.x;
+        out[n].y = qy[j] + p.y;
+        n++;
+        if (j >= 4) {
+            i++;
+            continue;
+        }
+        if (i >= nh) {
+            j++;
+            continue;
+        }
+        const double cr = (pn.x - p.x) * (qy[j + 1] - qy[j]) - (pn.y - p.y) * (qx[j + 1] - qx[j]);
+        if (cr > 0.0) {
+            i++;
+        } else if (cr < 0.0) {
+            j++;
+        } else {
+            i++, j++;
         }
     }
     return n;
@@ -160,14 +230,8 @@ void geo_acc_reset(nsb_hull_acc *acc)
     acc->n = 0;
 }
 
-void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
+void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k)
 {
-    nsb_pt small[64], tmp[128];
-    if (k > 4 && k <= 64) { /* keep only the hull of the batch (most points are inside) */
-        memcpy(small, p, sizeof *p * (size_t)k);
-        k = geo_convex_hull(small, k, tmp);
-        p = small;
-    }
     if (acc->n + k > NSB_HULL_BUF) {
         geo_acc_compact(acc);
     }
@@ -176,6 +240,17 @@ void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
     }
     memcpy(&acc->pts[acc->n], p, sizeof *p * (size_t)k);
     acc->n += k;
+}
+
+void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
+{
+    nsb_pt small[64], tmp[128];
+    if (k > 4 && k <= 64) { /* keep only the hull of the batch (most points are inside) */
+        memcpy(small, p, sizeof *p * (size_t)k);
+        k = geo_convex_hull(small, k, tmp);
+        p = small;
+    }
+    geo_acc_add_convex(acc, p, k);
 }
 
 void geo_acc_compact(nsb_hull_acc *acc)

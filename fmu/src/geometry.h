@@ -32,6 +32,10 @@ typedef struct {
  * bulge r (1 - cos(dth/2)) and a 1e-6 m margin. Writes 32 points; returns 32, or 0 when
  * the box is not finite or th is too wide. */
 int geo_footprint_points(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out);
+/* The convex hull of those points, counter-clockwise (at most 12; 0 as above), without
+ * sorting them: the Minkowski sum of the grown box and the hull of the 8 rotated corners,
+ * whose vertices are points of geo_footprint_points (the same float sums). */
+int geo_footprint_hull(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th, nsb_pt *out);
 
 /* Shortest distance between segments ab and cd; the closest points go to *p (on ab) and
  * *q (on cd) when not NULL. */
@@ -72,6 +76,8 @@ typedef struct {
 void geo_acc_reset(nsb_hull_acc *acc);
 /* Add k points (k <= 64). */
 void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k);
+/* Add a convex polygon's k vertices (k <= 64) as they are. */
+void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k);
 /* Replace the buffered points by their exact convex hull (counter-clockwise in pts[0..n));
  * the final hull is the same. */
 void geo_acc_compact(nsb_hull_acc *acc);

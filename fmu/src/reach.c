@@ -605,12 +605,12 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
     }
     nsb_iv nb[3], na[3];
     for (int k = 0; k < n; k++) {
-        nsb_pt pts[32];
-        const int np = geo_footprint_points(&c->sp->fp, A[k][0], A[k][1], A[k][2], pts);
+        nsb_pt pts[12];
+        const int np = geo_footprint_hull(&c->sp->fp, A[k][0], A[k][1], A[k][2], pts);
         if (np == 0) {
             return -NSB_RR_NONFINITE;
         }
-        geo_acc_add(acc, pts, np);
+        geo_acc_add_convex(acc, pts, np);
         for (int i = 0; i < 3; i++) {
             nb[i] = k ? iv_hull(nb[i], X[k][i]) : X[k][i];
             na[i] = k ? iv_hull(na[i], A[k][i]) : A[k][i];
@@ -701,8 +701,8 @@ static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv 
         B[i] = x0[i];
     }
     zono_from_box(z, B);
-    nsb_pt pts[32];
-    geo_acc_add(acc, pts, geo_footprint_points(&sp->fp, B[0], B[1], B[2], pts));
+    nsb_pt pts[12];
+    geo_acc_add_convex(acc, pts, geo_footprint_hull(&sp->fp, B[0], B[1], B[2], pts));
 }
 
 /* Every step of a driver starts here: the step's box stored and checked (finite, heading
@@ -733,14 +733,14 @@ static int close_step(const nsb_reach_spec *sp, nsb_reach_result *res, double *a
                       const nsb_iv A[3], nsb_hull_acc *acc, const char *phase)
 {
     store(apriori, k, A);
-    nsb_pt pts[32];
-    const int np = geo_footprint_points(&sp->fp, A[0], A[1], A[2], pts);
+    nsb_pt pts[12];
+    const int np = geo_footprint_hull(&sp->fp, A[0], A[1], A[2], pts);
     if (np == 0) {
         char why[160];
         snprintf(why, sizeof why, "inter-sample box not finite or too wide%s", phase);
         return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1, why);
     }
-    geo_acc_add(acc, pts, np);
+    geo_acc_add_convex(acc, pts, np);
     return 0;
 }
 

@@ -105,13 +105,12 @@ int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int 
     const double c = cos(o->th), s = sin(o->th);
     for (int k = 0; k < mv->steps; k++) {
         const double *A = mv->apriori + 6 * k;
-        nsb_pt pts[32], tmp[64];
-        int np = geo_footprint_points(&mv->fp, iv(A[0], A[1]), iv(A[2], A[3]), iv(A[4], A[5]),
-                                      pts);
+        nsb_pt pts[12];
+        const int np = geo_footprint_hull(&mv->fp, iv(A[0], A[1]), iv(A[2], A[3]),
+                                          iv(A[4], A[5]), pts);
         if (np == 0) {
             continue;
         }
-        np = geo_convex_hull(pts, np, tmp);
         /* the obstacle's occupancy over [t0, t1] with |acceleration| <= a_max */
         const double t0 = k * mv->dt, t1 = (k + 1) * mv->dt;
         double s0 = o->speed * t0 - 0.5 * mv->a_max * t0 * t0;

@@ -26,6 +26,34 @@ static int stop_past(void *ctx, const nsb_pt *hull, int n, int steps, char *why,
     return 0;
 }
 
+/* geo_footprint_hull against the hull of geo_footprint_points: every vertex is one of the
+ * points, and every point is inside (or on) the polygon, which turns counter-clockwise. */
+static int footprint_hull_ok(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv th)
+{
+    nsb_pt pts[32], h[12];
+    const int np = geo_footprint_points(fp, x, y, th, pts);
+    const int nh = geo_footprint_hull(fp, x, y, th, h);
+    if (np != 32 || nh < 3 || nh > 12) {
+        return 0;
+    }
+    for (int i = 0; i < nh; i++) {
+        int found = 0;
+        for (int k = 0; k < np && !found; k++) {
+            found = pts[k].x == h[i].x && pts[k].y == h[i].y;
+        }
+        const nsb_pt a = h[i], b = h[(i + 1) % nh];
+        for (int k = 0; k < np; k++) {
+            const double cr = (b.x - a.x) * (pts[k].y - a.y) - (b.y - a.y) * (pts[k].x - a.x);
+            if (cr < -1e-12) {
+                return 0;
+            }
+        }
+        if (!found) {
+            return 0;
+        }
+    }
+    return 1;
+}
 
 int main(void)
 {
@@ -43,6 +71,21 @@ int main(void)
     g.literal = 0;
     CHECK(nsb_control_step(&g, &lim, &t, &p, &o) == NSB_OK);
     CHECK(fabs(o.gamma) < 1e-12 && o.V > 0.0);
+
+    /* The footprint hull without sorting equals the hull of the 32 points, over headings
+     * all around, wide and narrow heading ranges and thin and fat boxes. */
+    {
+        const nsb_footprint fp = {4.0, 1.8, 0.7};
+        for (int k = 0; k < 720; k++) {
+            const double th0 = -4.0 + 8.0 * k / 720.0, w = (k % 7) * 0.4 + 1e-3 * (k % 3);
+            const double bw = (k % 5) * 0.7, bh = (k % 4) * 0.3;
+            CHECK(footprint_hull_ok(&fp, iv(1.0, 1.0 + bw), iv(-2.0, -2.0 + bh),
+                                    iv(th0, th0 + w)));
+        }
+        nsb_pt h[12];
+        CHECK(geo_footprint_hull(&fp, iv(NAN, 0.0), iv(0.0, 0.0), iv(0.0, 0.0), h) == 0);
+        CHECK(geo_footprint_hull(&fp, iv(0.0, 0.0), iv(0.0, 0.0), iv(0.0, 3.5), h) == 0);
+    }
 
     /* Bad arguments are refused with a code, never a crash. */
     CHECK(nsb_control_step(NULL, &lim, &t, &p, &o) == NSB_E_NULL);
