@@ -134,6 +134,29 @@ class Channel:
             self._fail(self._set_name, status)
 
 
+class FMU2SlaveCached(FMU2Slave):  # fmpy picks the FMI version by the class name's prefix
+    """fmpy's FMU2Slave with the C prototypes of the FMI functions (argument names and
+    types, result type) read once per process: fmpy derives them from its own method
+    signatures with inspect for every instance (~1 ms, a third of instantiating both FMUs
+    of a run); they do not depend on the library, only each function pointer does."""
+
+    _protos: list[tuple[str, list[str], list[Any], Any]] | None = None
+
+    def _loadFunctions(self) -> None:
+        protos = FMU2SlaveCached._protos
+        if protos is None:
+            super()._loadFunctions()
+            FMU2SlaveCached._protos = [(name, list(f.argnames), list(f.argtypes), f.restype)
+                              for name, f in self._functions.items()]
+            return
+        for name, argnames, argtypes, restype in protos:
+            c_fun = getattr(self.dll, name)
+            c_fun.argnames = argnames
+            c_fun.argtypes = argtypes
+            c_fun.restype = restype
+            self._functions[name] = c_fun
+
+
 _FREE_DIRS: dict[tuple[str, int], list[str]] = {}  # extracted FMUs no live instance uses
 
 
@@ -218,9 +241,9 @@ class FMU:
         from fmpy.logging import addLoggerProxy
 
         addLoggerProxy(byref(self._callbacks))
-        self._slave = FMU2Slave(guid=self.model.guid, unzipDirectory=self._unzipdir,
-                                modelIdentifier=self.model.coSimulation.modelIdentifier,
-                                instanceName=instance_name)
+        self._slave = FMU2SlaveCached(guid=self.model.guid, unzipDirectory=self._unzipdir,
+                                      modelIdentifier=self.model.coSimulation.modelIdentifier,
+                                      instanceName=instance_name)
         self._instantiated = False
         self._call("fmi2Instantiate", callbacks=self._callbacks, loggingOn=debug_logging)
         self._instantiated = True
