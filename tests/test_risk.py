@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 from conftest import drive_past
 from shapely.geometry import LineString, MultiPoint, Point, Polygon
+from shapely.geometry.polygon import orient
 
 from nsbswr_cosim import core, cosim, road
 
@@ -104,6 +105,24 @@ def test_risk_check_known_geometry() -> None:
     assert math.isnan(core.risk_check(hull).clear[0])  # no boundary given: no claim
     touching = core.risk_check(hull, [(-20, 2), (20, 2)], right, LD=1.0)
     assert touching.risk  # a hull touching the LD line counts
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_clearance_to_long_wavy_borders_matches_shapely(seed: int) -> None:
+    """A random convex hull between two 70 m, 32-point wavy borders (the FMU's window): the
+    clearance to each is shapely's polygon-to-line distance, so the scan that skips border
+    segments by their bounding boxes skips none that holds the closest pair."""
+    rng = np.random.default_rng(seed)
+    x = np.linspace(-30.0, 40.0, 32)
+    left = np.column_stack([x, 3.0 + 0.6 * np.sin(0.4 * x + seed)])
+    right = np.column_stack([x, -3.0 + 0.6 * np.cos(0.3 * x - seed)])
+    pts = rng.uniform([-4.0, -1.5], [6.0, 1.5], size=(12, 2)) + [rng.uniform(-10, 20), 0.0]
+    hull = orient(MultiPoint([tuple(p) for p in pts]).convex_hull, 1.0)  # counter-clockwise
+    h = list(hull.exterior.coords)[:-1]
+    r = core.risk_check(h, [tuple(p) for p in left], [tuple(p) for p in right], LD=0.0)
+    assert not r.risk
+    assert r.clear[0] == pytest.approx(LineString(left).distance(hull), abs=1e-9)
+    assert r.clear[1] == pytest.approx(LineString(right).distance(hull), abs=1e-9)
 
 
 @pytest.fixture(scope="module")
