@@ -21,7 +21,7 @@ from dataclasses import replace
 from pathlib import Path
 
 import pandas as pd
-from _timing import best
+from _timing import interleaved
 
 from nsbswr_cosim import cosim, scenario
 from nsbswr_cosim.binaries import fmu_path
@@ -69,30 +69,31 @@ def main() -> None:
     args = ap.parse_args()
     scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
     off = replace(scn, monitor=replace(scn.monitor, mode="off"))
-    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         res = cosim.run(scn, Path(tmp) / "warm", progress=False, sumo=True)
         steps = res.steps
         log = pd.read_parquet(Path(tmp) / "warm" / "steps.parquet")
         path = list(zip(log.x, log.y, log.theta, log.V))[:steps]
         sim = steps * scn.dt
-        for name, s, sumo in (("whole loop: SUMO + FMUs + logs, monitor on", scn, True),
-                              ("whole loop: SUMO + FMUs + logs, monitor off", off, True),
-                              ("loop without SUMO (scenario world), monitor on", scn, False)):
-            t = best(lambda s=s, sumo=sumo: cosim.run(s, Path(tmp) / "r", progress=False,
-                                                      sumo=sumo), args.repeat)
-            rows.append((name, t))
-    rows.append(("SUMO alone (libsumo, moveToXY along the run's path + obstacles)",
-                 best(lambda: sumo_alone(scn, path), args.repeat)))
-    rows.append(("FMUs alone (fmpy, no logs, monitor off)",
-                 best(lambda: fmus_alone(scn, steps), args.repeat)))
+        runs = [("whole loop: SUMO + FMUs + logs, monitor on", scn, True),
+                ("whole loop: SUMO + FMUs + logs, monitor off", off, True),
+                ("loop without SUMO (scenario world), monitor on", scn, False)]
+        fns = [lambda s=s, sumo=sumo: cosim.run(s, Path(tmp) / "r", progress=False, sumo=sumo)
+               for _, s, sumo in runs]
+        fns += [lambda: sumo_alone(scn, path), lambda: fmus_alone(scn, steps)]
+        names = [r[0] for r in runs] + [
+            "SUMO alone (libsumo, moveToXY along the run's path + obstacles)",
+            "FMUs alone (fmpy, no logs, monitor off)"]
+        rows = list(zip(names, interleaved(fns, args.repeat)))
     print(f"two_bends, {steps} samples ({sim:.2f} s simulated); {platform.machine()}, "
-          f"Python {platform.python_version()}, best of {args.repeat}")
-    print("| loop | wall [ms] | real-time factor | share of the whole loop |")
-    print("|---|---:|---:|---:|")
-    whole = rows[0][1]
-    for name, t in rows:
-        print(f"| {name} | {t * 1e3:.1f} | {sim / t:,.0f}x | {t / whole:.2f} |")
+          f"Python {platform.python_version()}, {args.repeat} interleaved rounds")
+    print("| loop | best wall [ms] | median [ms] | real-time factor (best / median) | "
+          "share of the whole loop |")
+    print("|---|---:|---:|---:|---:|")
+    whole = rows[0][1][0]
+    for name, (t, med) in rows:
+        print(f"| {name} | {t * 1e3:.1f} | {med * 1e3:.1f} | {sim / t:,.0f}x / {sim / med:,.0f}x"
+              f" | {t / whole:.2f} |")
 
 
 if __name__ == "__main__":
