@@ -89,17 +89,34 @@ static void zono_radius(const nsb_zono *z, double rz[3])
 }
 
 /* The Lagrange remainder 1/2 (x - c)' H(X) (x - c) of one component over x - c in
- * [-rz, rz]. */
+ * [-rz, rz]: the diagonal terms over [0, rz_j^2], the cross terms orthant by orthant. In
+ * an orthant every product d_j d_k has one sign (d_j d_k in [0, P] or [-P, 0], P = rz_j
+ * rz_k), and the three signs multiply to +1, so only 4 sign patterns occur; the hull of
+ * the 4 sums is inside the plain interval sum (each cross term over [-P, P]) and tighter
+ * when the terms' worst signs do not go together. */
 static nsb_iv lagrange(const nsb_ad2 *F, const double rz[3])
 {
-    const nsb_iv dl[3] = {iv(-rz[0], rz[0]), iv(-rz[1], rz[1]), iv(-rz[2], rz[2])};
-    nsb_iv R = iv_pt(0.0);
+    nsb_iv D = iv_pt(0.0);
     for (int j = 0; j < 3; j++) {
         const nsb_iv sq = iv(0.0, iv_mul_up(rz[j], rz[j]));
-        R = iv_add(R, iv_mul(iv_scale(F->h[AD2_H[j][j]], 0.5), sq));
-        for (int k = j + 1; k < 3; k++) {
-            R = iv_add(R, iv_mul(F->h[AD2_H[j][k]], iv_mul(dl[j], dl[k])));
+        D = iv_add(D, iv_mul(iv_scale(F->h[AD2_H[j][j]], 0.5), sq));
+    }
+    static const int PAIR[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    static const int SIGN[4][3] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+    nsb_iv pos[3], neg[3]; /* the cross term over d_j d_k >= 0 and <= 0 */
+    for (int q = 0; q < 3; q++) {
+        const int j = PAIR[q][0], k = PAIR[q][1];
+        const double P = iv_mul_up(rz[j], rz[k]);
+        pos[q] = iv_mul(F->h[AD2_H[j][k]], iv(0.0, P));
+        neg[q] = iv_mul(F->h[AD2_H[j][k]], iv(-P, 0.0));
+    }
+    nsb_iv R = iv_pt(0.0);
+    for (int o = 0; o < 4; o++) {
+        nsb_iv S = D;
+        for (int q = 0; q < 3; q++) {
+            S = iv_add(S, SIGN[o][q] > 0 ? pos[q] : neg[q]);
         }
+        R = o ? iv_hull(R, S) : S;
     }
     return R;
 }
