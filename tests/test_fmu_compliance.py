@@ -167,3 +167,26 @@ def test_runs_under_osp_libcosim(nsbswr_fmu: Path, vehicle_fmu: Path, two_bends)
     switches, target = obs.last_integer_values(c, [cv["switches"][0], cv["target"][0]])
     assert switches == 12 and target == 12
     assert obs.last_boolean_values(c, [cv["done"][0]]) == [True]
+
+
+def test_cached_fmi_prototypes_are_fmpys(nsbswr_fmu: Path, vehicle_fmu: Path) -> None:
+    """FMU2SlaveCached reuses the C prototypes fmpy derives per instance: for a second FMU
+    they must be exactly what fmpy itself would set (names, argument and result types)."""
+    from fmpy.fmi2 import FMU2Slave
+
+    with FMU(nsbswr_fmu, "proto_a"), FMU(vehicle_fmu, "proto_b") as b:
+        ours = b._slave._functions
+        md = read_model_description(str(vehicle_fmu))
+        folder = extract(str(vehicle_fmu))
+        try:
+            ref = FMU2Slave(guid=md.guid, unzipDirectory=folder,
+                            modelIdentifier=md.coSimulation.modelIdentifier)
+            theirs = ref._functions
+            assert sorted(ours) == sorted(theirs) and len(ours) > 30
+            for name, f in theirs.items():
+                g = ours[name]
+                assert (g.argnames, g.argtypes, g.restype) == (f.argnames, f.argtypes,
+                                                               f.restype), name
+            ref.freeLibrary()
+        finally:
+            shutil.rmtree(folder, ignore_errors=True)
