@@ -31,13 +31,17 @@ def _finish_plan(fig, ax, title: str, path: Path) -> Path:
     return path
 
 
+GAP_SHOWN = 3.0  # m: clearance segments (Fig. 14) longer than this are not drawn
+
+
 def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: float = 0.5,
                analyses: list[dict] | None = None, geom: road.RoadGeometry | None = None,
                obstacles: pd.DataFrame | None = None) -> Path:
     """Trajectory PNG: road borders (grey), LD lines (green), obstacles, waypoints with
     their Eq. 9 headings and error circles, the path and footprints every
     ``footprint_every`` seconds, and the reachable-space hull of each analysis (solid:
-    VERIFIED, dashed: UNVERIFIED)."""
+    VERIFIED, dashed: UNVERIFIED), with its clearance segments up to GAP_SHOWN long and
+    its entries (red crosses)."""
     fig, ax = plt.subplots(figsize=(9, 8))
     for a in analyses or []:
         if len(a["hull"]) >= 3:
@@ -47,8 +51,10 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
                     lw=0.8, ls="-" if ok else "--", alpha=0.8)
         for reg in a.get("regions", {}).values():  # Fig. 14: green gaps, red entries
             (x0, y0), (x1, y1) = reg["a"], reg["b"]
-            if reg["clearance"] > 0:
+            if 0 < reg["clearance"] <= GAP_SHOWN:
                 ax.plot([x0, x1], [y0, y1], color="tab:green", lw=2.5, alpha=0.8)
+            elif reg["clearance"] > 0:
+                continue  # a far region (the parked car seen from the far bend) says nothing
             else:
                 ax.plot([x0], [y0], "x", color="tab:red", ms=7, mew=2)
     g = geom if geom is not None else (road.geometry(scn.road) if scn.road is not None else None)
