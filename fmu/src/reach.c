@@ -226,15 +226,22 @@ static void heading_relax(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax)
 
 /* The controller's clips, relaxed where they straddle a limit over box X (their argument
  * ranges from the natural extension over the seen poses X + N, returned in seen; the AD
- * falls back to the exact clip should its own range leave the fitted domain). */
-static void relax_clips(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax, nsb_iv seen[3])
+ * falls back to the exact clip should its own range leave the fitted domain). known: that
+ * natural extension when the caller has it (the switch rule's, over the same box), else
+ * NULL. */
+static void relax_clips(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax, nsb_iv seen[3],
+                        const nsb_law_iv *known)
 {
     const nsb_reach_spec *sp = c->sp;
     for (int i = 0; i < 3; i++) {
         seen[i] = iv_add(X[i], c->N[i]);
     }
     nsb_law_iv pre;
-    rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
+    if (known) {
+        pre = *known;
+    } else {
+        rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
+    }
     const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
     rl_relax_clip(relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
     rl_relax_clip(relax, 3, pre.c_c, -c_max, c_max);
@@ -267,7 +274,7 @@ static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_
  * order adds little there, and a cell costs ~20 % less (two_bends: 3 in 4 step
  * evaluations are cells; the same segments verify). */
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
-                          const nsb_relax *cell_heading)
+                          const nsb_relax *cell_heading, const nsb_law_iv *rule_law)
 {
     const nsb_reach_spec *sp = c->sp;
     nsb_iv X[3];
@@ -280,8 +287,14 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
         heading_relax(c, X, &relax);
     }
     nsb_relax *rx = &relax;
+    /* the switch rule evaluated the law over B's seen poses; the step box X is B (the
+     * zonotope's hull contains B, so their meet is B), and when it is not, compute */
+    int same = rule_law != NULL;
+    for (int i = 0; i < 3 && same; i++) {
+        same = X[i].lo == B[i].lo && X[i].hi == B[i].hi;
+    }
     nsb_iv seen[3];
-    relax_clips(c, X, &relax, seen);
+    relax_clips(c, X, &relax, seen, same ? rule_law : NULL);
     nsb_step_ad s;
     nsb_step_ad2 q;
     nsb_ad p[3];
@@ -497,7 +510,7 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
     const nsb_reach_spec *sp = c->sp;
     nsb_relax relax = *heading;
     nsb_iv seen[3];
-    relax_clips(c, G, &relax, seen);
+    relax_clips(c, G, &relax, seen, NULL);
     nsb_step_ad s;
     nsb_ad J[3];
     int finite = 0;
@@ -610,7 +623,7 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
             for (int k = 0; k < n; k++) {
                 nsb_zono z;
                 zono_from_box(&z, X[k]);
-                step_enhanced(c, &z, X[k], A[k], &heading);
+                step_enhanced(c, &z, X[k], A[k], &heading, NULL);
             }
         }
     } else {
@@ -831,7 +844,7 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
             store(apriori, k, A);
         } else {
             if (sp->mode == NSB_REACH_ENHANCED) {
-                step_enhanced(&c, &z, B, A, NULL);
+                step_enhanced(&c, &z, B, A, NULL, &e);
             } else if (!step_paper(&c, B, A)) {
                 return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
                             "no a priori enclosure (Picard iteration did not converge)");
