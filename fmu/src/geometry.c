@@ -271,7 +271,12 @@ void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k)
         geo_acc_compact(acc);
     }
     if (acc->n + k > NSB_HULL_BUF) {
-        return; /* unreachable: a hull of buffered points is far smaller */
+        /* a hull of more than NSB_HULL_BUF - k vertices (never met: hulls here have tens):
+         * replace it by an enclosing one of half the size, so nothing is dropped */
+        acc->n = geo_hull_reduce(acc->pts, acc->n, NSB_HULL_BUF / 2);
+    }
+    if (k > NSB_HULL_BUF - acc->n) {
+        return; /* only for k > NSB_HULL_BUF / 2, which no caller passes (k <= 64) */
     }
     memcpy(&acc->pts[acc->n], p, sizeof *p * (size_t)k);
     acc->n += k;

@@ -87,6 +87,32 @@ int main(void)
         CHECK(geo_footprint_hull(&fp, iv(0.0, 0.0), iv(0.0, 0.0), iv(0.0, 3.5), h) == 0);
     }
 
+    /* The hull accumulator never drops points: 5000 points in order around a circle keep
+     * every compacted hull at thousands of vertices (more than the buffer holds), and the
+     * final 32-vertex hull still encloses all of them. */
+    {
+        nsb_hull_acc *acc = malloc(sizeof *acc);
+        CHECK(acc != NULL);
+        geo_acc_reset(acc);
+        const int N = 5000;
+        for (int k = 0; k < N; k++) {
+            const double a = 2.0 * 3.14159265358979323846 * k / N;
+            const nsb_pt q = {10.0 * cos(a), 10.0 * sin(a)};
+            geo_acc_add_convex(acc, &q, 1);
+        }
+        nsb_pt h[32];
+        const int nh = geo_acc_hull(acc, h, 32);
+        CHECK(nh >= 3 && nh <= 32);
+        for (int k = 0; k < N; k++) {
+            const double a = 2.0 * 3.14159265358979323846 * k / N;
+            const nsb_pt q = {10.0 * cos(a), 10.0 * sin(a)};
+            for (int i = 0; i < nh; i++) {
+                const nsb_pt u = h[i], v = h[(i + 1) % nh];
+                CHECK((v.x - u.x) * (q.y - u.y) - (v.y - u.y) * (q.x - u.x) >= -1e-9);
+            }
+        }
+        free(acc);
+    }
     /* Bad arguments are refused with a code, never a crash. */
     CHECK(nsb_control_step(NULL, &lim, &t, &p, &o) == NSB_E_NULL);
     nsb_pose bad = {NAN, 0.0, 0.0};
