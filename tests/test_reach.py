@@ -201,3 +201,24 @@ BAD = [
 def test_bad_input_gives_an_error_status(name: str, kw: dict, x0, message: str) -> None:
     r = core.reach(core.reach_spec(GAINS, LIM32, **{"w_bound": W32, **kw}), T32, x0)
     assert r.status == "ERROR" and message in r.message and not r.verified
+
+
+def test_most_generators_with_every_fresh_input_stay_sound() -> None:
+    """The largest generator count allowed (64) with perception noise as well as w: 100
+    Monte Carlo runs stay inside. (One step's image holds the kept generators, a fresh one
+    per AD column and the 3 box generators; reach.c asserts at compile time that the
+    zonotope has room for all of them, since dropping the box generators would shrink the
+    set. This configuration had no test before.)"""
+    n_half = (0.03, 0.03, 0.4 * DEG)
+    spec = core.reach_spec(GAINS, LIM32, mode="enhanced", w_bound=W32, n_bound=n_half,
+                           horizon=300, generators=64)
+    r = core.reach(spec, T32, X0)
+    assert r.steps >= 150
+    wps = core.waypoint_array([(T32.x, T32.y, T32.th, T32.V_T, T32.E_d, T32.E_angle)])
+    mc = core.simulate(GAINS, LIM32, wps, (0, 0, 0), runs=100, max_steps=r.steps,
+                       x0_half=HALF, w_bound=W32, n_bound=n_half, seed=5, fixed_headings=True)
+    for k in range(100):
+        f = int(mc.finish[k])
+        n = r.steps + 1 if f < 0 else min(r.steps, f) + 1
+        ok = inside(mc.states[k, :n], r.boxes[:n])
+        assert ok.all(), f"run {k}: outside at step {np.argmin(ok)}"

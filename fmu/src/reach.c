@@ -11,6 +11,9 @@
 #include "zonotope.h"
 
 #define HALF_PI 1.5707963267948966
+
+/* one step's image: the kept generators, a fresh one per AD column and 3 box ones */
+_Static_assert(NSB_ZONO_CAP >= NSB_MAX_GEN + NSB_AD_N + 3, "zonotope room for one step");
 #define SLACK 1e-12 /* per step, covers the double controller's own rounding (~1e-15) */
 
 typedef struct {

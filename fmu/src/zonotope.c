@@ -31,7 +31,7 @@ int zono_push(nsb_zono *z, double a, double b, double c)
     if (a == 0.0 && b == 0.0 && c == 0.0) {
         return 1;
     }
-    if (z->m >= NSB_MAX_GEN + 12) {
+    if (z->m >= NSB_ZONO_CAP) {
         return 0;
     }
     z->g[z->m][0] = a;
@@ -127,8 +127,8 @@ void zono_reduce(nsb_zono *z, int max_gen)
     for (int i = 0; i < 3; i++) {
         wt[i] = wt[i] > 0.0 ? pow(wt[i], -WT_POW) : 0.0;
     }
-    int order[NSB_MAX_GEN + 12], alive[NSB_MAX_GEN + 12];
-    double key[NSB_MAX_GEN + 12];
+    int order[NSB_ZONO_CAP], alive[NSB_ZONO_CAP];
+    double key[NSB_ZONO_CAP];
     for (int j = 0; j < n; j++) {
         double *g = z->g[j];
         const double k = atan2(g[1], g[0]); /* a generator and its negative are the same */
@@ -137,7 +137,7 @@ void zono_reduce(nsb_zono *z, int max_gen)
         order[j] = j;
         alive[j] = 1;
     }
-    for (int a = 1; a < n; a++) { /* insertion sort by key (n <= NSB_MAX_GEN + 12) */
+    for (int a = 1; a < n; a++) { /* insertion sort by key (n <= NSB_ZONO_CAP) */
         const int v = order[a];
         int b = a - 1;
         while (b >= 0 && key[order[b]] > key[v]) {
@@ -148,8 +148,8 @@ void zono_reduce(nsb_zono *z, int max_gen)
     }
     /* each position's cheapest move, kept up to date for the positions a move touches (its
      * own and the MERGE_WINDOW live ones before each changed one) */
-    double cost[NSB_MAX_GEN + 12];
-    int with[NSB_MAX_GEN + 12]; /* -1: box; else the position to merge into this one */
+    double cost[NSB_ZONO_CAP];
+    int with[NSB_ZONO_CAP]; /* -1: box; else the position to merge into this one */
     for (int p = 0; p < n; p++) {
         best_move(z, order, alive, n, p, wt, &cost[p], &with[p]);
     }

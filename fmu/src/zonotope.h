@@ -6,9 +6,14 @@
 #include "sizes.h"
 
 
+/* Room for the kept generators plus one step's new ones before reduction: a fresh input
+ * per AD column (at most 11: w, the 4 relaxation errors, n, sigma; reach.c checks the
+ * bound against NSB_AD_N) and the 3 box generators. */
+#define NSB_ZONO_CAP (NSB_MAX_GEN + 14)
+
 typedef struct {
     double c[3];
-    double g[NSB_MAX_GEN + 12][3]; /* room for one step's new generators before reduction */
+    double g[NSB_ZONO_CAP][3];
     int m;
 } nsb_zono;
 
