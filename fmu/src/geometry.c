@@ -275,8 +275,18 @@ void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k)
          * replace it by an enclosing one of half the size, so nothing is dropped */
         acc->n = geo_hull_reduce(acc->pts, acc->n, NSB_HULL_BUF / 2);
     }
+    if (acc->n + k > NSB_HULL_BUF) { /* the reduction could not: the points' bounding box */
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        for (int i = 0; i < acc->n; i++) {
+            x0 = fmin(x0, acc->pts[i].x), x1 = fmax(x1, acc->pts[i].x);
+            y0 = fmin(y0, acc->pts[i].y), y1 = fmax(y1, acc->pts[i].y);
+        }
+        const nsb_pt box[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+        memcpy(acc->pts, box, sizeof box);
+        acc->n = 4;
+    }
     if (k > NSB_HULL_BUF - acc->n) {
-        return; /* only for k > NSB_HULL_BUF / 2, which no caller passes (k <= 64) */
+        return; /* only for k > NSB_HULL_BUF - 4, which no caller passes (k <= 64) */
     }
     memcpy(&acc->pts[acc->n], p, sizeof *p * (size_t)k);
     acc->n += k;
