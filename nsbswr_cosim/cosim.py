@@ -181,7 +181,7 @@ class _Inputs:
 
     def set_obstacles(self, obs: list[Obstacle]) -> None:
         """Write the used slots (nothing when they did not change: parked cars)."""
-        obs = obs[:NSB_MAX_OBS]
+        obs = obs[:NSB_MAX_OBS]  # nearest_obstacles chose them
         rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed) for o in obs]
         if rows == self._last:
             return
@@ -222,6 +222,14 @@ class _Inputs:
         self._bnd_key = key
 
 
+def nearest_obstacles(obs: list[Obstacle], x: float, y: float) -> list[Obstacle]:
+    """The obstacles the FMU's NSB_MAX_OBS slots get: all of them, or the nearest to (x, y)
+    when there are more (a world need not sort them)."""
+    if len(obs) <= NSB_MAX_OBS:
+        return obs
+    return sorted(obs, key=lambda o: math.hypot(o.x - x, o.y - y))[:NSB_MAX_OBS]
+
+
 def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = True,
         max_steps: int | None = None, sumo: bool = False, gui: bool = False,
         world: World | None = None) -> RunResult:
@@ -247,6 +255,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     obs_rows: list[tuple[int, float, float, float, float, float]] = []  # step, x, y, th, l, w
     geom = None
     seed_used = scn.disturbance.seed if seed is None else seed
+    truncated = False  # obstacles_truncated reported
     try:
         if world is None:
             world = (SumoWorld(scn, seed_used, gui, out_dir / "sumo.log") if sumo
@@ -263,7 +272,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         ctrl.enter_initialization(0.0, nsbswr_parameters(scn))
         pose_in = ctrl.channel(POSE)
         pose_in.set(pose)
-        inputs.set_obstacles(world.obstacles(pose[0], pose[1]))
+        inputs.set_obstacles(nearest_obstacles(world.obstacles(pose[0], pose[1]), *pose[:2]))
         if geom is not None:
             inputs.set_boundaries(geom, pose[0], pose[1])
         ctrl.exit_initialization()
@@ -284,7 +293,12 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 events.append({"step": k, "t": t, "event": "ego_removed"})
                 break
             obs = world.obstacles(pose[0], pose[1])
-            inputs.set_obstacles(obs)
+            if len(obs) > NSB_MAX_OBS and not truncated:
+                # more vehicles in range than the FMU has slots: the nearest are fed
+                truncated = True
+                events.append({"step": k, "t": t, "event": "obstacles_truncated",
+                               "seen": len(obs), "slots": NSB_MAX_OBS})
+            inputs.set_obstacles(nearest_obstacles(obs, pose[0], pose[1]))
             for o in obs:
                 obs_csv.writerow([k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width,
                                   o.speed])

@@ -165,3 +165,27 @@ def test_gain_table_command(tmp_path: Path) -> None:
     assert (first.rotation_deg.abs() < 1e-9).all()  # the nominal value itself
     assert df.rotation_deg.abs().max() > 5.0
     assert (tmp_path / "gain_table.png").stat().st_size > 20_000
+
+
+def test_more_obstacles_than_slots_feeds_the_nearest_and_says_so(two_bends,
+                                                                   tmp_path: Path) -> None:
+    """A world that reports 20 vehicles (the FMU has 16 slots), the far ones first: the
+    master feeds the 16 nearest and records one obstacles_truncated event."""
+    from nsbswr_cosim.world import Obstacle, ScenarioWorld
+
+    class Crowded(ScenarioWorld):
+        def obstacles(self, x: float, y: float) -> list[Obstacle]:
+            far = [Obstacle(f"far{i}", 200.0 + 5 * i, 200.0, 0.0, 4.0, 1.8, 0.0)
+                   for i in range(4)]
+            return far + [Obstacle(f"near{i}", 60.0 + 6 * i, 40.0, 0.0, 4.0, 1.8, 0.0)
+                          for i in range(16)]
+
+    obs = Crowded(two_bends).obstacles(0.0, 0.0)
+    fed = cosim.nearest_obstacles(obs, 10.0, 10.0)
+    assert len(fed) == cosim.NSB_MAX_OBS and all(o.id.startswith("near") for o in fed)
+    res = cosim.run(two_bends, tmp_path, progress=False, max_steps=60,
+                    world=Crowded(two_bends))
+    assert res.stop_reason == "timeout"
+    ev = json.loads((tmp_path / "events.json").read_text())
+    trunc = [e for e in ev if e["event"] == "obstacles_truncated"]
+    assert len(trunc) == 1 and trunc[0]["seen"] == 20 and trunc[0]["slots"] == 16
