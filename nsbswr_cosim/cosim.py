@@ -221,6 +221,13 @@ class _Inputs:
         self.counts.set([self.n_obs, *self.n_bnd])
         self._bnd_key = key
 
+    def windows_cover(self, hull: list[list[float]]) -> bool:
+        """Whether the boundary windows last written reach every part of the borders nearest
+        the hull (True without borders)."""
+        if self._windows is None or self._bnd_key is None:
+            return True
+        return all(ws.covers(np.asarray(hull), i) for ws, i in zip(self._windows, self._bnd_key))
+
 
 def nearest_obstacles(obs: list[Obstacle], x: float, y: float) -> list[Obstacle]:
     """The obstacles the FMU's NSB_MAX_OBS slots get: all of them, or the nearest to (x, y)
@@ -318,6 +325,11 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 mitigated = ctrl.get(["risk.mitigated"])["risk.mitigated"]
                 xy = hull_xy.get()
                 rv = risk_real.get()
+                hull = [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)]
+                covered = inputs.windows_cover(hull)
+                if not covered:
+                    events.append({"step": k, "t": t, "event": "hull_beyond_window",
+                                   "target": r_target})
                 regions = {}
                 for q, name in enumerate(("left", "right", "obstacle")):
                     c = rv[2 + 5 * q: 7 + 5 * q]
@@ -326,7 +338,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 analyses.append({
                     "step": k, "t": t, "target": r_target, "status": REACH_STATUS[r_status],
                     "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu,
-                    "hull": [[xy[m], xy[NSB_MAX_HULL + m]] for m in range(n_hull)],
+                    "hull": hull, "window_covered": covered,
                     "risk": bool(kind), "risk_kind": RISK_KINDS[kind], "risk_obstacle": obs_slot,
                     "risk_depth": rv[0], "theta_R": rv[1], "regions": regions,
                     "tried": tried, "mitigated": bool(mitigated), "K_theta": K_th,

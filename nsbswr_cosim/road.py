@@ -148,25 +148,60 @@ def _chord_deviation(px: np.ndarray, py: np.ndarray, arc: np.ndarray, wx: np.nda
 class Windows:
     """The boundary windows of one polyline (see :func:`window`), each built once.
 
-    A window depends on the ego position only through the polyline's vertex nearest to it,
-    so windows are kept by that vertex: on a straight of a SUMO border (one long segment) the
-    ego stays nearest to the same vertex for many updates. The arc lengths are computed once
-    per polyline."""
+    A window spans the polyline from ``back`` metres behind to ``ahead`` metres in front of
+    the point nearest the ego (its projection, not the nearest vertex: on a long straight
+    segment the nearest vertex can be tens of metres away). Windows are kept by that point's
+    arc length in steps of ``quantum`` metres and each covers its whole step, so the ego
+    driving along a segment reuses one window for several updates. The arc lengths are
+    computed once per polyline."""
 
     def __init__(self, line: np.ndarray, inward: float = 0.0, n: int = 32, back: float = 10.0,
-                 ahead: float = 60.0):
+                 ahead: float = 60.0, quantum: float = 1.0):
         self.line = np.asarray(line, dtype=float)
         self.inward, self.n, self.back, self.ahead = inward, n, back, ahead
+        self.quantum = quantum
         seg = np.diff(self.line, axis=0)
         self.s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+        self._ls: LineString | None = None
         self._built: dict[int, np.ndarray] = {}
         self._i = np.arange(n, dtype=float)
 
+    def arc(self, points: np.ndarray) -> np.ndarray:
+        """Arc length of the polyline point nearest each of points (N, 2) (GEOS's
+        line_locate_point on the polyline, built once)."""
+        import shapely
+
+        if self._ls is None:
+            self._ls = LineString(self.line)
+            shapely.prepare(self._ls)
+        pts = shapely.points(np.asarray(points, dtype=float).reshape(-1, 2))
+        return shapely.line_locate_point(self._ls, pts)
+
     def nearest(self, x: float, y: float) -> int:
-        """Index of the vertex nearest (x, y) (-1: fewer than 2 points, no window)."""
+        """The window key of (x, y): its projection's arc length in quanta (-1: fewer than 2
+        points, no window)."""
         if len(self.line) < 2:
             return -1
-        return int(np.argmin(np.hypot(self.line[:, 0] - x, self.line[:, 1] - y)))
+        return int(self.arc(np.array([[x, y]]))[0] // self.quantum)
+
+    def span(self, i: int) -> tuple[float, float]:
+        """Arc-length range [lo, hi] the window of key i covers (every ego projection in
+        [i, i + 1) quanta sees back metres behind and ahead metres in front)."""
+        if i < 0:
+            return (0.0, -1.0)
+        return (max(0.0, i * self.quantum - self.back),
+                min(self.s[-1], (i + 1) * self.quantum + self.ahead))
+
+    def covers(self, points: np.ndarray, i: int) -> bool:
+        """Whether the window of key i reaches every part of the polyline nearest one of the
+        points (a reachable-space hull): beyond its ends the FMU's border is an
+        extrapolation, so a hull reaching past them is not checked against the real one."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        if len(pts) == 0 or len(self.line) < 2:
+            return True
+        lo, hi = self.span(i)
+        s = self.arc(pts)
+        return bool(np.all((s >= lo - 1e-9) & (s <= hi + 1e-9)))
 
     def at(self, i: int) -> np.ndarray:
         """The window around vertex i (empty for i = -1)."""
@@ -179,7 +214,7 @@ class Windows:
         if i < 0:
             return np.zeros((0, 2))
         line, s = self.line, self.s
-        lo, hi = max(0.0, s[i] - self.back), min(s[-1], s[i] + self.ahead)
+        lo, hi = self.span(i)
         t = self._i * ((hi - lo) / max(self.n - 1, 1)) + lo  # = np.linspace(lo, hi, n)
         t[-1] = hi
         lx, ly = line[:, 0], line[:, 1]
@@ -199,11 +234,11 @@ class Windows:
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,
            n: int = 32, inward: float = 0.0) -> np.ndarray:
     """The part of a polyline from ``back`` metres behind to ``ahead`` metres in front of
-    its point nearest (x, y), resampled to at most n points (for the FMU's boundary
-    slots). With ``inward`` = +1 (-1) the resampled polyline is then shifted to its left
-    (right) by the largest distance of the original points from their chords (at least
-    their distance from it), so that the forbidden side it bounds still contains the
-    original one (chords of a bend otherwise cut into it). Empty when the polyline has
-    fewer than 2 points. (The master keeps a :class:`Windows` per border instead.)"""
+    its point nearest (x, y) (to the metre, see :class:`Windows`), resampled to at most n
+    points (for the FMU's boundary slots). With ``inward`` = +1 (-1) the resampled polyline
+    is then shifted to its left (right) by the largest distance of the original points from
+    their chords (at least their distance from it), so that the forbidden side it bounds
+    still contains the original one (chords of a bend otherwise cut into it). Empty when the
+    polyline has fewer than 2 points. (The master keeps a :class:`Windows` per border.)"""
     ws = Windows(line, inward, n, back, ahead)
     return ws.at(ws.nearest(x, y))

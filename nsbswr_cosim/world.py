@@ -59,7 +59,9 @@ class ScenarioWorld:
     def __init__(self, scn: Scenario):
         self.scn = scn
         self.t = 0.0
-        self._road = road.geometry(scn.road) if scn.road is not None else None
+        # straights by their end points: the same borders, fewer points to search
+        self._road = (road.geometry(scn.road, sample_straights=False) if scn.road is not None
+                      else None)
         self._obs = [Obstacle(f"obstacle{i}", o.x, o.y, o.heading, o.length, o.width, 0.0)
                      for i, o in enumerate(scn.obstacles)]
 

@@ -83,3 +83,36 @@ def test_two_bends_edge_shape_is_road_edge_shape_within_its_sagitta() -> None:
         chords = LineString(want).offset_curve(sign * hw, join_style="mitre")
         dev = max(chords.distance(Point(p)) for p in side[::5])
         assert dev <= 0.005 + 1e-9
+
+
+def test_window_follows_the_ego_along_a_long_segment() -> None:
+    """A 120 m straight border of 2 points (SUMO's straight lanes): with the ego at 70 m,
+    the window spans 10 m behind to 60 m ahead of it, not of the nearest vertex (the end,
+    50 m ahead, which left the border beside the ego out); a hull beyond the window's end
+    is reported as not covered."""
+    line = np.array([[0.0, 3.5], [120.0, 3.5]])
+    ws = road.Windows(line, -1.0, 32)
+    lo, hi = ws.span(ws.nearest(70.0, 0.0))
+    assert lo <= 60.0 and hi >= 120.0
+    w = ws.at(ws.nearest(70.0, 0.0))
+    assert w[0, 0] <= 60.0 + 1e-9 and w[-1, 0] == pytest.approx(120.0)
+    near = road.Windows(np.array([[0.0, 3.5], [300.0, 3.5]]), -1.0, 32)
+    key = near.nearest(70.0, 0.0)
+    assert near.covers(np.array([[65.0, 1.0], [120.0, -1.0]]), key)
+    assert not near.covers(np.array([[65.0, 1.0], [140.0, -1.0]]), key)  # past 70 + 60 m
+    assert not near.covers(np.array([[55.0, 1.0], [80.0, -1.0]]), key)   # 10 m behind
+
+
+def test_every_analysis_of_a_straight_sumo_road_is_covered_by_its_windows(tmp_path) -> None:
+    """straight_parked's SUMO lanes are single 2-point segments: every reachable-space hull
+    lies within the boundary windows it was checked against (13 of 18 did not when the
+    window was anchored at the nearest vertex)."""
+    import json
+
+    scn = scenario.load("straight_parked")
+    res = cosim.run(scn, tmp_path, progress=False, sumo=True)
+    assert res.stop_reason == "done"
+    analyses = json.loads((tmp_path / "reach.json").read_text())
+    assert len(analyses) > 10 and all(a["window_covered"] for a in analyses)
+    events = json.loads((tmp_path / "events.json").read_text())
+    assert not [e for e in events if e["event"] == "hull_beyond_window"]
