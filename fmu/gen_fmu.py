@@ -226,7 +226,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
     ])
     for side in ("left", "right"):
         v.append(integer(f"bnd_{side}.count", "input", f"Points of the {side} road boundary "
-                         "polyline near the ego (0: none)", 0, 0, sz["NSB_MAX_BND"]))
+                         "polyline near the ego (0: none). It must reach past the reachable "
+                         "space: beyond its ends the border is taken as the extension of the "
+                         "end segment", 0, 0, sz["NSB_MAX_BND"]))
         v += slots(f"bnd_{side}", sz["NSB_MAX_BND"], [
             real("x", "input", f"{side.capitalize()} road boundary point x (in driving order)",
                  0.0, "m", cname=f"R_BND{side[0].upper()}_X"),
