@@ -276,6 +276,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         integer("risk.first", "output", "Moving obstacle entered: first overlapping sample of "
                 "the analysis (-1: none)"),
         integer("risk.last", "output", "Moving obstacle entered: last overlapping sample"),
+        integer("risk.beyond", "output", "The last analysis' hull reaches past an end of the "
+                "boundary inputs (bit 0 left, bit 1 right), where the border is only "
+                "extrapolated: feed longer boundaries"),
         real("K_theta_used", "output", "K_theta the controller uses for the current segment"),
         integer("mode", "output", "Driving mode: 0 nominal, 1 avoid (limit cycle), 2 slow "
                 "(reduced set-point speed), 3 stop"),

@@ -92,7 +92,7 @@ class COrbit(C.Structure):
 class CRisk(C.Structure):
     _fields_ = [("risk", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int), ("depth", C.c_double),
                 ("clear", C.c_double * 3), ("a", CPt * 3), ("b", CPt * 3), ("hit", C.c_int * 3),
-                ("first_step", C.c_int), ("last_step", C.c_int)]
+                ("first_step", C.c_int), ("last_step", C.c_int), ("beyond", C.c_int)]
 
 
 _STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,

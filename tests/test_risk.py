@@ -340,3 +340,21 @@ def test_speed_fallback_for_a_crossing_vehicle(nsbswr_fmu, vehicle_fmu) -> None:
     assert modes[-1] == 0, "and recovered the nominal speed"
     assert "speed x0.50" in log or "stop for obstacle" in log
     assert gap > 0.5  # never close to the crossing car
+
+
+def test_hull_past_the_border_ends_is_flagged() -> None:
+    """A hull reaching past the end of a short border input is flagged (bit 0 left, bit 1
+    right); the same hull with borders that reach past it is not."""
+    hull = [(-1.0, -1.0), (12.0, -1.0), (12.0, 1.0), (-1.0, 1.0)]
+    long_l, long_r = [(-20.0, 3.0), (40.0, 3.0)], [(-20.0, -3.0), (40.0, -3.0)]
+    short_l = [(-20.0, 3.0), (5.0, 3.0)]
+    assert core.risk_check(hull, long_l, long_r, LD=1.0).beyond == 0
+    assert core.risk_check(hull, short_l, long_r, LD=1.0).beyond == 1
+    assert core.risk_check(hull, long_l, [(0.0, -3.0), (40.0, -3.0)], LD=1.0).beyond == 2
+    r = core.risk_check(hull, long_l, long_r, LD=1.0)
+    assert not r.risk and r.clear[0] == pytest.approx(1.0)
+
+
+def test_shipped_runs_never_reach_past_their_border_inputs(predicted) -> None:
+    """two_bends: the FMU's own check agrees with the master's window check."""
+    assert all(a["border_beyond"] == 0 and a["window_covered"] for a in predicted)

@@ -25,6 +25,8 @@ typedef struct {
     nsb_pt a[3], b[3];
     int hit[3];
     int first_step, last_step; /* moving obstacle entered: the overlapping steps (else -1) */
+    int beyond; /* bit 0 (left), bit 1 (right): a hull vertex lies past an end of that
+                 * border polyline, where the border is only extrapolated */
 } nsb_risk;
 
 /* For moving obstacles: the analysis' inter-sample boxes ([x_lo, x_hi, y_lo, y_hi, th_lo,

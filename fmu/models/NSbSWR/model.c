@@ -230,7 +230,6 @@ static double theta_R(const Env *e, const nsb_reach_result *res, const nsb_risk 
 static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result *res,
                           const nsb_risk *rk, const Env *e, double dt)
 {
-    (void)inst;
     s->i[I_reach_status] = res->status;
     s->i[I_reach_reason] = res->reason;
     s->i[I_reach_count] = s->m.analyses;
@@ -245,6 +244,13 @@ static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result 
     }
     s->b[B_risk] = rk->risk;
     s->i[I_risk_kind] = rk->kind;
+    s->i[I_risk_beyond] = rk->beyond;
+    if (rk->beyond) {
+        nsb_log(inst, fmi2Warning, "logStatusWarning",
+                "wp[%d]: the reachable-space hull reaches past the end of the %s boundary "
+                "input; the border is only extrapolated there", s->m.cur,
+                rk->beyond == 3 ? "left and right" : (rk->beyond == 1 ? "left" : "right"));
+    }
     s->i[I_risk_obstacle] = rk->obstacle >= 0 ? e->slot[rk->obstacle] : -1;
     s->r[R_risk_depth] = rk->depth;
     const int cr[3][5] = {
