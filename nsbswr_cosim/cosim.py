@@ -179,9 +179,10 @@ class _Inputs:
         self._windows: tuple[road.Windows, road.Windows] | None = None
         self._bnd_key: tuple[int, ...] | None = None
 
-    def set_obstacles(self, obs: list[Obstacle]) -> None:
-        """Write the used slots (nothing when they did not change: parked cars)."""
-        obs = obs[:NSB_MAX_OBS]  # nearest_obstacles chose them
+    def set_obstacles(self, obs: list[Obstacle], x: float, y: float) -> None:
+        """Write the used slots with the obstacles nearest (x, y) (nothing when they did not
+        change: parked cars)."""
+        obs = nearest_obstacles(obs, x, y)
         rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed) for o in obs]
         if rows == self._last:
             return
@@ -279,7 +280,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         ctrl.enter_initialization(0.0, nsbswr_parameters(scn))
         pose_in = ctrl.channel(POSE)
         pose_in.set(pose)
-        inputs.set_obstacles(nearest_obstacles(world.obstacles(pose[0], pose[1]), *pose[:2]))
+        inputs.set_obstacles(world.obstacles(pose[0], pose[1]), pose[0], pose[1])
         if geom is not None:
             inputs.set_boundaries(geom, pose[0], pose[1])
         ctrl.exit_initialization()
@@ -305,7 +306,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 truncated = True
                 events.append({"step": k, "t": t, "event": "obstacles_truncated",
                                "seen": len(obs), "slots": NSB_MAX_OBS})
-            inputs.set_obstacles(nearest_obstacles(obs, pose[0], pose[1]))
+            inputs.set_obstacles(obs, pose[0], pose[1])
             for o in obs:
                 obs_csv.writerow([k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width,
                                   o.speed])

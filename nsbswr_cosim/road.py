@@ -8,7 +8,9 @@ along the centreline, borders offset along the exact normal.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from shapely.geometry import LineString, Polygon
@@ -37,16 +39,14 @@ class RoadGeometry:
         return Polygon(np.vstack([self.left_LD, self.right_LD[::-1]]))
 
 
-def centreline(road: Road, step: float = 0.25, sample_straights: bool = True
-               ) -> tuple[np.ndarray, np.ndarray]:
-    """Points (N, 2) and headings (N,) of the centreline (straights by their end points
-    alone when not sample_straights: the same polyline, with fewer vertices)."""
+def _walk(road: Road, samples: Callable[[Any], int]) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2) and headings (N,) along the pieces, each piece cut into samples(piece)
+    equal parts (straights along their length, arcs by equal angles)."""
     x, y, h = road.start.x, road.start.y, road.start.theta
     pts, hs = [(x, y)], [h]
     for p in road.pieces:
-        n = max(1, math.ceil(p.length / step))
+        n = samples(p)
         if p.type == "straight":
-            n = n if sample_straights else 1
             for k in range(1, n + 1):
                 s = p.length * k / n
                 pts.append((x + s * math.cos(h), y + s * math.sin(h)))
@@ -65,29 +65,31 @@ def centreline(road: Road, step: float = 0.25, sample_straights: bool = True
     return np.array(pts), np.array(hs)
 
 
+def centreline(road: Road, step: float = 0.25, sample_straights: bool = True
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Points (N, 2) and headings (N,) of the centreline every ``step`` metres (straights by
+    their end points alone when not sample_straights: the same polyline, fewer vertices)."""
+    def samples(p: Any) -> int:
+        if p.type == "straight" and not sample_straights:
+            return 1
+        return max(1, math.ceil(p.length / step))
+
+    return _walk(road, samples)
+
+
 def edge_shape(road: Road, sagitta: float = 0.005) -> np.ndarray:
     """The fewest centreline points (N, 2) whose chords stay within ``sagitta`` of every
     lane border: a straight by its end point, an arc by equal angles small enough for its
     outer border. This is the SUMO edge shape of a scenario with ``[road]`` pieces: each
     moveToXY of the ego costs time in proportion to the lane's shape points (a 0.5 m
     sampling of two_bends, 173 points, made it twice as expensive as these 62)."""
-    x, y, h = road.start.x, road.start.y, road.start.theta
-    pts = [(x, y)]
-    for p in road.pieces:
+    def samples(p: Any) -> int:
         if p.type == "straight":
-            x, y = x + p.length * math.cos(h), y + p.length * math.sin(h)
-            pts.append((x, y))
-            continue
+            return 1
         step = 2.0 * math.acos(1.0 - sagitta / (p.radius + road.half_width))
-        n = max(1, math.ceil(abs(p.angle) / step))
-        sign = 1.0 if p.angle > 0 else -1.0
-        cx, cy = x - sign * p.radius * math.sin(h), y + sign * p.radius * math.cos(h)
-        for k in range(1, n + 1):
-            hk = h + p.angle * k / n
-            pts.append((cx + sign * p.radius * math.sin(hk), cy - sign * p.radius * math.cos(hk)))
-        x, y = pts[-1]
-        h += p.angle
-    return np.array(pts)
+        return max(1, math.ceil(abs(p.angle) / step))
+
+    return _walk(road, samples)[0]
 
 
 def geometry(road: Road, step: float = 0.25, sample_straights: bool = True) -> RoadGeometry:
@@ -204,7 +206,7 @@ class Windows:
         return bool(np.all((s >= lo - 1e-9) & (s <= hi + 1e-9)))
 
     def at(self, i: int) -> np.ndarray:
-        """The window around vertex i (empty for i = -1)."""
+        """The window of key i (see nearest; empty for i = -1)."""
         w = self._built.get(i)
         if w is None:
             w = self._built[i] = self._build(i)

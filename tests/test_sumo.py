@@ -95,7 +95,7 @@ def test_obstacles_reach_the_fmu_inputs_at_sumo_positions(two_bends) -> None:
         for _ in range(3):
             world.step()
         obs = world.obstacles(s.x, s.y)
-        inputs.set_obstacles(obs)
+        inputs.set_obstacles(obs, s.x, s.y)
         inputs.set_boundaries(world.road(), s.x, s.y)
         got = ctrl.get(["obs.count", "obs[0].x", "obs[0].y", "obs[0].theta",
                         "obs[0].length", "obs[0].valid", "obs[1].valid",
@@ -195,7 +195,7 @@ def test_moving_vehicles_in_the_fmu_inputs(sid: str) -> None:
             if k % 50:
                 continue
             obs = world.obstacles(s.x, s.y)
-            inputs.set_obstacles(obs)
+            inputs.set_obstacles(obs, s.x, s.y)
             n = ctrl.get(["obs.count"])["obs.count"]
             assert n == min(len(obs), cosim.NSB_MAX_OBS) and n > 0
             for j in range(n):

@@ -292,17 +292,6 @@ void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k)
     acc->n += k;
 }
 
-void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k)
-{
-    nsb_pt small[64], tmp[128];
-    if (k > 4 && k <= 64) { /* keep only the hull of the batch (most points are inside) */
-        memcpy(small, p, sizeof *p * (size_t)k);
-        k = geo_convex_hull(small, k, tmp);
-        p = small;
-    }
-    geo_acc_add_convex(acc, p, k);
-}
-
 void geo_acc_compact(nsb_hull_acc *acc)
 {
     acc->n = geo_convex_hull(acc->pts, acc->n, acc->tmp);
@@ -505,6 +494,28 @@ double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p)
         }
     }
     return sign * best;
+}
+
+int geo_polyline_past_ends(const nsb_pt *line, int n, const nsb_pt *pts, int np)
+{
+    for (int i = 0; i < np; i++) {
+        double best = INFINITY;
+        int kb = 0;
+        for (int k = 0; k + 1 < n; k++) {
+            nsb_pt c;
+            const double d = pt_seg(pts[i], line[k], line[k + 1], &c);
+            if (d < best) {
+                best = d, kb = k;
+            }
+        }
+        const nsb_pt a = line[kb], b = line[kb + 1], p = pts[i];
+        const double t = (p.x - a.x) * (b.x - a.x) + (p.y - a.y) * (b.y - a.y);
+        const double u = (p.x - b.x) * (b.x - a.x) + (p.y - b.y) * (b.y - a.y);
+        if ((kb == 0 && t < 0.0) || (kb == n - 2 && u > 0.0)) {
+            return 1;
+        }
+    }
+    return 0;
 }
 
 void geo_polyline_offset(const nsb_pt *line, int n, double d, nsb_pt *out)

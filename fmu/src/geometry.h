@@ -56,6 +56,9 @@ double geo_convex_depth(const nsb_pt *P, int n, const nsb_pt *Q, int m);
 /* Signed distance from p to a polyline (n >= 2): positive on its left (driving
  * direction), by the nearest segment. */
 double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p);
+/* Whether one of pts lies past an end of the polyline (n >= 2): its nearest segment is the
+ * first (last) one and it projects before that segment's start (after its end). */
+int geo_polyline_past_ends(const nsb_pt *line, int n, const nsb_pt *pts, int np);
 
 /* The polyline offset by d to its left (d < 0: right), each segment moved along its
  * normal, joints mitred (so the result covers the exact offset band: conservative). */
@@ -74,8 +77,6 @@ typedef struct {
 } nsb_hull_acc;
 
 void geo_acc_reset(nsb_hull_acc *acc);
-/* Add k points (k <= 64). */
-void geo_acc_add(nsb_hull_acc *acc, const nsb_pt *p, int k);
 /* Add a convex polygon's k vertices (k <= 64) as they are. */
 void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k);
 /* Replace the buffered points by their exact convex hull (counter-clockwise in pts[0..n));

@@ -62,20 +62,29 @@ static void apriori_box(const ctx_t *c, const nsb_iv X[3], nsb_iv V, nsb_iv tg, 
 
 /* ---------------------------------------------------------------- enhanced mode */
 
-static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad p[3])
+/* The values and the first cols derivative columns of F[0..2] are finite. */
+static int ad_finite(const nsb_ad F[3], int cols)
 {
     int ok = 1;
     for (int i = 0; i < 3; i++) {
+        ok = ok && iv_is_finite(F[i].v);
+        for (int j = 0; j < cols; j++) {
+            ok = ok && iv_is_finite(F[i].d[j]);
+        }
+    }
+    return ok;
+}
+
+static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad p[3])
+{
+    int ok = ad_finite(s->F, NSB_AD_N) && ad_finite(p, 3);
+    for (int i = 0; i < 3; i++) {
         for (int j = 0; j < 3; j++) {
-            ok = ok && iv_is_finite(p[i].d[j]) && iv_is_finite(q->F[i].d[j]);
+            ok = ok && iv_is_finite(q->F[i].d[j]);
         }
         for (int j = 0; j < 6; j++) {
             ok = ok && iv_is_finite(q->F[i].h[j]);
         }
-        for (int j = 0; j < NSB_AD_N; j++) {
-            ok = ok && iv_is_finite(s->F[i].d[j]);
-        }
-        ok = ok && iv_is_finite(p[i].v) && iv_is_finite(s->F[i].v);
     }
     return ok;
 }
@@ -188,12 +197,18 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
 }
 #undef SUM_UP
 
+/* v widened by the SLACK of the double controller's own rounding. */
+static nsb_iv widen_slack(nsb_iv v)
+{
+    const double sl = SLACK * (1.0 + fabs(iv_mid(v)));
+    return iv_add(v, iv(-sl, sl));
+}
+
 /* An image box met with the natural extension nat, which is widened by the SLACK of the
  * double controller's rounding as the image is (an empty meet keeps the image). */
 static nsb_iv meet_natural(nsb_iv img, nsb_iv nat)
 {
-    const double sl = SLACK * (1.0 + fabs(iv_mid(nat)));
-    const nsb_iv m = iv_meet(img, iv_add(nat, iv(-sl, sl)));
+    const nsb_iv m = iv_meet(img, widen_slack(nat));
     return iv_is_empty(m) ? img : m;
 }
 
@@ -271,11 +286,11 @@ static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_
  * new generators, and every interval radius and the remainder go into an axis box. When a
  * clip straddles a limit over X (no second derivative), the first-order mean-value form
  * F(c) + J(X) (x - c) is used instead. The box is intersected with the natural extension.
- * cell_heading: NULL for a step of the set; for a cell of a guard step, the heading_relax of
- * the set's box (every cell has its headings). A cell takes the first-order form
- * F(c) + J(X) (x - c) (as for a kink): its box is a sixteenth of the set, so the second
- * order adds little there, and a cell costs ~20 % less (two_bends: 3 in 4 step
- * evaluations are cells; the same segments verify). */
+ * cell_heading: NULL for a step of the set; for a guard-step cell taken on its own (when
+ * guard_cells' shared Jacobians are not finite), the heading_relax of the set's box (every
+ * cell has its headings); a cell takes the first-order form F(c) + J(X) (x - c) (as for a
+ * kink): its box is a sixteenth of the set, so the second order adds little there.
+ * rule_law: the switch rule's natural extension of the law over B's seen poses, or NULL. */
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
                           const nsb_relax *cell_heading, const nsb_law_iv *rule_law)
 {
@@ -498,6 +513,16 @@ static void add_exit(nsb_reach_result *res, int *have, const nsb_iv B[3])
     *have = 1;
 }
 
+/* The footprint hull of box A into the hull accumulator; 0 when A is not finite or its
+ * heading range too wide (nothing added). */
+static int add_footprint(const nsb_reach_spec *sp, const nsb_iv A[3], nsb_hull_acc *acc)
+{
+    nsb_pt pts[12];
+    const int np = geo_footprint_hull(&sp->fp, A[0], A[1], A[2], pts);
+    geo_acc_add_convex(acc, pts, np);
+    return np > 0;
+}
+
 /* The going-on cells of a guard step in the enhanced mode, all at once: with G the hull of
  * the cells (convex, it holds each cell and its centre), for x in cell X_i (centre c_i)
  *   F(x, w, n) in F(c_i) + J_x(G) (x - c_i) + J_wn(G, W, N) (w, n)
@@ -526,16 +551,7 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
         }
         rl_step_ad(&sp->gains, &sp->lim, c->t, G, c->W, c->N, sp->dt, &relax, 0, &s);
         rl_state_ad(&sp->gains, &sp->lim, c->t, G, sp->dt, &relax, 1, J);
-        finite = 1;
-        for (int i = 0; i < 3; i++) {
-            finite = finite && iv_is_finite(s.F[i].v) && iv_is_finite(J[i].v);
-            for (int j = 0; j < 3; j++) {
-                finite = finite && iv_is_finite(J[i].d[j]);
-            }
-            for (int l = 0; l < NSB_AD_N; l++) {
-                finite = finite && iv_is_finite(s.F[i].d[l]);
-            }
-        }
+        finite = ad_finite(s.F, NSB_AD_N) && ad_finite(J, 3);
     }
     if (!finite) {
         return 0;
@@ -562,8 +578,7 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
             for (int j = 0; j < 3; j++) {
                 v = iv_add(v, iv_mul(J[i].d[j], iv_sub(X[k][j], cp[j])));
             }
-            const double sl = SLACK * (1.0 + fabs(iv_mid(v)));
-            img[i] = iv_add(v, iv(-sl, sl));
+            img[i] = widen_slack(v);
         }
         /* met with the cell's natural extension (its controls are the switch rule's): the
          * Jacobians over G are wider than a cell's, and without it 4 of the 11 two_bends
@@ -638,12 +653,9 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
     }
     nsb_iv nb[3], na[3];
     for (int k = 0; k < n; k++) {
-        nsb_pt pts[12];
-        const int np = geo_footprint_hull(&c->sp->fp, A[k][0], A[k][1], A[k][2], pts);
-        if (np == 0) {
+        if (!add_footprint(c->sp, A[k], acc)) {
             return -NSB_RR_NONFINITE;
         }
-        geo_acc_add_convex(acc, pts, np);
         for (int i = 0; i < 3; i++) {
             nb[i] = k ? iv_hull(nb[i], X[k][i]) : X[k][i];
             na[i] = k ? iv_hull(na[i], A[k][i]) : A[k][i];
@@ -734,8 +746,7 @@ static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv 
         B[i] = x0[i];
     }
     zono_from_box(z, B);
-    nsb_pt pts[12];
-    geo_acc_add_convex(acc, pts, geo_footprint_hull(&sp->fp, B[0], B[1], B[2], pts));
+    add_footprint(sp, B, acc);
 }
 
 /* Every step of a driver starts here: the step's box stored and checked (finite, heading
@@ -766,14 +777,11 @@ static int close_step(const nsb_reach_spec *sp, nsb_reach_result *res, double *a
                       const nsb_iv A[3], nsb_hull_acc *acc, const char *phase)
 {
     store(apriori, k, A);
-    nsb_pt pts[12];
-    const int np = geo_footprint_hull(&sp->fp, A[0], A[1], A[2], pts);
-    if (np == 0) {
+    if (!add_footprint(sp, A, acc)) {
         char why[160];
         snprintf(why, sizeof why, "inter-sample box not finite or too wide%s", phase);
         return fail(res, NSB_RS_UNVERIFIED, NSB_RR_NONFINITE, k + 1, why);
     }
-    geo_acc_add_convex(acc, pts, np);
     return 0;
 }
 

@@ -21,8 +21,6 @@ static int obstacle_valid(const nsb_obstacle *o)
            o->width > 0.0;
 }
 
-/* One side: the border is the boundary offset inward (towards the road) by LD; forbidden
- * is beyond it. sign = +1 for the left boundary (forbidden on its left), -1 for the right. */
 /* The largest signed distance of the hull's vertices beyond the border (its index in
  * *deepest); the border is line offset inward by LD, into border. */
 static double vertex_depth(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double LD,
@@ -40,6 +38,8 @@ static double vertex_depth(const nsb_pt *hull, int n, const nsb_pt *line, int nl
     return depth;
 }
 
+/* One side: the border is the boundary offset inward (towards the road) by LD; forbidden
+ * is beyond it. sign = +1 for the left boundary (forbidden on its left), -1 for the right. */
 static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double LD, double sign,
                  nsb_pt *border, double *clear, nsb_pt *pa, nsb_pt *pb, int *hit)
 {
@@ -94,32 +94,6 @@ static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double L
         return;
     }
     *clear = best;
-}
-
-/* Whether a hull vertex lies past an end of polyline line (nl >= 2): its nearest segment
- * is the first (last) one and its projection falls before its start (after its end). */
-static int past_ends(const nsb_pt *hull, int n, const nsb_pt *line, int nl)
-{
-    for (int i = 0; i < n; i++) {
-        double best = INFINITY, tb = 0.0;
-        int kb = 0;
-        for (int k = 0; k + 1 < nl; k++) {
-            const double dx = line[k + 1].x - line[k].x, dy = line[k + 1].y - line[k].y;
-            const double L2 = dx * dx + dy * dy;
-            const double t = L2 > 0.0 ? ((hull[i].x - line[k].x) * dx +
-                                         (hull[i].y - line[k].y) * dy) / L2 : 0.0;
-            const double tc = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
-            const double d = hypot(hull[i].x - (line[k].x + tc * dx),
-                                   hull[i].y - (line[k].y + tc * dy));
-            if (d < best) {
-                best = d, tb = t, kb = k;
-            }
-        }
-        if ((kb == 0 && tb < 0.0) || (kb == nl - 2 && tb > 1.0)) {
-            return 1;
-        }
-    }
-    return 0;
 }
 
 int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
@@ -179,12 +153,12 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
     if (nl >= 2) {
         side(hull, n, left, nl, LD, 1.0, border, &out->clear[0], &out->a[0], &out->b[0],
              &out->hit[0]);
-        out->beyond |= past_ends(hull, n, border, nl);
+        out->beyond |= geo_polyline_past_ends(border, nl, hull, n);
     }
     if (nr >= 2) {
         side(hull, n, right, nr, LD, -1.0, border, &out->clear[1], &out->a[1], &out->b[1],
              &out->hit[1]);
-        out->beyond |= past_ends(hull, n, border, nr) << 1;
+        out->beyond |= geo_polyline_past_ends(border, nr, hull, n) << 1;
     }
     double best = INFINITY;
     for (int j = 0; j < no; j++) {
