@@ -322,16 +322,18 @@ static nsb_pt lerp(nsb_pt a, nsb_pt b, double t)
     return r;
 }
 
-static double pt_seg(nsb_pt p, nsb_pt a, nsb_pt b, nsb_pt *q)
+/* The point of segment ab nearest p, and the square of its distance (the distances are
+ * compared squared and one hypot is taken of the winner: glibc's hypot was ~8 % of the
+ * monitor's time in the risk checks). */
+static double pt_seg_sq(nsb_pt p, nsb_pt a, nsb_pt b, nsb_pt *q)
 {
     const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy;
     const double t = L2 > 0.0 ? clamp01(((p.x - a.x) * dx + (p.y - a.y) * dy) / L2) : 0.0;
-    const nsb_pt c = lerp(a, b, t);
-    if (q) {
-        *q = c;
-    }
-    return hypot(p.x - c.x, p.y - c.y);
+    *q = lerp(a, b, t);
+    const double ex = p.x - q->x, ey = p.y - q->y;
+    return ex * ex + ey * ey;
 }
+
 
 static int seg_cross(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d)
 {
@@ -356,17 +358,17 @@ double geo_seg_dist(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d, nsb_pt *p, nsb_pt *q
         return 0.0;
     }
     nsb_pt r;
-    double best = pt_seg(a, c, d, &r);
+    double best = pt_seg_sq(a, c, d, &r);
     nsb_pt bp = a, bq = r;
-    double v = pt_seg(b, c, d, &r);
+    double v = pt_seg_sq(b, c, d, &r);
     if (v < best) {
         best = v, bp = b, bq = r;
     }
-    v = pt_seg(c, a, b, &r);
+    v = pt_seg_sq(c, a, b, &r);
     if (v < best) {
         best = v, bp = r, bq = c;
     }
-    v = pt_seg(d, a, b, &r);
+    v = pt_seg_sq(d, a, b, &r);
     if (v < best) {
         best = v, bp = r, bq = d;
     }
@@ -376,7 +378,7 @@ double geo_seg_dist(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d, nsb_pt *p, nsb_pt *q
     if (q) {
         *q = bq;
     }
-    return best;
+    return hypot(bp.x - bq.x, bp.y - bq.y);
 }
 
 /* Projection interval of a polygon on axis (ax, ay). */
@@ -482,13 +484,19 @@ double geo_convex_depth(const nsb_pt *P, int n, const nsb_pt *Q, int m)
 
 double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p)
 {
-    double best = INFINITY, sign = 1.0;
+    /* lim2: a squared distance beyond which a segment changes nothing (d > best + 1e-12;
+     * the factor covers the rounding of the square against hypot's) */
+    double best = INFINITY, sign = 1.0, lim2 = INFINITY;
     for (int i = 0; i + 1 < n; i++) {
         nsb_pt c;
-        const double d = pt_seg(p, line[i], line[i + 1], &c);
+        if (pt_seg_sq(p, line[i], line[i + 1], &c) > lim2) {
+            continue;
+        }
+        const double d = hypot(p.x - c.x, p.y - c.y);
         if (d < best - 1e-12) {
             best = d;
             sign = cross(line[i], line[i + 1], p) >= 0.0 ? 1.0 : -1.0;
+            lim2 = (best + 1e-12) * (best + 1e-12) * (1.0 + 1e-9);
         } else if (d <= best + 1e-12 && cross(line[i], line[i + 1], p) >= 0.0) {
             sign = 1.0; /* at a joint, left of either adjacent segment counts as left */
         }
@@ -503,7 +511,7 @@ int geo_polyline_past_ends(const nsb_pt *line, int n, const nsb_pt *pts, int np)
         int kb = 0;
         for (int k = 0; k + 1 < n; k++) {
             nsb_pt c;
-            const double d = pt_seg(pts[i], line[k], line[k + 1], &c);
+            const double d = pt_seg_sq(pts[i], line[k], line[k + 1], &c);
             if (d < best) {
                 best = d, kb = k;
             }
