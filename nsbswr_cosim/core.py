@@ -138,6 +138,8 @@ def library() -> C.CDLL:
     P = C.POINTER(C.c_double)
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
+    lib.nsb_step_ad2_api.argtypes = [C.POINTER(CGains), C.POINTER(CLimits),
+                                     C.POINTER(CWaypoint), P, C.c_double, P]
     lib.nsb_geo_seg_dist.argtypes = [P, P, P]
     lib.nsb_geo_seg_dist.restype = C.c_double
     lib.nsb_geo_convex_intersect.argtypes = [P, C.c_int, P, C.c_int]
@@ -374,6 +376,26 @@ def _arr(pts) -> C.Array:
     if flat.size < 2:
         flat = np.resize(flat, 2) if flat.size else np.zeros(2)
     return (C.c_double * flat.size).from_buffer(flat)
+
+
+def step_ad2(gains: CGains, lim: CLimits, target: CWaypoint, box: Sequence[Sequence[float]],
+             h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+    """The C core's second-order interval AD of the one-sample closed-loop map over a box
+    ((lo, hi) per state): value (3, 2), Jacobian (3, 3, 2) (row = component), Hessians
+    (3, 3, 3, 2) and whether a clip straddles a limit over the box (for property tests)."""
+    out = (C.c_double * 60)()
+    flat = (C.c_double * 6)(*[v for b in box for v in b])
+    rc = library().nsb_step_ad2_api(C.byref(gains), C.byref(lim), C.byref(target), flat, h, out)
+    if rc < 0:
+        _check(rc)
+    a = np.array(out[:])
+    H = np.empty((3, 3, 3, 2))
+    for i in range(3):
+        for j in range(3):
+            for k in range(3):
+                q = ((0, 1, 2), (1, 3, 4), (2, 4, 5))[j][k]
+                H[i, j, k] = a[24 + 12 * i + 2 * q: 26 + 12 * i + 2 * q]
+    return a[:6].reshape(3, 2), a[6:24].reshape(3, 3, 2), H, bool(rc)
 
 
 def zono_reduce(centre: Sequence[float], generators: np.ndarray, max_gen: int) -> np.ndarray:

@@ -188,6 +188,46 @@ def test_footprint_hull_encloses_every_heading_in_the_box() -> None:
     assert 3 <= len(r.hull) <= core.NSB_MAX_HULL
 
 
+def one_sample(pose: np.ndarray) -> np.ndarray:
+    """The double controller and plant over one sample (the map the AD encloses)."""
+    o = core.control(GAINS, LIM32, T32, tuple(pose))
+    return np.array(core.plant_step(LIM32, tuple(pose), o.V, o.gamma, h=0.02))
+
+
+@pytest.mark.parametrize("centre", [(0.0, 0.0, 0.0), (6.0, 1.5, 10.0), (16.0, 2.5, 14.0)])
+def test_second_order_ad_encloses_values_slopes_and_curvatures(centre) -> None:
+    """The Lagrange remainder's Hessians (second-order AD, sparse): over a box on the
+    Section 3.2 segment, each component's value, first differences and second differences
+    of the double map (equal to a derivative at some point of the stencil's span, by the
+    mean-value theorem) lie inside the enclosures."""
+    c = np.array([centre[0], centre[1], centre[2] * DEG])
+    r = np.array([0.4, 0.4, 4 * DEG])
+    v, J, H, kink = core.step_ad2(GAINS, LIM32, T32, np.column_stack([c - r, c + r]), 0.02)
+    assert not kink
+    rng = np.random.default_rng(11)
+    h = r / 8
+    E = np.diag(h)
+    tol = 1e-10
+    hit = np.zeros((3, 3, 3), dtype=bool)  # entries whose differences were non-zero
+    for _ in range(40):
+        x = c + rng.uniform(-1, 1, 3) * (r - 2 * h)
+        f = one_sample(x)
+        assert np.all((f >= v[:, 0] - tol) & (f <= v[:, 1] + tol))
+        for j in range(3):
+            d1 = (one_sample(x + E[j]) - f) / h[j]
+            assert np.all((d1 >= J[:, j, 0] - tol) & (d1 <= J[:, j, 1] + tol)), (j, d1)
+            for k in range(j, 3):
+                if j == k:
+                    d2 = (one_sample(x + E[j]) - 2 * f + one_sample(x - E[j])) / h[j] ** 2
+                else:
+                    d2 = (one_sample(x + E[j] + E[k]) - one_sample(x + E[j])
+                          - one_sample(x + E[k]) + f) / (h[j] * h[k])
+                lo, hi = H[:, j, k, 0], H[:, j, k, 1]
+                assert np.all((d2 >= lo - tol) & (d2 <= hi + tol)), (j, k, d2, lo, hi)
+                hit[:, j, k] |= np.abs(d2) > 1e-8
+    assert hit[:, 2, 2].all() and hit.sum() >= 12  # the test sees real curvature
+
+
 BAD = [
     ("nan box", dict(), [[math.nan, 0.0], [0, 0], [0, 0]], "finite, non-empty initial box"),
     ("empty box", dict(), [[1.0, 0.0], [0, 0], [0, 0]], "finite, non-empty initial box"),

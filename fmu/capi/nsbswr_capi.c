@@ -429,6 +429,41 @@ API int nsb_iv_eval(int op, const double a[2], const double b[2], double out[2])
     return NSB_OK;
 }
 
+API int nsb_step_ad2_api(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                         const double box[6], double h, double out[60])
+{
+    if (!g || !lim || !t || !box || !out) {
+        return NSB_E_NULL;
+    }
+    const int rc = check_gains(g, lim);
+    if (rc) {
+        return rc;
+    }
+    nsb_iv x[3];
+    for (int i = 0; i < 3; i++) {
+        x[i] = iv(box[2 * i], box[2 * i + 1]);
+        if (!iv_is_finite(x[i]) || iv_is_empty(x[i])) {
+            return NSB_E_RANGE;
+        }
+    }
+    if (!positive(h) || !isfinite(t->x) || !isfinite(t->y) || !isfinite(t->th)) {
+        return NSB_E_RANGE;
+    }
+    nsb_step_ad2 q;
+    rl_step_ad2(g, lim, t, x, h, NULL, &q);
+    for (int i = 0; i < 3; i++) {
+        const nsb_ad2 *F = &q.F[i];
+        out[2 * i] = F->v.lo, out[2 * i + 1] = F->v.hi;
+        for (int j = 0; j < 3; j++) {
+            out[6 + 6 * i + 2 * j] = F->d[j].lo, out[6 + 6 * i + 2 * j + 1] = F->d[j].hi;
+        }
+        for (int k = 0; k < 6; k++) {
+            out[24 + 12 * i + 2 * k] = F->h[k].lo, out[24 + 12 * i + 2 * k + 1] = F->h[k].hi;
+        }
+    }
+    return q.kink ? 1 : 0;
+}
+
 API int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen)
 {
     if (!centre || !gens || m < 0 || m > NSB_MAX_GEN + 12 || max_gen < 4 ||

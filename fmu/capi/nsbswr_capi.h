@@ -128,5 +128,12 @@ enum {
     NSB_OP_COS, NSB_OP_TAN, NSB_OP_ATAN, NSB_OP_ATAN2, NSB_OP_SINC, NSB_OP_DSINC, NSB_OP_WRAP
 };
 int nsb_iv_eval(int op, const double a[2], const double b[2], double out[2]);
+/* The one-sample closed-loop map F(x, 0, 0) of the reachability (exact regularisation
+ * terms, no relaxation) on second-order interval AD over box[6] = (x_lo, x_hi, y_lo, ...):
+ * out[60] = value (3 x [lo, hi]), Jacobian (3 x 3 x [lo, hi], row = component) and Hessians
+ * (3 components x 6 entries 00 01 02 11 12 22 x [lo, hi]). Returns 1 when a clip straddles a
+ * limit over the box (the Hessian is then not an enclosure), 0, or an error code < 0. */
+int nsb_step_ad2_api(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
+                     const double box[6], double h, double out[60]);
 
 #endif
