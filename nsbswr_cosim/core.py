@@ -151,6 +151,11 @@ def library() -> C.CDLL:
                                        C.POINTER(CWaypoint), C.POINTER(CPose), C.c_double,
                                        C.c_int, P, C.c_int, P]
     lib.nsb_geo_polyline_offset.argtypes = [P, C.c_int, C.c_double, P]
+    # addresses of numpy buffers (c_void_p: ~5x cheaper per call than ctypes.data_as)
+    V = C.c_void_p
+    lib.nsb_polyline_locate.argtypes = [V, V, C.c_int, V, C.c_int, V]
+    lib.nsb_polyline_window.argtypes = [V, V, C.c_int, C.c_double, C.c_double, C.c_int,
+                                        C.c_double, V]
     lib.nsb_risk_api.argtypes = [P, C.c_int, P, C.c_int, P, C.c_int, P, C.c_int, C.c_double,
                                  C.c_void_p, C.c_int, C.c_double, P, C.c_double,
                                  C.POINTER(CRisk)]
@@ -445,6 +450,34 @@ def polyline_offset(line, d: float) -> np.ndarray:
     out = (C.c_double * (2 * n))()
     _check(library().nsb_geo_polyline_offset(_arr(line), n, d, out))
     return np.frombuffer(out, dtype=np.float64).reshape(-1, 2).copy()
+
+
+class Polyline:
+    """A polyline and its vertices' arc lengths as C arrays, converted once, for the C core's
+    boundary-window functions (the master asks them many times per run)."""
+
+    def __init__(self, line: np.ndarray):
+        self.xy = np.ascontiguousarray(line, dtype=np.float64).reshape(-1, 2)
+        seg = np.diff(self.xy, axis=0)
+        self.s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
+        self.n = len(self.xy)
+        self._line, self._s = self.xy.ctypes.data, self.s.ctypes.data
+
+    def locate(self, points: np.ndarray) -> np.ndarray:
+        """Arc length of the polyline point nearest each of points (N, 2)."""
+        pts = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, 2)
+        out = np.empty(len(pts))
+        _check(library().nsb_polyline_locate(self._line, self._s, self.n, pts.ctypes.data,
+                                             len(pts), out.ctypes.data))
+        return out
+
+    def window(self, lo: float, hi: float, m: int, inward: float) -> np.ndarray:
+        """The part between arc lengths lo and hi resampled at m points, shifted inward by
+        its chords' largest deviation (geo_polyline_window)."""
+        out = np.empty((m, 2))
+        _check(library().nsb_polyline_window(self._line, self._s, self.n, lo, hi, m, inward,
+                                             out.ctypes.data))
+        return out
 
 
 RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}

@@ -213,9 +213,8 @@ class _Inputs:
         vals, counts = [], []
         for ws, i in zip(windows, key):
             w = ws.at(i)
-            pad = np.zeros((NSB_MAX_BND - len(w), 2))
-            full = np.vstack([w, pad]) if len(w) else pad
-            vals += full[:, 0].tolist() + full[:, 1].tolist()
+            pad = [0.0] * (NSB_MAX_BND - len(w))
+            vals += w[:, 0].tolist() + pad + w[:, 1].tolist() + pad
             counts.append(len(w))
         self.bnd.set(vals)
         self.n_bnd = (counts[0], counts[1])

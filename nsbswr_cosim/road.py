@@ -128,25 +128,6 @@ def clearance(poly: Polygon, geom: RoadGeometry) -> float:
     return d if geom.area.contains(poly) else -d
 
 
-def _chord_deviation(px: np.ndarray, py: np.ndarray, arc: np.ndarray, wx: np.ndarray,
-                     wy: np.ndarray, t: np.ndarray) -> float:
-    """Largest distance of points (px, py) (at arc lengths arc along the original polyline)
-    to the chord of the resampled polyline (wx, wy) (vertices at arc lengths t) that spans
-    them: at least their distance to it, in one pass instead of one per segment (1-D
-    arrays: ~2x faster than (N, 2) ones and np.clip at these sizes)."""
-    j = np.searchsorted(t, arc, side="right") - 1
-    np.maximum(j, 0, out=j)
-    np.minimum(j, len(wx) - 2, out=j)
-    ax, ay = wx[j], wy[j]
-    bx, by = wx[j + 1] - ax, wy[j + 1] - ay
-    qx, qy = px - ax, py - ay
-    u = (qx * bx + qy * by) / np.maximum(bx * bx + by * by, 1e-300)
-    np.maximum(u, 0.0, out=u)
-    np.minimum(u, 1.0, out=u)
-    dx, dy = qx - u * bx, qy - u * by
-    return float(np.sqrt((dx * dx + dy * dy).max()))
-
-
 class Windows:
     """The boundary windows of one polyline (see :func:`window`), each built once.
 
@@ -162,22 +143,18 @@ class Windows:
         self.line = np.asarray(line, dtype=float)
         self.inward, self.n, self.back, self.ahead = inward, n, back, ahead
         self.quantum = quantum
-        seg = np.diff(self.line, axis=0)
-        self.s = np.concatenate([[0.0], np.cumsum(np.hypot(seg[:, 0], seg[:, 1]))])
-        self._ls: LineString | None = None
+        self._poly = None
+        if len(self.line) >= 2:
+            from .core import Polyline
+
+            self._poly = Polyline(self.line)
+        self.s = self._poly.s if self._poly is not None else np.zeros(len(self.line))
         self._built: dict[int, np.ndarray] = {}
-        self._i = np.arange(n, dtype=float)
 
     def arc(self, points: np.ndarray) -> np.ndarray:
-        """Arc length of the polyline point nearest each of points (N, 2) (GEOS's
-        line_locate_point on the polyline, built once)."""
-        import shapely
-
-        if self._ls is None:
-            self._ls = LineString(self.line)
-            shapely.prepare(self._ls)
-        pts = shapely.points(np.asarray(points, dtype=float).reshape(-1, 2))
-        return shapely.line_locate_point(self._ls, pts)
+        """Arc length of the polyline point nearest each of points (N, 2): the projection on
+        the nearest segment (the C core's geometry; GEOS's line_locate_point gives the same)."""
+        return self._poly.locate(points)
 
     def nearest(self, x: float, y: float) -> int:
         """The window key of (x, y): its projection's arc length in quanta (-1: fewer than 2
@@ -215,22 +192,8 @@ class Windows:
     def _build(self, i: int) -> np.ndarray:
         if i < 0:
             return np.zeros((0, 2))
-        line, s = self.line, self.s
         lo, hi = self.span(i)
-        t = self._i * ((hi - lo) / max(self.n - 1, 1)) + lo  # = np.linspace(lo, hi, n)
-        t[-1] = hi
-        lx, ly = line[:, 0], line[:, 1]
-        wx, wy = np.interp(t, s, lx), np.interp(t, s, ly)
-        w = np.column_stack([wx, wy])
-        if self.inward == 0.0 or len(w) < 2:
-            return w
-        a, b = np.searchsorted(s, lo, side="left"), np.searchsorted(s, hi, side="right")
-        dev = _chord_deviation(lx[a:b], ly[a:b], s[a:b], wx, wy, t) if b > a else 0.0
-        if dev <= 0.0:
-            return w
-        from .core import polyline_offset
-
-        return polyline_offset(w, float(np.sign(self.inward)) * (dev + 1e-9))
+        return self._poly.window(lo, hi, self.n, float(np.sign(self.inward)))
 
 
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,

@@ -85,6 +85,22 @@ def test_two_bends_edge_shape_is_road_edge_shape_within_its_sagitta() -> None:
         assert dev <= 0.005 + 1e-9
 
 
+def test_window_arc_lengths_match_geos() -> None:
+    """Windows.arc (every segment's projection at once) gives GEOS's line_locate_point on
+    the two_bends border, for points on both sides, beyond the ends and near the bends."""
+    import shapely
+    from shapely.geometry import LineString
+
+    geom = road.geometry(scenario.load("two_bends").road)
+    rng = np.random.default_rng(5)
+    for line in (geom.left, geom.right):
+        ws = road.Windows(line, -1.0, 32)
+        pts = line[rng.integers(0, len(line), 300)] + rng.normal(0.0, 4.0, (300, 2))
+        pts = np.vstack([pts, line[0] - (line[1] - line[0]) * 3, line[-1] + 5.0])
+        want = shapely.line_locate_point(LineString(line), shapely.points(pts))
+        np.testing.assert_allclose(ws.arc(pts), want, atol=1e-9)
+
+
 def test_window_follows_the_ego_along_a_long_segment() -> None:
     """A 120 m straight border of 2 points (SUMO's straight lanes): with the ego at 70 m,
     the window spans 10 m behind to 60 m ahead of it, not of the nearest vertex (the end,

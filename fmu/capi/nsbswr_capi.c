@@ -526,6 +526,32 @@ API double nsb_geo_convex_dist(const double *P, int n, const double *Q, int m, d
     return r;
 }
 
+API int nsb_polyline_locate(const double *line, const double *s, int n, const double *pts, int np,
+                            double *out)
+{
+    if (!line || !s || !pts || !out) {
+        return NSB_E_NULL;
+    }
+    if (n < 2 || np < 0) {
+        return NSB_E_RANGE;
+    }
+    geo_polyline_locate((const nsb_pt *)line, s, n, (const nsb_pt *)pts, np, out);
+    return NSB_OK;
+}
+
+API int nsb_polyline_window(const double *line, const double *s, int n, double lo, double hi,
+                            int m, double inward, double *out)
+{
+    if (!line || !s || !out) {
+        return NSB_E_NULL;
+    }
+    if (n < 2 || m < 2 || m > NSB_MAX_BND || !(lo <= hi) || !isfinite(lo) || !isfinite(hi)) {
+        return NSB_E_RANGE;
+    }
+    geo_polyline_window((const nsb_pt *)line, s, n, lo, hi, m, inward, (nsb_pt *)out);
+    return NSB_OK;
+}
+
 API double nsb_geo_polyline_side(const double *line, int n, const double p[2])
 {
     const nsb_pt q = {p[0], p[1]};

@@ -121,6 +121,14 @@ int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_wayp
                        const nsb_pose *start, double dt, int steps, const double *K, int m,
                        double *rotation);
 
+/* Boundary windows of the co-simulation master (geometry.h): geo_polyline_locate and
+ * geo_polyline_window on flat (x, y) arrays; s: the vertices' arc lengths. The window takes
+ * 2 <= m <= NSB_MAX_BND points. */
+int nsb_polyline_locate(const double *line, const double *s, int n, const double *pts, int np,
+                        double *out);
+int nsb_polyline_window(const double *line, const double *s, int n, double lo, double hi, int m,
+                        double inward, double *out);
+
 /* Interval operations for the inclusion property tests: op code (see NSB_OP_*), operands
  * a = [lo, hi], b = [lo, hi] (ignored by unary operations), result out = [lo, hi]. */
 enum {

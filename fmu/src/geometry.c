@@ -1,4 +1,5 @@
 #include "geometry.h"
+#include "sizes.h"
 
 #include <string.h>
 
@@ -569,5 +570,73 @@ void geo_rect(double x, double y, double th, double length, double width, double
     for (int k = 0; k < 4; k++) {
         out[k].x = x + c * u[k] - s * v[k];
         out[k].y = y + s * u[k] + c * v[k];
+    }
+}
+
+void geo_polyline_locate(const nsb_pt *line, const double *s, int n, const nsb_pt *pts, int np,
+                         double *out)
+{
+    for (int i = 0; i < np; i++) {
+        double best = INFINITY, at = 0.0;
+        for (int k = 0; k + 1 < n; k++) {
+            const nsb_pt a = line[k], b = line[k + 1], p = pts[i];
+            const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy;
+            const double t =
+                L2 > 0.0 ? clamp01(((p.x - a.x) * dx + (p.y - a.y) * dy) / L2) : 0.0;
+            const double ex = p.x - (a.x + t * dx), ey = p.y - (a.y + t * dy);
+            const double d2 = ex * ex + ey * ey;
+            if (d2 < best) {
+                best = d2, at = s[k] + t * (s[k + 1] - s[k]);
+            }
+        }
+        out[i] = at;
+    }
+}
+
+/* The point at arc length u along the polyline (u clamped to its ends); *k: the segment to
+ * start the search from (arc lengths are asked in increasing order). */
+static nsb_pt at_arc(const nsb_pt *line, const double *s, int n, double u, int *k)
+{
+    if (u <= s[0]) {
+        return line[0];
+    }
+    if (u >= s[n - 1]) {
+        return line[n - 1];
+    }
+    while (*k + 2 < n && s[*k + 1] <= u) {
+        (*k)++;
+    }
+    const double L = s[*k + 1] - s[*k];
+    return L > 0.0 ? lerp(line[*k], line[*k + 1], (u - s[*k]) / L) : line[*k];
+}
+
+void geo_polyline_window(const nsb_pt *line, const double *s, int n, double lo, double hi,
+                         int m, double inward, nsb_pt *out)
+{
+    const double step = (hi - lo) / (m - 1);
+    int k = 0;
+    for (int i = 0; i < m; i++) {
+        out[i] = at_arc(line, s, n, i == m - 1 ? hi : lo + i * step, &k);
+    }
+    if (inward == 0.0) {
+        return;
+    }
+    /* the original vertices within [lo, hi] against the chords that span them */
+    double dev = 0.0;
+    for (int v = 0, j = 0; v < n; v++) {
+        if (s[v] < lo || s[v] > hi) {
+            continue;
+        }
+        while (j + 2 < m && lo + (j + 1) * step <= s[v]) {
+            j++;
+        }
+        nsb_pt q;
+        const double d = sqrt(pt_seg_sq(line[v], out[j], out[j + 1], &q));
+        dev = d > dev ? d : dev;
+    }
+    if (dev > 0.0) {
+        nsb_pt tmp[NSB_MAX_BND];
+        memcpy(tmp, out, sizeof *out * (size_t)m);
+        geo_polyline_offset(tmp, m, (inward > 0.0 ? 1.0 : -1.0) * (dev + 1e-9), out);
     }
 }

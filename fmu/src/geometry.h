@@ -64,6 +64,20 @@ int geo_polyline_past_ends(const nsb_pt *line, int n, const nsb_pt *pts, int np)
  * normal, joints mitred (so the result covers the exact offset band: conservative). */
 void geo_polyline_offset(const nsb_pt *line, int n, double d, nsb_pt *out);
 
+/* Arc lengths along a polyline (n >= 2 points; s[k] the arc length of vertex k) of the
+ * points nearest each of pts: the projection on the nearest segment (the first of equals). */
+void geo_polyline_locate(const nsb_pt *line, const double *s, int n, const nsb_pt *pts, int np,
+                         double *out);
+
+/* A boundary window: the polyline (n >= 2 points, arc lengths s) between arc lengths lo and
+ * hi, resampled at m >= 2 evenly spaced arc lengths (vertices interpolated linearly), then
+ * with inward = +1 (-1) offset to its left (right) by the largest distance of the original
+ * vertices within [lo, hi] from the chord spanning them (+1e-9), so that the side it bounds
+ * still contains the original polyline's (chords of a bend cut into it otherwise); inward =
+ * 0: no offset. Writes m points (2 <= m <= NSB_MAX_BND) into out. */
+void geo_polyline_window(const nsb_pt *line, const double *s, int n, double lo, double hi,
+                         int m, double inward, nsb_pt *out);
+
 /* The rectangle of an obstacle centred at (x, y) with heading th, grown by margin on every
  * side, counter-clockwise (4 points). */
 void geo_rect(double x, double y, double th, double length, double width, double margin,

@@ -227,6 +227,24 @@ int main(void)
     CHECK(nsb_geo_hull(hpts, 6, hout) == 4);
     double off[4];
     CHECK(nsb_geo_polyline_offset(left, 2, 1.0, off) == NSB_OK && fabs(off[1] - 4.0) < 1e-12);
+    /* Boundary window of a quarter circle (radius 10, 41 vertices): 32 points from arc
+     * length 2 to 14: its chords cut inside the left turn, so shifted right (inward = -1)
+     * by their deviation no original vertex is right of it. */
+    double arcv[82], sarc[41], win[64], at[2];
+    for (int k = 0; k < 41; k++) {
+        const double a = 1.5707963267948966 * k / 40.0;
+        arcv[2 * k] = 10.0 * sin(a), arcv[2 * k + 1] = 10.0 - 10.0 * cos(a);
+        sarc[k] = 10.0 * 1.5707963267948966 * k / 40.0;
+    }
+    CHECK(nsb_polyline_window(arcv, sarc, 41, 2.0, 14.0, 32, -1.0, win) == NSB_OK);
+    for (int k = 0; k < 41; k++) {
+        if (sarc[k] >= 2.0 && sarc[k] <= 14.0) {
+            CHECK(nsb_geo_polyline_side(win, 32, &arcv[2 * k]) >= 0.0);
+        }
+    }
+    CHECK(nsb_polyline_locate(arcv, sarc, 41, (const double[]){10.0, 10.0}, 1, at) == NSB_OK);
+    CHECK(fabs(at[0] - sarc[40]) < 1e-9);
+    CHECK(nsb_polyline_window(arcv, sarc, 41, 2.0, 14.0, 33, 1.0, win) == NSB_E_RANGE);
     double o2[2];
     CHECK(nsb_iv_eval(NSB_OP_SIN, (const double[]){0.1, 0.2}, NULL, o2) == NSB_OK && o2[0] < o2[1]);
 
