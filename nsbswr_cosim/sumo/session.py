@@ -72,6 +72,9 @@ class SumoSession:
         self.ls = None
         self._placed = False  # a moveToXY waits for the next step
         self._dims: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
+        # the vehicle ids after the last step (they change only there): the step's presence
+        # check and the obstacle reading share one getIDList; None: ask SUMO
+        self._ids: tuple[str, ...] | None = None
 
     def start(self) -> None:
         if not self.config.is_file():
@@ -121,13 +124,15 @@ class SumoSession:
         SUMO's clock runs 2 dt ahead of the master's t (the insertion step at start, then
         the step that applies the first placement); the offset is constant."""
         ls = self.ls
+        self._ids = None
         try:
             ls.simulationStep()
         except Exception as exc:
             raise SumoError(f"SUMO step failed: {exc}") from None
         self._placed = False
         ev = StepEvents(ls.simulation.getTime())
-        ev.ego_present = self.ego in ls.vehicle.getIDList()
+        self._ids = ids = ls.vehicle.getIDList()
+        ev.ego_present = self.ego in ids
         self._edge = ls.vehicle.getRoadID(self.ego) if ev.ego_present else ""
         for c in ls.simulation.getCollisions():
             if self.ego in (c.collider, c.victim):
@@ -143,7 +148,8 @@ class SumoSession:
         first."""
         ls = self.ls
         out = []
-        for vid in ls.vehicle.getIDList():
+        ids = self._ids if self._ids is not None else ls.vehicle.getIDList()
+        for vid in ids:
             if vid == self.ego:
                 continue
             fx, fy = ls.vehicle.getPosition(vid)
@@ -168,6 +174,7 @@ class SumoSession:
         """Remove a vehicle (fault injection and scenario scripting)."""
         self.ls.vehicle.remove(vid)
         self._dims.pop(vid, None)
+        self._ids = None
 
     def close(self) -> None:
         if self.ls is not None and SumoSession._active:
