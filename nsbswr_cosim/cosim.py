@@ -25,7 +25,6 @@ and ``effective_config.toml`` are written.
 
 from __future__ import annotations
 
-import csv
 import json
 import math
 import time
@@ -42,7 +41,7 @@ from . import road
 from .binaries import fmu_path
 from .core import NSB_MAX_HULL
 from .fmu import FMU, Channel, FMUError, LogRecord
-from .logs import StepLog
+from .logs import ObstacleLog, StepLog
 from .road import RoadGeometry
 from .scenario import ADAPT_MODES, MONITOR_MODES, Scenario
 from .world import Obstacle, ScenarioWorld, SumoWorld, World
@@ -248,9 +247,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     n_steps = int(round(scn.duration / scn.dt)) if max_steps is None else max_steps
     sink = _LogFile(out_dir / "fmu.log")
     log = StepLog(out_dir)
-    obs_file = open(out_dir / "obstacles.csv", "w", newline="")
-    obs_csv = csv.writer(obs_file)
-    obs_csv.writerow(["step", "t", "id", "x", "y", "theta", "length", "width", "speed"])
+    obs_log = ObstacleLog(out_dir / "obstacles.csv")
     ctrl = veh = None
     analyses: list[dict[str, Any]] = []
     events: list[dict[str, Any]] = []
@@ -307,8 +304,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                                "seen": len(obs), "slots": NSB_MAX_OBS})
             inputs.set_obstacles(obs, pose[0], pose[1])
             for o in obs:
-                obs_csv.writerow([k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width,
-                                  o.speed])
+                obs_log.append((k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width,
+                                o.speed))
                 obs_rows.append((k, o.x, o.y, o.theta, o.length, o.width))
             if geom is not None and k % BOUNDARY_EVERY == 0:
                 inputs.set_boundaries(geom, pose[0], pose[1])
@@ -392,7 +389,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         reason, error = "sumo_error", str(exc)
     finally:
         log.close()
-        obs_file.close()
+        obs_log.close()
         for f in (ctrl, veh):
             if f is not None:
                 f.close()

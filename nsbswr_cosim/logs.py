@@ -3,7 +3,8 @@
 Rows go to ``steps.csv`` (flushed every ``flush_every`` rows) and to ``steps.parquet``
 (one row group per flush) while the run goes on, so a run that fails half-way keeps every
 row written before the failure: :meth:`StepLog.close` runs from the master's ``finally``.
-The schema is written once beside them as ``schema.json``.
+The schema is written once beside them as ``schema.json``. ``obstacles.csv`` (every
+obstacle the world reports, per sample) streams the same way (:class:`ObstacleLog`).
 """
 
 from __future__ import annotations
@@ -70,6 +71,35 @@ def arrow_schema() -> pa.Schema:
     return pa.schema([pa.field(c.name, _PA[c.dtype]) for c in SCHEMA])
 
 
+class _Sink:
+    """One table streamed to CSV (and Parquet) by Arrow, a table per flush; the CSV header
+    is written at once, so a run that fails before the first flush still leaves a valid
+    (empty) table. Arrow's CSV writer is ~10x faster than the csv module on these rows and
+    writes every float with the shortest digits that read back exactly."""
+
+    def __init__(self, csv_path: Path, parquet_path: Path | None, schema: pa.Schema,
+                 quoting: str):
+        self._csv_file = open(csv_path, "wb")
+        self._csv = pacsv.CSVWriter(self._csv_file, schema,
+                                    write_options=pacsv.WriteOptions(quoting_style=quoting))
+        self._csv_file.flush()
+        self._pq = pq.ParquetWriter(parquet_path, schema) if parquet_path else None
+
+    def write(self, table: pa.Table) -> None:
+        self._csv.write_table(table)
+        self._csv_file.flush()
+        if self._pq is not None:
+            self._pq.write_table(table)
+
+    def close(self) -> None:
+        try:
+            self._csv.close()
+            self._csv_file.close()
+        finally:
+            if self._pq is not None:
+                self._pq.close()
+
+
 class StepLog:
     """Streaming writer of the per-step log in ``out_dir``."""
 
@@ -81,14 +111,9 @@ class StepLog:
         self.names = [c.name for c in SCHEMA]
         self._row = operator.itemgetter(*self.names)
         self._schema = arrow_schema()
-        # both files get the same Arrow table per flush (Arrow's CSV writer is ~10x faster
-        # than the csv module on these rows); the header is written at once, so a run that
-        # fails before the first flush still leaves a valid (empty) table
-        self._csv_file = open(self.out_dir / "steps.csv", "wb")
-        self._csv = pacsv.CSVWriter(self._csv_file, self._schema,
-                                    write_options=pacsv.WriteOptions(quoting_style="none"))
-        self._csv_file.flush()
-        self._pq = pq.ParquetWriter(self.out_dir / "steps.parquet", self._schema)
+        # both files get the same Arrow table per flush
+        self._sink = _Sink(self.out_dir / "steps.csv", self.out_dir / "steps.parquet",
+                           self._schema, "none")
         self._buf: list[dict[str, Any]] = []
         self.flush_every = flush_every
         self.rows = 0
@@ -106,10 +131,7 @@ class StepLog:
         # rows to columns through one C-level itemgetter per row (29 list comprehensions
         # over the rows took ~3x as long)
         cols = dict(zip(self.names, zip(*map(self._row, self._buf))))
-        table = pa.table(cols, schema=self._schema)
-        self._csv.write_table(table)
-        self._csv_file.flush()
-        self._pq.write_table(table)
+        self._sink.write(pa.table(cols, schema=self._schema))
         self.rows += len(self._buf)
         self._buf = []
 
@@ -121,6 +143,46 @@ class StepLog:
         try:
             self.flush()
         finally:
-            self._csv.close()
-            self._csv_file.close()
-            self._pq.close()
+            self._sink.close()
+
+
+OBSTACLE_COLUMNS: tuple[tuple[str, str], ...] = (
+    ("step", "int32"), ("t", "float64"), ("id", "str"), ("x", "float64"), ("y", "float64"),
+    ("theta", "float64"), ("length", "float64"), ("width", "float64"), ("speed", "float64"))
+
+
+class ObstacleLog:
+    """``obstacles.csv``: every obstacle the world reports at every sample (step, t, id,
+    centre x, y, heading theta, length, width, speed), rows given as tuples in that order,
+    streamed like the step log (the csv module cost the two_bends loop ~10 ms per run)."""
+
+    def __init__(self, path: Path, flush_every: int = 250):
+        self.names = [n for n, _ in OBSTACLE_COLUMNS]
+        self._schema = pa.schema([pa.field(n, _PA[t]) for n, t in OBSTACLE_COLUMNS])
+        # ids are the world's (SUMO's) strings: quoted
+        self._sink = _Sink(Path(path), None, self._schema, "needed")
+        self._buf: list[tuple[Any, ...]] = []
+        self.flush_every = flush_every
+        self._closed = False
+
+    def append(self, row: tuple[Any, ...]) -> None:
+        self._buf.append(row)
+        if len(self._buf) >= self.flush_every:
+            self.flush()
+
+    def flush(self) -> None:
+        if not self._buf:
+            return
+        cols = dict(zip(self.names, zip(*self._buf)))
+        self._sink.write(pa.table(cols, schema=self._schema))
+        self._buf = []
+
+    def close(self) -> None:
+        """Flush what is buffered and close the file (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self.flush()
+        finally:
+            self._sink.close()

@@ -102,7 +102,8 @@ def test_unknown_scenario() -> None:
 
 def test_failure_half_way_keeps_the_rows(two_bends, tmp_path: Path, monkeypatch) -> None:
     """An FMU error at step 300 ends the run with reason fmu_error; the 300 rows before it
-    (and the one of the failing step) are in both log files, and summary.json says why."""
+    (and the one of the failing step) are in both log files and in obstacles.csv, and
+    summary.json says why."""
     real = FMU.do_step
     calls = {"n": 0}
 
@@ -120,6 +121,8 @@ def test_failure_half_way_keeps_the_rows(two_bends, tmp_path: Path, monkeypatch)
     df = pd.read_parquet(tmp_path / "steps.parquet")
     assert len(df) == 301 and df.step.iloc[-1] == 300
     assert len(pd.read_csv(tmp_path / "steps.csv")) == 301
+    obs = pd.read_csv(tmp_path / "obstacles.csv")  # the parked car at every sample
+    assert len(obs) == 301 and obs.step.iloc[-1] == 300 and (obs.id == "obstacle0").all()
     assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "fmu_error"
 
 
