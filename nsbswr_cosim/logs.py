@@ -100,27 +100,21 @@ class _Sink:
                 self._pq.close()
 
 
-class StepLog:
-    """Streaming writer of the per-step log in ``out_dir``."""
+class _TableLog:
+    """Rows buffered and written as one Arrow table every ``flush_every`` rows (and at
+    close, which the master calls from its ``finally``)."""
 
-    def __init__(self, out_dir: Path, flush_every: int = 250):
-        self.out_dir = Path(out_dir)
-        self.out_dir.mkdir(parents=True, exist_ok=True)
-        (self.out_dir / "schema.json").write_text(
-            json.dumps([asdict(c) for c in SCHEMA], indent=1) + "\n")
-        self.names = [c.name for c in SCHEMA]
-        self._row = operator.itemgetter(*self.names)
-        self._schema = arrow_schema()
-        # both files get the same Arrow table per flush
-        self._sink = _Sink(self.out_dir / "steps.csv", self.out_dir / "steps.parquet",
-                           self._schema, "none")
-        self._buf: list[dict[str, Any]] = []
+    def __init__(self, sink: _Sink, schema: pa.Schema, names: list[str], flush_every: int):
+        self._sink, self._schema, self.names = sink, schema, names
+        self._buf: list[Any] = []
         self.flush_every = flush_every
         self.rows = 0
         self._closed = False
 
-    def append(self, row: dict[str, Any]) -> None:
-        """Add one row (a dict with every schema column)."""
+    def _columns(self, rows: list[Any]) -> dict[str, tuple[Any, ...]]:
+        return dict(zip(self.names, zip(*rows)))
+
+    def append(self, row: Any) -> None:
         self._buf.append(row)
         if len(self._buf) >= self.flush_every:
             self.flush()
@@ -128,15 +122,12 @@ class StepLog:
     def flush(self) -> None:
         if not self._buf:
             return
-        # rows to columns through one C-level itemgetter per row (29 list comprehensions
-        # over the rows took ~3x as long)
-        cols = dict(zip(self.names, zip(*map(self._row, self._buf))))
-        self._sink.write(pa.table(cols, schema=self._schema))
+        self._sink.write(pa.table(self._columns(self._buf), schema=self._schema))
         self.rows += len(self._buf)
         self._buf = []
 
     def close(self) -> None:
-        """Flush what is buffered and close both files (idempotent)."""
+        """Flush what is buffered and close the files (idempotent)."""
         if self._closed:
             return
         self._closed = True
@@ -144,6 +135,26 @@ class StepLog:
             self.flush()
         finally:
             self._sink.close()
+
+
+class StepLog(_TableLog):
+    """Streaming writer of the per-step log in ``out_dir``: rows are dicts with every
+    schema column; both files get the same Arrow table per flush."""
+
+    def __init__(self, out_dir: Path, flush_every: int = 250):
+        self.out_dir = Path(out_dir)
+        self.out_dir.mkdir(parents=True, exist_ok=True)
+        (self.out_dir / "schema.json").write_text(
+            json.dumps([asdict(c) for c in SCHEMA], indent=1) + "\n")
+        schema = arrow_schema()
+        super().__init__(_Sink(self.out_dir / "steps.csv", self.out_dir / "steps.parquet",
+                               schema, "none"), schema, [c.name for c in SCHEMA], flush_every)
+        self._row = operator.itemgetter(*self.names)
+
+    def _columns(self, rows: list[dict[str, Any]]) -> dict[str, tuple[Any, ...]]:
+        # rows to columns through one C-level itemgetter per row (29 list comprehensions
+        # over the rows took ~3x as long)
+        return dict(zip(self.names, zip(*map(self._row, rows))))
 
 
 OBSTACLE_COLUMNS: tuple[tuple[str, str], ...] = (
@@ -151,38 +162,13 @@ OBSTACLE_COLUMNS: tuple[tuple[str, str], ...] = (
     ("theta", "float64"), ("length", "float64"), ("width", "float64"), ("speed", "float64"))
 
 
-class ObstacleLog:
+class ObstacleLog(_TableLog):
     """``obstacles.csv``: every obstacle the world reports at every sample (step, t, id,
     centre x, y, heading theta, length, width, speed), rows given as tuples in that order,
     streamed like the step log (the csv module cost the two_bends loop ~10 ms per run)."""
 
     def __init__(self, path: Path, flush_every: int = 250):
-        self.names = [n for n, _ in OBSTACLE_COLUMNS]
-        self._schema = pa.schema([pa.field(n, _PA[t]) for n, t in OBSTACLE_COLUMNS])
+        schema = pa.schema([pa.field(n, _PA[t]) for n, t in OBSTACLE_COLUMNS])
         # ids are the world's (SUMO's) strings: quoted
-        self._sink = _Sink(Path(path), None, self._schema, "needed")
-        self._buf: list[tuple[Any, ...]] = []
-        self.flush_every = flush_every
-        self._closed = False
-
-    def append(self, row: tuple[Any, ...]) -> None:
-        self._buf.append(row)
-        if len(self._buf) >= self.flush_every:
-            self.flush()
-
-    def flush(self) -> None:
-        if not self._buf:
-            return
-        cols = dict(zip(self.names, zip(*self._buf)))
-        self._sink.write(pa.table(cols, schema=self._schema))
-        self._buf = []
-
-    def close(self) -> None:
-        """Flush what is buffered and close the file (idempotent)."""
-        if self._closed:
-            return
-        self._closed = True
-        try:
-            self.flush()
-        finally:
-            self._sink.close()
+        super().__init__(_Sink(Path(path), None, schema, "needed"), schema,
+                         [n for n, _ in OBSTACLE_COLUMNS], flush_every)
