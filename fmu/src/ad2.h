@@ -166,6 +166,17 @@ static inline nsb_ad2 ad2_div(nsb_ad2 a, nsb_ad2 b)
     return r;
 }
 
+/* a / b given rb = ad2_recip(b) (the same result as ad2_div, the reciprocal shared). */
+static inline nsb_ad2 ad2_div_r(nsb_ad2 a, nsb_ad2 b, const nsb_ad2 *rb)
+{
+    if (b.constant) {
+        return ad2_div(a, b);
+    }
+    nsb_ad2 r = ad2_mul(a, *rb);
+    r.v = iv_div(a.v, b.v);
+    return r;
+}
+
 static inline nsb_ad2 ad2_sqr(nsb_ad2 a)
 {
     return ad2_chain(iv_sqr(a.v), iv_scale(a.v, 2.0), iv_pt(2.0), &a);

@@ -44,6 +44,8 @@ static inline double sin2_vt(double a, double d2)
 #define SUB(a, b) ((a) - (b))
 #define MUL(a, b) ((a) * (b))
 #define DIV(a, b) ((a) / (b))
+#define RECIP(a) 0.0
+#define DIVR(a, b, rb) ((void)(rb), (a) / (b))
 #define NEG(a) (-(a))
 #define SQR(a) ((a) * (a))
 #define SQRT(a) sqrt(a)

@@ -5,6 +5,7 @@
  * the Jacobian of the mean-value form). The includer defines NUM, LAW(name) (a name
  * suffix), LAW_OUT (the output struct, fields as below) and the operations:
  *   ADD SUB MUL DIV NEG SQR SQRT SIN COS TAN ATAN      on NUM
+ *   RECIP(b) DIVR(a, b, rb)  a / b given rb = RECIP(b) (which a type may ignore)
  *   KON(c)            a double constant as NUM
  *   KSIN(c) KCOS(c)   sin/cos of a double constant, as NUM
  *   ATAN2(y, x)       angle of (x, y)
@@ -23,7 +24,7 @@
  *                     bounded error (described by rx, which the law passes through)
  *   SIN2_VT(a, d2)    a^2 / d2 = sin^2 e_VT (0 at d = 0 for doubles)
  * With LAW_DYNAMICS_ONLY defined, the outputs that the closed-loop map does not need
- * (d, e_VT, e_x, e_y, V_L) are set to 0 instead of computed (the AD instantiations).
+ * (d, e_VT, e_x, e_y, V_L, gamma) are set to 0 instead of computed (the AD instantiations).
  */
 
 /* Errors, Lyapunov function and controls of one evaluation of the law at pose
@@ -60,15 +61,19 @@ static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
     o->xP = NEG(b);
 
     const NUM s = SIN(o->e_th);
-    const NUM co = FLOOR_COS(COS(o->e_th));
-    const NUM ta = DIV(s, co); /* tan e_th (the floored cos for doubles) */
+    const NUM ce = COS(o->e_th); /* once: co, V_L and Eq. 5 need it */
+    const NUM co = FLOOR_COS(ce);
+    /* 1 / co, shared by the quotients by co below: the second-order AD builds their
+     * derivatives from it (once instead of per quotient); the other types divide */
+    const NUM rco = RECIP(co);
+    const NUM ta = DIVR(s, co, rco); /* tan e_th (the floored cos for doubles) */
     const NUM sv2 = SIN2_VT(a, d2);
     const double Kd = g->K_d, Kl = g->K_l, Ko = g->K_o, Kth = g->K_th, KVT = g->K_VT;
     const double e2 = g->eps * g->eps;
 
 #ifndef LAW_DYNAMICS_ONLY
     o->V_L = ADD(ADD(MUL(KON(0.5 * Kd), d2), MUL(KON(0.5 * Kl), SQR(a))),
-                 MUL(KON(Ko), SUB(KON(1.0), COS(o->e_th))));
+                 MUL(KON(Ko), SUB(KON(1.0), ce)));
 #else
     o->V_L = KON(0.0);
 #endif
@@ -80,11 +85,11 @@ static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
     /* Eq. 8 */
     NUM c_c = MUL(ta, ADD(KON(Kth), MUL(KON(Kd / Ko), b)));
     c_c = SUB(c_c, MUL(KON((Kd + Kl) / Ko), a));
-    c_c = ADD(c_c, DIV(MUL(MUL(KON(KVT), sv2), gs), co));
+    c_c = ADD(c_c, DIVR(MUL(MUL(KON(KVT), sv2), gs), co, rco));
     if (t->c_T != 0.0) {
         const NUM cT = KON(t->c_T);
-        c_c = ADD(c_c, DIV(cT, co));
-        c_c = ADD(c_c, DIV(MUL(MUL(KON(Kl / Ko), MUL(cT, MUL(a, b))), gs), co));
+        c_c = ADD(c_c, DIVR(cT, co, rco));
+        c_c = ADD(c_c, DIVR(MUL(MUL(KON(Kl / Ko), MUL(cT, MUL(a, b))), gs), co, rco));
     }
     o->c_c = c_c;
 
@@ -98,14 +103,18 @@ static void LAW(control)(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
         num = ADD(num, MUL(KON(Ko), MUL(cT, s)));
         num = ADD(num, MUL(KON(Kl), MUL(cT, MUL(MUL(a, b), sg))));
     }
-    o->B = DIV(num, co);
+    o->B = DIVR(num, co, rco);
 
     /* Eqs. 5-6 */
-    o->V_raw = ADD(MUL(KON(t->V_T), COS(o->e_th)), MUL(KON(g->K_x), o->B));
+    o->V_raw = ADD(MUL(KON(t->V_T), ce), MUL(KON(g->K_x), o->B));
     o->V = CLIPR(o->V_raw, 0.0, lim->V_max, 2);
     const double c_max = tan(lim->gamma_max) / lim->l_b;
     o->tg = MUL(KON(lim->l_b), CLIPR(c_c, -c_max, c_max, 3)); /* tan(gamma) */
+#ifndef LAW_DYNAMICS_ONLY
     o->gamma = ATAN(o->tg);
+#else
+    o->gamma = KON(0.0); /* the arc takes tg */
+#endif
 }
 
 /* The plant over one sample of length h (SPEC section 1): V and tg = tan(gamma) held (and

@@ -6,6 +6,8 @@
 #undef SUB
 #undef MUL
 #undef DIV
+#undef RECIP
+#undef DIVR
 #undef NEG
 #undef SQR
 #undef SQRT

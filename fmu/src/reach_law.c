@@ -33,6 +33,8 @@ static nsb_ad ad_heading_err(nsb_ad cross, nsb_ad dot)
 #define SUB(a, b) iv_sub((a), (b))
 #define MUL(a, b) iv_mul((a), (b))
 #define DIV(a, b) iv_div((a), (b))
+#define RECIP(a) iv_pt(0.0)
+#define DIVR(a, b, rb) ((void)(rb), iv_div((a), (b)))
 #define NEG(a) iv_neg(a)
 #define SQR(a) iv_sqr(a)
 #define SQRT(a) iv_sqrt(a)
@@ -211,6 +213,8 @@ typedef struct {
 #define SUB(a, b) ad_sub((a), (b))
 #define MUL(a, b) ad_mul((a), (b))
 #define DIV(a, b) ad_div((a), (b))
+#define RECIP(a) ad_const(iv_pt(0.0))
+#define DIVR(a, b, rb) ((void)(rb), ad_div((a), (b)))
 #define NEG(a) ad_neg(a)
 #define SQR(a) ad_sqr(a)
 #define SQRT(a) ad_sqrt(a)
@@ -264,6 +268,8 @@ typedef struct {
 #define SUB(a, b) ad2_sub((a), (b))
 #define MUL(a, b) ad2_mul((a), (b))
 #define DIV(a, b) ad2_div((a), (b))
+#define RECIP(a) ad2_recip(a)
+#define DIVR(a, b, rb) ad2_div_r((a), (b), &(rb))
 #define NEG(a) ad2_neg(a)
 #define SQR(a) ad2_sqr(a)
 #define SQRT(a) ad2_sqrt(a)
@@ -390,19 +396,6 @@ void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t
     law_control_ad(g, lim, t, S[0], S[1], S[2], &o, rx);
     out->V = o.V.v;
     out->tg = o.tg.v;
-    out->law.d = o.d.v;
-    out->law.e_VT = o.e_VT.v;
-    out->law.e_th = o.e_th.v;
-    out->law.e_x = o.e_x.v;
-    out->law.e_y = o.e_y.v;
-    out->law.xP = o.xP.v;
-    out->law.V_L = o.V_L.v;
-    out->law.B = o.B.v;
-    out->law.c_c = o.c_c.v;
-    out->law.V_raw = o.V_raw.v;
-    out->law.V = o.V.v;
-    out->law.gamma = o.gamma.v;
-    out->law.tg = o.tg.v;
     law_arc_ad(lim, &X[0], &X[1], &X[2], o.V, o.tg, W[0], W[1], W[2], h);
     for (int i = 0; i < 3; i++) {
         out->F[i] = X[i];

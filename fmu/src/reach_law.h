@@ -56,12 +56,11 @@ void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi);
  * and perception box n: the value part is the natural extension of F, the derivative part
  * the interval Jacobian with respect to (w1..w3: 0-2, the relaxation errors of rx when rx
  * is not NULL: 3-6, n1..n3: 7-9, sigma of rx: 10). A w or n of exactly [0, 0] is not differentiated unless
- * seed_all (its column is then zero, and costs nothing). Also returns the control enclosure and the errors at the seen box
- * (for the precondition checks). */
+ * seed_all (its column is then zero, and costs nothing). Also returns the control enclosure
+ * over the seen box. */
 typedef struct {
     nsb_ad F[3];
-    nsb_iv V, tg;
-    nsb_law_iv law; /* errors/controls of the seen box, value parts */
+    nsb_iv V, tg; /* the controls over the seen box (for the a priori box) */
 } nsb_step_ad;
 
 void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t,
