@@ -126,6 +126,26 @@ def test_failure_half_way_keeps_the_rows(two_bends, tmp_path: Path, monkeypatch)
     assert json.loads((tmp_path / "summary.json").read_text())["stop_reason"] == "fmu_error"
 
 
+def test_obstacle_log_keeps_every_digit_and_odd_ids(tmp_path: Path) -> None:
+    """obstacles.csv (Arrow's CSV writer): floats read back bit for bit, ids with commas and
+    quotes survive, and rows are on disk after each flush, before close."""
+    import csv
+
+    vals = [1 / 3, 0.1 + 0.2, 1e-300, 123456.78901234567, -2.5e-7, 16.449290176334042]
+    log = logs.ObstacleLog(tmp_path / "obstacles.csv", flush_every=2)
+    ids = ["car,1", 'say "hi"', "plain"]
+    for k in range(3):
+        log.append((k, 0.02 * k, ids[k], *vals))
+    rows = list(csv.reader(open(tmp_path / "obstacles.csv", newline="")))
+    assert len(rows) == 3  # header + the first flush of 2 rows
+    log.close()
+    rows = list(csv.reader(open(tmp_path / "obstacles.csv", newline="")))
+    assert rows[0] == [n for n, _ in logs.OBSTACLE_COLUMNS] and len(rows) == 4
+    for k, r in enumerate(rows[1:]):
+        assert int(r[0]) == k and r[2] == ids[k]
+        assert [float(v) for v in r[3:9]] == vals
+
+
 def test_reach_command_writes_the_segment_plot(tmp_path: Path, capsys) -> None:
     assert cli.main(["reach", "--runs", "20", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
