@@ -71,6 +71,7 @@ def main() -> None:
     off = replace(scn, monitor=replace(scn.monitor, mode="off"))
     with tempfile.TemporaryDirectory() as tmp:
         res = cosim.run(scn, Path(tmp) / "warm", progress=False, sumo=True)
+        cosim.freeze_long_lived()  # as a batch worker does after its first run
         steps = res.steps
         log = pd.read_parquet(Path(tmp) / "warm" / "steps.parquet")
         path = list(zip(log.x, log.y, log.theta, log.V))[:steps]

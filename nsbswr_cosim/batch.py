@@ -121,6 +121,7 @@ def run_task(task: Task, out_root: str) -> dict[str, Any]:
     try:
         scn = scenario.load(task.scenario)
         cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo)
+        cosim.freeze_long_lived()  # once per worker: the libraries are loaded now
         summary = json.loads((out / "summary.json").read_text())
         return asdict(_outcome(task, scn, summary, out, resumed=False))
     except Exception as exc:  # noqa: BLE001  (any failure of one run is that run's result)

@@ -420,20 +420,20 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     if modes:
         result.extra["samples_by_mode"] = dict(modes.most_common())
     (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
-    _freeze_long_lived()
     return result
 
 
 _FROZEN = False
 
 
-def _freeze_long_lived() -> None:
-    """After the first run of a process (which imports SUMO, Arrow, shapely and the FMU
-    machinery), collect once and move every surviving object to the cyclic GC's permanent
-    generation: the ~90 000 objects of the loaded libraries then no longer go through every
-    full collection of the runs that follow (a full collection cost ~35-50 ms, about one
-    run in five of a batch worker). Objects still die by reference counting; only cycles
-    among those survivors would stay."""
+def freeze_long_lived() -> None:
+    """For a process that runs many scenarios (a batch worker): after its first run, which
+    imports SUMO, Arrow, shapely and the FMU machinery, collect once and move every
+    surviving object to the cyclic GC's permanent generation (idempotent). The ~90 000
+    objects of the loaded libraries then no longer go through every full collection of the
+    runs that follow (one cost ~35-50 ms, about one run in five). Frozen objects still die
+    by reference counting; only cycles among them would stay, which is why run() does not
+    do it for an application that imports it."""
     global _FROZEN
     if not _FROZEN:
         _FROZEN = True
