@@ -143,12 +143,11 @@ class Windows:
         self.line = np.asarray(line, dtype=float)
         self.inward, self.n, self.back, self.ahead = inward, n, back, ahead
         self.quantum = quantum
-        self._poly = None
+        self._poly = None  # fewer than 2 points: no window
         if len(self.line) >= 2:
             from .core import Polyline
 
             self._poly = Polyline(self.line)
-        self.s = self._poly.s if self._poly is not None else np.zeros(len(self.line))
         self._built: dict[int, np.ndarray] = {}
 
     def arc(self, points: np.ndarray) -> np.ndarray:
@@ -159,7 +158,7 @@ class Windows:
     def nearest(self, x: float, y: float) -> int:
         """The window key of (x, y): its projection's arc length in quanta (-1: fewer than 2
         points, no window)."""
-        if len(self.line) < 2:
+        if self._poly is None:
             return -1
         return int(self.arc(np.array([[x, y]]))[0] // self.quantum)
 
@@ -169,14 +168,14 @@ class Windows:
         if i < 0:
             return (0.0, -1.0)
         return (max(0.0, i * self.quantum - self.back),
-                min(self.s[-1], (i + 1) * self.quantum + self.ahead))
+                min(self._poly.s[-1], (i + 1) * self.quantum + self.ahead))
 
     def covers(self, points: np.ndarray, i: int) -> bool:
         """Whether the window of key i reaches every part of the polyline nearest one of the
         points (a reachable-space hull): beyond its ends the FMU's border is an
         extrapolation, so a hull reaching past them is not checked against the real one."""
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
-        if len(pts) == 0 or len(self.line) < 2:
+        if len(pts) == 0 or self._poly is None:
             return True
         lo, hi = self.span(i)
         s = self.arc(pts)
@@ -193,7 +192,7 @@ class Windows:
         if i < 0:
             return np.zeros((0, 2))
         lo, hi = self.span(i)
-        return self._poly.window(lo, hi, self.n, float(np.sign(self.inward)))
+        return self._poly.window(lo, hi, self.n, self.inward)
 
 
 def window(line: np.ndarray, x: float, y: float, back: float = 10.0, ahead: float = 60.0,

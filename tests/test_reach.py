@@ -196,7 +196,7 @@ def one_sample(pose: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("centre", [(0.0, 0.0, 0.0), (6.0, 1.5, 10.0), (16.0, 2.5, 14.0)])
 def test_second_order_ad_encloses_values_slopes_and_curvatures(centre) -> None:
-    """The Lagrange remainder's Hessians (second-order AD, sparse): over a box on the
+    """The Lagrange remainder's Hessians (second-order AD): over a box on the
     Section 3.2 segment, each component's value, first differences and second differences
     of the double map (equal to a derivative at some point of the stencil's span, by the
     mean-value theorem) lie inside the enclosures."""

@@ -326,15 +326,21 @@ static nsb_pt lerp(nsb_pt a, nsb_pt b, double t)
 /* The point of segment ab nearest p, and the square of its distance (the distances are
  * compared squared and one hypot is taken of the winner: glibc's hypot was ~8 % of the
  * monitor's time in the risk checks). */
-static double pt_seg_sq(nsb_pt p, nsb_pt a, nsb_pt b, nsb_pt *q)
+static double pt_seg_sq_t(nsb_pt p, nsb_pt a, nsb_pt b, nsb_pt *q, double *t_out)
 {
     const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy;
     const double t = L2 > 0.0 ? clamp01(((p.x - a.x) * dx + (p.y - a.y) * dy) / L2) : 0.0;
     *q = lerp(a, b, t);
+    *t_out = t;
     const double ex = p.x - q->x, ey = p.y - q->y;
     return ex * ex + ey * ey;
 }
 
+static double pt_seg_sq(nsb_pt p, nsb_pt a, nsb_pt b, nsb_pt *q)
+{
+    double t;
+    return pt_seg_sq_t(p, a, b, q, &t);
+}
 
 static int seg_cross(nsb_pt a, nsb_pt b, nsb_pt c, nsb_pt d)
 {
@@ -579,12 +585,9 @@ void geo_polyline_locate(const nsb_pt *line, const double *s, int n, const nsb_p
     for (int i = 0; i < np; i++) {
         double best = INFINITY, at = 0.0;
         for (int k = 0; k + 1 < n; k++) {
-            const nsb_pt a = line[k], b = line[k + 1], p = pts[i];
-            const double dx = b.x - a.x, dy = b.y - a.y, L2 = dx * dx + dy * dy;
-            const double t =
-                L2 > 0.0 ? clamp01(((p.x - a.x) * dx + (p.y - a.y) * dy) / L2) : 0.0;
-            const double ex = p.x - (a.x + t * dx), ey = p.y - (a.y + t * dy);
-            const double d2 = ex * ex + ey * ey;
+            nsb_pt q;
+            double t;
+            const double d2 = pt_seg_sq_t(pts[i], line[k], line[k + 1], &q, &t);
             if (d2 < best) {
                 best = d2, at = s[k] + t * (s[k + 1] - s[k]);
             }

@@ -265,6 +265,15 @@ static void relax_clips(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax, nsb
     rl_relax_clip(relax, 3, pre.c_c, -c_max, c_max);
 }
 
+/* sin^2 e_VT over the seen poses as the pseudo-input sigma (AD column 10) of relax. */
+static void sigma_input(const ctx_t *c, const nsb_iv seen[3], nsb_relax *relax)
+{
+    const nsb_iv sv = rl_sin2_vt(c->t, seen);
+    relax->sigma_on = 1;
+    relax->sigma_mid = iv_mid(sv);
+    relax->sigma_rad = iv_rad(sv);
+}
+
 /* The bounds of the fresh inputs by AD column: w (0-2), the relaxation errors (3-6), n
  * (7-9), sigma (10). */
 static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_N])
@@ -320,10 +329,7 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
         if (attempt == 1) {
             /* no finite Jacobian: the set is near the target, where a^2 / d^2 has no bounded
              * derivative; take sin^2 e_VT over the set as a bounded pseudo-input instead */
-            const nsb_iv sv = rl_sin2_vt(c->t, seen);
-            relax.sigma_on = 1;
-            relax.sigma_mid = iv_mid(sv);
-            relax.sigma_rad = iv_rad(sv);
+            sigma_input(c, seen, &relax);
         }
         /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) (a
          * cell: J_x over X and F(c)) */
@@ -544,10 +550,7 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
     int finite = 0;
     for (int attempt = 0; attempt < 2 && !finite; attempt++) {
         if (attempt == 1) { /* as in step_enhanced: sin^2 e_VT as a pseudo-input */
-            const nsb_iv sv = rl_sin2_vt(c->t, seen);
-            relax.sigma_on = 1;
-            relax.sigma_mid = iv_mid(sv);
-            relax.sigma_rad = iv_rad(sv);
+            sigma_input(c, seen, &relax);
         }
         rl_step_ad(&sp->gains, &sp->lim, c->t, G, c->W, c->N, sp->dt, &relax, 0, &s);
         rl_state_ad(&sp->gains, &sp->lim, c->t, G, sp->dt, &relax, 1, J);
