@@ -173,11 +173,14 @@ def main() -> None:
     for mode in ("paper", "enhanced"):
         spec = core.reach_spec(G, lim32, mode=mode, w_bound=half, horizon=750)
         r, t = best_with_result(lambda spec=spec: core.reach(spec, t32, x0), args.repeat)
-        rows.append((f"C {mode}" + (f" ({scenario.DEFAULT_GENERATORS} generators, default)"
+        rows.append((f"C {mode}" + (f" ({scenario.DEFAULT_GENERATORS} generators, up to "
+                                    f"{scenario.DEFAULT_PIECES} pieces, default)"
                                     if mode == "enhanced" else ""), r.steps, t, r.status))
-    spec = core.reach_spec(G, lim32, mode="enhanced", w_bound=half, horizon=750, generators=20)
-    r, t = best_with_result(lambda: core.reach(spec, t32, x0), args.repeat)
-    rows.append(("C enhanced, 20 generators", r.steps, t, r.status))
+    for name, kw in (("1 piece", dict(pieces=1)), ("20 generators, 1 piece",
+                                                   dict(generators=20, pieces=1))):
+        spec = core.reach_spec(G, lim32, mode="enhanced", w_bound=half, horizon=750, **kw)
+        r, t = best_with_result(lambda spec=spec: core.reach(spec, t32, x0), args.repeat)
+        rows.append((f"C enhanced, {name}", r.steps, t, r.status))
     n_py, t_py = best_with_result(
         lambda: python_paper(x0, (18.0, 3.0, 15 * DEG, 1.0), lim32, half, 750),
         max(1, args.repeat // 2))
@@ -195,15 +198,17 @@ def main() -> None:
         segs.append((core.CWaypoint(w.x, w.y, th[i], w.V_T, 0.0, w.E_d, w.E_angle),
                      [[c[j] - u[j], c[j] + u[j]] for j in range(3)], u))
     tb = {}
-    for mode in ("paper", "enhanced"):
-        def all_segments(mode=mode):
+    for name, mode, pieces in (("paper", "paper", 1), ("enhanced (default)", "enhanced",
+                                                      scenario.DEFAULT_PIECES),
+                               ("enhanced, 1 piece", "enhanced", 1)):
+        def all_segments(mode=mode, pieces=pieces):
             out = []
             for t, box, u in segs:
-                out.append(core.reach(core.reach_spec(G, lim, mode=mode, w_bound=u, horizon=400),
-                                      t, box))
+                out.append(core.reach(core.reach_spec(G, lim, mode=mode, w_bound=u, horizon=400,
+                                                      pieces=pieces), t, box))
             return out
         rs, t = best_with_result(all_segments, args.repeat)
-        tb[mode] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
+        tb[name] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
 
     print(f"Reachability speed; {platform.machine()}, Python {platform.python_version()}, "
           f"best of {args.repeat}")

@@ -158,6 +158,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         integer("reach.order", "parameter", "Paper mode: Taylor order k", 2, 1, 8),
         integer("reach.generators", "parameter", "Enhanced mode: zonotope generators kept", 40,
                 4, sz["NSB_MAX_GEN"]),
+        integer("reach.pieces", "parameter", "Enhanced mode: zonotopes the set may be split "
+                "into where the heading straddles the regularisation band (1: none)", 8, 1,
+                sz["NSB_MAX_PIECES"]),
         integer("reach.horizon", "parameter", "Analysis horizon [samples]", 1500, 1, 3000),
         integer("reach.rerun", "parameter", "Re-run the analysis every N samples (0: only when "
                 "a waypoint is assigned)", 0, 0, 1000000),

@@ -105,7 +105,7 @@ def _cmd_reach(args: argparse.Namespace) -> int:
     from . import core, plots, validate
 
     seg = validate.SECTION_32
-    res = validate.analyse(seg, args.mode, args.generators)
+    res = validate.analyse(seg, args.mode, args.generators, args.pieces)
     mc = validate.monte_carlo(seg, args.runs, 1) if args.runs else None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -129,7 +129,8 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 
     out = Path(args.out)
     rep = validate.run(out, runs=args.runs, seed=args.seed, ekf=not args.no_ekf,
-                       progress=not args.no_progress, generators=args.generators)
+                       progress=not args.no_progress, generators=args.generators,
+                       pieces=args.pieces)
     print((out / "report.md").read_text())
     bad = any(m["mc_points_outside"] or m["adversarial_points_outside"]
               for m in rep.modes.values())
@@ -245,6 +246,9 @@ def build_parser() -> argparse.ArgumentParser:
     a.add_argument("--mode", choices=["enhanced", "paper"], default="enhanced")
     a.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,
                    help="enhanced mode (4..64)")
+    a.add_argument("--pieces", type=int, default=scenario.DEFAULT_PIECES,
+                   help="enhanced mode: zonotopes the set may be split into "
+                   f"(1..{scenario.MAX_PIECES})")
     a.add_argument("--runs", type=int, default=100, help="Monte Carlo runs drawn (0: none)")
     a.add_argument("--out", default="runs/reach", help="output folder")
     a.set_defaults(func=_cmd_reach)
@@ -261,6 +265,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,
                    help="zonotope generators of the enhanced mode (4..64; default "
                    f"{scenario.DEFAULT_GENERATORS})")
+    v.add_argument("--pieces", type=int, default=scenario.DEFAULT_PIECES,
+                   help="zonotopes the enhanced mode's set may be split into "
+                   f"(1..{scenario.MAX_PIECES}; default {scenario.DEFAULT_PIECES})")
     v.set_defaults(func=_cmd_validate)
 
     n = sub.add_parser("build-net", help="regenerate a scenario's .net.xml with netconvert",

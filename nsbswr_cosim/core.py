@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .binaries import core_library
-from .scenario import DEFAULT_GENERATORS, Gains, Scenario, Vehicle, Waypoint
+from .scenario import DEFAULT_GENERATORS, DEFAULT_PIECES, Gains, Scenario, Vehicle, Waypoint
 
 
 class CoreError(ValueError):
@@ -62,7 +62,8 @@ class CFootprint(C.Structure):
 class CReachSpec(C.Structure):
     _fields_ = [("gains", CGains), ("lim", CLimits), ("dt", C.c_double), ("mode", C.c_int),
                 ("order", C.c_int), ("generators", C.c_int), ("horizon", C.c_int),
-                ("w_bound", C.c_double * 3), ("n_bound", C.c_double * 3), ("fp", CFootprint)]
+                ("w_bound", C.c_double * 3), ("n_bound", C.c_double * 3), ("fp", CFootprint),
+                ("pieces", C.c_int)]
 
 
 class CIv(C.Structure):
@@ -287,13 +288,15 @@ class ReachResult:
 def reach_spec(g: CGains, lim: CLimits, dt: float = 0.02, mode: str = "enhanced",
                order: int = 2, generators: int = DEFAULT_GENERATORS, horizon: int = 750,
                w_bound: Sequence[float] = (0, 0, 0), n_bound: Sequence[float] = (0, 0, 0),
-               footprint: tuple[float, float, float] = (4.0, 1.8, 0.7)) -> CReachSpec:
-    """A reachability specification (footprint = length, width, rear overhang [m])."""
+               footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
+               pieces: int = DEFAULT_PIECES) -> CReachSpec:
+    """A reachability specification (footprint = length, width, rear overhang [m];
+    ``pieces``: zonotopes the enhanced mode may split its set into)."""
     if mode not in MODES:
         raise CoreError(f"mode: expected one of {sorted(MODES)}, got {mode!r}")
     return CReachSpec(g, lim, dt, MODES[mode], order, generators, horizon,
                       (C.c_double * 3)(*w_bound), (C.c_double * 3)(*n_bound),
-                      CFootprint(*footprint))
+                      CFootprint(*footprint), pieces)
 
 
 def reach(spec: CReachSpec, target: CWaypoint, x0: Sequence[Sequence[float]],

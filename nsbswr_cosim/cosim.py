@@ -81,7 +81,8 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
     m = scn.monitor
     p.update({"reach.mode": MONITOR_MODES[m.mode], "adapt.mode": ADAPT_MODES[m.adapt],
               "LD": scn.road.LD if scn.road is not None else 1.0, "reach.order": m.order,
-              "reach.generators": m.generators, "reach.horizon": m.horizon,
+              "reach.generators": m.generators, "reach.pieces": m.pieces,
+              "reach.horizon": m.horizon,
               "reach.rerun": m.rerun, "adapt.early_stop": m.early_stop,
               "veh.length": v.length, "veh.width": v.width, "veh.rear": v.rear_overhang})
     if m.adapt == "table" and m.table is not None:

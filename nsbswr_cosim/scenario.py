@@ -124,6 +124,11 @@ class Disturbance:
 # 3.2 segment and ~4 % on two_bends, and brings the step-250 widths there from 1.13 / 1.14 /
 # 1.22 to 1.07 / 1.08 / 1.13 times the adversarial inner bound.
 DEFAULT_GENERATORS = 40
+# Zonotopes the enhanced mode may split its set into where the heading range straddles the
+# law's regularisation band |e_theta| < eps (the FMU's reach.pieces; defaults.toml too):
+# with 8, two_bends verifies its fifth segment too (12 of 12) for ~25 % more monitor time.
+DEFAULT_PIECES = 8
+MAX_PIECES = 16
 
 
 @dataclass(frozen=True)
@@ -132,7 +137,8 @@ class Monitor:
     ``adapt`` off | table | online (K_theta adaptation, Algorithm 3; ``table`` uses the
     offline table of the CSV file ``table`` as written by ``nsbswr-cosim gain-table``,
     averaged over its segments),
-    Taylor ``order`` (paper), zonotope ``generators`` (enhanced), ``horizon`` [samples],
+    Taylor ``order`` (paper), zonotope ``generators`` and ``pieces`` (enhanced: how many
+    zonotopes the set may be split into), ``horizon`` [samples],
     ``rerun`` every N samples (0: at each waypoint assignment only), default initial-box
     half-widths ``x0`` and disturbance bounds ``w`` (used where the scenario has no
     [uncertainty] period), perception-error bounds ``n`` [m, m, rad], ``early_stop``: a
@@ -143,6 +149,7 @@ class Monitor:
     table: Path | None = None
     order: int = 2
     generators: int = DEFAULT_GENERATORS
+    pieces: int = DEFAULT_PIECES
     horizon: int = 1500
     rerun: int = 0
     x0: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)
@@ -404,6 +411,7 @@ def _monitor(t: _Table | None) -> Monitor:
                      "gain-table)")
     m = Monitor(mode, adapt, table, t.integer("order", d.order, lo=1),
                 t.integer("generators", d.generators, lo=7),
+                t.integer("pieces", d.pieces, lo=1),
                 t.integer("horizon", d.horizon, lo=1), t.integer("rerun", d.rerun, lo=0),
                 _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n),
                 t.boolean("early_stop", d.early_stop))
@@ -411,6 +419,8 @@ def _monitor(t: _Table | None) -> Monitor:
         raise t.fail("order", f"expected an integer <= 8, got {m.order}")
     if m.generators > 64:
         raise t.fail("generators", f"expected an integer <= 64, got {m.generators}")
+    if m.pieces > MAX_PIECES:
+        raise t.fail("pieces", f"expected an integer <= {MAX_PIECES}, got {m.pieces}")
     return m
 
 

@@ -24,7 +24,7 @@ from tqdm import tqdm
 
 from . import core
 from .estimation import EKF, truncated_normal
-from .scenario import DEFAULT_GENERATORS
+from .scenario import DEFAULT_GENERATORS, DEFAULT_PIECES
 
 DEG = math.pi / 180.0
 
@@ -60,9 +60,9 @@ SECTION_32 = Segment()
 GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
 
 
-def analyse(seg: Segment, mode: str, generators: int = DEFAULT_GENERATORS
-            ) -> core.ReachResult:
-    spec = core.reach_spec(GAINS, seg.limits, mode=mode, generators=generators,
+def analyse(seg: Segment, mode: str, generators: int = DEFAULT_GENERATORS,
+            pieces: int = DEFAULT_PIECES) -> core.ReachResult:
+    spec = core.reach_spec(GAINS, seg.limits, mode=mode, generators=generators, pieces=pieces,
                            horizon=seg.horizon, w_bound=seg.w)
     return core.reach(spec, seg.waypoint, seg.box)
 
@@ -143,19 +143,20 @@ class Report:
 
 def run(out_dir: Path, runs: int = 200, seed: int = 1, steps: tuple[int, ...] = (50, 250, 500),
         ekf: bool = True, progress: bool = True,
-        generators: int = DEFAULT_GENERATORS) -> Report:
+        generators: int = DEFAULT_GENERATORS, pieces: int = DEFAULT_PIECES) -> Report:
     """The whole validation; writes report.json, report.md and plots into out_dir
-    (``generators``: kept by the enhanced mode's zonotope)."""
+    (``generators``: kept by the enhanced mode's zonotope; ``pieces``: zonotopes its set may
+    be split into)."""
     from . import plots
 
     out_dir.mkdir(parents=True, exist_ok=True)
     seg = SECTION_32
-    res = {m: analyse(seg, m, generators) for m in ("enhanced", "paper")}
+    res = {m: analyse(seg, m, generators, pieces) for m in ("enhanced", "paper")}
     mc = monte_carlo(seg, runs, seed)
     mc_ekf = monte_carlo_ekf(seg, runs, seed, progress) if ekf else None
     report = Report({"centre": seg.centre, "half": seg.half, "target": seg.target,
                      "V_T": seg.V_T, "V_max": seg.V_max, "w": seg.w, "horizon": seg.horizon,
-                     "generators": generators},
+                     "generators": generators, "pieces": pieces},
                     runs)
     grid = sorted(set(list(steps) + list(range(25, seg.horizon + 1, 25))))
     inner: dict[int, tuple[np.ndarray, np.ndarray]] = {}
@@ -195,7 +196,8 @@ def markdown(rep: Report, steps: tuple[int, ...]) -> str:
              f"Start box centre {rep.segment['centre']}, half-widths {rep.segment['half']} "
              f"(m, m, rad); target {rep.segment['target']}; V_T = {rep.segment['V_T']} m/s, "
              f"V_max = {rep.segment['V_max']} m/s; w bounds {rep.segment['w']}; enhanced mode "
-             f"with {rep.segment.get('generators', DEFAULT_GENERATORS)} generators; "
+             f"with {rep.segment.get('generators', DEFAULT_GENERATORS)} generators and up to "
+             f"{rep.segment.get('pieces', DEFAULT_PIECES)} pieces; "
              f"{rep.runs} Monte Carlo runs.", "",
              "| mode | status | steps | t_f | CPU [ms] | MC outside | MC+EKF outside | "
              "adversarial outside |", "|---|---|---:|---:|---:|---:|---:|---:|"]

@@ -75,6 +75,7 @@ BROKEN = [
      "road.pieces[0].type: expected 'straight' or 'arc'"),
     ('[0.1, 0.1, 1.0],  # P2|P3', '[0.1, 0.1],  # P2|P3', "uncertainty.periods[2]"),
     ('[scenario]', '[scenario', "not valid TOML"),
+    ('pieces = 8 ', 'pieces = 17 ', "monitor.pieces: expected an integer <= 16"),
 ]
 
 

@@ -78,14 +78,23 @@ def test_slot_sizes_agree_between_xml_c_and_python(nsbswr_fmu: Path) -> None:
 
 
 def test_default_generators_agree_between_fmu_defaults_and_python(nsbswr_fmu: Path) -> None:
-    """An FMU imported elsewhere keeps as many zonotope generators as a scenario run here:
-    the FMU's reach.generators start value, defaults.toml and scenario.DEFAULT_GENERATORS."""
+    """An FMU imported elsewhere keeps as many zonotope generators, and splits its set into
+    as many pieces, as a scenario run here: the FMU's reach.generators / reach.pieces start
+    values (and the pieces' upper limit), defaults.toml and scenario.DEFAULT_GENERATORS /
+    DEFAULT_PIECES."""
     md = read_model_description(str(nsbswr_fmu))
     var = next(v for v in md.modelVariables if v.name == "reach.generators")
     assert int(var.start) == scenario.DEFAULT_GENERATORS
-    assert scenario.load("two_bends").monitor.generators == scenario.DEFAULT_GENERATORS
-    assert core.reach_spec(core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0),
-                           core.CLimits(2.5, 0.35, 3.0)).generators == scenario.DEFAULT_GENERATORS
+    pieces = next(v for v in md.modelVariables if v.name == "reach.pieces")
+    assert int(pieces.start) == scenario.DEFAULT_PIECES
+    assert int(pieces.max) == scenario.MAX_PIECES
+    defaults = scenario.load("two_bends").monitor
+    assert defaults.generators == scenario.DEFAULT_GENERATORS
+    assert defaults.pieces == scenario.DEFAULT_PIECES
+    spec = core.reach_spec(core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0),
+                           core.CLimits(2.5, 0.35, 3.0))
+    assert spec.generators == scenario.DEFAULT_GENERATORS
+    assert spec.pieces == scenario.DEFAULT_PIECES
 
 
 def _short_run(path_ctrl: Path, path_veh: Path, scn, steps: int = 200) -> np.ndarray:

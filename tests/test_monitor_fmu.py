@@ -73,6 +73,7 @@ def test_monitor_off_runs_nothing(two_bends, tmp_path: Path) -> None:
     ("reach.generators", 65, r"expected 'reach.generators' in \[4, 64\]"),
     ("reach.mode", 3, r"expected 'reach.mode' in \[0, 2\]"),
     ("reach.horizon", 0, r"expected 'reach.horizon' in \[1,"),
+    ("reach.pieces", 0, r"expected 'reach.pieces' in \[1, 16\]"),
 ])
 def test_monitor_parameters_are_checked(nsbswr_fmu: Path, name: str, value: int,
                                         message: str) -> None:

@@ -124,6 +124,22 @@ def two_bends_segments(two_bends):
                                                                   w.E_d, w.E_angle)
 
 
+def runs_in_boxes(r: core.ReachResult, mc: core.SimResult, centre, what: str
+                  ) -> list[np.ndarray]:
+    """Assert that every Monte Carlo run stays in the boxes up to its switch (or the
+    analysis' end); returns the runs' states over that stretch, headings unwrapped."""
+    out = []
+    for k in range(len(mc.finish)):
+        f = int(mc.finish[k])
+        n = (r.steps if f < 0 else min(r.steps, f)) + 1
+        st = mc.states[k, :n].copy()
+        st[:, 2] = centre[2] + np.unwrap(st[:, 2] - centre[2])
+        ok = inside(st, r.boxes[:n])
+        assert ok.all(), f"{what}, run {k}: outside at step {np.argmin(ok)}"
+        out.append(st)
+    return out
+
+
 @pytest.mark.parametrize("mode", ["enhanced", "paper"])
 def test_two_bends_segments_sound(two_bends, mode: str) -> None:
     """Each segment of the Section 4.2 scenario with its Table 3 bounds: 60 Monte Carlo
@@ -139,18 +155,25 @@ def test_two_bends_segments_sound(two_bends, mode: str) -> None:
         verified += r.verified
         mc = monte_carlo(t, lim, tuple(centre), unc, unc, r.steps, 60, 100 + i)
         hull = Polygon(r.hull).buffer(1e-7)
-        for k in range(60):
-            f = int(mc.finish[k])
-            n = (r.steps if f < 0 else min(r.steps, f)) + 1
-            st = mc.states[k, :n].copy()
-            st[:, 2] = centre[2] + np.unwrap(st[:, 2] - centre[2])
-            ok = inside(st, r.boxes[:n])
-            assert ok.all(), f"segment {i}, run {k}: outside at step {np.argmin(ok)}"
+        for k, st in enumerate(runs_in_boxes(r, mc, centre, f"segment {i}")):
             if r.verified:
-                for x, y, th in st[:: max(1, n // 10)]:
+                for x, y, th in st[:: max(1, len(st) // 10)]:
                     assert hull.contains(road.footprint(v, x, y, th)), (i, k)
     if mode == "enhanced":
-        assert verified >= 11  # measured: 11 of 12 (4 without the guard cells' natural extension)
+        assert verified == 12  # measured: 12 (11 in one piece; 4 without the guard cells'
+        #                        natural extension)
+
+
+def worst_cases(lim: core.CLimits, t: core.CWaypoint, centre, unc, K: int):
+    """The six bang-bang trajectories that push x, y and theta furthest either way at step
+    K (headings unwrapped), with their directions."""
+    for a in range(3):
+        for sign in (1.0, -1.0):
+            d = [0.0, 0.0, 0.0]
+            d[a] = sign
+            traj, _, _ = core.adversarial(GAINS, lim, t, tuple(centre), K, d, unc, unc)
+            traj[:, 2] = centre[2] + np.unwrap(traj[:, 2] - centre[2])
+            yield d, traj
 
 
 @pytest.mark.parametrize("mode", ["enhanced", "paper"])
@@ -163,14 +186,37 @@ def test_two_bends_segments_hold_the_adversarial_trajectories(two_bends, mode: s
         x0 = [[centre[j] - unc[j], centre[j] + unc[j]] for j in range(3)]
         r = core.reach(core.reach_spec(GAINS, lim, mode=mode, w_bound=unc, horizon=400), t, x0)
         K = max(5, r.steps // 2)
-        for a in range(3):
-            for sign in (1.0, -1.0):
-                d = [0.0, 0.0, 0.0]
-                d[a] = sign
-                traj, _, _ = core.adversarial(GAINS, lim, t, tuple(centre), K, d, unc, unc)
-                traj[:, 2] = centre[2] + np.unwrap(traj[:, 2] - centre[2])
-                ok = inside(traj, r.boxes[: K + 1])
-                assert ok.all(), f"segment {i}, direction {d}: outside at step {np.argmin(ok)}"
+        for d, traj in worst_cases(lim, t, centre, unc, K):
+            ok = inside(traj, r.boxes[: K + 1])
+            assert ok.all(), f"segment {i}, direction {d}: outside at step {np.argmin(ok)}"
+
+
+def test_pieces_verify_two_bends_segment_5_and_hold_its_worst_cases(two_bends) -> None:
+    """Segment 5 (towards wp[4] at 5 m/s, Table 3 bounds 15 cm / 0.5 deg) nears its waypoint
+    with the heading error in the regularisation band |e_theta| < eps, where the law's
+    s / (s^2 + eps^2) is steep: as one zonotope the analysis ends UNVERIFIED (heading width
+    past pi/2 at step 79); split into up to 8 pieces it is VERIFIED. The split set still
+    holds 200 Monte Carlo runs and the bang-bang trajectories that push x, y and theta
+    furthest either way at steps 20-60, each up to the step at which it switches."""
+    lim = core.limits_struct(two_bends.vehicle)
+    i, centre, unc, t = list(two_bends_segments(two_bends))[4]
+    x0 = [[centre[j] - unc[j], centre[j] + unc[j]] for j in range(3)]
+    one = core.reach(core.reach_spec(GAINS, lim, w_bound=unc, horizon=400, pieces=1), t, x0)
+    r = core.reach(core.reach_spec(GAINS, lim, w_bound=unc, horizon=400), t, x0)
+    assert not one.verified and "heading width" in one.message, one.message
+    assert r.verified, r.message
+    runs_in_boxes(r, monte_carlo(t, lim, tuple(centre), unc, unc, r.steps, 200, 55), centre,
+                  "segment 5")
+    for K in (20, 30, 40, 50, 60):
+        for d, traj in worst_cases(lim, t, centre, unc, K):
+            n = K + 1
+            for k in range(K + 1):  # up to its switch (it leaves the set there)
+                c = core.control(GAINS, lim, t, tuple(traj[k]))
+                if c.xP >= 0 or (c.d <= t.E_d and abs(c.e_th) <= t.E_angle):
+                    n = k + 1
+                    break
+            ok = inside(traj[:n], r.boxes[:n])
+            assert ok.all(), f"K {K}, direction {d}: outside at step {np.argmin(ok)}"
 
 
 def test_footprint_hull_encloses_every_heading_in_the_box() -> None:
@@ -233,6 +279,8 @@ BAD = [
     ("empty box", dict(), [[1.0, 0.0], [0, 0], [0, 0]], "finite, non-empty initial box"),
     ("zero horizon", dict(horizon=0), X0, "horizon >= 1"),
     ("too many generators", dict(generators=100), X0, "generators in [4, 64]"),
+    ("no pieces", dict(pieces=0), X0, "pieces in [1, 16]"),
+    ("too many pieces", dict(pieces=17), X0, "pieces in [1, 16]"),
     ("negative noise", dict(w_bound=(-1, 0, 0)), X0, "non-negative w and n"),
 ]
 

@@ -301,7 +301,8 @@ static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_
  * kink): its box is a sixteenth of the set, so the second order adds little there.
  * rule_law: the switch rule's natural extension of the law over B's seen poses, or NULL. */
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
-                          const nsb_relax *cell_heading, const nsb_law_iv *rule_law)
+                          const nsb_relax *cell_heading, const nsb_law_iv *rule_law,
+                          double *reg_err)
 {
     const nsb_reach_spec *sp = c->sp;
     nsb_iv X[3];
@@ -359,6 +360,9 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
         memcpy(B, (nsb_iv[3]){s.F[0].v, s.F[1].v, s.F[2].v}, 3 * sizeof(nsb_iv));
         zono_from_box(z, B);
         apriori_box(c, X, s.V, s.tg, A);
+        if (reg_err) {
+            *reg_err = 0.0;
+        }
         return;
     }
 
@@ -375,6 +379,12 @@ static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
     }
     double bnd[NSB_AD_N]; /* the fresh inputs */
     input_bounds(c, rx, bnd);
+    if (reg_err) { /* the heading the two regularisation relaxations' errors add */
+        *reg_err = 0.0;
+        for (int l = NSB_ADD_RELAX; l < NSB_ADD_RELAX + 2; l++) {
+            *reg_err += iv_mag(s.F[2].d[l]) * bnd[l];
+        }
+    }
     zono_image(z, base, lin, s.F, bnd, sp->generators);
 
     nsb_iv Z[3];
@@ -644,7 +654,7 @@ static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aou
             for (int k = 0; k < n; k++) {
                 nsb_zono z;
                 zono_from_box(&z, X[k]);
-                step_enhanced(c, &z, X[k], A[k], &heading, NULL);
+                step_enhanced(c, &z, X[k], A[k], &heading, NULL, NULL);
             }
         }
     } else {
@@ -701,6 +711,10 @@ int nsb_reach_check(const nsb_reach_spec *sp, const nsb_waypoint *t, char *why, 
     if (sp->generators < 4 || sp->generators > NSB_MAX_GEN) {
         snprintf(why, n, "expected generators in [4, %d] but was %d", NSB_MAX_GEN,
                  sp->generators);
+        return 0;
+    }
+    if (sp->pieces < 1 || sp->pieces > NSB_MAX_PIECES) {
+        snprintf(why, n, "expected pieces in [1, %d] but was %d", NSB_MAX_PIECES, sp->pieces);
         return 0;
     }
     if (sp->horizon < 1) {
@@ -803,6 +817,141 @@ static int stop_due(const nsb_reach_stop *stop, nsb_hull_acc *acc, nsb_reach_res
     return fail(res, NSB_RS_UNVERIFIED, NSB_RR_STOPPED, steps, why[0] ? why : "stopped");
 }
 
+/* ---------------------------------------------------------------- pieces */
+
+/* The enhanced mode's set as the union of up to sp->pieces zonotopes, each with its box.
+ * Near the target the law's regularised 1/sin e_theta, s / (s^2 + eps^2), is steep where
+ * |e_theta| < eps (slope up to 1/eps^2): where a set's heading range is wider than eps and
+ * meets that band, the affine relaxation of the term errs by a good part of its range
+ * (two_bends, segment 5: heading 0.07 -> 0.6 rad over 25 steps against a true 0.06 ->
+ * 0.035, UNVERIFIED at step 79). Bisecting such a set along its generator with the largest
+ * heading part narrows each half's heading range and so its relaxation's error; a piece
+ * that stops meeting the band is left alone (the same segment: VERIFIED at step 78 with up
+ * to 8 pieces, from 7 on). The pieces are stepped one by one; the step box is the hull of
+ * theirs, and a guard step (some state may switch) boxes them into one again. */
+typedef struct {
+    int n;
+    nsb_zono z[NSB_MAX_PIECES];
+    nsb_iv B[NSB_MAX_PIECES][3];
+    double grow[NSB_MAX_PIECES]; /* the relaxations' heading error of the last step over the
+                                    piece's heading width */
+} pieces_t;
+
+/* A piece is bisected once the regularisation relaxations widen its heading by more than
+ * this share per step (two_bends, segment 5: from step ~24, 0.4 % by step 30; the Section
+ * 3.2 segment from step ~417, where its 150 steps in up to 8 pieces cost twice the time
+ * of the analysis in one and gain little: 1.54 / 1.77 / 3.57 instead of 1.59 / 1.91 / 4.03
+ * times the inner bound at step 500; at 0.002 segment 5 no longer verifies). */
+#define SPLIT_GROWTH 0.0005
+
+static void pieces_one(pieces_t *P, const nsb_zono *z, const nsb_iv B[3])
+{
+    P->n = 1;
+    P->grow[0] = 0.0;
+    P->z[0] = *z;
+    memcpy(P->B[0], B, sizeof P->B[0]);
+}
+
+/* Piece q is due for a bisection: its heading range is wider than eps, its e_theta range
+ * meets the band |e_theta| < eps, and the relaxations widened it by more than SPLIT_GROWTH
+ * in its last step. */
+static int split_due(const ctx_t *c, const pieces_t *P, int q)
+{
+    if (c->sp->gains.literal) {
+        return 0; /* no regularisation band (the literal law stops at e_theta = 0) */
+    }
+    const double eps = c->sp->gains.eps;
+    const nsb_iv *B = P->B[q];
+    const nsb_iv eth = iv_wrap(iv_sub(iv_pt(c->t->th), iv_add(B[2], c->N[2])));
+    return iv_width(B[2]) > eps && eth.hi > -eps && eth.lo < eps && P->grow[q] > SPLIT_GROWTH;
+}
+
+/* z = z1 u z2 exactly, j the generator with the largest heading part (its factor over
+ * [-1, 0] and over [0, 1]): the halves c -+ g_j / 2 with g_j / 2, the centres' rounding in
+ * axis generators. Returns 0 (z untouched) when there is no such generator or g_j / 2 is
+ * not exact. */
+static int bisect(nsb_zono *z, nsb_zono *z2, int max_gen)
+{
+    int j = 0;
+    for (int k = 1; k < z->m; k++) {
+        if (fabs(z->g[k][2]) > fabs(z->g[j][2])) {
+            j = k;
+        }
+    }
+    if (z->m == 0 || z->g[j][2] == 0.0) {
+        return 0;
+    }
+    double h[3];
+    for (int i = 0; i < 3; i++) {
+        h[i] = 0.5 * z->g[j][i];
+        if (h[i] + h[i] != z->g[j][i]) {
+            return 0;
+        }
+    }
+    *z2 = *z;
+    nsb_zono *half[2] = {z, z2};
+    for (int s = 0; s < 2; s++) {
+        nsb_zono *w = half[s];
+        double r[3];
+        for (int i = 0; i < 3; i++) {
+            const nsb_iv ci = iv_add(iv_pt(w->c[i]), iv_pt(s ? -h[i] : h[i]));
+            w->c[i] = iv_mid(ci);
+            r[i] = iv_rad(ci);
+            w->g[j][i] = h[i];
+        }
+        zono_push(w, r[0], 0.0, 0.0);
+        zono_push(w, 0.0, r[1], 0.0);
+        zono_push(w, 0.0, 0.0, r[2]);
+        zono_reduce(w, max_gen);
+    }
+    return 1;
+}
+
+/* Bisect every piece that is due while there is room; a half's box is its hull met with
+ * the piece's box. */
+static void pieces_split(const ctx_t *c, pieces_t *P)
+{
+    const int n0 = P->n;
+    for (int q = 0; q < n0 && P->n < c->sp->pieces; q++) {
+        if (!split_due(c, P, q) ||
+            !bisect(&P->z[q], &P->z[P->n], c->sp->generators)) {
+            continue;
+        }
+        P->grow[P->n] = P->grow[q];
+        const int idx[2] = {q, P->n};
+        nsb_iv parent[3];
+        memcpy(parent, P->B[q], sizeof parent);
+        for (int s = 0; s < 2; s++) {
+            nsb_iv H[3];
+            zono_hull(&P->z[idx[s]], H);
+            for (int i = 0; i < 3; i++) {
+                const nsb_iv m = iv_meet(H[i], parent[i]);
+                P->B[idx[s]][i] = iv_is_empty(m) ? parent[i] : m;
+            }
+        }
+        P->n++;
+    }
+}
+
+/* One step of every piece; B and A become the hulls of their boxes and a priori boxes.
+ * rule_law: the switch rule's law over B, used when the set is one piece (B is its box). */
+static void pieces_step(const ctx_t *c, pieces_t *P, nsb_iv B[3], nsb_iv A[3],
+                        const nsb_law_iv *rule_law)
+{
+    pieces_split(c, P);
+    for (int q = 0; q < P->n; q++) {
+        nsb_iv Aq[3];
+        double err;
+        step_enhanced(c, &P->z[q], P->B[q], Aq, NULL, P->n == 1 ? rule_law : NULL, &err);
+        const double w = iv_width(P->B[q][2]);
+        P->grow[q] = w > 0.0 ? err / w : 0.0;
+        for (int i = 0; i < 3; i++) {
+            B[i] = q ? iv_hull(B[i], P->B[q][i]) : P->B[q][i];
+            A[i] = q ? iv_hull(A[i], Aq[i]) : Aq[i];
+        }
+    }
+}
+
 static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
                    nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
                    const nsb_reach_stop *stop)
@@ -811,6 +960,8 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
     nsb_iv B[3], A[3];
     nsb_zono z;
     begin(sp, t, x0, acc, &c, B, &z);
+    pieces_t P;
+    pieces_one(&P, &z, B);
     int have_exit = 0;
     char why[160];
     for (int k = 0;; k++) {
@@ -855,10 +1006,11 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
                             "propagated");
             }
             zono_from_box(&z, B);
+            pieces_one(&P, &z, B);
             store(apriori, k, A);
         } else {
             if (sp->mode == NSB_REACH_ENHANCED) {
-                step_enhanced(&c, &z, B, A, NULL, &e);
+                pieces_step(&c, &P, B, A, &e);
             } else if (!step_paper(&c, B, A)) {
                 return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
                             "no a priori enclosure (Picard iteration did not converge)");

@@ -44,6 +44,7 @@ typedef struct {
     double w_bound[3]; /* derivative disturbance bounds [m/s, m/s, rad/s] */
     double n_bound[3]; /* perception error bounds [m, m, rad] */
     nsb_footprint fp;
+    int pieces; /* enhanced: zonotopes the set may be split into, 1..NSB_MAX_PIECES (1: none) */
 } nsb_reach_spec;
 
 typedef struct {

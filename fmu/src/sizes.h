@@ -6,6 +6,7 @@
 
 #define NSB_MAX_WP 64   /* waypoint slots wp[0..NSB_MAX_WP-1] */
 #define NSB_MAX_GEN 64  /* zonotope generators of the enhanced reachability mode */
+#define NSB_MAX_PIECES 16 /* zonotopes the enhanced mode may split its set into */
 #define NSB_MAX_HULL 32 /* vertices of the reported reachable-space hull hull[0..31] */
 #define NSB_MAX_OBS 16  /* obstacle input slots obs[0..15] */
 #define NSB_MAX_BND 32  /* points of each road-boundary input polyline bnd_left/right[0..31] */

@@ -165,7 +165,7 @@ int main(void)
     /* Reachability in both modes, a straddled guard (two_bends-like speed) and bad input. */
     nsb_waypoint t32 = {18.0, 3.0, 15 * D, 1.0, 0.0, 1.0, 15 * D};
     nsb_reach_spec rs = {g, lim, 0.02, NSB_REACH_ENHANCED, 2, 20, 120,
-                         {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}};
+                         {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}, 8};
     const double x0[6] = {-0.05, 0.05, -0.05, 0.05, -0.5 * D, 0.5 * D};
     nsb_reach_result rr;
     double *boxes = malloc(sizeof *boxes * 6 * 121), *apri = malloc(sizeof *apri * 6 * 120);
@@ -177,7 +177,7 @@ int main(void)
     CHECK(rr.status == NSB_RS_UNVERIFIED);
     nsb_limits fast = {2.5, 20 * D, 10.0};
     nsb_reach_spec rf = {g, fast, 0.02, NSB_REACH_ENHANCED, 2, 20, 400,
-                         {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}};
+                         {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}, 8};
     nsb_waypoint tf = {12.0, 1.0, 10 * D, 5.0, 0.0, 1.0, 15 * D};
     const double xf[6] = {-0.1, 0.1, -0.1, 0.1, -0.5 * D, 0.5 * D};
     CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);

@@ -58,6 +58,7 @@ static void read_monitor(ModelState *s)
     r->mode = s->i[I_reach_mode];
     r->order = s->i[I_reach_order];
     r->generators = s->i[I_reach_generators];
+    r->pieces = s->i[I_reach_pieces];
     r->horizon = s->i[I_reach_horizon];
     m->rerun = s->i[I_reach_rerun];
     const double x0[3] = {s->r[R_unc_x0_x], s->r[R_unc_x0_y], s->r[R_unc_x0_theta]};
