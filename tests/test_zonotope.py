@@ -7,6 +7,7 @@ becomes) merging beats Girard's boxing."""
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -21,7 +22,7 @@ def support(c: np.ndarray, g: np.ndarray, d: np.ndarray) -> np.ndarray:
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.integers(0, 2**32 - 1), st.integers(5, 70), st.integers(4, 30),
+@given(st.integers(0, 2**32 - 1), st.integers(5, 78), st.integers(4, 30),
        st.sampled_from([1e-3, 1.0, 1e3]))
 def test_reduced_zonotope_contains_the_original(seed: int, m: int, max_gen: int,
                                                 scale: float) -> None:
@@ -36,6 +37,17 @@ def test_reduced_zonotope_contains_the_original(seed: int, m: int, max_gen: int,
     hz, hr = support(c, g, DIRS), support(c, r, DIRS)
     tol = 1e-12 * (np.abs(c).sum() + np.abs(g).sum())
     assert np.all(hr >= hz - tol)
+
+
+def test_reduction_takes_as_many_generators_as_a_step_holds() -> None:
+    """The C API reduces up to the zonotope's room (NSB_MAX_GEN + 14 = 78 generators: the
+    kept ones and one step's fresh ones) and refuses more with a range error."""
+    g = np.random.default_rng(9).normal(size=(79, 3))
+    r = core.zono_reduce((0.0, 0.0, 0.0), g[:78], 20)
+    assert len(r) <= 20
+    assert np.all(support(np.zeros(3), r, DIRS) >= support(np.zeros(3), g[:78], DIRS) - 1e-9)
+    with pytest.raises(core.CoreError, match="out of range"):
+        core.zono_reduce((0.0, 0.0, 0.0), g, 20)
 
 
 def girard(g: np.ndarray, max_gen: int) -> np.ndarray:

@@ -466,7 +466,7 @@ API int nsb_step_ad2_api(const nsb_gains *g, const nsb_limits *lim, const nsb_wa
 
 API int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen)
 {
-    if (!centre || !gens || m < 0 || m > NSB_MAX_GEN + 12 || max_gen < 4 ||
+    if (!centre || !gens || m < 0 || m > NSB_ZONO_CAP || max_gen < 4 ||
         max_gen > NSB_MAX_GEN) {
         return NSB_E_RANGE;
     }

@@ -87,7 +87,8 @@ int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h, dou
 int nsb_avoid_api(const nsb_orbit *o, const nsb_limits *lim, const nsb_pose *p, double tx,
                   double ty, double *gamma, int *obstructs);
 
-/* Reduce the zonotope (centre, m generators as m x 3 doubles, m <= NSB_MAX_GEN + 12) to at
+/* Reduce the zonotope (centre, m generators as m x 3 doubles, m <= NSB_MAX_GEN + 14, the
+ * zonotope's room before a reduction, NSB_ZONO_CAP) to at
  * most max_gen generators in place (zonotope.h); returns the new count, or a negative
  * NSB_E_ code. */
 int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen);
