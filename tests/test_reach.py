@@ -89,6 +89,23 @@ def test_adversarial_inner_bound_matches_spec_reference() -> None:
     assert w250 == pytest.approx([0.828, 0.680, 4.63 * DEG], rel=0.02)
 
 
+@pytest.mark.parametrize("K", [50, 250])
+def test_adversarial_search_uses_the_perception_error(K: int) -> None:
+    """With a perception-error bound the adversary has more freedom (n = 0 is one choice),
+    so in each of the six axis directions its objective is at least the one without n.
+    (The costate read n's Jacobian from the relaxation columns of the AD; then 7 of these
+    12 came out lower.)"""
+    n_half = (0.03, 0.03, 0.4 * DEG)
+    for a in range(3):
+        for sign in (1.0, -1.0):
+            d = [0.0, 0.0, 0.0]
+            d[a] = sign
+            _, without, _ = core.adversarial(GAINS, LIM32, T32, (0, 0, 0), K, d, HALF, W32)
+            _, with_n, _ = core.adversarial(GAINS, LIM32, T32, (0, 0, 0), K, d, HALF, W32,
+                                            n_bound=n_half)
+            assert with_n >= without, (K, d, with_n, without)
+
+
 def test_tightness_enhanced_and_paper(section32) -> None:
     """Enhanced (default 40 generators) within 5 % of the inner bound at step 50 (measured:
     1.007/1.005/1.013) and within the issue's 1.15 at step 250 (measured:

@@ -306,8 +306,8 @@ static void point_step(const nsb_sim_spec *sp, const nsb_waypoint *t, const doub
             J[i][j] = iv_mid(q.F[i].d[j]);
         }
         for (int j = 0; j < 3; j++) {
-            J[i][3 + j] = iv_mid(s.F[i].d[j]);     /* w */
-            J[i][6 + j] = iv_mid(s.F[i].d[5 + j]); /* n */
+            J[i][3 + j] = iv_mid(s.F[i].d[NSB_ADD_W + j]); /* w */
+            J[i][6 + j] = iv_mid(s.F[i].d[NSB_ADD_N + j]); /* n */
         }
     }
     /* the state itself from the double law, exactly as the controller and plant run */

@@ -13,6 +13,7 @@
  * Jacobian at a point, the state x, y, theta (0-2). Only the first n directions of a
  * number are used (those beyond are zero), so unused trailing inputs cost nothing. */
 #define NSB_AD_N 11
+#define NSB_ADD_W 0
 #define NSB_ADD_RELAX 3
 #define NSB_ADD_N 7
 #define NSB_ADD_SIGMA 10

@@ -389,7 +389,7 @@ void rl_step_ad(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint *t
         X[i] = ad_const(x[i]);
         const int sw = seed_all || w[i].lo != 0.0 || w[i].hi != 0.0;
         const int sn = seed_all || n[i].lo != 0.0 || n[i].hi != 0.0;
-        W[i] = sw ? ad_var(w[i], i) : ad_const(w[i]);
+        W[i] = sw ? ad_var(w[i], NSB_ADD_W + i) : ad_const(w[i]);
         S[i] = ad_add(X[i], sn ? ad_var(n[i], NSB_ADD_N + i) : ad_const(n[i])); /* the seen pose */
     }
     law_out_ad o;
