@@ -138,6 +138,7 @@ def library() -> C.CDLL:
                                     C.POINTER(C.c_double)]
     P = C.POINTER(C.c_double)
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
+    lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
     lib.nsb_step_ad2_api.argtypes = [C.POINTER(CGains), C.POINTER(CLimits),
                                      C.POINTER(CWaypoint), P, C.c_double, P]
@@ -422,6 +423,17 @@ def convex_hull(points) -> np.ndarray:
     n = len(points)
     out = (C.c_double * (2 * n + 2))()
     k = library().nsb_geo_hull(_arr(points), n, out)
+    if k < 0:
+        _check(k)
+    return np.array(out[: 2 * k]).reshape(-1, 2)
+
+
+def streamed_hull(points, chunk: int = 12) -> np.ndarray:
+    """The same hull through the monitor's streaming accumulator (points added ``chunk``
+    at a time, compacted whenever its buffer fills; for property tests)."""
+    n = len(points)
+    out = (C.c_double * (2 * n + 2))()
+    k = library().nsb_geo_acc_hull(_arr(points), n, chunk, out)
     if k < 0:
         _check(k)
     return np.array(out[: 2 * k]).reshape(-1, 2)

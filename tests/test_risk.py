@@ -358,3 +358,39 @@ def test_hull_past_the_border_ends_is_flagged() -> None:
 def test_shipped_runs_never_reach_past_their_border_inputs(predicted) -> None:
     """two_bends: the FMU's own check agrees with the master's window check."""
     assert all(a["border_beyond"] == 0 and a["window_covered"] for a in predicted)
+
+
+def _footprints_along_a_path(seed: int, n: int) -> np.ndarray:
+    """What the monitor streams: 12-point footprint-like polygons along a curving path."""
+    rng = np.random.default_rng(seed)
+    s = np.linspace(0.0, 30.0, n)
+    centres = np.c_[s, 3.0 * np.sin(s / 6.0)] + rng.normal(scale=0.01, size=(n, 2))
+    ang = np.linspace(0.0, 2 * math.pi, 12, endpoint=False)
+    ring = np.c_[2.4 * np.cos(ang), 1.1 * np.sin(ang)]
+    return (centres[:, None, :] + ring[None, :, :]).reshape(-1, 2)
+
+
+STREAMS = {
+    "footprints along a path (4 compactions)": _footprints_along_a_path(1, 1500),
+    "uniform disk": np.random.default_rng(2).uniform(-1, 1, size=(9000, 2)),
+    # 3000 hull vertices (an accumulator holds at most 4096 points; a hull of more is
+    # replaced by an enclosing one) among 4000 interior points, shuffled
+    "3000 points on a circle among 4000 inside": np.random.default_rng(6).permutation(
+        np.r_[np.c_[np.cos(np.linspace(0, 6.28, 3000)), np.sin(np.linspace(0, 6.28, 3000))],
+              0.999 * np.random.default_rng(7).uniform(-0.7, 0.7, size=(4000, 2))]),
+    "thin strip": np.c_[np.random.default_rng(3).uniform(0, 100, 8000),
+                        np.random.default_rng(4).uniform(0, 1e-6, 8000)],
+    "far from the origin": 1e6 + np.random.default_rng(5).normal(size=(7000, 2)),
+}
+
+
+@pytest.mark.parametrize("name", STREAMS)
+def test_streamed_hull_is_the_exact_hull(name: str) -> None:
+    """The monitor's accumulator compacts its buffer whenever it fills, after dropping the
+    points well inside the octagon of its extreme points: the hull is vertex for vertex the
+    one of all points at once, and covers them all (shapely)."""
+    pts = STREAMS[name]
+    h = core.streamed_hull(pts)
+    assert np.array_equal(h, core.convex_hull(pts))
+    poly = Polygon(h)
+    assert poly.buffer(1e-9 * (1 + np.abs(pts).max())).contains(MultiPoint(pts))

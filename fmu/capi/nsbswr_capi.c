@@ -500,6 +500,35 @@ API int nsb_geo_hull(const double *pts, int n, double *out)
     return k;
 }
 
+API int nsb_geo_acc_hull(const double *pts, int n, int chunk, double *out)
+{
+    if (!pts || !out) {
+        return NSB_E_NULL;
+    }
+    if (n < 0 || chunk < 1 || chunk > 64) {
+        return NSB_E_RANGE;
+    }
+    nsb_hull_acc *acc = malloc(sizeof *acc);
+    nsb_pt *h = malloc(sizeof *h * (size_t)(n + 1));
+    if (!acc || !h) {
+        free(acc), free(h);
+        return NSB_E_NULL;
+    }
+    geo_acc_reset(acc);
+    for (int i = 0; i < n; i += chunk) {
+        nsb_pt q[64];
+        const int k = n - i < chunk ? n - i : chunk;
+        memcpy(q, &pts[2 * i], sizeof *q * (size_t)k);
+        geo_acc_add_convex(acc, q, k);
+    }
+    const int k = geo_acc_hull(acc, h, n > 0 ? n : 1);
+    if (k > 0) {
+        memcpy(out, h, sizeof *h * (size_t)k);
+    }
+    free(acc), free(h);
+    return k;
+}
+
 API double nsb_geo_seg_dist(const double s1[4], const double s2[4], double closest[4])
 {
     const nsb_pt a = {s1[0], s1[1]}, b = {s1[2], s1[3]}, c = {s2[0], s2[1]}, d = {s2[2], s2[3]};

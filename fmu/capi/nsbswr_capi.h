@@ -104,6 +104,10 @@ int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_p
 /* Geometry kernels (for the shapely comparison tests and Python plots); points as
  * [x0, y0, x1, y1, ...]. */
 int nsb_geo_hull(const double *pts, int n, double *out); /* returns the vertex count */
+/* The same through the monitor's streaming accumulator (points added `chunk` at a time,
+ * 1..64, the buffer compacted whenever it fills): the exact hull, for tests of the
+ * accumulator's compaction. */
+int nsb_geo_acc_hull(const double *pts, int n, int chunk, double *out);
 double nsb_geo_seg_dist(const double seg1[4], const double seg2[4], double closest[4]);
 int nsb_geo_convex_intersect(const double *P, int n, const double *Q, int m);
 double nsb_geo_convex_dist(const double *P, int n, const double *Q, int m, double closest[4]);

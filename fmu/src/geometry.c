@@ -293,9 +293,69 @@ void geo_acc_add_convex(nsb_hull_acc *acc, const nsb_pt *p, int k)
     acc->n += k;
 }
 
+/* Drop the points that lie well inside the octagon of the extreme points (least and most
+ * x, y, x + y and x - y; Akl and Toussaint): no such point is a hull vertex, so the hull
+ * is the same, from fewer points to sort. "Well": farther inside every edge than a
+ * 1e-9 share of the points' extent, plus a floor over the rounding of the test, so that
+ * rounding never drops a vertex (the octagon's own vertices are on its edges and stay).
+ * A buffer of footprints along a path loses most of its points here. Returns the count. */
+static int octagon_filter(nsb_pt *p, int n)
+{
+    if (n < 64) {
+        return n;
+    }
+    /* support points in the directions k * 45 deg, counter-clockwise */
+    int ext[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    double best[8];
+    for (int i = 0; i < n; i++) {
+        const double x = p[i].x, y = p[i].y;
+        const double key[8] = {x, x + y, y, y - x, -x, -x - y, -y, x - y};
+        for (int k = 0; k < 8; k++) {
+            if (i == 0 || key[k] > best[k]) {
+                best[k] = key[k];
+                ext[k] = i;
+            }
+        }
+    }
+    nsb_pt v[8];
+    int m = 0;
+    for (int k = 0; k < 8; k++) {
+        const nsb_pt q = p[ext[k]];
+        if (m == 0 || q.x != v[m - 1].x || q.y != v[m - 1].y) {
+            v[m++] = q;
+        }
+    }
+    if (m > 1 && v[m - 1].x == v[0].x && v[m - 1].y == v[0].y) {
+        m--;
+    }
+    if (m < 3) {
+        return n;
+    }
+    const double extent = (best[0] + best[4]) + (best[2] + best[6]); /* x and y ranges */
+    const double share = 1e-9 * extent, floor = 1e-12 * extent * extent + 1e-300;
+    double ex[8], ey[8], lim[8];
+    for (int k = 0; k < m; k++) {
+        const nsb_pt a = v[k], b = v[(k + 1) % m];
+        ex[k] = b.x - a.x;
+        ey[k] = b.y - a.y;
+        lim[k] = (fabs(ex[k]) + fabs(ey[k])) * share + floor;
+    }
+    int kept = 0;
+    for (int i = 0; i < n; i++) {
+        int inside = 1;
+        for (int k = 0; k < m && inside; k++) {
+            inside = ex[k] * (p[i].y - v[k].y) - ey[k] * (p[i].x - v[k].x) > lim[k];
+        }
+        if (!inside) {
+            p[kept++] = p[i];
+        }
+    }
+    return kept;
+}
+
 void geo_acc_compact(nsb_hull_acc *acc)
 {
-    acc->n = geo_convex_hull(acc->pts, acc->n, acc->tmp);
+    acc->n = geo_convex_hull(acc->pts, octagon_filter(acc->pts, acc->n), acc->tmp);
 }
 
 int geo_acc_hull(nsb_hull_acc *acc, nsb_pt *out, int max_n)
