@@ -274,17 +274,17 @@ static void sigma_input(const ctx_t *c, const nsb_iv seen[3], nsb_relax *relax)
     relax->sigma_rad = iv_rad(sv);
 }
 
-/* The bounds of the fresh inputs by AD column: w (0-2), the relaxation errors (3-6), n
- * (7-9), sigma (10). */
+/* The bounds of the fresh inputs by AD column (ad.h): w, the relaxation errors, n, sigma. */
 static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_N])
 {
-    const double b[NSB_AD_N] = {c->W[0].hi, c->W[1].hi, c->W[2].hi, 0.0, 0.0, 0.0, 0.0,
-                                c->N[0].hi, c->N[1].hi, c->N[2].hi,
-                                rx->sigma_on ? rx->sigma_rad : 0.0};
-    memcpy(bnd, b, sizeof b);
+    for (int i = 0; i < 3; i++) {
+        bnd[NSB_ADD_W + i] = c->W[i].hi;
+        bnd[NSB_ADD_N + i] = c->N[i].hi;
+    }
     for (int k = 0; k < NSB_NRELAX; k++) {
         bnd[NSB_ADD_RELAX + k] = rx->f[k].on && rx->f[k].delta > 0.0 ? rx->f[k].delta : 0.0;
     }
+    bnd[NSB_ADD_SIGMA] = rx->sigma_on ? rx->sigma_rad : 0.0;
 }
 
 /* One sample of the enhanced mode. With X the box of the zonotope Z (centre c),
