@@ -48,12 +48,7 @@ static double score(const double g[3])
     return a + b + c - mx;
 }
 
-#ifndef WT_POW
-#define WT_POW 1.0
-#endif
-#ifndef MERGE_WINDOW
-#define MERGE_WINDOW 2
-#endif
+#define MERGE_WINDOW 2 /* merge candidates: the next live generators in direction order */
 
 static double l1(const double g[3])
 {
@@ -90,10 +85,12 @@ static void best_move(const nsb_zono *z, const int *order, const int *alive, int
             continue;
         }
         seen++;
+        /* the cost only ranks the moves: |g - s h| in round-to-nearest (merge_rest, with
+         * its rounding, is what a merge that is made adds to the box) */
         const double *h = z->g[order[b]];
-        double rest[3];
-        merge_rest(g, h, align(g, h), rest);
-        const double cm = rest[0] * wt[0] + rest[1] * wt[1] + rest[2] * wt[2];
+        const double s = align(g, h);
+        const double cm = fabs(g[0] - s * h[0]) * wt[0] + fabs(g[1] - s * h[1]) * wt[1] +
+                          fabs(g[2] - s * h[2]) * wt[2];
         if (cm < *cost) {
             *cost = cm, *with = b;
         }
@@ -125,7 +122,7 @@ void zono_reduce(nsb_zono *z, int max_gen)
         }
     }
     for (int i = 0; i < 3; i++) {
-        wt[i] = wt[i] > 0.0 ? pow(wt[i], -WT_POW) : 0.0;
+        wt[i] = wt[i] > 0.0 ? 1.0 / wt[i] : 0.0;
     }
     int order[NSB_ZONO_CAP], alive[NSB_ZONO_CAP];
     double key[NSB_ZONO_CAP];
