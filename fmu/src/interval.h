@@ -156,6 +156,16 @@ static inline double iv_mul_up(double a, double b)
     return hi;
 }
 
+/* An upper bound of the exact sum of at most 100 non-negative doubles from s, their sum
+ * computed in round-to-nearest in any order: at most 99 roundings lie on any path of the
+ * sum, so the exact value is at most s / (1 - u)^99 <= s (1 + 1.01 * 99 u) < s (1 + 2^-46)
+ * (u = 2^-53); plus 2^-1060 for underflow. One bound per sum instead of an outward
+ * rounding per addition. */
+static inline double iv_sum_up(double s)
+{
+    return iv_add_up(iv_mul_up(s, 1.0 + 0x1p-46), 0x1p-1060);
+}
+
 /* ---- the rest, in interval.c */
 
 int iv_is_empty(nsb_iv a);   /* NaN bound or lo > hi */

@@ -89,14 +89,17 @@ static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad 
     return ok;
 }
 
-/* Z - c lies in [-rz, rz] (rounded up). */
+/* Z - c lies in [-rz, rz] (bounded up: at most NSB_ZONO_CAP < 100 terms per sum). */
 static void zono_radius(const nsb_zono *z, double rz[3])
 {
-    rz[0] = rz[1] = rz[2] = 0.0;
+    double s[3] = {0.0, 0.0, 0.0};
     for (int j = 0; j < z->m; j++) {
         for (int i = 0; i < 3; i++) {
-            rz[i] = iv_add_up(rz[i], fabs(z->g[j][i]));
+            s[i] += fabs(z->g[j][i]);
         }
+    }
+    for (int i = 0; i < 3; i++) {
+        rz[i] = iv_sum_up(s[i]);
     }
 }
 
@@ -139,11 +142,8 @@ static nsb_iv lagrange(const nsb_ad2 *F, const double rz[3])
  * bnd_l, and the width of base, rad(L) |g|, rad(D_l) bnd_l and the rounding of the products
  * in an axis box; then reduced to at most max_gen generators.
  * The box terms are sums of non-negative products, summed in round-to-nearest and bounded
- * once per axis: with at most N roundings on any path of such a sum, the exact value is at
- * most the computed one times 1/(1 - u)^N <= 1 + 1.01 N u (u = 2^-53, N <= 100 here:
- * < 1 + 2^-46), plus 2^-1060 for underflow. (One outward rounding per operation cost ~40
- * per generator.) */
-#define SUM_UP(s) iv_add_up(iv_mul_up((s), 1.0 + 0x1p-46), 0x1p-1060)
+ * once per axis by iv_sum_up (at most 1 + 2 + NSB_ZONO_CAP < 100 roundings on any path of
+ * such a sum). (One outward rounding per operation cost ~40 per generator.) */
 static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const lin[3],
                        const nsb_ad F[3], const double bnd[NSB_AD_N], int max_gen)
 {
@@ -187,7 +187,7 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
         zono_push(&out, ng[0], ng[1], ng[2]);
     }
     for (int i = 0; i < 3; i++) {
-        r[i] = iv_add_up(r[i], iv_add_up(SUM_UP(e[i]), iv_mul_up(SUM_UP(a[i]), 4e-15)));
+        r[i] = iv_add_up(r[i], iv_add_up(iv_sum_up(e[i]), iv_mul_up(iv_sum_up(a[i]), 4e-15)));
     }
     zono_push(&out, r[0], 0.0, 0.0);
     zono_push(&out, 0.0, r[1], 0.0);
@@ -195,7 +195,6 @@ static void zono_image(nsb_zono *z, const nsb_iv base[3], const nsb_iv *const li
     zono_reduce(&out, max_gen);
     *z = out;
 }
-#undef SUM_UP
 
 /* v widened by the SLACK of the double controller's own rounding. */
 static nsb_iv widen_slack(nsb_iv v)

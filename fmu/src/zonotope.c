@@ -17,12 +17,16 @@ void zono_from_box(nsb_zono *z, const nsb_iv box[3])
 
 void zono_hull(const nsb_zono *z, nsb_iv out[3])
 {
-    for (int i = 0; i < 3; i++) {
-        double r = 0.0;
-        for (int j = 0; j < z->m; j++) {
-            r = iv_add_up(r, fabs(z->g[j][i]));
+    _Static_assert(NSB_ZONO_CAP < 100, "iv_sum_up bounds sums of at most 100 terms");
+    double r[3] = {0.0, 0.0, 0.0};
+    for (int j = 0; j < z->m; j++) {
+        for (int i = 0; i < 3; i++) {
+            r[i] += fabs(z->g[j][i]);
         }
-        out[i] = iv_add(iv_pt(z->c[i]), iv(-r, r));
+    }
+    for (int i = 0; i < 3; i++) {
+        const double u = iv_sum_up(r[i]);
+        out[i] = iv_add(iv_pt(z->c[i]), iv(-u, u));
     }
 }
 
