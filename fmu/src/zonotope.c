@@ -132,9 +132,13 @@ void zono_reduce(nsb_zono *z, int max_gen)
     double key[NSB_ZONO_CAP];
     for (int j = 0; j < n; j++) {
         double *g = z->g[j];
-        const double k = atan2(g[1], g[0]); /* a generator and its negative are the same */
-        key[j] = k > 1.5707963267948966 ? k - 3.141592653589793
-                                        : (k <= -1.5707963267948966 ? k + 3.141592653589793 : k);
+        /* the direction in the (x, y) plane modulo pi (a generator and its negative are the
+         * same), by a pseudo-angle that increases with it: y / (x + |y|) of the
+         * representative with x > 0 (or x = 0, y >= 0), in (-1, 1]; 0 for no (x, y) part */
+        const int flip = g[0] < 0.0 || (g[0] == 0.0 && g[1] < 0.0);
+        const double x = flip ? -g[0] : g[0], y = flip ? -g[1] : g[1];
+        const double den = x + fabs(y);
+        key[j] = den > 0.0 ? y / den : 0.0;
         order[j] = j;
         alive[j] = 1;
     }
