@@ -141,6 +141,25 @@ def test_division_by_an_interval_containing_zero_is_entire() -> None:
     assert lo == -math.inf and hi == math.inf
 
 
+SIGNS = {"positive": (0.3, 7.1), "negative": (-5.3, -0.7), "straddling": (-2.9, 4.3),
+         "from zero": (0.0, 3.7), "to zero": (-6.1, 0.0), "zero": (0.0, 0.0)}
+
+
+@pytest.mark.parametrize("a", SIGNS)
+@pytest.mark.parametrize("b", ["positive", "negative"])
+def test_division_takes_the_right_quotients_in_every_sign_case(a: str, b: str) -> None:
+    """iv_div picks the two extreme quotients by the signs of the ends: in every sign case
+    of the dividend (and either sign of the divisor) it holds the exact quotients of all
+    four end pairs (and so the whole range: x / y is monotone in each) and stays within 4
+    units in the last place of them."""
+    A, B = SIGNS[a], SIGNS[b]
+    lo, hi = core.iv_eval("div", A, B)
+    q = [mp.mpf(x) / mp.mpf(y) for x in A for y in B]
+    assert lo <= min(q) and hi >= max(q), (lo, hi, min(q), max(q))
+    ulp = 4 * max(math.ulp(float(min(q))), math.ulp(float(max(q))))
+    assert float(min(q)) - lo <= ulp and hi - float(max(q)) <= ulp
+
+
 def test_rounding_is_outward_on_inexact_results() -> None:
     lo, hi = core.iv_eval("add", (0.1, 0.1), (0.2, 0.2))
     assert lo < 0.1 + 0.2 < hi or lo < hi  # widened even though fl(0.1 + 0.2) is one float

@@ -89,11 +89,16 @@ nsb_iv iv_div(nsb_iv a, nsb_iv b)
     if (b.lo <= 0.0 && b.hi >= 0.0) {
         return iv_entire();
     }
-    double q[4] = {a.lo / b.lo, a.lo / b.hi, a.hi / b.lo, a.hi / b.hi};
-    double lo = q[0], hi = q[0];
-    for (int k = 1; k < 4; k++) {
-        lo = q[k] < lo ? q[k] : lo;
-        hi = q[k] > hi ? q[k] : hi;
+    /* b has one sign: x / y is monotone in x (increasing for b > 0), so the extremes take
+     * a's ends, and the divisor each needs follows from that end's sign (two divisions; in
+     * round-to-nearest, which is monotone, the same as the extremes of all four) */
+    double lo, hi;
+    if (b.lo > 0.0) {
+        lo = a.lo / (a.lo >= 0.0 ? b.hi : b.lo);
+        hi = a.hi / (a.hi >= 0.0 ? b.lo : b.hi);
+    } else {
+        lo = a.hi / (a.hi >= 0.0 ? b.hi : b.lo);
+        hi = a.lo / (a.lo >= 0.0 ? b.lo : b.hi);
     }
     if (isnan(lo) || isnan(hi)) {
         return iv_entire();
