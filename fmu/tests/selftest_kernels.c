@@ -183,6 +183,27 @@ int main(void)
     CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
     CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
     {
+        /* two_bends' fifth segment: verified only with its set split into pieces (the
+         * splitting under the sanitizers) */
+        nsb_reach_spec r5 = rf;
+        r5.w_bound[0] = r5.w_bound[1] = 0.15;
+        const nsb_waypoint t5 = {29.59, 7.591, 0.5304108376332216, 5.0, 0.0, 1.0, 15 * D};
+        const double x5[6] = {24.426589, 24.726589, 4.000168, 4.300168, 0.32294 - 0.5 * D,
+                              0.32294 + 0.5 * D};
+        double *b5 = malloc(sizeof *b5 * 6 * 401), *a5 = malloc(sizeof *a5 * 6 * 400);
+        CHECK(b5 && a5);
+        CHECK(nsb_reach_segment(&r5, &t5, x5, &rr, b5, a5) == NSB_OK);
+        CHECK(rr.status == NSB_RS_VERIFIED);
+        r5.pieces = 1;
+        CHECK(nsb_reach_segment(&r5, &t5, x5, &rr, b5, a5) == NSB_OK);
+        CHECK(rr.status == NSB_RS_UNVERIFIED && rr.reason == NSB_RR_HEADING);
+        r5.pieces = NSB_MAX_PIECES + 1;
+        CHECK(nsb_reach_segment(&r5, &t5, x5, &rr, NULL, NULL) == NSB_OK);
+        CHECK(rr.status == NSB_RS_ERROR);
+        free(b5);
+        free(a5);
+    }
+    {
         /* an early stop, asked every 16 steps with the exact partial hull: ~5 m at step 16,
          * past 6 m at step 32 (5 m/s) */
         nsb_hull_acc *acc = malloc(sizeof *acc);
