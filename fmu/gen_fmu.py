@@ -262,6 +262,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("reach.t_f", "output", "Last analysis: time until the whole set switches (-1: "
              "not proven)", unit="s"),
         real("reach.cpu_us", "output", "CPU time of the last analysis [microseconds]"),
+        integer("reach.pieces_used", "output", "Most zonotopes the last analysis split its set "
+                "into (enhanced mode; 1: never split)"),
         integer("hull.count", "output", "Vertices of the reachable-space hull"),
         boolean("risk", "output", "The last analysis' hull enters a forbidden region"),
         integer("risk.kind", "output", "Deepest entry: 0 none, 1 left border, 2 right border, "

@@ -78,7 +78,7 @@ class CReachResult(C.Structure):
     _fields_ = [("status", C.c_int), ("reason", C.c_int), ("steps", C.c_int), ("t_f", C.c_int),
                 ("fail_step", C.c_int), ("exit_box", CIv * 3), ("last_box", CIv * 3),
                 ("hull_n", C.c_int), ("hull", CPt * NSB_MAX_HULL), ("cpu_us", C.c_double),
-                ("message", C.c_char * 200)]
+                ("message", C.c_char * 200), ("pieces", C.c_int)]
 
 
 class COrbit(C.Structure):
@@ -268,7 +268,8 @@ STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
 @dataclass
 class ReachResult:
     """One segment's analysis: status, t_f [steps], per-step boxes (steps + 1, 3, 2),
-    inter-sample boxes (steps, 3, 2), the reachable-space hull (n, 2), CPU time [us]."""
+    inter-sample boxes (steps, 3, 2), the reachable-space hull (n, 2), CPU time [us], the
+    most zonotopes the enhanced mode's set was split into."""
 
     status: str
     reason: int
@@ -280,6 +281,7 @@ class ReachResult:
     exit_box: np.ndarray
     hull: np.ndarray
     cpu_us: float
+    pieces: int = 1
 
     @property
     def verified(self) -> bool:
@@ -321,7 +323,8 @@ def reach(spec: CReachSpec, target: CWaypoint, x0: Sequence[Sequence[float]],
     return ReachResult(STATUS.get(res.status, str(res.status)), res.reason,
                        res.message.decode(errors="replace"), n, res.t_f, boxes[: n + 1],
                        apri[:n], np.array([[b.lo, b.hi] for b in res.exit_box]),
-                       np.array([[p.x, p.y] for p in res.hull[: res.hull_n]]), res.cpu_us)
+                       np.array([[p.x, p.y] for p in res.hull[: res.hull_n]]), res.cpu_us,
+                       res.pieces)
 
 
 def orbit(obstacle: Sequence[float], clearance: float, mu: float, K_h: float, V: float,

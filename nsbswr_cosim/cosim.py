@@ -53,7 +53,7 @@ CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_chang
                 "avoid.dir"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
-             "risk.obstacle", "adapt.tried", "risk.count", "risk.beyond"]
+             "risk.obstacle", "adapt.tried", "risk.count", "risk.beyond", "reach.pieces_used"]
 RISK_REAL = ["risk.depth", "risk.theta_R"] + [f"clear.{k}{a}" for k in ("left", "right", "obs")
                               for a in ("", ".ax", ".ay", ".bx", ".by")]
 REACH_STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
@@ -321,7 +321,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 seen = r_count
                 t_f, cpu = r_real.get()
                 (r_target, r_steps, r_reason, n_hull, kind, obs_slot, tried, n_pred,
-                 beyond) = r_int.get()
+                 beyond, pieces) = r_int.get()
                 mitigated = ctrl.get(["risk.mitigated"])["risk.mitigated"]
                 xy = hull_xy.get()
                 rv = risk_real.get()
@@ -338,6 +338,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 analyses.append({
                     "step": k, "t": t, "target": r_target, "status": REACH_STATUS[r_status],
                     "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu,
+                    "pieces": pieces,
                     "hull": hull, "window_covered": covered, "border_beyond": beyond,
                     "risk": bool(kind), "risk_kind": RISK_KINDS[kind], "risk_obstacle": obs_slot,
                     "risk_depth": rv[0], "theta_R": rv[1], "regions": regions,

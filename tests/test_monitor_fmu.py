@@ -27,6 +27,8 @@ def test_one_analysis_per_assignment(run_dir: Path, two_bends) -> None:
     assert [x["target"] for x in a] == list(range(len(two_bends.waypoints)))
     assert all(x["status"] in ("VERIFIED", "UNVERIFIED") for x in a)
     assert sum(x["status"] == "VERIFIED" for x in a) >= 9
+    # the fifth segment's set is split (the FMU's reach.pieces_used), most are not
+    assert a[4]["pieces"] > 1 and sum(x["pieces"] == 1 for x in a) >= 6
     for x in a:
         if x["status"] == "VERIFIED":
             assert x["t_f"] > 0 and len(x["hull"]) >= 3

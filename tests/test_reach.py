@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
-from nsbswr_cosim import core, road
+from nsbswr_cosim import core, road, scenario
 
 DEG = math.pi / 180.0
 GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
@@ -222,6 +222,7 @@ def test_pieces_verify_two_bends_segment_5_and_hold_its_worst_cases(two_bends) -
     r = core.reach(core.reach_spec(GAINS, lim, w_bound=unc, horizon=400), t, x0)
     assert not one.verified and "heading width" in one.message, one.message
     assert r.verified, r.message
+    assert one.pieces == 1 and r.pieces == scenario.DEFAULT_PIECES
     runs_in_boxes(r, monte_carlo(t, lim, tuple(centre), unc, unc, r.steps, 200, 55), centre,
                   "segment 5")
     for K in (20, 30, 40, 50, 60):

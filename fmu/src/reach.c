@@ -1010,6 +1010,7 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
         } else {
             if (sp->mode == NSB_REACH_ENHANCED) {
                 pieces_step(&c, &P, B, A, &e);
+                res->pieces = P.n > res->pieces ? P.n : res->pieces;
             } else if (!step_paper(&c, B, A)) {
                 return fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
                             "no a priori enclosure (Picard iteration did not converge)");
@@ -1033,6 +1034,7 @@ static int start(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x
     memset(res, 0, sizeof *res);
     res->t_f = -1;
     res->fail_step = -1;
+    res->pieces = 1;
     char why[160] = "";
     if (!sp || !t || !x0 || !acc) {
         res->status = NSB_RS_ERROR;
@@ -1333,6 +1335,7 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
         } else {
             fail(&r2, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, 0, "no horizon left after avoidance");
         }
+        res->pieces = r2.pieces > res->pieces ? r2.pieces : res->pieces;
         merge_rows(boxes, nb, wb, r2.steps + 1, ch[j].k1, ch[j].k2);
         merge_rows(apriori, na, wa, r2.steps, ch[j].k1, ch[j].k2);
         nb = ch[j].k2 + r2.steps + 1 > nb ? ch[j].k2 + r2.steps + 1 : nb;

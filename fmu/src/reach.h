@@ -59,6 +59,7 @@ typedef struct {
     nsb_pt hull[NSB_MAX_HULL];
     double cpu_us;
     char message[200];
+    int pieces; /* the most zonotopes the enhanced mode's set was split into (1: never) */
 } nsb_reach_result;
 
 /* Check a specification and a target before an analysis: 1 if usable, else 0 with the

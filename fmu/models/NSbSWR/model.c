@@ -238,6 +238,7 @@ static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result 
     s->i[I_reach_steps] = res->steps;
     s->r[R_reach_t_f] = res->t_f >= 0 ? res->t_f * dt : -1.0;
     s->r[R_reach_cpu_us] = res->cpu_us;
+    s->i[I_reach_pieces_used] = res->pieces;
     s->i[I_hull_count] = res->hull_n;
     for (int k = 0; k < NSB_MAX_HULL; k++) {
         s->r[R_HULL_X(k)] = k < res->hull_n ? res->hull[k].x : 0.0;
