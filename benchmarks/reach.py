@@ -6,9 +6,11 @@
   INTLAB-style tools would write: an interval class with outward rounding by nextafter,
   the law evaluated on boxes, Picard a priori box, Taylor order 2),
 
-on the Section 3.2 segment (V_T = 1 m/s; each mode until its analysis stops) and on the
-twelve segments of two_bends (Table 3 bounds). Prints time per step, per segment and the
-ratios. Targets (issue): enhanced <= 10 us per step and a 750-step segment <= 10 ms.
+on the Section 3.2 segment (V_T = 1 m/s; each mode until its analysis stops), on the
+twelve segments of two_bends (Table 3 bounds) and on 200 random segments, with the
+enhanced mode's set split into pieces (the default) and in one piece. Prints time per
+step, per segment and the ratios. Targets (issue): enhanced <= 10 us per step and a
+750-step segment <= 10 ms.
 Usage: ``python benchmarks/reach.py [--repeat N]`` after ``pip install .``.
 """
 
@@ -161,6 +163,22 @@ def python_paper(x0, t, lim, w, steps: int) -> int:
     return steps
 
 
+def random_segments(n: int = 200, seed: int = 7) -> list:
+    """Segments a co-simulation meets: 4-9 m to a waypoint at 2-6 m/s (V_max 10), start
+    heading within 17 deg, target heading within 23 deg of the bearing, bounds 5-20 cm and
+    0.3-1 deg (the same for the initial box and w)."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        d, ang, V = rng.uniform(4, 9), rng.uniform(-0.6, 0.6), rng.uniform(2, 6)
+        th0 = rng.uniform(-0.3, 0.3)
+        t = core.CWaypoint(d * math.cos(ang), d * math.sin(ang), ang + rng.uniform(-0.4, 0.4),
+                           V, 0.0, 1.0, 15 * DEG)
+        u = (rng.uniform(0.05, 0.2), rng.uniform(0.05, 0.2), rng.uniform(0.3, 1.0) * DEG)
+        out.append((t, u, [[-u[0], u[0]], [-u[1], u[1]], [th0 - u[2], th0 + u[2]]]))
+    return out
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
@@ -210,6 +228,16 @@ def main() -> None:
         rs, t = best_with_result(all_segments, args.repeat)
         tb[name] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
 
+    rand = random_segments()
+    lim10 = core.CLimits(2.5, 20 * DEG, 10.0)
+    rnd = {}
+    for pieces in (scenario.DEFAULT_PIECES, 1):
+        def all_random(pieces=pieces):
+            return [core.reach(core.reach_spec(G, lim10, w_bound=u, horizon=400, pieces=pieces),
+                               t, box) for t, u, box in rand]
+        rs, t = best_with_result(all_random, max(1, args.repeat // 3))
+        rnd[pieces] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
+
     print(f"Reachability speed; {platform.machine()}, Python {platform.python_version()}, "
           f"best of {args.repeat}")
     print("\nSection 3.2 segment (each mode until it stops):")
@@ -227,6 +255,11 @@ def main() -> None:
     print("|---|---:|---:|---:|---:|")
     for mode, (n, t, v) in tb.items():
         print(f"| C {mode} | {n} | {t * 1e3:.2f} | {t / n * 1e6:.1f} | {v}/12 |")
+    print(f"\n{len(rand)} random segments (random_segments()), enhanced mode:")
+    print("| pieces | steps | total [ms] | per step [us] | verified |")
+    print("|---|---:|---:|---:|---:|")
+    for pieces, (n, t, v) in rnd.items():
+        print(f"| {pieces} | {n} | {t * 1e3:.1f} | {t / n * 1e6:.1f} | {v}/{len(rand)} |")
 
 
 if __name__ == "__main__":
