@@ -421,25 +421,25 @@ def zono_reduce(centre: Sequence[float], generators: np.ndarray, max_gen: int) -
     return np.array(buf[: 3 * k]).reshape(-1, 3)
 
 
-def convex_hull(points) -> np.ndarray:
-    """The C core's convex hull (counter-clockwise)."""
+def _hull(points, call) -> np.ndarray:
+    """Vertices (k, 2) a C hull routine writes: call(points, n, out) returns k or an error."""
     n = len(points)
     out = (C.c_double * (2 * n + 2))()
-    k = library().nsb_geo_hull(_arr(points), n, out)
+    k = call(_arr(points), n, out)
     if k < 0:
         _check(k)
     return np.array(out[: 2 * k]).reshape(-1, 2)
+
+
+def convex_hull(points) -> np.ndarray:
+    """The C core's convex hull (counter-clockwise)."""
+    return _hull(points, library().nsb_geo_hull)
 
 
 def streamed_hull(points, chunk: int = 12) -> np.ndarray:
     """The same hull through the monitor's streaming accumulator (points added ``chunk``
     at a time, compacted whenever its buffer fills; for property tests)."""
-    n = len(points)
-    out = (C.c_double * (2 * n + 2))()
-    k = library().nsb_geo_acc_hull(_arr(points), n, chunk, out)
-    if k < 0:
-        _check(k)
-    return np.array(out[: 2 * k]).reshape(-1, 2)
+    return _hull(points, lambda p, n, out: library().nsb_geo_acc_hull(p, n, chunk, out))
 
 
 def segment_distance(s1, s2) -> tuple[float, np.ndarray]:

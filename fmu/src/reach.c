@@ -750,7 +750,8 @@ static void store(double *rows, int k, const nsb_iv b[3])
     }
 }
 
-/* The context of an analysis, its first box and zonotope x0, and the footprint there. */
+/* The context of an analysis, its first box and (z not NULL) zonotope x0, and the
+ * footprint there. */
 static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
                   nsb_hull_acc *acc, ctx_t *c, nsb_iv B[3], nsb_zono *z)
 {
@@ -761,7 +762,9 @@ static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv 
         c->N[i] = iv(-sp->n_bound[i], sp->n_bound[i]);
         B[i] = x0[i];
     }
-    zono_from_box(z, B);
+    if (z) {
+        zono_from_box(z, B);
+    }
     add_footprint(sp, B, acc);
 }
 
@@ -843,11 +846,12 @@ typedef struct {
  * times the inner bound at step 500; at 0.002 segment 5 no longer verifies). */
 #define SPLIT_GROWTH 0.0005
 
-static void pieces_one(pieces_t *P, const nsb_zono *z, const nsb_iv B[3])
+/* The set as one piece: the zonotope of box B. */
+static void pieces_one(pieces_t *P, const nsb_iv B[3])
 {
     P->n = 1;
     P->grow[0] = 0.0;
-    P->z[0] = *z;
+    zono_from_box(&P->z[0], B);
     memcpy(P->B[0], B, sizeof P->B[0]);
 }
 
@@ -957,10 +961,9 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
 {
     ctx_t c;
     nsb_iv B[3], A[3];
-    nsb_zono z;
-    begin(sp, t, x0, acc, &c, B, &z);
-    pieces_t P;
-    pieces_one(&P, &z, B);
+    begin(sp, t, x0, acc, &c, B, NULL);
+    pieces_t P; /* the enhanced mode's set (the paper mode carries boxes alone) */
+    pieces_one(&P, B);
     int have_exit = 0;
     char why[160];
     for (int k = 0;; k++) {
@@ -1004,8 +1007,7 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
                             "a part of the set that goes on past the switch guard could not be "
                             "propagated");
             }
-            zono_from_box(&z, B);
-            pieces_one(&P, &z, B);
+            pieces_one(&P, B);
             store(apriori, k, A);
         } else {
             if (sp->mode == NSB_REACH_ENHANCED) {
