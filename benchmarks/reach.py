@@ -25,6 +25,7 @@ import numpy as np
 from _timing import best_with_result
 
 from nsbswr_cosim import core, scenario
+from nsbswr_cosim.sweep import random_segments
 
 REPO = Path(__file__).resolve().parent.parent
 DEG = math.pi / 180.0
@@ -163,22 +164,6 @@ def python_paper(x0, t, lim, w, steps: int) -> int:
     return steps
 
 
-def random_segments(n: int = 200, seed: int = 7) -> list:
-    """Segments a co-simulation meets: 4-9 m to a waypoint at 2-6 m/s (V_max 10), start
-    heading within 17 deg, target heading within 23 deg of the bearing, bounds 5-20 cm and
-    0.3-1 deg (the same for the initial box and w)."""
-    rng = np.random.default_rng(seed)
-    out = []
-    for _ in range(n):
-        d, ang, V = rng.uniform(4, 9), rng.uniform(-0.6, 0.6), rng.uniform(2, 6)
-        th0 = rng.uniform(-0.3, 0.3)
-        t = core.CWaypoint(d * math.cos(ang), d * math.sin(ang), ang + rng.uniform(-0.4, 0.4),
-                           V, 0.0, 1.0, 15 * DEG)
-        u = (rng.uniform(0.05, 0.2), rng.uniform(0.05, 0.2), rng.uniform(0.3, 1.0) * DEG)
-        out.append((t, u, [[-u[0], u[0]], [-u[1], u[1]], [th0 - u[2], th0 + u[2]]]))
-    return out
-
-
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
@@ -229,12 +214,11 @@ def main() -> None:
         tb[name] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
 
     rand = random_segments()
-    lim10 = core.CLimits(2.5, 20 * DEG, 10.0)
     rnd = {}
     for pieces in (scenario.DEFAULT_PIECES, 1):
         def all_random(pieces=pieces):
-            return [core.reach(core.reach_spec(G, lim10, w_bound=u, horizon=400, pieces=pieces),
-                               t, box) for t, u, box in rand]
+            return [core.reach(core.reach_spec(G, c.limits, w_bound=c.w, horizon=400,
+                                               pieces=pieces), c.target, c.box) for c in rand]
         rs, t = best_with_result(all_random, max(1, args.repeat // 3))
         rnd[pieces] = (sum(r.steps for r in rs), t, sum(r.verified for r in rs))
 

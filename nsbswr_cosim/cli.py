@@ -137,6 +137,37 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     return 1 if bad else 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import csv
+    from dataclasses import asdict, fields
+
+    from . import sweep
+
+    cases = sweep.stress_segments(args.segments, args.seed)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    with open(out / "sweep.csv", "w", newline="") as fh:
+        wr = csv.DictWriter(fh, [f.name for f in fields(sweep.Row)])
+        wr.writeheader()
+        for row in sweep.iter_rows(cases, runs=args.runs, seed=args.seed,
+                                   progress=not args.no_progress):
+            wr.writerow(asdict(row))
+            fh.flush()
+            rows.append(row)
+    print(f"{args.segments} stress segments (seed {args.seed}), {args.runs} Monte Carlo runs "
+          "each, adversarial points per axis and sign at thirds of each horizon:")
+    print("| mode | cases | verified | MC points | outside | adversarial points | outside |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    bad = 0
+    for mode, s in sweep.summary(rows).items():
+        bad += s["mc_outside"] + s["adversarial_outside"]
+        print(f"| {mode} | {s['cases']} | {s['verified']} | {s['mc_points']} | "
+              f"{s['mc_outside']} | {s['adversarial_points']} | {s['adversarial_outside']} |")
+    print(f"  {out / 'sweep.csv'}")
+    return 1 if bad else 0
+
+
 def _cmd_gain_table(args: argparse.Namespace) -> int:
     import csv
 
@@ -269,6 +300,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="zonotopes the enhanced mode's set may be split into "
                    f"(1..{scenario.MAX_PIECES}; default {scenario.DEFAULT_PIECES})")
     v.set_defaults(func=_cmd_validate)
+
+    s = sub.add_parser("sweep", help="soundness sweep: random segments, both modes",
+                       description="Analyse random segments from wide ranges (steering "
+                       "limits, speeds, switch-rule sizes, bounds, perception errors) in both "
+                       "modes and count the Monte Carlo and adversarial points outside the "
+                       "step boxes; writes sweep.csv row by row. Exit code 1 if any point is "
+                       "outside.")
+    s.add_argument("--segments", type=int, default=200)
+    s.add_argument("--runs", type=int, default=100, help="Monte Carlo runs per segment")
+    s.add_argument("--seed", type=int, default=2026)
+    s.add_argument("--out", default="runs/sweep", help="output folder")
+    s.add_argument("--no-progress", action="store_true")
+    s.set_defaults(func=_cmd_sweep)
 
     n = sub.add_parser("build-net", help="regenerate a scenario's .net.xml with netconvert",
                        description="Run netconvert (from the eclipse-sumo package) on the "

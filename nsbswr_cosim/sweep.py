@@ -1,0 +1,202 @@
+"""Soundness sweep of the reachability monitor over random segments (SPEC section 6).
+
+The Section 3.2 segment and the two_bends segments are a handful of cases; a safety bug may
+hide in the corners between them (a saturated steering limit, a slow approach, a perception
+error, a split set, a guard step). The sweep draws many segments from wide ranges, analyses
+each in both modes, and checks two kinds of reachable points against the step boxes:
+
+- Monte Carlo runs of the real controller (``core.simulate``: noise drawn per sample, the
+  switch rule on the seen pose), each up to the sample where it switches;
+- the adversarial inner bound (``core.adversarial``: bang-bang disturbances by a costate
+  iteration, per axis and sign, to thirds of the analysed horizon), each point up to the
+  first where the switch rule holds (with a perception error, where it holds for any
+  corner of the seen-pose box: the trajectory may have switched there).
+
+Every such point is reachable, so any point outside a box is a soundness bug. ``shrink``
+narrows every box before the check (tests use it to show that the check has teeth: the
+adversarial points reach the boxes' borders).
+
+``random_segments`` is the narrower set of segments a co-simulation meets, for speed and
+verification counts (``benchmarks/reach.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from itertools import product
+from typing import Any
+
+import numpy as np
+from tqdm import tqdm
+
+from . import core
+from .scenario import DEFAULT_PIECES
+from .validate import GAINS  # the Section 3.2 gains
+
+DEG = math.pi / 180.0
+
+
+@dataclass(frozen=True)
+class Case:
+    """One segment from the origin: target, vehicle limits, start heading, half-widths of
+    the initial box, bounds of the derivative disturbance w and of the perception error n
+    (m, m, rad; per second for w)."""
+
+    target: core.CWaypoint
+    limits: core.CLimits
+    theta0: float
+    half: tuple[float, float, float]
+    w: tuple[float, float, float]
+    n: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @property
+    def box(self) -> list[list[float]]:
+        """The initial box [[x_lo, x_hi], [y..], [theta..]]."""
+        c = (0.0, 0.0, self.theta0)
+        return [[m - h, m + h] for m, h in zip(c, self.half)]
+
+
+def random_segments(n: int = 200, seed: int = 7) -> list[Case]:
+    """Segments a co-simulation meets: 4-9 m to a waypoint at 2-6 m/s (V_max 10), start
+    heading within 17 deg, target heading within 23 deg of the bearing, bounds 5-20 cm and
+    0.3-1 deg (the same for the initial box and w), no perception error."""
+    rng = np.random.default_rng(seed)
+    lim = core.CLimits(2.5, 20 * DEG, 10.0)
+    out = []
+    for _ in range(n):
+        d, ang, V = rng.uniform(4, 9), rng.uniform(-0.6, 0.6), rng.uniform(2, 6)
+        th0 = rng.uniform(-0.3, 0.3)
+        t = core.CWaypoint(d * math.cos(ang), d * math.sin(ang), ang + rng.uniform(-0.4, 0.4),
+                           V, 0.0, 1.0, 15 * DEG)
+        u = (rng.uniform(0.05, 0.2), rng.uniform(0.05, 0.2), rng.uniform(0.3, 1.0) * DEG)
+        out.append(Case(t, lim, th0, u, u))
+    return out
+
+
+def stress_segments(n: int = 200, seed: int = 2026) -> list[Case]:
+    """Wider segments for the sweep: 3-12 m at bearings within 57 deg, V_T 1-6 m/s under
+    V_max 3, 6 or 10, steering limits 15-30 deg, target heading within 29 deg of the
+    bearing, E_d 0.5-1.5 m and E_angle 10-25 deg, start heading within 29 deg, initial
+    half-widths 2-25 cm and 0.2-1.5 deg, w 0.3-1.5 times those, and in half of the cases a
+    perception error up to 0.3 times them."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        V_max = float(rng.choice([3.0, 6.0, 10.0]))
+        lim = core.CLimits(2.5, rng.uniform(15, 30) * DEG, V_max)
+        d, ang = rng.uniform(3, 12), rng.uniform(-1.0, 1.0)
+        V = rng.uniform(1, min(6.0, V_max))
+        th0 = rng.uniform(-0.5, 0.5)
+        t = core.CWaypoint(d * math.cos(ang), d * math.sin(ang), ang + rng.uniform(-0.5, 0.5),
+                           V, 0.0, rng.uniform(0.5, 1.5), rng.uniform(10, 25) * DEG)
+        u = (rng.uniform(0.02, 0.25), rng.uniform(0.02, 0.25), rng.uniform(0.2, 1.5) * DEG)
+        w = tuple(float(x * rng.uniform(0.3, 1.5)) for x in u)
+        nb = ((0.0, 0.0, 0.0) if rng.random() < 0.5
+              else tuple(float(x * rng.uniform(0.0, 0.3)) for x in u))
+        out.append(Case(t, lim, th0, u, w, nb))  # type: ignore[arg-type]
+    return out
+
+
+@dataclass
+class Row:
+    """The outcome of one case in one mode."""
+
+    case: int
+    mode: str
+    pieces: int
+    status: str
+    steps: int
+    mc_points: int
+    mc_outside: int
+    adversarial_points: int
+    adversarial_outside: int
+    cpu_us: float
+
+
+def _inside(p: np.ndarray, box: np.ndarray, shrink: float) -> bool:
+    lo, hi = box[:, 0], box[:, 1]
+    m = shrink * (hi - lo)
+    return bool(np.all((p >= lo + m - 1e-9) & (p <= hi - m + 1e-9)))
+
+
+def _switched(case: Case, p: np.ndarray) -> bool:
+    """The switch rule (SPEC section 4) holds at p or, with a perception error, at some
+    corner of the box of poses the controller may see."""
+    t = case.target
+    signs = product((-1.0, 1.0), repeat=3) if any(case.n) else [(0.0, 0.0, 0.0)]
+    for s in signs:
+        seen = [p[i] + s[i] * case.n[i] for i in range(3)]
+        o = core.control(GAINS, case.limits, t, seen)
+        if (o.d <= t.E_d and abs(o.e_th) <= t.E_angle) or o.xP >= 0.0:
+            return True
+    return False
+
+
+def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
+          seed: int = 1, horizon: int = 600, shrink: float = 0.0, index: int = 0) -> Row:
+    """Analyse one case and count the Monte Carlo and adversarial points outside its step
+    boxes (each box narrowed by ``shrink`` of its width on either side)."""
+    spec = core.reach_spec(GAINS, case.limits, mode=mode, w_bound=case.w, n_bound=case.n,
+                           horizon=horizon, pieces=pieces)
+    r = core.reach(spec, case.target, case.box)
+    n = r.steps
+    t = case.target
+    wps = core.waypoint_array([(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)])
+    mc = core.simulate(GAINS, case.limits, wps, (0.0, 0.0, case.theta0), runs=runs,
+                       max_steps=horizon, x0_half=case.half, w_bound=case.w, n_bound=case.n,
+                       seed=seed, fixed_headings=True)
+    fin = np.where(mc.finish >= 0, np.minimum(mc.finish, n), n)
+    live = np.arange(n + 1)[None, :] <= fin[:, None]  # (runs, n + 1): not yet switched
+    st = mc.states[:, : n + 1].copy()
+    st[:, :, 2] = case.theta0 + np.unwrap(st[:, :, 2] - case.theta0, axis=1)
+    lo, hi = r.boxes[None, :, :, 0], r.boxes[None, :, :, 1]
+    m = shrink * (hi - lo)
+    ok = np.all((st >= lo + m - 1e-9) & (st <= hi - m + 1e-9), axis=2)
+    mc_pts, mc_out = int(live.sum()), int((live & ~ok).sum())
+    adv_pts = adv_out = 0
+    for K in sorted({max(1, n // 3), max(1, 2 * n // 3), max(1, n)}):
+        for i, sign in product(range(3), (1.0, -1.0)):
+            direction = [0.0, 0.0, 0.0]
+            direction[i] = sign
+            traj, _, _ = core.adversarial(GAINS, case.limits, t, (0.0, 0.0, case.theta0), K,
+                                          direction, case.half, case.w, case.n)
+            for k in range(min(K, n) + 1):
+                if _switched(case, traj[k]):
+                    break
+                adv_pts += 1
+                adv_out += not _inside(traj[k], r.boxes[k], shrink)
+    return Row(index, mode, pieces, r.status, n, mc_pts, mc_out, adv_pts, adv_out, r.cpu_us)
+
+
+def iter_rows(cases: Sequence[Case], runs: int = 100, seed: int = 1,
+              modes: Sequence[str] = ("enhanced", "paper"),
+              pieces: Sequence[int] = (1, DEFAULT_PIECES), shrink: float = 0.0,
+              progress: bool = False) -> Iterator[Row]:
+    """:func:`check` of every case in every mode, row by row; the enhanced mode alternates
+    between the ``pieces`` values from case to case."""
+    for i, case in enumerate(tqdm(cases, desc="segments", disable=not progress, leave=False)):
+        for mode in modes:
+            p = pieces[i % len(pieces)] if mode == "enhanced" else 1
+            yield check(case, mode, p, runs, seed + i, shrink=shrink, index=i)
+
+
+def run(cases: Sequence[Case], **kw: Any) -> list[Row]:
+    """All of :func:`iter_rows` (same keywords)."""
+    return list(iter_rows(cases, **kw))
+
+
+def summary(rows: Sequence[Row]) -> dict[str, dict[str, int]]:
+    """Per mode: cases, verified, points checked and outside (Monte Carlo, adversarial)."""
+    out: dict[str, dict[str, int]] = {}
+    for r in rows:
+        s = out.setdefault(r.mode, dict(cases=0, verified=0, mc_points=0, mc_outside=0,
+                                        adversarial_points=0, adversarial_outside=0))
+        s["cases"] += 1
+        s["verified"] += r.status == "VERIFIED"
+        s["mc_points"] += r.mc_points
+        s["mc_outside"] += r.mc_outside
+        s["adversarial_points"] += r.adversarial_points
+        s["adversarial_outside"] += r.adversarial_outside
+    return out

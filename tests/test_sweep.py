@@ -1,0 +1,56 @@
+"""The soundness sweep over random segments: every Monte Carlo and adversarial point inside
+the step boxes in both modes (one piece and split sets, with and without a perception
+error), and a check with teeth: the same points leave boxes narrowed by 2 %."""
+
+from __future__ import annotations
+
+import pytest
+
+from nsbswr_cosim import cli, sweep
+
+CASES = sweep.stress_segments(24, seed=2026)
+
+
+@pytest.fixture(scope="module")
+def rows() -> list[sweep.Row]:
+    return sweep.run(CASES, runs=60, seed=3)
+
+
+def test_stress_segments_cover_the_corners() -> None:
+    """The cases are what the sweep claims: both perception settings, every speed limit,
+    slow and fast approaches."""
+    assert sum(any(c.n) for c in CASES) >= 8 and sum(not any(c.n) for c in CASES) >= 8
+    assert {c.limits.V_max for c in CASES} == {3.0, 6.0, 10.0}
+    v = [c.target.V_T for c in CASES]
+    assert min(v) < 2.0 and max(v) > 4.0
+
+
+def test_every_sampled_and_adversarial_point_is_inside(rows) -> None:
+    s = sweep.summary(rows)
+    for mode in ("enhanced", "paper"):
+        assert s[mode]["cases"] == len(CASES)
+        assert s[mode]["mc_outside"] == 0, s[mode]
+        assert s[mode]["adversarial_outside"] == 0, s[mode]
+        assert s[mode]["mc_points"] > 100_000 and s[mode]["adversarial_points"] > 10_000
+    # both enhanced settings were exercised, and the sweep reaches t_f often enough that the
+    # guard steps are in it
+    assert {r.pieces for r in rows if r.mode == "enhanced"} == {1, 8}
+    assert s["enhanced"]["verified"] >= 8
+    assert s["enhanced"]["verified"] > s["paper"]["verified"]
+
+
+def test_the_check_has_teeth() -> None:
+    """Boxes narrowed by 2 % of their width on either side miss adversarial points in most
+    cases: the inner bound reaches the enclosure's borders, so a slightly unsound
+    enclosure would fail the sweep."""
+    narrowed = sweep.run(CASES[:8], runs=20, seed=3, shrink=0.02, modes=("enhanced",))
+    assert sum(r.adversarial_outside > 0 for r in narrowed) >= 7
+
+
+def test_sweep_command_writes_rows_and_exit_code(tmp_path, capsys) -> None:
+    rc = cli.main(["sweep", "--segments", "2", "--runs", "10", "--out", str(tmp_path),
+                   "--no-progress"])
+    assert rc == 0
+    lines = (tmp_path / "sweep.csv").read_text().splitlines()
+    assert lines[0].startswith("case,mode,pieces,status") and len(lines) == 1 + 2 * 2
+    assert "| enhanced | 2 |" in capsys.readouterr().out
