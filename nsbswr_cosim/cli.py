@@ -157,13 +157,17 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             rows.append(row)
     print(f"{args.segments} stress segments (seed {args.seed}), {args.runs} Monte Carlo runs "
           "each, adversarial points per axis and sign at thirds of each horizon:")
-    print("| mode | cases | verified | MC points | outside | adversarial points | outside |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("| mode | cases | verified | MC points | outside | adversarial points | outside | "
+          "switching states | outside the exit box | footprints | outside the hull |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     bad = 0
     for mode, s in sweep.summary(rows).items():
-        bad += s["mc_outside"] + s["adversarial_outside"]
+        bad += (s["mc_outside"] + s["adversarial_outside"] + s["exit_outside"]
+                + s["hull_outside"])
         print(f"| {mode} | {s['cases']} | {s['verified']} | {s['mc_points']} | "
-              f"{s['mc_outside']} | {s['adversarial_points']} | {s['adversarial_outside']} |")
+              f"{s['mc_outside']} | {s['adversarial_points']} | {s['adversarial_outside']} | "
+              f"{s['exit_points']} | {s['exit_outside']} | {s['hull_points']} | "
+              f"{s['hull_outside']} |")
     print(f"  {out / 'sweep.csv'}")
     return 1 if bad else 0
 

@@ -101,16 +101,27 @@ def geometry(road: Road, step: float = 0.25, sample_straights: bool = True) -> R
                         c - (hw - road.LD) * nrm)
 
 
+def rectangle_corners(cx: Any, cy: Any, heading: Any, length: float, width: float,
+                      back: float | None = None) -> np.ndarray:
+    """Corners (..., 4, 2), counter-clockwise, of rectangles of ``length`` x ``width`` at
+    reference points (cx, cy) and headings (scalars or arrays of one shape); ``back`` is
+    the distance from the reference point to the rear edge (None: the centre)."""
+    b = 0.5 * length if back is None else back
+    f = length - b
+    hw = 0.5 * width
+    u = np.array([-b, f, f, -b])
+    v = np.array([-hw, -hw, hw, hw])
+    c, s = np.cos(heading)[..., None], np.sin(heading)[..., None]
+    x = np.asarray(cx, dtype=float)[..., None] + c * u - s * v
+    y = np.asarray(cy, dtype=float)[..., None] + s * u + c * v
+    return np.stack([x, y], axis=-1)
+
+
 def rectangle(cx: float, cy: float, heading: float, length: float, width: float,
               back: float | None = None) -> Polygon:
     """A rectangle of ``length`` x ``width`` at heading; ``back`` is the distance from the
     reference point (cx, cy) to the rear edge (None: the reference point is the centre)."""
-    b = 0.5 * length if back is None else back
-    f = length - b
-    hw = 0.5 * width
-    c, s = math.cos(heading), math.sin(heading)
-    corners = [(-b, -hw), (f, -hw), (f, hw), (-b, hw)]
-    return Polygon([(cx + c * u - s * v, cy + s * u + c * v) for u, v in corners])
+    return Polygon(rectangle_corners(cx, cy, np.float64(heading), length, width, back))
 
 
 def footprint(v: Vehicle, x: float, y: float, theta: float) -> Polygon:

@@ -12,7 +12,10 @@ each in both modes, and checks two kinds of reachable points against the step bo
   first where the switch rule holds (with a perception error, where it holds for any
   corner of the seen-pose box: the trajectory may have switched there).
 
-Every such point is reachable, so any point outside a box is a soundness bug. ``shrink``
+Every such point is reachable, so any point outside a box is a soundness bug. So is a run
+whose state where it switches lies outside a VERIFIED analysis' exit box (the next
+segment's initial set), or a Monte Carlo state whose vehicle rectangle (``reach_spec``'s
+footprint) leaves the analysis' hull, the reachable space the risk check uses. ``shrink``
 narrows every box before the check (tests use it to show that the check has teeth: the
 adversarial points reach the boxes' borders).
 
@@ -29,13 +32,16 @@ from itertools import product
 from typing import Any
 
 import numpy as np
+from shapely import intersects_xy
+from shapely.geometry import Polygon
 from tqdm import tqdm
 
-from . import core
+from . import core, road
 from .scenario import DEFAULT_PIECES
 from .validate import GAINS  # the Section 3.2 gains
 
 DEG = math.pi / 180.0
+FOOTPRINT = (4.0, 1.8, 0.7)  # core.reach_spec's default: length, width, rear overhang [m]
 
 
 @dataclass(frozen=True)
@@ -112,13 +118,11 @@ class Row:
     mc_outside: int
     adversarial_points: int
     adversarial_outside: int
+    exit_points: int
+    exit_outside: int
+    hull_points: int
+    hull_outside: int
     cpu_us: float
-
-
-def _inside(p: np.ndarray, box: np.ndarray, shrink: float) -> bool:
-    lo, hi = box[:, 0], box[:, 1]
-    m = shrink * (hi - lo)
-    return bool(np.all((p >= lo + m - 1e-9) & (p <= hi - m + 1e-9)))
 
 
 def _switched(case: Case, p: np.ndarray) -> bool:
@@ -137,9 +141,10 @@ def _switched(case: Case, p: np.ndarray) -> bool:
 def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
           seed: int = 1, horizon: int = 600, shrink: float = 0.0, index: int = 0) -> Row:
     """Analyse one case and count the Monte Carlo and adversarial points outside its step
-    boxes (each box narrowed by ``shrink`` of its width on either side)."""
+    boxes (each box narrowed by ``shrink`` of its width on either side), the switching
+    states outside the exit box and the footprints outside the hull."""
     spec = core.reach_spec(GAINS, case.limits, mode=mode, w_bound=case.w, n_bound=case.n,
-                           horizon=horizon, pieces=pieces)
+                           horizon=horizon, pieces=pieces, footprint=FOOTPRINT)
     r = core.reach(spec, case.target, case.box)
     n = r.steps
     t = case.target
@@ -155,7 +160,15 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
     m = shrink * (hi - lo)
     ok = np.all((st >= lo + m - 1e-9) & (st <= hi - m + 1e-9), axis=2)
     mc_pts, mc_out = int(live.sum()), int((live & ~ok).sum())
-    adv_pts = adv_out = 0
+    # a VERIFIED set's exit box is the next segment's initial set: every switching state in it
+    ex_pts = ex_out = 0
+    if r.verified:
+        sw = np.flatnonzero((mc.finish >= 0) & (mc.finish <= n))
+        ex = st[sw, mc.finish[sw]]
+        ex_pts = len(sw)
+        ex_out = int((~np.all((ex >= r.exit_box[:, 0] - 1e-9) & (ex <= r.exit_box[:, 1] + 1e-9),
+                              axis=1)).sum())
+    adv, adv_k = [], []  # adversarial states up to their switch, and their steps
     for K in sorted({max(1, n // 3), max(1, 2 * n // 3), max(1, n)}):
         for i, sign in product(range(3), (1.0, -1.0)):
             direction = [0.0, 0.0, 0.0]
@@ -165,9 +178,22 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
             for k in range(min(K, n) + 1):
                 if _switched(case, traj[k]):
                     break
-                adv_pts += 1
-                adv_out += not _inside(traj[k], r.boxes[k], shrink)
-    return Row(index, mode, pieces, r.status, n, mc_pts, mc_out, adv_pts, adv_out, r.cpu_us)
+                adv.append(traj[k])
+                adv_k.append(k)
+    a = np.array(adv).reshape(-1, 3)
+    ab = r.boxes[np.array(adv_k, dtype=int)]
+    m = shrink * (ab[:, :, 1] - ab[:, :, 0])
+    adv_in = np.all((a >= ab[:, :, 0] + m - 1e-9) & (a <= ab[:, :, 1] - m + 1e-9), axis=1)
+    # the reachable space: the footprints of the adversarial states and of every 5th live
+    # Monte Carlo state in the hull
+    hl_pts = hl_out = 0
+    if len(r.hull) >= 3:
+        p = np.concatenate([a, st[live][::5]])
+        corners = road.rectangle_corners(p[:, 0], p[:, 1], p[:, 2], *FOOTPRINT)
+        ins = intersects_xy(Polygon(r.hull), corners[..., 0].ravel(), corners[..., 1].ravel())
+        hl_pts, hl_out = len(p), int((~ins.reshape(-1, 4).all(axis=1)).sum())
+    return Row(index, mode, pieces, r.status, n, mc_pts, mc_out, len(a), int((~adv_in).sum()),
+               ex_pts, ex_out, hl_pts, hl_out, r.cpu_us)
 
 
 def iter_rows(cases: Sequence[Case], runs: int = 100, seed: int = 1,
@@ -188,15 +214,23 @@ def run(cases: Sequence[Case], **kw: Any) -> list[Row]:
 
 
 def summary(rows: Sequence[Row]) -> dict[str, dict[str, int]]:
-    """Per mode: cases, verified, points checked and outside (Monte Carlo, adversarial)."""
+    """Per mode: cases, verified, points checked and outside (Monte Carlo, adversarial, the
+    switching Monte Carlo states against the exit box of a VERIFIED analysis, and Monte
+    Carlo footprints against the hull)."""
     out: dict[str, dict[str, int]] = {}
     for r in rows:
         s = out.setdefault(r.mode, dict(cases=0, verified=0, mc_points=0, mc_outside=0,
-                                        adversarial_points=0, adversarial_outside=0))
+                                        adversarial_points=0, adversarial_outside=0,
+                                        exit_points=0, exit_outside=0, hull_points=0,
+                                        hull_outside=0))
         s["cases"] += 1
         s["verified"] += r.status == "VERIFIED"
         s["mc_points"] += r.mc_points
         s["mc_outside"] += r.mc_outside
         s["adversarial_points"] += r.adversarial_points
         s["adversarial_outside"] += r.adversarial_outside
+        s["exit_points"] += r.exit_points
+        s["exit_outside"] += r.exit_outside
+        s["hull_points"] += r.hull_points
+        s["hull_outside"] += r.hull_outside
     return out

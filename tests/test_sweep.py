@@ -31,7 +31,10 @@ def test_every_sampled_and_adversarial_point_is_inside(rows) -> None:
         assert s[mode]["cases"] == len(CASES)
         assert s[mode]["mc_outside"] == 0, s[mode]
         assert s[mode]["adversarial_outside"] == 0, s[mode]
+        assert s[mode]["exit_outside"] == 0, s[mode]
+        assert s[mode]["hull_outside"] == 0 and s[mode]["hull_points"] > 10_000, s[mode]
         assert s[mode]["mc_points"] > 100_000 and s[mode]["adversarial_points"] > 10_000
+    assert s["enhanced"]["exit_points"] > 500
     # both enhanced settings were exercised, and the sweep reaches t_f often enough that the
     # guard steps are in it
     assert {r.pieces for r in rows if r.mode == "enhanced"} == {1, 8}
