@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
-from nsbswr_cosim import core, road, scenario
+from nsbswr_cosim import core, road
 
 DEG = math.pi / 180.0
 GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
@@ -208,21 +208,24 @@ def test_two_bends_segments_hold_the_adversarial_trajectories(two_bends, mode: s
             assert ok.all(), f"segment {i}, direction {d}: outside at step {np.argmin(ok)}"
 
 
-def test_pieces_verify_two_bends_segment_5_and_hold_its_worst_cases(two_bends) -> None:
+def test_pieces_narrow_two_bends_segment_5_and_hold_its_worst_cases(two_bends) -> None:
     """Segment 5 (towards wp[4] at 5 m/s, Table 3 bounds 15 cm / 0.5 deg) nears its waypoint
     with the heading error in the regularisation band |e_theta| < eps, where the law's
-    s / (s^2 + eps^2) is steep: as one zonotope the analysis ends UNVERIFIED (heading width
-    past pi/2 at step 79); split into up to 8 pieces it is VERIFIED. The split set still
-    holds 200 Monte Carlo runs and the bang-bang trajectories that push x, y and theta
-    furthest either way at steps 20-60, each up to the step at which it switches."""
+    s / (s^2 + eps^2) is steep: as one zonotope the enclosed heading grows to 0.37 rad by
+    step 50 (it ended UNVERIFIED at step 79 before the guard step sliced headings); split
+    into up to 8 pieces it stays within 0.26 rad and switches sooner. The split set holds
+    200 Monte Carlo runs and the bang-bang trajectories that push x, y and theta furthest
+    either way at steps 20-60, each up to the step at which it switches."""
     lim = core.limits_struct(two_bends.vehicle)
     i, centre, unc, t = list(two_bends_segments(two_bends))[4]
     x0 = [[centre[j] - unc[j], centre[j] + unc[j]] for j in range(3)]
     one = core.reach(core.reach_spec(GAINS, lim, w_bound=unc, horizon=400, pieces=1), t, x0)
-    r = core.reach(core.reach_spec(GAINS, lim, w_bound=unc, horizon=400), t, x0)
-    assert not one.verified and "heading width" in one.message, one.message
-    assert r.verified, r.message
-    assert one.pieces == 1 and r.pieces == scenario.DEFAULT_PIECES
+    r = core.reach(core.reach_spec(GAINS, lim, w_bound=unc, horizon=400, pieces=8), t, x0)
+    assert one.verified and r.verified, (one.message, r.message)
+    assert one.pieces == 1 and r.pieces == 8
+    w1, w8 = (x.boxes[50, 2, 1] - x.boxes[50, 2, 0] for x in (one, r))
+    assert w8 < 0.75 * w1, (w8, w1)  # measured 0.254 and 0.374 rad
+    assert r.t_f < one.t_f  # measured 68 and 70
     runs_in_boxes(r, monte_carlo(t, lim, tuple(centre), unc, unc, r.steps, 200, 55), centre,
                   "segment 5")
     for K in (20, 30, 40, 50, 60):

@@ -297,7 +297,7 @@ static void input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_
  * cell_heading: NULL for a step of the set; for a guard-step cell taken on its own (when
  * guard_cells' shared Jacobians are not finite), the heading_relax of the set's box (every
  * cell has its headings); a cell takes the first-order form F(c) + J(X) (x - c) (as for a
- * kink): its box is a sixteenth of the set, so the second order adds little there.
+ * kink): its box is a small part of the set's, so the second order adds little there.
  * rule_law: the switch rule's natural extension of the law over B's seen poses, or NULL. */
 static void step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
                           const nsb_relax *cell_heading, const nsb_law_iv *rule_law,
@@ -606,40 +606,63 @@ static int guard_cells(const ctx_t *c, const nsb_iv G[3], const nsb_relax *headi
     return 1;
 }
 
-/* One step of a set that straddles the switch guard (SPEC section 6): cut it into g x g
- * cells in (x, y); cells that switch as a whole leave (they are in the exit set), the
+/* The guard step's cells: GUARD_XY x GUARD_XY in (x, y), times up to GUARD_TH slices of
+ * the heading range no wider than half the waypoint's E_angle. A cell switches by the error
+ * circle only when its whole heading range is within E_angle of the target's, so with the
+ * set's full heading range in every cell (4 x 4 x 1, the earlier cut) the cells near the
+ * target that are well aligned could not leave, and the set went on for ~10-15 steps
+ * after every Monte Carlo run had switched, its heading enclosure growing (two_bends'
+ * first segment: 0.33 -> 1.1 rad while all 3000 runs switched by step 57; t_f 72, now 63).
+ * Measured (3 x 3 x up to 4 against 4 x 4 x 1): 200 of 200 random co-simulation segments
+ * verify instead of 145 for 3 % more time, 263 of 300 stress segments (sweep.py) instead of
+ * 136 (paper mode 169 instead of 61), two_bends' hulls 11 % smaller in area. */
+#define GUARD_XY 3
+#define GUARD_TH 4
+
+/* The bounds of slice a of n of [lo, hi] (the last one ends at hi exactly). */
+static nsb_iv slice(double lo, double hi, int a, int n)
+{
+    return iv(lo + (hi - lo) * a / n, a == n - 1 ? hi : lo + (hi - lo) * (a + 1) / n);
+}
+
+/* One step of a set that straddles the switch guard (SPEC section 6): cut it into cells
+ * (GUARD_XY, GUARD_TH); cells that switch as a whole leave (they are in the exit set), the
  * others are propagated (enhanced mode: together, guard_cells) and B becomes the hull of
  * their images. Returns 1 when every cell switched, 0 when some go on, -reason when a
  * going-on cell cannot be propagated (the law undefined on it). */
 static int guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aout[3])
 {
-    enum { G = 4 };
-    nsb_iv X[G * G][3], A[G * G][3], VT[G * G][2], hull[3];
+    enum { NCELL = GUARD_XY * GUARD_XY * GUARD_TH };
+    nsb_iv X[NCELL][3], A[NCELL][3], VT[NCELL][2], hull[3];
+    const double half_window = 0.5 * c->t->E_angle, w = iv_width(B[2]);
+    int nth = GUARD_TH; /* slices of heading: ceil(w / half_window) in [1, GUARD_TH] */
+    while (nth > 1 && half_window > 0.0 && w <= (nth - 1) * half_window) {
+        nth--;
+    }
     int n = 0;
-    for (int a = 0; a < G; a++) {
-        for (int b = 0; b < G; b++) {
-            const nsb_iv cell[3] = {
-                iv(B[0].lo + (B[0].hi - B[0].lo) * a / G,
-                   a == G - 1 ? B[0].hi : B[0].lo + (B[0].hi - B[0].lo) * (a + 1) / G),
-                iv(B[1].lo + (B[1].hi - B[1].lo) * b / G,
-                   b == G - 1 ? B[1].hi : B[1].lo + (B[1].hi - B[1].lo) * (b + 1) / G),
-                B[2]};
-            int all, any;
-            nsb_law_iv e;
-            rule(c, cell, &all, &any, &e);
-            if (all) {
-                continue;
+    for (int a = 0; a < GUARD_XY; a++) {
+        for (int b = 0; b < GUARD_XY; b++) {
+            for (int h = 0; h < nth; h++) {
+                const nsb_iv cell[3] = {slice(B[0].lo, B[0].hi, a, GUARD_XY),
+                                        slice(B[1].lo, B[1].hi, b, GUARD_XY),
+                                        slice(B[2].lo, B[2].hi, h, nth)};
+                int all, any;
+                nsb_law_iv e;
+                rule(c, cell, &all, &any, &e);
+                if (all) {
+                    continue;
+                }
+                const int bad = law_defined(c, &e);
+                if (bad) {
+                    return -bad;
+                }
+                for (int i = 0; i < 3; i++) {
+                    hull[i] = n ? iv_hull(hull[i], cell[i]) : cell[i];
+                }
+                VT[n][0] = e.V;
+                VT[n][1] = e.tg;
+                memcpy(X[n++], cell, sizeof cell);
             }
-            const int bad = law_defined(c, &e);
-            if (bad) {
-                return -bad;
-            }
-            for (int i = 0; i < 3; i++) {
-                hull[i] = n ? iv_hull(hull[i], cell[i]) : cell[i];
-            }
-            VT[n][0] = e.V;
-            VT[n][1] = e.tg;
-            memcpy(X[n++], cell, sizeof cell);
         }
     }
     if (n == 0) {

@@ -183,8 +183,8 @@ int main(void)
     CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
     CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
     {
-        /* two_bends' fifth segment: verified only with its set split into pieces (the
-         * splitting under the sanitizers) */
+        /* two_bends' fifth segment: its set splits into pieces (the splitting under the
+         * sanitizers); since the guard step slices headings it verifies in one piece too */
         nsb_reach_spec r5 = rf;
         r5.w_bound[0] = r5.w_bound[1] = 0.15;
         const nsb_waypoint t5 = {29.59, 7.591, 0.5304108376332216, 5.0, 0.0, 1.0, 15 * D};
@@ -193,10 +193,10 @@ int main(void)
         double *b5 = malloc(sizeof *b5 * 6 * 401), *a5 = malloc(sizeof *a5 * 6 * 400);
         CHECK(b5 && a5);
         CHECK(nsb_reach_segment(&r5, &t5, x5, &rr, b5, a5) == NSB_OK);
-        CHECK(rr.status == NSB_RS_VERIFIED);
+        CHECK(rr.status == NSB_RS_VERIFIED && rr.pieces > 1);
         r5.pieces = 1;
         CHECK(nsb_reach_segment(&r5, &t5, x5, &rr, b5, a5) == NSB_OK);
-        CHECK(rr.status == NSB_RS_UNVERIFIED && rr.reason == NSB_RR_HEADING);
+        CHECK(rr.status == NSB_RS_VERIFIED && rr.pieces == 1);
         r5.pieces = NSB_MAX_PIECES + 1;
         CHECK(nsb_reach_segment(&r5, &t5, x5, &rr, NULL, NULL) == NSB_OK);
         CHECK(rr.status == NSB_RS_ERROR);
