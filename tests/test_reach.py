@@ -176,9 +176,9 @@ def test_two_bends_segments_sound(two_bends, mode: str) -> None:
             if r.verified:
                 for x, y, th in st[:: max(1, len(st) // 10)]:
                     assert hull.contains(road.footprint(v, x, y, th)), (i, k)
-    if mode == "enhanced":
-        assert verified == 12  # measured: 12 (11 in one piece; 4 without the guard cells'
-        #                        natural extension)
+    # measured: enhanced 12 (also in one piece; 4 without the guard cells' natural
+    # extension), paper 11 (1 before the guard cells' heading slices)
+    assert verified == (12 if mode == "enhanced" else 11)
 
 
 def worst_cases(lim: core.CLimits, t: core.CWaypoint, centre, unc, K: int):
