@@ -373,12 +373,20 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
 }
 
 /* The early stop of a re-verification (Algorithm 3's candidates): its analysis ends once
- * the reachable space so far enters a border or a static obstacle at least as deep as the
- * best result so far (asked every STOP_EVERY steps; nsb_risk_entry_depth). The final hull
- * contains the partial one, so the candidate could then be neither clear nor shallower than
- * the best (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based
+ * the reachable space so far enters a border or a static obstacle at least LESS_DEEP times
+ * as deep as the best result so far (asked every STOP_EVERY steps; nsb_risk_entry_depth).
+ * The final hull contains the partial one, so the candidate could then be neither clear nor
+ * kept instead of the best (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based
  * depth could only understate a hull that already holds a vertex that deep). */
 #define STOP_EVERY 4 /* steps; every 16: the two_bends re-verifications take 20 % longer */
+
+/* A candidate that does not clear replaces the best result only if it is VERIFIED (an
+ * UNVERIFIED hull covers part of the segment and understates its depth) and enters at most
+ * this share as deep: a depth a few centimetres smaller is within the hull's own slack,
+ * while the changed gain moves the nominal path (with a coarser guard cut, a candidate
+ * 0.6 % shallower than the nominal took the ego on two_bends into the parked car it passes
+ * at 0.73 m under the nominal gain). */
+#define LESS_DEEP 0.9
 
 typedef struct {
     const Env *env;
@@ -404,7 +412,8 @@ static int stop_candidate(void *ctx, const nsb_pt *hull, int n, int steps, char 
 /* The monitor for the current target from pose p (Algorithm 3): analyse with the nominal
  * K_theta; on a predicted intersection (and adapt.mode online) estimate theta_R, build the
  * segment's K_theta -> rotation table, re-verify up to adapt.tries candidates and keep the
- * first that clears (else the least deep, reported unmitigated). Results become outputs. */
+ * first that clears (else the least deep if it is clearly shallower, LESS_DEEP; reported
+ * unmitigated). Results become outputs. */
 static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
 {
     ModelData *m = &s->m;
@@ -473,7 +482,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                                            m->adapt_tries);
         for (int c = 0; c < nc && !mitigated; c++) {
             sp.gains.K_th = Ks[idx[c]];
-            StopCtx sc = {&env, best_rk.depth};
+            StopCtx sc = {&env, LESS_DEEP * best_rk.depth};
             const nsb_reach_stop stop = {stop_candidate, &sc, STOP_EVERY};
             nsb_reach_until(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori,
                             m->adapt_early_stop ? &stop : NULL);
@@ -494,7 +503,8 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                 mitigated = 1;
                 K = Ks[idx[c]];
                 best_res = res, best_rk = rk;
-            } else if (rk.risk && rk.depth < best_rk.depth) {
+            } else if (rk.risk && res.status == NSB_RS_VERIFIED &&
+                       rk.depth < LESS_DEEP * best_rk.depth) {
                 K = Ks[idx[c]];
                 best_res = res, best_rk = rk;
             }
