@@ -29,6 +29,7 @@ from nsbswr_cosim.sweep import random_segments
 
 REPO = Path(__file__).resolve().parent.parent
 DEG = math.pi / 180.0
+STEP_ROW = "1 piece, first 500 steps (no guard step)"
 G = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
 
 
@@ -180,8 +181,10 @@ def main() -> None:
                                     f"{scenario.DEFAULT_PIECES} pieces, default)"
                                     if mode == "enhanced" else ""), r.steps, t, r.status))
     for name, kw in (("1 piece", dict(pieces=1)), ("20 generators, 1 piece",
-                                                   dict(generators=20, pieces=1))):
-        spec = core.reach_spec(G, lim32, mode="enhanced", w_bound=half, horizon=750, **kw)
+                                                   dict(generators=20, pieces=1)),
+                     (STEP_ROW, dict(pieces=1, horizon=500))):
+        kw = {"horizon": 750, **kw}
+        spec = core.reach_spec(G, lim32, mode="enhanced", w_bound=half, **kw)
         r, t = best_with_result(lambda spec=spec: core.reach(spec, t32, x0), args.repeat)
         rows.append((f"C enhanced, {name}", r.steps, t, r.status))
     n_py, t_py = best_with_result(
@@ -229,11 +232,14 @@ def main() -> None:
           "per step vs C enhanced |")
     print("|---|---:|---:|---:|---|---:|")
     enh = rows[1][2] / rows[1][1]
+    step = next(t / n for name, n, t, _ in rows if name.endswith(STEP_ROW))
     for name, n, t, st in rows:
         print(f"| {name} | {n} | {t * 1e3:.2f} | {t / n * 1e6:.1f} | {st} | "
               f"{t / n / enh:.2f}x |")
-    print(f"\nenhanced, 750-step segment at this rate: {enh * 750 * 1e3:.1f} ms "
-          f"(target 10 ms); per step {enh * 1e6:.1f} us (target 10 us)")
+    print(f"\nenhanced step (one piece, no guard step): {step * 1e6:.1f} us (target 10 us); a "
+          f"750-step segment at this rate {step * 750 * 1e3:.1f} ms (target 10 ms). The "
+          "segment's guard steps (from ~545, where the set holds the target: 3 x 3 cells "
+          "times up to 4 heading slices each) cost more per step")
     print("\ntwo_bends, 12 segments with the Table 3 bounds:")
     print("| mode | steps | total [ms] | per step [us] | verified |")
     print("|---|---:|---:|---:|---:|")
