@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from nsbswr_cosim import cli, sweep
+from nsbswr_cosim import cli, core, sweep
 
 CASES = sweep.stress_segments(24, seed=2026)
 
@@ -38,8 +38,19 @@ def test_every_sampled_and_adversarial_point_is_inside(rows) -> None:
     # both enhanced settings were exercised, and the sweep reaches t_f often enough that the
     # guard steps are in it
     assert {r.pieces for r in rows if r.mode == "enhanced"} == {1, 8}
-    assert s["enhanced"]["verified"] >= 8
+    # measured 22 and 16 of 24 (11 and 2 before the guard step sliced headings)
+    assert s["enhanced"]["verified"] >= 20 and s["paper"]["verified"] >= 14
     assert s["enhanced"]["verified"] > s["paper"]["verified"]
+
+
+def test_co_simulation_segments_all_verify() -> None:
+    """Segments like those of a co-simulation (4-9 m at 2-6 m/s, bounds 5-20 cm and 0.3-1
+    deg) verify in one piece: the guard step's heading slices let the well-aligned states
+    near the waypoint leave (before them 24 of these 40 verified)."""
+    cases = sweep.random_segments(40)
+    rs = [core.reach(core.reach_spec(sweep.GAINS, c.limits, w_bound=c.w, horizon=400,
+                                     pieces=1), c.target, c.box) for c in cases]
+    assert all(r.verified for r in rs), [r.message for r in rs if not r.verified]
 
 
 def test_the_check_has_teeth() -> None:
