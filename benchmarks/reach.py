@@ -21,11 +21,10 @@ import math
 import platform
 from pathlib import Path
 
-import numpy as np
 from _timing import best_with_result
 
 from nsbswr_cosim import core, scenario
-from nsbswr_cosim.sweep import random_segments
+from nsbswr_cosim.sweep import random_segments, scenario_segments
 
 REPO = Path(__file__).resolve().parent.parent
 DEG = math.pi / 180.0
@@ -194,15 +193,7 @@ def main() -> None:
 
     scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
     lim = core.limits_struct(scn.vehicle)
-    wps = core.waypoint_array(scn.waypoints)
-    th = core.headings(wps)
-    sim = core.scenario_sim(scn)
-    segs = []
-    for i, w in enumerate(scn.waypoints):
-        k0 = int(np.argmax(sim.target[0] == i)) if i else 0
-        c, u = sim.states[0, k0], scn.uncertainty[i]
-        segs.append((core.CWaypoint(w.x, w.y, th[i], w.V_T, 0.0, w.E_d, w.E_angle),
-                     [[c[j] - u[j], c[j] + u[j]] for j in range(3)], u))
+    segs = [(c.target, c.box, c.w) for c in scenario_segments(scn)]
     tb = {}
     for name, mode, pieces in (("paper", "paper", 1), ("enhanced (default)", "enhanced",
                                                       scenario.DEFAULT_PIECES),

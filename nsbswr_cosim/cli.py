@@ -99,18 +99,51 @@ def _cmd_build_net(args: argparse.Namespace) -> int:
     return 0
 
 
+def _scenario_case(args: argparse.Namespace):  # -> sweep.Case
+    """Segment ``args.segment`` of scenario ``args.scenario`` (sweep.scenario_segments)."""
+    from . import sweep
+
+    scn = scenario.load(args.scenario, args.set)
+    cases = sweep.scenario_segments(scn)
+    if not 0 <= args.segment < len(cases):
+        raise scenario.ScenarioError(f"{scn.path}: --segment: expected 0..{len(cases) - 1} "
+                                     f"(segment i goes to waypoint i), got {args.segment}")
+    return scn, cases[args.segment]
+
+
 def _cmd_reach(args: argparse.Namespace) -> int:
     import numpy as np
 
     from . import core, plots, validate
 
-    seg = validate.SECTION_32
-    res = validate.analyse(seg, args.mode, args.generators, args.pieces)
-    mc = validate.monte_carlo(seg, args.runs, 1) if args.runs else None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    png = plots.segment(res, mc, out / f"reach_{args.mode}.png",
-                        f"Section 3.2 segment, {args.mode} mode")
+    if args.scenario is None:
+        seg = validate.SECTION_32
+        res = validate.analyse(seg, args.mode, args.generators, args.pieces)
+        mc = validate.monte_carlo(seg, args.runs, 1) if args.runs else None
+        title, name = f"Section 3.2 segment, {args.mode} mode", f"reach_{args.mode}.png"
+    else:
+        scn, c = _scenario_case(args)
+        spec = core.reach_spec(c.gains, c.limits, mode=args.mode, generators=args.generators,
+                               pieces=args.pieces, horizon=scn.monitor.horizon, w_bound=c.w,
+                               n_bound=c.n, footprint=c.footprint)
+        res = core.reach(spec, c.target, c.box)
+        t = c.target
+        mc = None
+        if args.runs:
+            sim = core.simulate(c.gains, c.limits, core.waypoint_array(
+                [(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)]), c.start, runs=args.runs,
+                max_steps=max(res.steps, 1), x0_half=c.half, w_bound=c.w, n_bound=c.n,
+                fixed_headings=True)
+            mc = sim.states.copy()
+            mc[:, :, 2] = c.theta0 + np.unwrap(mc[:, :, 2] - c.theta0, axis=1)
+            for k, f in enumerate(sim.finish):  # a run leaves the set where it switches
+                if f >= 0:
+                    mc[k, f + 1:] = np.nan
+        title = f"{scn.id}, segment {args.segment} (to wp[{args.segment}]), {args.mode} mode"
+        name = f"reach_{scn.id}_{args.segment}_{args.mode}.png"
+    png = plots.segment(res, mc, out / name, title)
     w = res.boxes[-1, :, 1] - res.boxes[-1, :, 0]
     print(f"{args.mode}: {res.message}")
     print(f"  steps {res.steps}, CPU {res.cpu_us / 1e3:.2f} ms "
@@ -143,7 +176,12 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     from . import sweep
 
-    cases = sweep.stress_segments(args.segments, args.seed)
+    if args.scenario:
+        scn = scenario.load(args.scenario, args.set)
+        cases, what = sweep.scenario_segments(scn), f"{scn.id}'s segments"
+    else:
+        cases, what = (sweep.stress_segments(args.segments, args.seed),
+                       f"{args.segments} stress segments (seed {args.seed})")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -155,8 +193,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             wr.writerow(asdict(row))
             fh.flush()
             rows.append(row)
-    print(f"{args.segments} stress segments (seed {args.seed}), {args.runs} Monte Carlo runs "
-          "each, adversarial points per axis and sign at thirds of each horizon:")
+    print(f"{what}, {args.runs} Monte Carlo runs each, adversarial points per axis and "
+          "sign at thirds of each horizon:")
     print("| mode | cases | verified | MC points | outside | adversarial points | outside | "
           "switching states | outside the exit box | footprints | outside the hull |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -285,6 +323,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="enhanced mode: zonotopes the set may be split into "
                    f"(1..{scenario.MAX_PIECES})")
     a.add_argument("--runs", type=int, default=100, help="Monte Carlo runs drawn (0: none)")
+    a.add_argument("--scenario", help="analyse a segment of this scenario (id under "
+                   "sumo_nets/, a folder or a scenario.toml) instead of the Section 3.2 one, "
+                   "from where its nominal run is assigned the waypoint")
+    a.add_argument("--segment", type=int, default=0, help="with --scenario: the segment, "
+                   "i.e. the waypoint index (default 0)")
+    a.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="with --scenario: override a scenario key (repeatable)")
     a.add_argument("--out", default="runs/reach", help="output folder")
     a.set_defaults(func=_cmd_reach)
 
@@ -311,7 +356,11 @@ def build_parser() -> argparse.ArgumentParser:
                        "modes and count the Monte Carlo and adversarial points outside the "
                        "step boxes; writes sweep.csv row by row. Exit code 1 if any point is "
                        "outside.")
-    s.add_argument("--segments", type=int, default=200)
+    s.add_argument("--segments", type=int, default=200, help="stress segments drawn")
+    s.add_argument("--scenario", help="check this scenario's segments instead (id under "
+                   "sumo_nets/, a folder or a scenario.toml; from its nominal run)")
+    s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="with --scenario: override a scenario key (repeatable)")
     s.add_argument("--runs", type=int, default=100, help="Monte Carlo runs per segment")
     s.add_argument("--seed", type=int, default=2026)
     s.add_argument("--out", default="runs/sweep", help="output folder")

@@ -37,7 +37,7 @@ from shapely.geometry import Polygon
 from tqdm import tqdm
 
 from . import core, road
-from .scenario import DEFAULT_PIECES
+from .scenario import DEFAULT_PIECES, Scenario
 from .validate import GAINS  # the Section 3.2 gains
 
 DEG = math.pi / 180.0
@@ -46,9 +46,10 @@ FOOTPRINT = (4.0, 1.8, 0.7)  # core.reach_spec's default: length, width, rear ov
 
 @dataclass(frozen=True)
 class Case:
-    """One segment from the origin: target, vehicle limits, start heading, half-widths of
-    the initial box, bounds of the derivative disturbance w and of the perception error n
-    (m, m, rad; per second for w)."""
+    """One segment: target, vehicle limits, start heading, half-widths of the initial box,
+    bounds of the derivative disturbance w and of the perception error n (m, m, rad; per
+    second for w), the start position (the origin unless given), the gains (the Section
+    3.2 ones unless given) and the footprint (length, width, rear overhang [m])."""
 
     target: core.CWaypoint
     limits: core.CLimits
@@ -56,12 +57,45 @@ class Case:
     half: tuple[float, float, float]
     w: tuple[float, float, float]
     n: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    start_xy: tuple[float, float] = (0.0, 0.0)
+    gains: core.CGains = GAINS
+    footprint: tuple[float, float, float] = FOOTPRINT
+
+    @property
+    def start(self) -> tuple[float, float, float]:
+        """The centre of the initial box."""
+        return (*self.start_xy, self.theta0)
 
     @property
     def box(self) -> list[list[float]]:
         """The initial box [[x_lo, x_hi], [y..], [theta..]]."""
-        c = (0.0, 0.0, self.theta0)
-        return [[m - h, m + h] for m, h in zip(c, self.half)]
+        return [[m - h, m + h] for m, h in zip(self.start, self.half)]
+
+
+def scenario_segments(scn: Scenario) -> list[Case]:
+    """A scenario's segments as the monitor meets them without traffic: segment i starts
+    where the nominal run (no noise) is assigned waypoint i, with the scenario's gains,
+    vehicle, perception bounds and the period's initial half-widths and disturbance bounds
+    (its [uncertainty] period, else the monitor's x0 and w); the target heading is Eq. 9's
+    (or the waypoint's own)."""
+    wps = core.waypoint_array(scn.waypoints)
+    th = core.headings(wps)
+    sim = core.scenario_sim(scn)
+    tg, st = sim.target[0], sim.states[0]
+    g, lim, v = core.gains_struct(scn.gains), core.limits_struct(scn.vehicle), scn.vehicle
+    out = []
+    for i, w in enumerate(scn.waypoints):
+        if i > 0 and not np.any(tg == i):
+            break  # the nominal run never reaches it
+        k0 = int(np.argmax(tg == i)) if i > 0 else 0
+        unc = scn.uncertainty[i] if i < len(scn.uncertainty) else None
+        half = tuple(unc) if unc is not None else scn.monitor.x0
+        wb = tuple(unc) if unc is not None else scn.monitor.w
+        t = core.CWaypoint(w.x, w.y, float(th[i]), w.V_T, 0.0, w.E_d, w.E_angle)
+        out.append(Case(t, lim, float(st[k0, 2]), half, wb, scn.monitor.n,  # type: ignore
+                        (float(st[k0, 0]), float(st[k0, 1])), g,
+                        (v.length, v.width, v.rear_overhang)))
+    return out
 
 
 def random_segments(n: int = 200, seed: int = 7) -> list[Case]:
@@ -132,7 +166,7 @@ def _switched(case: Case, p: np.ndarray) -> bool:
     signs = product((-1.0, 1.0), repeat=3) if any(case.n) else [(0.0, 0.0, 0.0)]
     for s in signs:
         seen = [p[i] + s[i] * case.n[i] for i in range(3)]
-        o = core.control(GAINS, case.limits, t, seen)
+        o = core.control(case.gains, case.limits, t, seen)
         if (o.d <= t.E_d and abs(o.e_th) <= t.E_angle) or o.xP >= 0.0:
             return True
     return False
@@ -143,13 +177,14 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
     """Analyse one case and count the Monte Carlo and adversarial points outside its step
     boxes (each box narrowed by ``shrink`` of its width on either side), the switching
     states outside the exit box and the footprints outside the hull."""
-    spec = core.reach_spec(GAINS, case.limits, mode=mode, w_bound=case.w, n_bound=case.n,
-                           horizon=horizon, pieces=pieces, footprint=FOOTPRINT)
+    spec = core.reach_spec(case.gains, case.limits, mode=mode, w_bound=case.w,
+                           n_bound=case.n, horizon=horizon, pieces=pieces,
+                           footprint=case.footprint)
     r = core.reach(spec, case.target, case.box)
     n = r.steps
     t = case.target
     wps = core.waypoint_array([(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)])
-    mc = core.simulate(GAINS, case.limits, wps, (0.0, 0.0, case.theta0), runs=runs,
+    mc = core.simulate(case.gains, case.limits, wps, case.start, runs=runs,
                        max_steps=horizon, x0_half=case.half, w_bound=case.w, n_bound=case.n,
                        seed=seed, fixed_headings=True)
     fin = np.where(mc.finish >= 0, np.minimum(mc.finish, n), n)
@@ -173,7 +208,7 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
         for i, sign in product(range(3), (1.0, -1.0)):
             direction = [0.0, 0.0, 0.0]
             direction[i] = sign
-            traj, _, _ = core.adversarial(GAINS, case.limits, t, (0.0, 0.0, case.theta0), K,
+            traj, _, _ = core.adversarial(case.gains, case.limits, t, case.start, K,
                                           direction, case.half, case.w, case.n)
             for k in range(min(K, n) + 1):
                 if _switched(case, traj[k]):
@@ -189,7 +224,7 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
     hl_pts = hl_out = 0
     if len(r.hull) >= 3:
         p = np.concatenate([a, st[live][::5]])
-        corners = road.rectangle_corners(p[:, 0], p[:, 1], p[:, 2], *FOOTPRINT)
+        corners = road.rectangle_corners(p[:, 0], p[:, 1], p[:, 2], *case.footprint)
         ins = intersects_xy(Polygon(r.hull), corners[..., 0].ravel(), corners[..., 1].ravel())
         hl_pts, hl_out = len(p), int((~ins.reshape(-1, 4).all(axis=1)).sum())
     return Row(index, mode, pieces, r.status, n, mc_pts, mc_out, len(a), int((~adv_in).sum()),

@@ -125,10 +125,12 @@ def inner_bound(seg: Segment, K: int) -> tuple[np.ndarray, np.ndarray, list[np.n
 
 
 def outside(states: np.ndarray, boxes: np.ndarray, upto: int) -> int:
-    """Number of (run, step) points outside the boxes for steps <= upto."""
+    """Number of (run, step) points outside the boxes for steps <= upto (NaN states, a run
+    that has switched, are not counted)."""
     st = states[:, : upto + 1]
     lo, hi = boxes[None, : upto + 1, :, 0] - 1e-9, boxes[None, : upto + 1, :, 1] + 1e-9
-    return int(np.sum(~np.all((st >= lo) & (st <= hi), axis=2)))
+    live = ~np.isnan(st).any(axis=2)
+    return int(np.sum(live & ~np.all((st >= lo) & (st <= hi), axis=2)))
 
 
 @dataclass

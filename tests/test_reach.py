@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from shapely.geometry import Polygon
 
-from nsbswr_cosim import core, road
+from nsbswr_cosim import core, road, sweep
 
 DEG = math.pi / 180.0
 GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
@@ -131,14 +131,10 @@ def test_section32_status_is_explicit(section32) -> None:
 
 
 def two_bends_segments(two_bends):
-    wps = core.waypoint_array(two_bends.waypoints)
-    th = core.headings(wps)
-    sim = core.scenario_sim(two_bends)
-    tg, st = sim.target[0], sim.states[0]
-    for i, w in enumerate(two_bends.waypoints):
-        k0 = int(np.argmax(tg == i)) if i > 0 else 0
-        yield i, st[k0], two_bends.uncertainty[i], core.CWaypoint(w.x, w.y, th[i], w.V_T, 0.0,
-                                                                  w.E_d, w.E_angle)
+    """(index, start centre, Table 3 half-widths, target) of each segment
+    (sweep.scenario_segments)."""
+    for i, c in enumerate(sweep.scenario_segments(two_bends)):
+        yield i, np.array(c.start), c.half, c.target
 
 
 def runs_in_boxes(r: core.ReachResult, mc: core.SimResult, centre, what: str

@@ -68,3 +68,37 @@ def test_sweep_command_writes_rows_and_exit_code(tmp_path, capsys) -> None:
     lines = (tmp_path / "sweep.csv").read_text().splitlines()
     assert lines[0].startswith("case,mode,pieces,status") and len(lines) == 1 + 2 * 2
     assert "| enhanced | 2 |" in capsys.readouterr().out
+
+
+def test_scenario_segments_start_where_the_nominal_run_is_assigned(two_bends) -> None:
+    """two_bends' segments carry its gains, vehicle and Table 3 bounds, and start where the
+    nominal run switches to each waypoint: the first at the scenario's start, each later one
+    within its predecessor's error circle or past its perpendicular line."""
+    cases = sweep.scenario_segments(two_bends)
+    assert len(cases) == len(two_bends.waypoints) == 12
+    s = two_bends.start
+    assert cases[0].start == (s.x, s.y, s.theta)
+    for i, c in enumerate(cases):
+        assert c.half == tuple(two_bends.uncertainty[i]) and c.w == c.half
+        assert c.footprint == (two_bends.vehicle.length, two_bends.vehicle.width,
+                               two_bends.vehicle.rear_overhang)
+        if i:
+            prev = cases[i - 1].target
+            o = core.control(c.gains, c.limits, prev, c.start)
+            assert (o.d <= prev.E_d and abs(o.e_th) <= prev.E_angle) or o.xP >= 0.0
+
+
+def test_reach_and_sweep_commands_take_a_scenario(tmp_path, capsys) -> None:
+    rc = cli.main(["reach", "--scenario", "two_bends", "--segment", "4", "--runs", "20",
+                   "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert rc == 0 and "VERIFIED" in out and "outside: 0 of 20 runs" in out
+    assert (tmp_path / "reach_two_bends_4_enhanced.png").stat().st_size > 10_000
+    assert cli.main(["reach", "--scenario", "two_bends", "--segment", "12",
+                     "--out", str(tmp_path)]) == 2
+    assert "--segment: expected 0..11" in capsys.readouterr().err
+    rc = cli.main(["sweep", "--scenario", "two_bends", "--runs", "10", "--out",
+                   str(tmp_path / "sw"), "--no-progress"])
+    assert rc == 0
+    assert len((tmp_path / "sw" / "sweep.csv").read_text().splitlines()) == 1 + 2 * 12
+    assert "two_bends's segments" in capsys.readouterr().out
