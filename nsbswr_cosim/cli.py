@@ -173,9 +173,11 @@ def _cmd_validate(args: argparse.Namespace) -> int:
 def _cmd_sweep(args: argparse.Namespace) -> int:
     import csv
     from dataclasses import asdict, fields
+    from itertools import chain
 
-    from . import sweep
+    from . import sweep, sweep_avoid
 
+    detours = [] if args.scenario else sweep_avoid.avoid_segments(args.avoid, args.seed + 1)
     if args.scenario:
         scn = scenario.load(args.scenario, args.set)
         cases, what = sweep.scenario_segments(scn), f"{scn.id}'s segments"
@@ -188,13 +190,16 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     with open(out / "sweep.csv", "w", newline="") as fh:
         wr = csv.DictWriter(fh, [f.name for f in fields(sweep.Row)])
         wr.writeheader()
-        for row in sweep.iter_rows(cases, runs=args.runs, seed=args.seed,
-                                   progress=not args.no_progress):
+        for row in chain(sweep.iter_rows(cases, runs=args.runs, seed=args.seed,
+                                         progress=not args.no_progress),
+                         sweep_avoid.iter_avoid_rows(detours, runs=args.runs, seed=args.seed,
+                                                     progress=not args.no_progress)):
             wr.writerow(asdict(row))
             fh.flush()
             rows.append(row)
-    print(f"{what}, {args.runs} Monte Carlo runs each, adversarial points per axis and "
-          "sign at thirds of each horizon:")
+    print(f"{what}{f' and {len(detours)} detours' if detours else ''}, {args.runs} Monte "
+          "Carlo runs each, adversarial points per axis and sign at thirds of each horizon "
+          "(detours: Monte Carlo with extreme disturbances in every other run):")
     print("| mode | cases | verified | MC points | outside | adversarial points | outside | "
           "switching states | outside the exit box | footprints | outside the hull |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -353,10 +358,13 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("sweep", help="soundness sweep: random segments, both modes",
                        description="Analyse random segments from wide ranges (steering "
                        "limits, speeds, switch-rule sizes, bounds, perception errors) in both "
-                       "modes and count the Monte Carlo and adversarial points outside the "
-                       "step boxes; writes sweep.csv row by row. Exit code 1 if any point is "
-                       "outside.")
+                       "modes, and random limit-cycle detours around a parked car, and count "
+                       "the reachable points (Monte Carlo, adversarial, switching states, "
+                       "footprints) outside the step boxes, exit box and hull; writes "
+                       "sweep.csv row by row. Exit code 1 if any point is outside.")
     s.add_argument("--segments", type=int, default=200, help="stress segments drawn")
+    s.add_argument("--avoid", type=int, default=50, help="limit-cycle detours around a "
+                   "random parked car drawn (nsb_reach_avoid; not with --scenario)")
     s.add_argument("--scenario", help="check this scenario's segments instead (id under "
                    "sumo_nets/, a folder or a scenario.toml; from its nominal run)")
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",

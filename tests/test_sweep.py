@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import pytest
 
-from nsbswr_cosim import cli, core, sweep
+from nsbswr_cosim import cli, core, sweep, sweep_avoid
 
 CASES = sweep.stress_segments(24, seed=2026)
 
@@ -62,12 +62,13 @@ def test_the_check_has_teeth() -> None:
 
 
 def test_sweep_command_writes_rows_and_exit_code(tmp_path, capsys) -> None:
-    rc = cli.main(["sweep", "--segments", "2", "--runs", "10", "--out", str(tmp_path),
-                   "--no-progress"])
+    rc = cli.main(["sweep", "--segments", "2", "--avoid", "1", "--runs", "10", "--out",
+                   str(tmp_path), "--no-progress"])
     assert rc == 0
     lines = (tmp_path / "sweep.csv").read_text().splitlines()
-    assert lines[0].startswith("case,mode,pieces,status") and len(lines) == 1 + 2 * 2
-    assert "| enhanced | 2 |" in capsys.readouterr().out
+    assert lines[0].startswith("case,mode,pieces,status") and len(lines) == 1 + 2 * 2 + 1
+    out = capsys.readouterr().out
+    assert "| enhanced | 2 |" in out and "| avoid | 1 |" in out
 
 
 def test_scenario_segments_start_where_the_nominal_run_is_assigned(two_bends) -> None:
@@ -102,3 +103,19 @@ def test_reach_and_sweep_commands_take_a_scenario(tmp_path, capsys) -> None:
     assert rc == 0
     assert len((tmp_path / "sw" / "sweep.csv").read_text().splitlines()) == 1 + 2 * 12
     assert "two_bends's segments" in capsys.readouterr().out
+
+
+def test_detours_hold_every_monte_carlo_run() -> None:
+    """Random limit-cycle detours (nsb_reach_avoid, fixed stretches and the exit rule into
+    the nominal law): 30 runs each, extreme disturbances in every other one, stay in the step
+    boxes and their footprints in the hull. Case 12 goes on to no switch after avoidance
+    (UNVERIFIED): its rows then end where the second chunk of leaving states would follow
+    the nominal law unanalysed (410; before, they ran to 600 and 6480 of 36 060 points of
+    60 runs lay outside)."""
+    cases = sweep_avoid.avoid_segments(40)
+    rows = list(sweep_avoid.iter_avoid_rows(cases[:16], runs=30))
+    s = sweep.summary(rows)["avoid"]
+    assert s["mc_outside"] == 0 and s["hull_outside"] == 0, s
+    assert s["verified"] >= 12 and s["mc_points"] > 20_000  # measured 14 of 16
+    r = sweep_avoid.check_avoid(cases[12], runs=30)
+    assert r.status == "UNVERIFIED" and r.steps == 410 and r.mc_outside == 0, r

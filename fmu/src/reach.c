@@ -1368,6 +1368,15 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
         res->steps = na;
         memcpy(res->last_box, r2.last_box, sizeof r2.last_box);
         if (st != NSB_RS_VERIFIED) {
+            /* the rows hold every state only up to where this chunk's analysis stopped
+             * for the states that entered it first, and up to the step at which the next
+             * chunk's states leave avoidance (from there they follow the nominal law,
+             * which no chunk has analysed): the partial result claims no more */
+            int T = ch[j].k1 + r2.steps;
+            if (j + 1 < nch && ch[j + 1].k1 < T) {
+                T = ch[j + 1].k1;
+            }
+            res->steps = T < res->steps ? T : res->steps;
             res->status = r2.status;
             res->reason = r2.reason;
             res->fail_step = ch[j].k2 + r2.fail_step;
