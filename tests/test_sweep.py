@@ -119,3 +119,8 @@ def test_detours_hold_every_monte_carlo_run() -> None:
     assert s["verified"] >= 12 and s["mc_points"] > 20_000  # measured 14 of 16
     r = sweep_avoid.check_avoid(cases[12], runs=30)
     assert r.status == "UNVERIFIED" and r.steps == 410 and r.mc_outside == 0, r
+    # the avoidance phase itself fails (heading error, step 375) after states began to leave
+    # at step 278: the rows end there (before, they ran to 375: 1636 of 11 280 points out)
+    r = sweep_avoid.check_avoid(sweep_avoid.avoid_segments(500, 8)[59], runs=30)
+    assert r.status == "UNVERIFIED" and r.steps == 278 and r.mc_outside == 0, r
+    assert r.hull_outside == 0

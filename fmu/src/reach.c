@@ -1264,6 +1264,17 @@ static int orbit_ok(const nsb_orbit *o, const nsb_limits *lim, char *why, size_t
     return 1;
 }
 
+/* An avoidance analysis that stops before the states leaving avoidance were analysed under
+ * the nominal law holds every state only up to the first step at which some may leave
+ * (first_leave; -1: none left): its partial result claims no more rows. Returns st. */
+static int cut_rows(nsb_reach_result *res, int first_leave, int st)
+{
+    if (first_leave >= 0 && first_leave < res->steps) {
+        res->steps = first_leave;
+    }
+    return st;
+}
+
 int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_orbit *o,
                     int fixed, const nsb_iv x0[3], nsb_hull_acc *acc, nsb_reach_result *res,
                     double *boxes, double *apriori, double *work)
@@ -1292,9 +1303,10 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     struct { nsb_iv E[3]; int k1, k2; } ch[MAX_CHUNKS];
     int nch = 0, have_exit = 0, k = 0;
     for (;; k++) {
+        const int first_leave = nch > 0 ? ch[0].k1 : -1;
         const int bad = open_step(res, boxes, k, B, " (avoidance)");
         if (bad) {
-            return finish(bad, acc, res, c0);
+            return finish(cut_rows(res, first_leave, bad), acc, res, c0);
         }
         int all, any;
         nsb_law_iv e;
@@ -1314,8 +1326,10 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
             const int open = nch > 0 && ch[nch - 1].k2 == k - 1 &&
                              (k - ch[nch - 1].k1 < CHUNK || nch == MAX_CHUNKS);
             if (!open && nch == MAX_CHUNKS) {
-                return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k,
-                                   "leaves avoidance over too many steps"), acc, res, c0);
+                return finish(cut_rows(res, first_leave,
+                                       fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k,
+                                            "leaves avoidance over too many steps")),
+                              acc, res, c0);
             }
             if (!open) {
                 memcpy(ch[nch].E, B, sizeof B);
@@ -1332,15 +1346,19 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
         }
         if (k >= sp->horizon) {
             snprintf(why, sizeof why, "still avoiding at the horizon of %d steps", sp->horizon);
-            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why), acc, res, c0);
+            return finish(cut_rows(res, first_leave,
+                                   fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why)),
+                          acc, res, c0);
         }
         if (!step_avoid(&c, o, &z, B, A)) {
-            return finish(fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
-                               "the heading error may reach pi/2 (avoidance)"), acc, res, c0);
+            return finish(cut_rows(res, first_leave,
+                                   fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
+                                        "the heading error may reach pi/2 (avoidance)")),
+                          acc, res, c0);
         }
         const int lost = close_step(sp, res, apriori, k, A, acc, " (avoidance)");
         if (lost) {
-            return finish(lost, acc, res, c0);
+            return finish(cut_rows(res, first_leave, lost), acc, res, c0);
         }
     }
     /* the nominal law from every state that left avoidance, chunk by chunk, each entering
