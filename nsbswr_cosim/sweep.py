@@ -20,7 +20,9 @@ narrows every box before the check (tests use it to show that the check has teet
 adversarial points reach the boxes' borders).
 
 ``random_segments`` is the narrower set of segments a co-simulation meets, for speed and
-verification counts (``benchmarks/reach.py``).
+verification counts (``benchmarks/reach.py``); ``scenario_segments`` a scenario's own
+segments (the tests, ``nsbswr-cosim reach --scenario`` and ``sweep --scenario``). The
+avoidance detours are in ``sweep_avoid``.
 """
 
 from __future__ import annotations
