@@ -126,7 +126,9 @@ class Disturbance:
 DEFAULT_GENERATORS = 40
 # Zonotopes the enhanced mode may split its set into where the heading range straddles the
 # law's regularisation band |e_theta| < eps (the FMU's reach.pieces; defaults.toml too):
-# with 8, two_bends verifies its fifth segment too (12 of 12) for ~25 % more monitor time.
+# with 8, two_bends' hulls are 1.4 % smaller and 263 instead of 258 of 300 stress segments
+# verify, for 1.6x the time on co-simulation-like segments (before the guard step sliced
+# headings, two_bends' fifth segment verified only split).
 DEFAULT_PIECES = 8
 MAX_PIECES = 16
 

@@ -89,20 +89,6 @@ static int jac_finite(const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad 
     return ok;
 }
 
-/* Z - c lies in [-rz, rz] (bounded up: at most NSB_ZONO_CAP < 100 terms per sum). */
-static void zono_radius(const nsb_zono *z, double rz[3])
-{
-    double s[3] = {0.0, 0.0, 0.0};
-    for (int j = 0; j < z->m; j++) {
-        for (int i = 0; i < 3; i++) {
-            s[i] += fabs(z->g[j][i]);
-        }
-    }
-    for (int i = 0; i < 3; i++) {
-        rz[i] = iv_sum_up(s[i]);
-    }
-}
-
 /* The Lagrange remainder 1/2 (x - c)' H(X) (x - c) of one component over x - c in
  * [-rz, rz]: the diagonal terms over [0, rz_j^2], the cross terms orthant by orthant. In
  * an orthant every product d_j d_k has one sign (d_j d_k in [0, P] or [-P, 0], P = rz_j
@@ -852,8 +838,10 @@ static int stop_due(const nsb_reach_stop *stop, nsb_hull_acc *acc, nsb_reach_res
  * 0.035, UNVERIFIED at step 79). Bisecting such a set along its generator with the largest
  * heading part narrows each half's heading range and so its relaxation's error; a piece
  * that stops meeting the band is left alone (the same segment: VERIFIED at step 78 with up
- * to 8 pieces, from 7 on). The pieces are stepped one by one; the step box is the hull of
- * theirs, and a guard step (some state may switch) boxes them into one again. */
+ * to 8 pieces, from 7 on, before the guard step sliced headings; since then it verifies in
+ * one piece too, and 8 pieces narrow its heading at step 50 from 0.37 to 0.25 rad). The
+ * pieces are stepped one by one; the step box is the hull of theirs, and a guard step
+ * (some state may switch) boxes them into one again. */
 typedef struct {
     int n;
     nsb_zono z[NSB_MAX_PIECES];
@@ -866,7 +854,8 @@ typedef struct {
  * this share per step (two_bends, segment 5: from step ~24, 0.4 % by step 30; the Section
  * 3.2 segment from step ~417, where its 150 steps in up to 8 pieces cost twice the time
  * of the analysis in one and gain little: 1.54 / 1.77 / 3.57 instead of 1.59 / 1.91 / 4.03
- * times the inner bound at step 500; at 0.002 segment 5 no longer verifies). */
+ * times the inner bound at step 500; at 0.002 segment 5 no longer verified with the earlier
+ * guard cut). */
 #define SPLIT_GROWTH 0.0005
 
 /* The set as one piece: the zonotope of box B. */
@@ -1264,13 +1253,13 @@ static int orbit_ok(const nsb_orbit *o, const nsb_limits *lim, char *why, size_t
     return 1;
 }
 
-/* An avoidance analysis that stops before the states leaving avoidance were analysed under
- * the nominal law holds every state only up to the first step at which some may leave
- * (first_leave; -1: none left): its partial result claims no more rows. Returns st. */
-static int cut_rows(nsb_reach_result *res, int first_leave, int st)
+/* A partial avoidance result claims its rows only up to step last (-1: no cut): an analysis
+ * that stops before the states leaving avoidance were analysed under the nominal law holds
+ * every state only up to the first step at which some of those may leave. Returns st. */
+static int cut_rows(nsb_reach_result *res, int last, int st)
 {
-    if (first_leave >= 0 && first_leave < res->steps) {
-        res->steps = first_leave;
+    if (last >= 0 && last < res->steps) {
+        res->steps = last;
     }
     return st;
 }
@@ -1389,12 +1378,11 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
             /* the rows hold every state only up to where this chunk's analysis stopped
              * for the states that entered it first, and up to the step at which the next
              * chunk's states leave avoidance (from there they follow the nominal law,
-             * which no chunk has analysed): the partial result claims no more */
-            int T = ch[j].k1 + r2.steps;
-            if (j + 1 < nch && ch[j + 1].k1 < T) {
-                T = ch[j + 1].k1;
+             * which no chunk has analysed) */
+            cut_rows(res, ch[j].k1 + r2.steps, 0);
+            if (j + 1 < nch) {
+                cut_rows(res, ch[j + 1].k1, 0);
             }
-            res->steps = T < res->steps ? T : res->steps;
             res->status = r2.status;
             res->reason = r2.reason;
             res->fail_step = ch[j].k2 + r2.fail_step;

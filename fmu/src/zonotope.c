@@ -15,7 +15,7 @@ void zono_from_box(nsb_zono *z, const nsb_iv box[3])
     }
 }
 
-void zono_hull(const nsb_zono *z, nsb_iv out[3])
+void zono_radius(const nsb_zono *z, double rz[3])
 {
     _Static_assert(NSB_ZONO_CAP < 100, "iv_sum_up bounds sums of at most 100 terms");
     double r[3] = {0.0, 0.0, 0.0};
@@ -25,8 +25,16 @@ void zono_hull(const nsb_zono *z, nsb_iv out[3])
         }
     }
     for (int i = 0; i < 3; i++) {
-        const double u = iv_sum_up(r[i]);
-        out[i] = iv_add(iv_pt(z->c[i]), iv(-u, u));
+        rz[i] = iv_sum_up(r[i]);
+    }
+}
+
+void zono_hull(const nsb_zono *z, nsb_iv out[3])
+{
+    double r[3];
+    zono_radius(z, r);
+    for (int i = 0; i < 3; i++) {
+        out[i] = iv_add(iv_pt(z->c[i]), iv(-r[i], r[i]));
     }
 }
 

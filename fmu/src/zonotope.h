@@ -19,6 +19,8 @@ typedef struct {
 
 /* The zonotope of a box: centre mid, axis generators rad. */
 void zono_from_box(nsb_zono *z, const nsb_iv box[3]);
+/* Z - c lies in [-rz, rz]: the sums of |g| per axis, bounded up. */
+void zono_radius(const nsb_zono *z, double rz[3]);
 /* Interval hull, rounded outward. */
 void zono_hull(const nsb_zono *z, nsb_iv out[3]);
 /* Append a generator (ignored if all zero). Returns 0 when there is no room. */
