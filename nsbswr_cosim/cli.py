@@ -129,18 +129,7 @@ def _cmd_reach(args: argparse.Namespace) -> int:
                                pieces=args.pieces, horizon=scn.monitor.horizon, w_bound=c.w,
                                n_bound=c.n, footprint=c.footprint)
         res = core.reach(spec, c.target, c.box)
-        t = c.target
-        mc = None
-        if args.runs:
-            sim = core.simulate(c.gains, c.limits, core.waypoint_array(
-                [(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)]), c.start, runs=args.runs,
-                max_steps=max(res.steps, 1), x0_half=c.half, w_bound=c.w, n_bound=c.n,
-                fixed_headings=True)
-            mc = sim.states.copy()
-            mc[:, :, 2] = c.theta0 + np.unwrap(mc[:, :, 2] - c.theta0, axis=1)
-            for k, f in enumerate(sim.finish):  # a run leaves the set where it switches
-                if f >= 0:
-                    mc[k, f + 1:] = np.nan
+        mc = c.monte_carlo(args.runs, max(res.steps, 1))[0] if args.runs else None
         title = f"{scn.id}, segment {args.segment} (to wp[{args.segment}]), {args.mode} mode"
         name = f"reach_{scn.id}_{args.segment}_{args.mode}.png"
     png = plots.segment(res, mc, out / name, title)

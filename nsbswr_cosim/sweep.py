@@ -73,6 +73,23 @@ class Case:
         """The initial box [[x_lo, x_hi], [y..], [theta..]]."""
         return [[m - h, m + h] for m, h in zip(self.start, self.half)]
 
+    def monte_carlo(self, runs: int, steps: int, seed: int = 1
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """Monte Carlo runs of the real controller over steps samples (``core.simulate``:
+        noise drawn per sample, the switch rule on the seen pose): states (runs, steps + 1,
+        3), headings unwrapped about theta0 and NaN after each run's switch (it leaves the
+        segment there), and the switch steps (-1: none)."""
+        t = self.target
+        mc = core.simulate(self.gains, self.limits,
+                           core.waypoint_array([(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)]),
+                           self.start, runs=runs, max_steps=steps, x0_half=self.half,
+                           w_bound=self.w, n_bound=self.n, seed=seed, fixed_headings=True)
+        st = mc.states.copy()
+        st[:, :, 2] = self.theta0 + np.unwrap(st[:, :, 2] - self.theta0, axis=1)
+        st[np.arange(steps + 1)[None, :] > np.where(mc.finish >= 0, mc.finish, steps)[:, None]] \
+            = np.nan
+        return st, mc.finish
+
 
 def scenario_segments(scn: Scenario) -> list[Case]:
     """A scenario's segments as the monitor meets them without traffic: segment i starts
@@ -185,14 +202,8 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
     r = core.reach(spec, case.target, case.box)
     n = r.steps
     t = case.target
-    wps = core.waypoint_array([(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)])
-    mc = core.simulate(case.gains, case.limits, wps, case.start, runs=runs,
-                       max_steps=horizon, x0_half=case.half, w_bound=case.w, n_bound=case.n,
-                       seed=seed, fixed_headings=True)
-    fin = np.where(mc.finish >= 0, np.minimum(mc.finish, n), n)
-    live = np.arange(n + 1)[None, :] <= fin[:, None]  # (runs, n + 1): not yet switched
-    st = mc.states[:, : n + 1].copy()
-    st[:, :, 2] = case.theta0 + np.unwrap(st[:, :, 2] - case.theta0, axis=1)
+    st, finish = case.monte_carlo(runs, n, seed)
+    live = ~np.isnan(st).any(axis=2)  # (runs, n + 1): not yet switched
     lo, hi = r.boxes[None, :, :, 0], r.boxes[None, :, :, 1]
     m = shrink * (hi - lo)
     ok = np.all((st >= lo + m - 1e-9) & (st <= hi - m + 1e-9), axis=2)
@@ -200,8 +211,8 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
     # a VERIFIED set's exit box is the next segment's initial set: every switching state in it
     ex_pts = ex_out = 0
     if r.verified:
-        sw = np.flatnonzero((mc.finish >= 0) & (mc.finish <= n))
-        ex = st[sw, mc.finish[sw]]
+        sw = np.flatnonzero(finish >= 0)
+        ex = st[sw, finish[sw]]
         ex_pts = len(sw)
         ex_out = int((~np.all((ex >= r.exit_box[:, 0] - 1e-9) & (ex <= r.exit_box[:, 1] + 1e-9),
                               axis=1)).sum())

@@ -71,11 +71,14 @@ def avoid_segments(n: int = 50, seed: int = 2027) -> list[AvoidCase]:
     return out
 
 
-def check_avoid(ac: AvoidCase, runs: int = 100, seed: int = 1, index: int = 0) -> Row:
+def check_avoid(ac: AvoidCase, runs: int = 100, seed: int = 1, index: int = 0,
+                horizon: int = 600) -> Row:
     """Analyse one detour and count the Monte Carlo points outside its step boxes and the
-    footprints (every 5th point) outside its hull; mode ``avoid``."""
+    footprints (every 5th point) outside its hull; mode ``avoid``. The runs' controller
+    works on the pose plus a perception error within the case's n (extreme in the runs with
+    extreme disturbances)."""
     c, o = ac.case, ac.orbit()
-    spec = core.reach_spec(c.gains, c.limits, w_bound=c.w, n_bound=c.n, horizon=600,
+    spec = core.reach_spec(c.gains, c.limits, w_bound=c.w, n_bound=c.n, horizon=horizon,
                            footprint=c.footprint)
     r = core.reach(spec, c.target, c.box, orbit=o, fixed=ac.fixed)
     t = c.target
@@ -90,10 +93,14 @@ def check_avoid(ac: AvoidCase, runs: int = 100, seed: int = 1, index: int = 0) -
             out += not all(lo[i] - 1e-9 <= p[i] <= hi[i] + 1e-9 for i in range(3))
             if k % 5 == 0:
                 foot.append(list(p))
-            e = core.control(c.gains, c.limits, t, p)
+            q = p  # the pose the controller sees
+            if any(c.n):
+                ns = rng.choice([-1.0, 1.0], 3) if run % 2 else rng.uniform(-1, 1, 3)
+                q = [p[i] + c.n[i] * ns[i] for i in range(3)]
+            e = core.control(c.gains, c.limits, t, q)
             if k == r.steps or e.xP >= 0.0 or (e.d <= t.E_d and abs(e.e_th) <= t.E_angle):
                 break  # the switch rule: the run leaves the segment
-            gam, obstructs = core.avoid_control(o, c.limits, p, (t.x, t.y))
+            gam, obstructs = core.avoid_control(o, c.limits, q, (t.x, t.y))
             avoiding = avoiding and (obstructs or ac.fixed > 0)
             V, gam = (o.V, gam) if avoiding else (e.V, e.gamma)
             s = rng.choice([-1.0, 1.0], 3) if run % 2 else rng.uniform(-1, 1, 3)

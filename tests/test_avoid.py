@@ -169,52 +169,24 @@ def test_avoidance_reach_set_contains_monte_carlo_runs(exit_rule: bool, seen: bo
     from the C API, then the nominal law once the obstruction test ends it) with random
     initial states in the box and random disturbances within the bounds stay inside the
     step boxes, with the steps right (fixed horizon, and the exit into the nominal law);
-    with ``seen`` the controller works on the pose plus a perception error within n."""
+    with ``seen`` the controller works on the pose plus a perception error within n
+    (sweep_avoid.check_avoid, the soundness sweep's detour check)."""
     import math
 
-    import numpy as np
-
-    from nsbswr_cosim import core
+    from nsbswr_cosim import core, sweep, sweep_avoid
 
     D = math.pi / 180
     g = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
     lim = core.CLimits(2.5, 20 * D, 10.0)
-    o = core.orbit((30.0, 0.4, 0.0, 4.5, 1.8), LD + 0.9 + 0.3, 1.0, 3.0, 4.0, 1)
-    target = (45.0, 0.0)
-    tgt = core.waypoint_array([(*target, 0.0, 4.0, 1.0, 15 * D)])[0]
+    tgt = core.waypoint_array([(45.0, 0.0, 0.0, 4.0, 1.0, 15 * D)])[0]
     wb = (0.01, 0.01, 0.1 * D)
     nb = (0.04, 0.04, 0.5 * D) if seen else (0.0, 0.0, 0.0)
-    spec = core.reach_spec(g, lim, w_bound=wb, n_bound=nb, horizon=900)
-    start, half = (12.0, -1.0, -0.25), (0.05, 0.05, 0.5 * D)
-    x0 = [[c - h, c + h] for c, h in zip(start, half)]
-    fixed = 0 if exit_rule else 150
-    r = core.reach(spec, tgt, x0, orbit=o, fixed=fixed)
-    assert r.verified, r.message
-    rng = np.random.default_rng(6)
-    outside = 0
-    for run in range(200):
-        p = [c + rng.uniform(-h, h) for c, h in zip(start, half)]
-        avoiding = True
-        for k in range(r.steps + 1):
-            lo, hi = r.boxes[k, :, 0], r.boxes[k, :, 1]
-            outside += int(not all(lo[i] - 1e-12 <= p[i] <= hi[i] + 1e-12 for i in range(3)))
-            sgn = rng.choice([-1.0, 1.0], 3) if run % 2 else rng.uniform(-1, 1, 3)
-            q = [p[i] + nb[i] * sgn[i] for i in range(3)]  # the pose it sees
-            e = core.control(g, lim, tgt, q)
-            if k == r.steps or e.xP >= 0.0 or (e.d <= 1.0 and abs(e.e_th) <= 15 * D):
-                break  # the switch rule: the run leaves the segment
-            gam, obstructs = core.avoid_control(o, lim, q, target)
-            avoiding = avoiding and (obstructs or fixed > 0)
-            if avoiding:
-                V = o.V
-            else:
-                V, gam = e.V, e.gamma
-            # extreme disturbances half of the time: the corners are where sets are missed
-            w = [b * (rng.choice([-1.0, 1.0]) if run % 2 else rng.uniform(-1, 1)) for b in wb]
-            p = list(core.plant_step(lim, p, V, gam, w))
-            if not exit_rule and k + 1 >= fixed:
-                break
-    assert outside == 0
+    case = sweep.Case(tgt, lim, -0.25, (0.05, 0.05, 0.5 * D), wb, nb, start_xy=(12.0, -1.0),
+                      gains=g)
+    ac = sweep_avoid.AvoidCase(case, (30.0, 0.4, 0.0, 4.5, 1.8), 1, 0 if exit_rule else 150)
+    r = sweep_avoid.check_avoid(ac, runs=200, seed=6, horizon=900)
+    assert r.status == "VERIFIED"
+    assert r.mc_outside == 0
 
 
 def test_weaving_past_parked_cars_on_both_sides(tmp_path) -> None:
