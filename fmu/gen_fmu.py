@@ -183,6 +183,17 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
              0.0),
         real("obs.a_max", "parameter", "Bound of a moving obstacle's acceleration for its "
              "predicted occupancy", 3.0, "m/s2", 0.0),
+        real("a_max", "parameter", "Acceleration limit of the speed command (0: none, the "
+             "paper's instantaneous speed)", 0.0, "m/s2", 0.0),
+        real("b_max", "parameter", "Comfortable braking: the limit of the speed command's "
+             "decrease and the fail-safe's braking (0: none)", 0.0, "m/s2", 0.0),
+        real("b_emergency", "parameter", "Hardest braking, used only when even the fail-safe "
+             "cannot be verified (0: none)", 0.0, "m/s2", 0.0),
+        boolean("failsafe.mode", "parameter", "Verified fail-safe: each sample, send the "
+                "command only if braking at b_max after it is verified clear of the obstacles "
+                "and the borders; else brake (failsafe.h)", True),
+        real("failsafe.margin", "parameter", "Clearance the fail-safe keeps from obstacles and "
+             "road borders", 0.2, "m", 0.0, 100.0),
         integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 1 the "
                 "offline table adapt.table (the paper's), 2 an online table per segment "
                 "(default)", 2, 0, 2),
@@ -239,7 +250,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                  cname=f"R_BND{side[0].upper()}_Y"),
         ])
     v += [
-        real("V", "output", "Speed command (Eq. 5, clipped to [0, V_max])", unit="m/s"),
+        real("V", "output", "Speed command (Eq. 5, clipped to [0, V_max], then to the "
+             "acceleration limits from the previous command)", unit="m/s"),
         real("gamma", "output", "Steering command (Eq. 6, clipped)", unit="rad", deg=True),
         integer("target", "output", "Index of the current target (wp.count when done)"),
         integer("switches", "output", "Number of waypoint switches so far"),
@@ -286,7 +298,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "extrapolated: feed longer boundaries"),
         real("K_theta_used", "output", "K_theta the controller uses for the current segment"),
         integer("mode", "output", "Driving mode: 0 nominal, 1 avoid (limit cycle), 2 slow "
-                "(reduced set-point speed), 3 stop"),
+                "(reduced set-point speed), 3 stop, 4 fail-safe braking (b_max), 5 emergency "
+                "braking (b_emergency)"),
         integer("avoid.dir", "output", "Orbit direction while avoiding: +1 counter-clockwise, "
                 "-1 clockwise, 0 not avoiding"),
         integer("avoid.obstacle", "output", "Obstacle slot being avoided (-1: none)"),
@@ -295,6 +308,19 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("speed_setpoint", "output", "Set-point speed in use (V_T times the fallback "
              "factor)", unit="m/s"),
         integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),
+        boolean("failsafe.verified", "output", "This sample's command was sent with a verified "
+                "braking manoeuvre after it"),
+        integer("failsafe.kind", "output", "What the unverified manoeuvre met: 0 nothing, 1 "
+                "left border, 2 right border, 3 obstacle"),
+        integer("failsafe.obstacle", "output", "Obstacle slot the unverified manoeuvre met "
+                "(-1: none)"),
+        real("failsafe.clearance", "output", "Smallest clearance of the last checked "
+             "manoeuvre's swept space (1e9: nothing near)", unit="m"),
+        real("failsafe.t_stop", "output", "Time to a stand-still of the last checked "
+             "manoeuvre", unit="s"),
+        integer("failsafe.count", "output", "Samples braking on the fail-safe so far"),
+        integer("emergency.count", "output", "Samples braking at b_emergency so far (the "
+                "fail-safe was not verified)"),
     ]
     for k in ("left", "right", "obs"):
         v.append(real(f"clear.{k}", "output", f"Clearance hull to the {k} forbidden region "
@@ -328,12 +354,20 @@ def vehicle_vars(sz: dict[str, int]) -> list[Var]:
         real("w.theta", "parameter", "Bound of the heading-rate disturbance", 0.0, "rad/s", 0.0,
              deg=True),
         integer("seed", "parameter", "Seed of the disturbance generator", 1, 0, 2147483647),
+        real("a_max", "parameter", "Acceleration limit of the speed (0: none, the paper's "
+             "instantaneous speed)", 0.0, "m/s2", 0.0),
+        real("b_emergency", "parameter", "Hardest braking the vehicle can do (0: none)", 0.0,
+             "m/s2", 0.0),
+        real("V0", "parameter", "Initial speed", 0.0, "m/s", 0.0),
         real("V", "input", "Speed command", 0.0, "m/s"),
         real("gamma", "input", "Steering command", 0.0, "rad", deg=True),
         real("pose.x", "output", "True x (rear-axle midpoint)", unit="m"),
         real("pose.y", "output", "True y", unit="m"),
         real("pose.theta", "output", "True heading, wrapped to (-pi, pi]", unit="rad", deg=True),
-        real("V_applied", "output", "Speed after saturation", unit="m/s"),
+        real("V_applied", "output", "Speed after saturation and the acceleration limits",
+             unit="m/s"),
+        real("accel", "output", "Mean acceleration over the last communication step (< 0: "
+             "braking)", unit="m/s2"),
         real("gamma_applied", "output", "Steering after saturation", unit="rad", deg=True),
     ]
 

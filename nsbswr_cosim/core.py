@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import ctypes as C
 import functools
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -49,7 +50,8 @@ class CSimSpec(C.Structure):
     _fields_ = [("gains", CGains), ("lim", CLimits), ("dt", C.c_double),
                 ("x0_half", C.c_double * 3), ("w_bound", C.c_double * 3),
                 ("n_bound", C.c_double * 3), ("max_steps", C.c_int),
-                ("fixed_headings", C.c_int), ("seed", C.c_uint64)]
+                ("fixed_headings", C.c_int), ("seed", C.c_uint64), ("a_max", C.c_double),
+                ("b_max", C.c_double), ("v0", C.c_double)]
 
 
 NSB_MAX_HULL = 32
@@ -59,15 +61,16 @@ class CFootprint(C.Structure):
     _fields_ = [("length", C.c_double), ("width", C.c_double), ("rear", C.c_double)]
 
 
+class CIv(C.Structure):
+    _fields_ = [("lo", C.c_double), ("hi", C.c_double)]
+
+
 class CReachSpec(C.Structure):
     _fields_ = [("gains", CGains), ("lim", CLimits), ("dt", C.c_double), ("mode", C.c_int),
                 ("order", C.c_int), ("generators", C.c_int), ("horizon", C.c_int),
                 ("w_bound", C.c_double * 3), ("n_bound", C.c_double * 3), ("fp", CFootprint),
-                ("pieces", C.c_int)]
-
-
-class CIv(C.Structure):
-    _fields_ = [("lo", C.c_double), ("hi", C.c_double)]
+                ("pieces", C.c_int), ("a_max", C.c_double), ("b_max", C.c_double),
+                ("v0", CIv)]
 
 
 class CPt(C.Structure):
@@ -90,6 +93,21 @@ class COrbit(C.Structure):
                 ("V", C.c_double), ("dir", C.c_int)]
 
 
+class CFsSpec(C.Structure):
+    """nsb_fs_spec (fmu/src/failsafe.h): the fail-safe braking manoeuvre's settings."""
+
+    _fields_ = [("lim", CLimits), ("fp", CFootprint), ("dt", C.c_double),
+                ("w_bound", C.c_double * 3), ("b", C.c_double), ("margin", C.c_double),
+                ("obs_a_max", C.c_double)]
+
+
+class CFsResult(C.Structure):
+    _fields_ = [("verified", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int),
+                ("depth", C.c_double), ("clearance", C.c_double), ("t_stop", C.c_double),
+                ("dist", C.c_double), ("samples", C.c_int), ("hull_n", C.c_int),
+                ("hull", CPt * 32)]
+
+
 class CRisk(C.Structure):
     _fields_ = [("risk", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int), ("depth", C.c_double),
                 ("clear", C.c_double * 3), ("a", CPt * 3), ("b", CPt * 3), ("hit", C.c_int * 3),
@@ -99,7 +117,7 @@ class CRisk(C.Structure):
 _STRUCTS = {"nsb_pose": CPose, "nsb_limits": CLimits, "nsb_gains": CGains,
             "nsb_waypoint": CWaypoint, "nsb_control_out": CControlOut, "nsb_sim_spec": CSimSpec,
             "nsb_reach_spec": CReachSpec, "nsb_reach_result": CReachResult, "nsb_risk": CRisk,
-            "nsb_orbit": COrbit}
+            "nsb_orbit": COrbit, "nsb_fs_spec": CFsSpec, "nsb_fs_result": CFsResult}
 _dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 _ip = np.ctypeslib.ndpointer(dtype=np.int32, flags="C_CONTIGUOUS")
 
@@ -137,6 +155,9 @@ def library() -> C.CDLL:
                                     C.c_int, C.POINTER(C.c_double), C.c_int, C.c_void_p,
                                     C.POINTER(C.c_double)]
     P = C.POINTER(C.c_double)
+    lib.nsb_failsafe_api.argtypes = [C.POINTER(CFsSpec), C.POINTER(C.c_double), C.c_double,
+                                     C.c_double, C.c_void_p, C.c_int, C.c_void_p, C.c_int,
+                                     C.c_void_p, C.c_int, C.POINTER(CFsResult)]
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
@@ -235,10 +256,13 @@ def simulate(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], start: Sequence[f
              runs: int = 1, max_steps: int = 1000, dt: float = 0.02,
              x0_half: Sequence[float] = (0, 0, 0), w_bound: Sequence[float] = (0, 0, 0),
              n_bound: Sequence[float] = (0, 0, 0), seed: int = 1,
-             fixed_headings: bool = False) -> SimResult:
-    """Closed-loop point simulation of ``runs`` noisy runs in C (see nsb_simulate)."""
+             fixed_headings: bool = False, a_max: float = math.inf, b_max: float = math.inf,
+             v0: float = 0.0) -> SimResult:
+    """Closed-loop point simulation of ``runs`` noisy runs in C (see nsb_simulate); the
+    speed command within ``a_max``/``b_max`` [m/s^2] of the previous one (``v0`` first)."""
     spec = CSimSpec(g, lim, dt, (C.c_double * 3)(*x0_half), (C.c_double * 3)(*w_bound),
-                    (C.c_double * 3)(*n_bound), max_steps, int(fixed_headings), seed)
+                    (C.c_double * 3)(*n_bound), max_steps, int(fixed_headings), seed, a_max,
+                    b_max, v0)
     n = max_steps + 1
     states = np.zeros((runs, n, 3))
     target = np.zeros((runs, n), dtype=np.int32)
@@ -292,14 +316,17 @@ def reach_spec(g: CGains, lim: CLimits, dt: float = 0.02, mode: str = "enhanced"
                order: int = 2, generators: int = DEFAULT_GENERATORS, horizon: int = 750,
                w_bound: Sequence[float] = (0, 0, 0), n_bound: Sequence[float] = (0, 0, 0),
                footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
-               pieces: int = DEFAULT_PIECES) -> CReachSpec:
+               pieces: int = DEFAULT_PIECES, a_max: float = math.inf,
+               b_max: float = math.inf, v0: tuple[float, float] = (0.0, 0.0)) -> CReachSpec:
     """A reachability specification (footprint = length, width, rear overhang [m];
-    ``pieces``: zonotopes the enhanced mode may split its set into)."""
+    ``pieces``: zonotopes the enhanced mode may split its set into; ``a_max``, ``b_max``
+    [m/s^2]: the speed command's limits, ``v0`` the interval of the command before the
+    first sample [m/s])."""
     if mode not in MODES:
         raise CoreError(f"mode: expected one of {sorted(MODES)}, got {mode!r}")
     return CReachSpec(g, lim, dt, MODES[mode], order, generators, horizon,
                       (C.c_double * 3)(*w_bound), (C.c_double * 3)(*n_bound),
-                      CFootprint(*footprint), pieces)
+                      CFootprint(*footprint), pieces, a_max, b_max, CIv(*v0))
 
 
 def reach(spec: CReachSpec, target: CWaypoint, x0: Sequence[Sequence[float]],
@@ -354,7 +381,7 @@ def adversarial(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[floa
     """Bang-bang adversarial trajectory maximising direction . x_K (an inner bound).
     Returns the trajectory (K + 1, 3), the objective and the iterations used."""
     spec = CSimSpec(g, lim, dt, (C.c_double * 3)(*x0_half), (C.c_double * 3)(*w_bound),
-                    (C.c_double * 3)(*n_bound), K, 1, 0)
+                    (C.c_double * 3)(*n_bound), K, 1, 0, math.inf, math.inf, 0.0)
     traj = np.zeros((K + 1, 3))
     value = C.c_double()
     it = library().nsb_adversarial(C.byref(spec), C.byref(target), C.byref(CPose(*start)), K,
@@ -530,3 +557,27 @@ def gain_table(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[float
     _check(library().nsb_gain_table_api(C.byref(g), C.byref(lim), C.byref(target),
                                         C.byref(CPose(*start)), dt, steps, Ka, len(K), rot))
     return np.array(rot[:])
+
+
+# ---------------------------------------------------------------- fail-safe
+
+
+def failsafe(lim: CLimits, x0: Sequence[Sequence[float]], V: float, tg: float, *, b: float,
+             dt: float = 0.02, w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
+             obs_a_max: float = 3.0, footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
+             left: np.ndarray | None = None, right: np.ndarray | None = None,
+             obstacles: Sequence[Sequence[float]] = ()) -> CFsResult:
+    """The verified fail-safe (fmu/src/failsafe.h) from box x0 = [[x_lo, x_hi], [y..],
+    [th..]] with command V [m/s], tan(gamma) ``tg``, braking ``b`` [m/s^2] after one sample;
+    borders as (n, 2) arrays, obstacles as (x, y, heading, length, width, speed) rows."""
+    spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b, margin,
+                   obs_a_max)
+    lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
+    rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
+    ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
+    res = CFsResult()
+    flat = (C.c_double * 6)(*[float(v) for pair in x0 for v in pair])
+    _check(library().nsb_failsafe_api(C.byref(spec), flat, V, tg, lf.ctypes.data, len(lf),
+                                      rt.ctypes.data, len(rt), ob.ctypes.data, len(ob),
+                                      C.byref(res)))
+    return res

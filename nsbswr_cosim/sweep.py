@@ -62,6 +62,14 @@ class Case:
     start_xy: tuple[float, float] = (0.0, 0.0)
     gains: core.CGains = GAINS
     footprint: tuple[float, float, float] = FOOTPRINT
+    # the speed command's limits [m/s^2] (inf: the paper's instantaneous speed) and the
+    # command of the sample before the first [m/s]
+    accel: tuple[float, float] = (math.inf, math.inf)
+    v0: float = 0.0
+
+    @property
+    def rate_limited(self) -> bool:
+        return bool(np.isfinite(self.accel).any())
 
     @property
     def start(self) -> tuple[float, float, float]:
@@ -83,7 +91,8 @@ class Case:
         mc = core.simulate(self.gains, self.limits,
                            core.waypoint_array([(t.x, t.y, t.th, t.V_T, t.E_d, t.E_angle)]),
                            self.start, runs=runs, max_steps=steps, x0_half=self.half,
-                           w_bound=self.w, n_bound=self.n, seed=seed, fixed_headings=True)
+                           w_bound=self.w, n_bound=self.n, seed=seed, fixed_headings=True,
+                           a_max=self.accel[0], b_max=self.accel[1], v0=self.v0)
         st = mc.states.copy()
         st[:, :, 2] = self.theta0 + np.unwrap(st[:, :, 2] - self.theta0, axis=1)
         st[np.arange(steps + 1)[None, :] > np.where(mc.finish >= 0, mc.finish, steps)[:, None]] \
@@ -158,6 +167,21 @@ def stress_segments(n: int = 200, seed: int = 2026) -> list[Case]:
     return out
 
 
+def rate_segments(n: int = 100, seed: int = 11) -> list[Case]:
+    """Segments with a rate-limited speed command: the stress ranges (V_max 6 or 10) with
+    a_max 1-4 m/s^2, b_max 2-8 m/s^2 and the previous command anywhere in [0, V_max]: from
+    a stand-still, slowing down from speed to a low V_T, and in between."""
+    rng = np.random.default_rng(seed)
+    out = []
+    for base in stress_segments(n, seed):
+        V_max = float(rng.choice([6.0, 10.0]))
+        lim = core.CLimits(base.limits.l_b, base.limits.gamma_max, V_max)
+        out.append(Case(base.target, lim, base.theta0, base.half, base.w, base.n,
+                        accel=(float(rng.uniform(1, 4)), float(rng.uniform(2, 8))),
+                        v0=float(rng.choice([0.0, V_max, rng.uniform(0, V_max)]))))
+    return out
+
+
 @dataclass
 class Row:
     """The outcome of one case in one mode."""
@@ -198,7 +222,8 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
     states outside the exit box and the footprints outside the hull."""
     spec = core.reach_spec(case.gains, case.limits, mode=mode, w_bound=case.w,
                            n_bound=case.n, horizon=horizon, pieces=pieces,
-                           footprint=case.footprint)
+                           footprint=case.footprint, a_max=case.accel[0], b_max=case.accel[1],
+                           v0=(case.v0, case.v0))
     r = core.reach(spec, case.target, case.box)
     n = r.steps
     t = case.target
@@ -217,7 +242,11 @@ def check(case: Case, mode: str, pieces: int = DEFAULT_PIECES, runs: int = 100,
         ex_out = int((~np.all((ex >= r.exit_box[:, 0] - 1e-9) & (ex <= r.exit_box[:, 1] + 1e-9),
                               axis=1)).sum())
     adv, adv_k = [], []  # adversarial states up to their switch, and their steps
-    for K in sorted({max(1, n // 3), max(1, 2 * n // 3), max(1, n)}):
+    # (the costate search models the instantaneous speed: its points are not reachable
+    # under a rate-limited command, so such cases rest on Monte Carlo alone)
+    horizons = [] if case.rate_limited else sorted({max(1, n // 3), max(1, 2 * n // 3),
+                                                     max(1, n)})
+    for K in horizons:
         for i, sign in product(range(3), (1.0, -1.0)):
             direction = [0.0, 0.0, 0.0]
             direction[i] = sign

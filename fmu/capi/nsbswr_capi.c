@@ -42,6 +42,8 @@ API int nsb_sizeof(const char *type_name)
         {"nsb_orbit", (int)sizeof(nsb_orbit)},
         {"nsb_reach_result", (int)sizeof(nsb_reach_result)},
         {"nsb_risk", (int)sizeof(nsb_risk)},
+        {"nsb_fs_spec", (int)sizeof(nsb_fs_spec)},
+        {"nsb_fs_result", (int)sizeof(nsb_fs_result)},
     };
     for (size_t k = 0; type_name && k < sizeof T / sizeof T[0]; k++) {
         if (strcmp(type_name, T[k].name) == 0) {
@@ -143,6 +145,10 @@ API int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
     if (rc) {
         return rc;
     }
+    if (!(spec->a_max > 0.0) || !(spec->b_max > 0.0) || !(spec->v0 >= 0.0) ||
+        !(spec->v0 <= spec->lim.V_max)) {
+        return NSB_E_RANGE;
+    }
     if (!positive(spec->dt) || spec->max_steps < 0 || n_runs < 0 || !finite_pose(start)) {
         return NSB_E_RANGE;
     }
@@ -179,6 +185,7 @@ API int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
         memset(&out, 0, sizeof out);
         finish[r] = -1;
         int done = 0;
+        double Vprev = spec->v0;
         for (long long k = 0; k <= spec->max_steps; k++) {
             const long long at = r * stride + k;
             if (!done) {
@@ -186,6 +193,9 @@ API int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
                 draw3(&rng, spec->n_bound, n);
                 const nsb_pose seen = {p.x + n[0], p.y + n[1], p.th + n[2]};
                 done = nsb_nav_sample(&nav, &seen, &out);
+                out.V = nsb_speed_follow(Vprev, out.V, spec->a_max, spec->b_max,
+                                         spec->lim.V_max, spec->dt);
+                Vprev = out.V;
                 if (done) {
                     finish[r] = (int)k;
                 }
@@ -634,4 +644,32 @@ API int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_
     }
     nsb_gain_table(g, lim, t, start, dt, steps, K, m, g->K_th, rotation);
     return NSB_OK;
+}
+
+API int nsb_failsafe_api(const nsb_fs_spec *spec, const double x0[6], double V, double tg,
+                         const double *left, int nl, const double *right, int nr,
+                         const double *obstacles, int no, nsb_fs_result *res)
+{
+    if (!spec || !x0 || !res || nl < 0 || nr < 0 || no < 0 || nl > NSB_MAX_BND ||
+        nr > NSB_MAX_BND || no > NSB_MAX_OBS || (nl && !left) || (nr && !right) ||
+        (no && !obstacles)) {
+        return NSB_E_NULL;
+    }
+    nsb_pt L[NSB_MAX_BND], R[NSB_MAX_BND];
+    nsb_obstacle O[NSB_MAX_OBS];
+    for (int k = 0; k < nl; k++) {
+        L[k].x = left[2 * k];
+        L[k].y = left[2 * k + 1];
+    }
+    for (int k = 0; k < nr; k++) {
+        R[k].x = right[2 * k];
+        R[k].y = right[2 * k + 1];
+    }
+    for (int k = 0; k < no; k++) {
+        const double *o = obstacles + 6 * k;
+        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5]};
+        O[k] = ob;
+    }
+    const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
+    return nsb_failsafe(spec, b, V, tg, L, nl, R, nr, O, no, res) == 0 ? NSB_OK : NSB_E_RANGE;
 }

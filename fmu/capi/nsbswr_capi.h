@@ -7,6 +7,7 @@
 
 #include <stdint.h>
 
+#include "failsafe.h"
 #include "reach.h"
 #include "adapt.h"
 #include "risk.h"
@@ -36,6 +37,9 @@ typedef struct {
     int max_steps;
     int fixed_headings; /* 1: use wp[i].th as given; 0: Eq. 9 headings */
     uint64_t seed;
+    /* the controller's speed command within these limits from its previous one, v0 before
+     * the first sample (plant.h, nsb_speed_follow); INFINITY: none */
+    double a_max, b_max, v0;
 } nsb_sim_spec;
 
 int nsb_api_version(void);
@@ -100,6 +104,13 @@ int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen);
  * *value its objective. Returns the number of iterations used, or a negative error. */
 int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_pose *start,
                     int K, const double dir[3], int max_iter, double *traj, double *value);
+
+/* The verified fail-safe (failsafe.h) from box x0 [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi]
+ * with command (V, tg); borders as point lists [x0, y0, ...] (nl, nr points; fewer than 2:
+ * none), obstacles as [x, y, heading, length, width, speed] rows. */
+int nsb_failsafe_api(const nsb_fs_spec *spec, const double x0[6], double V, double tg,
+                     const double *left, int nl, const double *right, int nr,
+                     const double *obstacles, int no, nsb_fs_result *res);
 
 /* Geometry kernels (for the shapely comparison tests and Python plots); points as
  * [x0, y0, x1, y1, ...]. */

@@ -273,6 +273,26 @@ nsb_iv iv_dclip(nsb_iv a, double lo, double hi)
     return iv(0.0, 1.0);
 }
 
+static double clip1(double a, double lo, double hi)
+{
+    return a < lo ? lo : (a > hi ? hi : a);
+}
+
+nsb_iv iv_clip2(nsb_iv a, nsb_iv L, nsb_iv H)
+{
+    return iv(clip1(a.lo, L.lo, H.lo), clip1(a.hi, L.hi, H.hi));
+}
+
+nsb_iv iv_dclip2(nsb_iv a, nsb_iv L, nsb_iv H)
+{
+    if (a.lo >= L.hi && a.hi <= H.lo) {
+        return iv_pt(1.0);
+    }
+    if (a.hi < L.lo || a.lo > H.hi) {
+        return iv_pt(0.0);
+    }
+    return iv(0.0, 1.0);
+}
 
 
 static nsb_iv reg_at(nsb_iv u, double e2)

@@ -206,5 +206,12 @@ nsb_iv iv_dreg_sg(nsb_iv a, double e2);
 /* Clip to [lo, hi], and the derivative of the clip ([0, 1] while a straddles a limit). */
 nsb_iv iv_clip(nsb_iv a, double lo, double hi);
 nsb_iv iv_dclip(nsb_iv a, double lo, double hi);
+/* clip(a, l, h) for every l in L, h in H (L.hi <= H.lo): a rate-limited speed, whose limits
+ * come from an uncertain previous speed. Clips are monotone in a, l and h, so the range is
+ * [clip(a.lo, L.lo, H.lo), clip(a.hi, L.hi, H.hi)]; the derivative in a is 1 where a lies in
+ * [L.hi, H.lo] (the identity for every limit), 0 where a is beyond the limits' ranges, else
+ * [0, 1]. With point limits these are iv_clip and iv_dclip. */
+nsb_iv iv_clip2(nsb_iv a, nsb_iv L, nsb_iv H);
+nsb_iv iv_dclip2(nsb_iv a, nsb_iv L, nsb_iv H);
 
 #endif

@@ -103,6 +103,14 @@ void nsb_errors(const nsb_waypoint *t, const nsb_pose *p, nsb_control_out *out)
     out->xP = -(cos(t->th) * dx + sin(t->th) * dy);
 }
 
+double nsb_speed_follow(double V_prev, double V_cmd, double a, double b, double V_max,
+                        double h)
+{
+    const double lo = nsb_clip(V_prev - b * h, 0.0, V_max);
+    const double hi = nsb_clip(V_prev + a * h, 0.0, V_max);
+    return nsb_clip(nsb_clip(V_cmd, 0.0, V_max), lo, hi);
+}
+
 void nsb_plant_step(const nsb_limits *lim, nsb_pose *p, double V, double gamma,
                     const double w[3], double h, double *V_applied, double *gamma_applied)
 {

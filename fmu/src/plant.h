@@ -12,4 +12,19 @@
 void nsb_plant_step(const nsb_limits *lim, nsb_pose *p, double V, double gamma,
                     const double w[3], double h, double *V_applied, double *gamma_applied);
 
+/* Longitudinal limits [m/s^2]: a_max accelerating, b_max the comfortable braking the
+ * controller uses, b_emergency the hardest braking (the plant's limit, and the fail-safe's
+ * when nothing else verifies). INFINITY: no limit (the paper's instantaneous speed). */
+typedef struct {
+    double a_max, b_max, b_emergency;
+} nsb_accel;
+
+/* The speed a command reaches over one sample of h seconds from V_prev:
+ * clip(V_cmd, V_prev - b h, V_prev + a h), the limits kept within [0, V_max] (V_cmd itself
+ * clipped to [0, V_max] first). The controller sends this (a = a_max, b = b_max, or the
+ * fail-safe's braking), so that the plant, which applies the same with b = b_emergency,
+ * follows it exactly; the reachability analysis encloses the same expressions (reach.h). */
+double nsb_speed_follow(double V_prev, double V_cmd, double a, double b, double V_max,
+                        double h);
+
 #endif

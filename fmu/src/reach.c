@@ -20,7 +20,39 @@ typedef struct {
     const nsb_reach_spec *sp;
     const nsb_waypoint *t;
     nsb_iv W[3], N[3];
+    /* a rate-limited speed command (reach.h): this step's limits [vL], [vH] from the
+     * previous command's interval, and where each evaluation of the law over a box of this
+     * step hulls its command (the next step's previous command) */
+    int vset;
+    nsb_iv vL, vH;
+    nsb_iv *vnext;
 } ctx_t;
+
+/* The law's natural extension over a box of seen poses, the speed command rate-limited
+ * when the analysis carries it (its range then hulled into *c->vnext). */
+static void law_iv(const ctx_t *c, const nsb_iv seen[3], nsb_law_iv *e)
+{
+    rl_control_iv(&c->sp->gains, &c->sp->lim, c->t, seen, e);
+    if (c->vset) {
+        e->V = iv_clip2(e->V, c->vL, c->vH);
+        *c->vnext = iv_hull(*c->vnext, e->V);
+    }
+}
+
+/* This step's speed limits from the previous command's interval P: [max(0, P - b_max dt),
+ * min(V_max, P + a_max dt)], outward rounded (the double controller's own rounding of the
+ * same expressions lies inside). */
+static void speed_limits(ctx_t *c, nsb_iv P)
+{
+    const nsb_reach_spec *sp = c->sp;
+    const double vmax = sp->lim.V_max;
+    const nsb_iv L = iv_sub(P, iv_mul(iv_pt(sp->b_max), iv_pt(sp->dt)));
+    const nsb_iv H = iv_add(P, iv_mul(iv_pt(sp->a_max), iv_pt(sp->dt)));
+    c->vL = iv(L.lo < 0.0 ? 0.0 : (L.lo > vmax ? vmax : L.lo),
+               L.hi < 0.0 ? 0.0 : (L.hi > vmax ? vmax : L.hi));
+    c->vH = iv(H.lo > vmax ? vmax : (H.lo < 0.0 ? 0.0 : H.lo),
+               H.hi > vmax ? vmax : (H.hi < 0.0 ? 0.0 : H.hi));
+}
 
 static int fail(nsb_reach_result *res, int status, int reason, int step, const char *what)
 {
@@ -243,10 +275,17 @@ static void relax_clips(const ctx_t *c, const nsb_iv X[3], nsb_relax *relax, nsb
     if (known) {
         pre = *known;
     } else {
-        rl_control_iv(&sp->gains, &sp->lim, c->t, seen, &pre);
+        law_iv(c, seen, &pre);
     }
     const double c_max = tan(sp->lim.gamma_max) / sp->lim.l_b;
-    rl_relax_clip(relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
+    relax->vset = c->vset;
+    if (c->vset) {
+        relax->vL = c->vL;
+        relax->vH = c->vH;
+        rl_relax_vclip(relax, pre.V_raw);
+    } else {
+        rl_relax_clip(relax, 2, pre.V_raw, 0.0, sp->lim.V_max);
+    }
     rl_relax_clip(relax, 3, pre.c_c, -c_max, c_max);
 }
 
@@ -429,7 +468,7 @@ static int step_paper(const ctx_t *c, nsb_iv B[3], nsb_iv A[3])
         seen[i] = iv_add(B[i], c->N[i]);
     }
     nsb_law_iv law;
-    rl_control_iv(&sp->gains, lim, c->t, seen, &law); /* Eq. 13: controls from the box */
+    law_iv(c, seen, &law); /* Eq. 13: controls from the box */
     const nsb_iv Vc = iv_clip(law.V, 0.0, lim->V_max);
     const nsb_iv gc = iv_tan(iv_clip(law.gamma, -lim->gamma_max, lim->gamma_max));
     const nsb_iv om = iv_add(iv_div(iv_mul(Vc, gc), iv_pt(lim->l_b)), c->W[2]);
@@ -482,12 +521,11 @@ static int step_paper(const ctx_t *c, nsb_iv B[3], nsb_iv A[3])
 /* The switch rule on a box of true states (evaluated on the poses the controller sees). */
 static void rule(const ctx_t *c, const nsb_iv B[3], int *all, int *any, nsb_law_iv *e)
 {
-    const nsb_reach_spec *sp = c->sp;
     nsb_iv seen[3];
     for (int i = 0; i < 3; i++) {
         seen[i] = iv_add(B[i], c->N[i]);
     }
-    rl_control_iv(&sp->gains, &sp->lim, c->t, seen, e);
+    law_iv(c, seen, e);
     *all = e->xP.lo >= 0.0 || (e->d.hi <= c->t->E_d && iv_mag(e->e_th) <= c->t->E_angle);
     *any = e->xP.hi >= 0.0 || (e->d.lo <= c->t->E_d && mig(e->e_th) <= c->t->E_angle);
 }
@@ -725,6 +763,16 @@ int nsb_reach_check(const nsb_reach_spec *sp, const nsb_waypoint *t, char *why, 
         snprintf(why, n, "expected pieces in [1, %d] but was %d", NSB_MAX_PIECES, sp->pieces);
         return 0;
     }
+    if (!(sp->a_max > 0.0 && sp->b_max > 0.0)) {
+        snprintf(why, n, "expected a_max, b_max > 0 (inf: no limit) but were %g, %g", sp->a_max,
+                 sp->b_max);
+        return 0;
+    }
+    if (!(iv_is_finite(sp->v0) && sp->v0.lo >= 0.0 && sp->v0.hi <= sp->lim.V_max)) {
+        snprintf(why, n, "expected the previous speed command v0 within [0, V_max] but was "
+                 "[%g, %g]", sp->v0.lo, sp->v0.hi);
+        return 0;
+    }
     if (sp->horizon < 1) {
         snprintf(why, n, "expected a horizon >= 1 step but was %d", sp->horizon);
         return 0;
@@ -766,6 +814,9 @@ static void begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv 
 {
     c->sp = sp;
     c->t = t;
+    c->vset = isfinite(sp->a_max) || isfinite(sp->b_max);
+    c->vL = c->vH = sp->v0;
+    c->vnext = NULL;
     for (int i = 0; i < 3; i++) {
         c->W[i] = iv(-sp->w_bound[i], sp->w_bound[i]);
         c->N[i] = iv(-sp->n_bound[i], sp->n_bound[i]);
@@ -978,7 +1029,13 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
     pieces_one(&P, B);
     int have_exit = 0;
     char why[160];
+    nsb_iv vprev = sp->v0, vnext; /* the speed command of the previous sample, of this one */
     for (int k = 0;; k++) {
+        if (c.vset) {
+            speed_limits(&c, vprev);
+            vnext = iv(INFINITY, -INFINITY);
+            c.vnext = &vnext;
+        }
         const int bad = open_step(res, boxes, k, B, "");
         if (bad) {
             return bad;
@@ -1037,6 +1094,9 @@ static int analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv
         const int stopped = stop_due(stop, acc, res, k + 1);
         if (stopped) {
             return stopped;
+        }
+        if (c.vset) { /* every command of the step was hulled in; none: keep all speeds */
+            vprev = iv_is_empty(vnext) ? iv(0.0, sp->lim.V_max) : vnext;
         }
     }
 }
@@ -1286,6 +1346,7 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     nsb_iv B[3], A[3];
     nsb_zono z;
     begin(sp, t, x0, acc, &c, B, &z);
+    c.vset = 0; /* the orbit's speed is constant: the command holds it */
     /* the states that may leave avoidance, in chunks of at most CHUNK consecutive steps
      * (one box over all of them would be too wide for the nominal part) */
     enum { CHUNK = 8, MAX_CHUNKS = 64 };
@@ -1356,6 +1417,7 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     double *wb = work, *wa = work ? work + 6 * (sp->horizon + 1) : NULL;
     for (int j = 0; j < nch; j++) {
         nsb_reach_spec s2 = *sp;
+        s2.v0 = iv_pt(o->V); /* the nominal law takes over from the orbit's speed */
         s2.horizon = sp->horizon - ch[j].k2;
         nsb_reach_result r2;
         memset(&r2, 0, sizeof r2);

@@ -45,6 +45,13 @@ typedef struct {
     double n_bound[3]; /* perception error bounds [m, m, rad] */
     nsb_footprint fp;
     int pieces; /* enhanced: zonotopes the set may be split into, 1..NSB_MAX_PIECES (1: none) */
+    /* Longitudinal limits of the speed command (speed.h): each sample the controller sends
+     * clip(V_law, V_prev - b_max dt, V_prev + a_max dt) within [0, V_max], V_prev its last
+     * command, which lies in v0 when the analysis starts. a_max = b_max = inf (the paper's
+     * instantaneous speed) is the law's own V; otherwise the analysis carries the interval
+     * of the command through the steps. */
+    double a_max, b_max; /* m/s^2, > 0 (inf: no limit) */
+    nsb_iv v0;           /* the command of the sample before the first one [m/s] */
 } nsb_reach_spec;
 
 typedef struct {

@@ -76,9 +76,18 @@ static nsb_iv rv_affine(nsb_iv u, const nsb_relax1 *f)
     return iv_meet(r, iv_hull(f->range, r));
 }
 
+/* the speed clip with the interval limits of rx (a rate-limited command) */
+static int vclip(const nsb_relax *rx, int k)
+{
+    return k == 2 && rx && rx->vset;
+}
+
 static nsb_iv rv_clipr(nsb_iv a, double lo, double hi, int k, const nsb_relax *rx)
 {
-    return usable(rx, k, a) ? rv_affine(a, &rx->f[k]) : iv_clip(a, lo, hi);
+    if (usable(rx, k, a)) {
+        return rv_affine(a, &rx->f[k]);
+    }
+    return vclip(rx, k) ? iv_clip2(a, rx->vL, rx->vH) : iv_clip(a, lo, hi);
 }
 
 static nsb_iv rv_reg(nsb_iv s, double e2, int k, const nsb_relax *rx)
@@ -173,14 +182,36 @@ static nsb_ad2 ad2_in(nsb_ad2 a, double lo, double hi)
     return a;
 }
 
+/* Without a usable relaxation, the exact clip; for interval limits its value encloses every
+ * limit's, and its derivative too (the mean-value form holds for each limit, whose value at
+ * the centre the set-valued F(c) encloses); no second derivative where that one is not a
+ * single 0 or 1 (kink). */
 static nsb_ad ad_clipr(nsb_ad a, double lo, double hi, int k, const nsb_relax *rx)
 {
-    return usable(rx, k, a.v) ? relaxed(a, &rx->f[k], NSB_ADD_RELAX + k) : ad_clip(a, lo, hi);
+    if (usable(rx, k, a.v)) {
+        return relaxed(a, &rx->f[k], NSB_ADD_RELAX + k);
+    }
+    if (vclip(rx, k)) {
+        return ad_chain(iv_clip2(a.v, rx->vL, rx->vH), iv_dclip2(a.v, rx->vL, rx->vH), &a);
+    }
+    return ad_clip(a, lo, hi);
 }
 
 static nsb_ad2 ad2_clipr(nsb_ad2 a, double lo, double hi, int k, const nsb_relax *rx)
 {
-    return usable(rx, k, a.v) ? relaxed2(a, &rx->f[k]) : ad2_clip(a, lo, hi);
+    if (usable(rx, k, a.v)) {
+        return relaxed2(a, &rx->f[k]);
+    }
+    if (vclip(rx, k)) {
+        const nsb_iv dc = iv_dclip2(a.v, rx->vL, rx->vH);
+        nsb_ad2 r = ad2_chain(iv_clip2(a.v, rx->vL, rx->vH), dc, iv_pt(0.0), &a);
+        if (dc.lo != dc.hi || (dc.hi == 0.0 && (rx->vL.lo != rx->vL.hi ||
+                                                 rx->vH.lo != rx->vH.hi))) {
+            r.kink = 1;
+        }
+        return r;
+    }
+    return ad2_clip(a, lo, hi);
 }
 
 static nsb_ad ad_reg(nsb_ad s, double e2, int k, const nsb_relax *rx)
@@ -305,7 +336,8 @@ void rl_control_iv(const nsb_gains *g, const nsb_limits *lim, const nsb_waypoint
 
 typedef struct {
     int k;
-    double e2, lo, hi;
+    double e2;
+    nsb_iv L, H; /* clip limits (points but for the rate-limited speed) */
 } fit_fn;
 
 static nsb_iv fn_eval(const fit_fn *f, nsb_iv u)
@@ -313,7 +345,7 @@ static nsb_iv fn_eval(const fit_fn *f, nsb_iv u)
     switch (f->k) {
     case 0: return iv_reg_inv(u, f->e2);
     case 1: return iv_reg_sg(u, f->e2);
-    default: return iv_clip(u, f->lo, f->hi);
+    default: return iv_clip2(u, f->L, f->H);
     }
 }
 
@@ -354,7 +386,7 @@ static nsb_relax1 fit(const fit_fn *fn, nsb_iv dom, double slope_c)
 void rl_relax(const nsb_iv *u, double e2, nsb_relax *rx)
 {
     for (int k = 0; k < 2; k++) {
-        const fit_fn fn = {k, e2, 0.0, 0.0};
+        const fit_fn fn = {k, e2, iv_pt(0.0), iv_pt(0.0)};
         const double uc = iv_mid(*u);
         const double dfc = iv_mid(k == 0 ? iv_dreg_inv(iv_pt(uc), e2) : iv_dreg_sg(iv_pt(uc), e2));
         rx->f[k] = fit(&fn, *u, dfc);
@@ -370,8 +402,21 @@ void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi)
     /* fit over a slightly wider domain, so the AD's own evaluation of u stays inside */
     const double pad = 0.25 * (u.hi - u.lo) + 1e-9;
     const nsb_iv dom = iv(u.lo - pad, u.hi + pad);
-    const fit_fn fn = {2, 0.0, lo, hi};
+    const fit_fn fn = {2, 0.0, iv_pt(lo), iv_pt(hi)};
     rx->f[k] = fit(&fn, dom, 0.5);
+}
+
+void rl_relax_vclip(nsb_relax *rx, nsb_iv u)
+{
+    rx->f[2].on = 0;
+    const nsb_iv dc = iv_dclip2(u, rx->vL, rx->vH);
+    if (!iv_is_finite(u) || dc.lo == dc.hi) {
+        return; /* the identity for every limit, or beyond them all: the exact clip */
+    }
+    const double pad = 0.25 * (u.hi - u.lo) + 1e-9;
+    const nsb_iv dom = iv(u.lo - pad, u.hi + pad);
+    const fit_fn fn = {2, 0.0, rx->vL, rx->vH};
+    rx->f[2] = fit(&fn, dom, 0.5);
 }
 
 void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv tg, const nsb_iv w[3],

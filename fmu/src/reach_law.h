@@ -40,6 +40,11 @@ typedef struct {
      * the target; off when sigma_on == 0 */
     int sigma_on;
     double sigma_mid, sigma_rad;
+    /* the speed clip's limits as intervals (a rate-limited command whose previous value is
+     * uncertain, reach.h): clip k = 2 is then clip(u, [vL], [vH]) for every limit in them;
+     * off when vset == 0 (the law's own [0, V_max]) */
+    int vset;
+    nsb_iv vL, vH;
 } nsb_relax;
 
 /* The range of sin^2 e_VT over a box of seen poses, in [0, 1]. */
@@ -51,6 +56,9 @@ void rl_relax(const nsb_iv *u, double e2, nsb_relax *rx);
 /* Relax clip k (2: speed, 3: curvature) over the argument range u when u straddles a
  * limit; otherwise switch it off (the exact clip is smooth over u). */
 void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi);
+/* The same for the speed clip with interval limits (rx->vset, rx->vL, rx->vH set first):
+ * relaxed wherever its derivative over u is not a single 0 or 1. */
+void rl_relax_vclip(nsb_relax *rx, nsb_iv u);
 
 /* F on first-order interval-AD numbers over box x (not differentiated), disturbance box w
  * and perception box n: the value part is the natural extension of F, the derivative part

@@ -137,7 +137,7 @@ int main(void)
     nsb_waypoint wp[3] = {{10, 0, 0, 1, 0, 1, 15 * D}, {20, 5, 0, 1, 0, 1, 15 * D},
                           {30, 5, 0, 1, 0, 1, 15 * D}};
     nsb_sim_spec spec = {g, lim, 0.02, {0.05, 0.05, 0.5 * D}, {0.05, 0.05, 0.5 * D},
-                         {0.01, 0.01, 0.1 * D}, 3000, 0, 42};
+                         {0.01, 0.01, 0.1 * D}, 3000, 0, 42, INFINITY, INFINITY, 0.0};
     enum { RUNS = 4 };
     const size_t per = (size_t)spec.max_steps + 1;
     double *states = calloc(RUNS * per * 3, sizeof *states);
@@ -165,7 +165,8 @@ int main(void)
     /* Reachability in both modes, a straddled guard (two_bends-like speed) and bad input. */
     nsb_waypoint t32 = {18.0, 3.0, 15 * D, 1.0, 0.0, 1.0, 15 * D};
     nsb_reach_spec rs = {g, lim, 0.02, NSB_REACH_ENHANCED, 2, 20, 120,
-                         {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}, 8};
+                         {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}, 8,
+                         INFINITY, INFINITY, {0.0, 0.0}};
     const double x0[6] = {-0.05, 0.05, -0.05, 0.05, -0.5 * D, 0.5 * D};
     nsb_reach_result rr;
     double *boxes = malloc(sizeof *boxes * 6 * 121), *apri = malloc(sizeof *apri * 6 * 120);
@@ -177,11 +178,34 @@ int main(void)
     CHECK(rr.status == NSB_RS_UNVERIFIED);
     nsb_limits fast = {2.5, 20 * D, 10.0};
     nsb_reach_spec rf = {g, fast, 0.02, NSB_REACH_ENHANCED, 2, 20, 400,
-                         {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}, 8};
+                         {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}, 8,
+                         INFINITY, INFINITY, {0.0, 0.0}};
     nsb_waypoint tf = {12.0, 1.0, 10 * D, 5.0, 0.0, 1.0, 15 * D};
     const double xf[6] = {-0.1, 0.1, -0.1, 0.1, -0.5 * D, 0.5 * D};
     CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
     CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
+    {
+        /* the rate-limited speed command (interval clip limits) from a lower speed, and a
+         * v0 outside [0, V_max] refused */
+        nsb_reach_spec ra = rf;
+        ra.a_max = 2.6;
+        ra.b_max = 4.5;
+        ra.v0 = iv(2.0, 2.5);
+        CHECK(nsb_reach_segment(&ra, &tf, xf, &rr, NULL, NULL) == NSB_OK);
+        CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
+        ra.v0 = iv(-1.0, 2.0);
+        CHECK(nsb_reach_segment(&ra, &tf, xf, &rr, NULL, NULL) == NSB_OK);
+        CHECK(rr.status == NSB_RS_ERROR);
+        /* the fail-safe: clear on an empty road, not verified with a car just ahead */
+        const nsb_fs_spec fs = {fast, {4.0, 1.8, 0.7}, 0.02, {0.05, 0.05, 0.01}, 4.5, 0.2, 3.0};
+        const double bx[6] = {-0.1, 0.1, -0.1, 0.1, -0.01, 0.01};
+        nsb_fs_result fr;
+        CHECK(nsb_failsafe_api(&fs, bx, 8.0, 0.0, NULL, 0, NULL, 0, NULL, 0, &fr) == NSB_OK);
+        CHECK(fr.verified == 1 && fr.samples > 80 && fr.dist > 7.0);
+        const double car[6] = {12.0, 0.0, 0.0, 4.5, 1.8, 0.0};
+        CHECK(nsb_failsafe_api(&fs, bx, 8.0, 0.0, NULL, 0, NULL, 0, car, 1, &fr) == NSB_OK);
+        CHECK(fr.verified == 0 && fr.obstacle == 0);
+    }
     {
         /* two_bends' fifth segment: its set splits into pieces (the splitting under the
          * sanitizers); since the guard step slices headings it verifies in one piece too */

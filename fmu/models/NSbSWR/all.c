@@ -13,5 +13,6 @@
 #include "risk.c"
 #include "adapt.c"
 #include "avoid.c"
+#include "failsafe.c"
 #include "model.c"
 #include "fmi2_wrapper.c"

@@ -35,6 +35,11 @@ static void read_parameters(ModelState *s)
     m->lim.l_b = s->r[R_l_b];
     m->lim.V_max = s->r[R_V_max];
     m->lim.gamma_max = s->r[R_gamma_max];
+    m->acc.a_max = s->r[R_a_max] > 0.0 ? s->r[R_a_max] : INFINITY;
+    m->acc.b_max = s->r[R_b_max] > 0.0 ? s->r[R_b_max] : INFINITY;
+    m->acc.b_emergency = s->r[R_b_emergency] > 0.0 ? s->r[R_b_emergency] : INFINITY;
+    m->fs_on = s->b[B_failsafe_mode] != 0;
+    m->fs_margin = s->r[R_failsafe_margin];
     m->n = s->i[I_wp_count];
     for (int k = 0; k < m->n; k++) {
         nsb_waypoint *w = &m->wp[k];
@@ -60,6 +65,9 @@ static void read_monitor(ModelState *s)
     r->generators = s->i[I_reach_generators];
     r->pieces = s->i[I_reach_pieces];
     r->horizon = s->i[I_reach_horizon];
+    r->a_max = m->acc.a_max;
+    r->b_max = m->acc.b_max;
+    r->v0 = iv_pt(0.0);
     m->rerun = s->i[I_reach_rerun];
     const double x0[3] = {s->r[R_unc_x0_x], s->r[R_unc_x0_y], s->r[R_unc_x0_theta]};
     const double w[3] = {s->r[R_unc_w_x], s->r[R_unc_w_y], s->r[R_unc_w_theta]};
@@ -279,6 +287,7 @@ static void monitor_setup(const ModelData *m, const nsb_pose *p, nsb_reach_spec 
 {
     *sp = m->reach;
     sp->gains = m->gains;
+    sp->v0 = iv_pt(m->V_prev); /* the command of the last sample */
     const double c[3] = {p->x, p->y, p->th};
     for (int j = 0; j < 3; j++) {
         const double u = m->unc[m->cur][j];
@@ -532,8 +541,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
             nsb_reach_spec ss = sp;
             nsb_waypoint ts = m->wp[m->cur];
             ss.gains.K_th = K;
-            ss.lim.V_max *= F[c];
-            ts.V_T *= F[c];
+            ts.V_T *= F[c]; /* (V_max stays: the command may not drop faster than b_max) */
             nsb_reach(&ss, &ts, x0, &scr->acc, &res, NULL, scr->apriori);
             check(&env, &res, &mv, &rk);
             m->analyses++;
@@ -656,7 +664,15 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     }
     /* the nearest static obstacle that obstructs within the activation distance */
     const double q = env.LD + 0.5 * m->reach.fp.width + m->avoid.margin;
-    const double V = w->V_T < m->lim.V_max ? w->V_T : m->lim.V_max;
+    double V = w->V_T < m->lim.V_max ? w->V_T : m->lim.V_max;
+    if (isfinite(m->acc.a_max) || isfinite(m->acc.b_max)) {
+        /* the avoidance analysis holds the orbit's speed constant: take the one the
+         * vehicle has (it cannot jump there); from (near) a stand-still, none */
+        V = V < m->V_prev ? V : m->V_prev;
+        if (V < 0.5) {
+            return 0;
+        }
+    }
     double best = INFINITY;
     int found = -1;
     nsb_orbit ob;
@@ -691,6 +707,61 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     return 1;
 }
 
+/* The verified fail-safe (failsafe.h) before a command (*V, *tg) is sent from pose p: the
+ * command goes if braking at b_max after it is verified clear; else the manoeuvre held from
+ * the last sample (braking from the last command with its steering) if that still
+ * verifies; else braking at b_emergency, reported. Returns the mode it imposes (4: fail-safe
+ * braking, 5: emergency) or 0. */
+static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, double *V, double *tg)
+{
+    ModelData *m = &s->m;
+    const double dt = s->r[R_dt], t = s->t_start + (double)s->steps * dt;
+    nsb_reach_spec sp;
+    nsb_iv x0[3];
+    monitor_setup(m, p, &sp, x0);
+    for (int j = 0; j < 3; j++) { /* the true state: within the initial box and n */
+        x0[j] = iv_add(x0[j], iv(-sp.n_bound[j], sp.n_bound[j]));
+    }
+    const double b = isfinite(m->acc.b_max) ? m->acc.b_max : 1e12;
+    const nsb_fs_spec fs = {m->lim, sp.fp, dt, {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
+                            b, m->fs_margin, s->r[R_obs_a_max]};
+    Env env;
+    gather(s, &env);
+    nsb_fs_result r;
+    nsb_failsafe(&fs, x0, *V, *tg, env.left, env.nl, env.right, env.nr, env.obs, env.no, &r);
+    s->r[R_failsafe_clearance] = r.clearance;
+    s->r[R_failsafe_t_stop] = r.t_stop;
+    s->b[B_failsafe_verified] = r.verified;
+    if (r.verified) {
+        s->i[I_failsafe_kind] = 0;
+        s->i[I_failsafe_obstacle] = -1;
+        return 0;
+    }
+    s->i[I_failsafe_kind] = r.kind;
+    s->i[I_failsafe_obstacle] = r.obstacle >= 0 ? env.slot[r.obstacle] : -1;
+    const double Vb = nsb_speed_follow(m->V_prev, 0.0, INFINITY, b, m->lim.V_max, dt);
+    nsb_fs_result held;
+    nsb_failsafe(&fs, x0, Vb, m->tg_prev, env.left, env.nl, env.right, env.nr, env.obs, env.no,
+                 &held);
+    *tg = m->tg_prev;
+    if (held.verified) {
+        *V = Vb;
+        s->i[I_failsafe_count]++;
+        return 4;
+    }
+    const double be = isfinite(m->acc.b_emergency) ? m->acc.b_emergency : 1e12;
+    *V = nsb_speed_follow(m->V_prev, 0.0, INFINITY, be, m->lim.V_max, dt);
+    s->i[I_emergency_count]++;
+    if (s->i[I_mode] != 5) {
+        nsb_log(inst, fmi2OK, "logEvents",
+                "t = %.3f s: emergency braking at %.3g m/s^2 from %.2f m/s: the fail-safe stop "
+                "is not verified (it meets %s%s%d, depth %.3f m)", t, be, m->V_prev,
+                WHAT[held.kind], held.obstacle >= 0 ? " slot " : "",
+                held.obstacle >= 0 ? env.slot[held.obstacle] : -1, held.depth);
+    }
+    return 5;
+}
+
 static void sample(Instance *inst, ModelState *s)
 {
     ModelData *m = &s->m;
@@ -707,10 +778,11 @@ static void sample(Instance *inst, ModelState *s)
         m->avoid_cleared = 0;
     }
     const int avoid_event = avoid_update(inst, s, &p);
-    if (m->cur != before || m->analyses == 0 || avoid_event != 0 ||
+    if (m->cur != before || m->analyses == 0 || avoid_event != 0 || m->fs_resumed ||
         (m->rerun > 0 && s->steps - m->last_analysis >= m->rerun) ||
         ((m->speed_factor < 1.0 || m->avoid_dir != 0) &&
          s->steps - m->last_analysis >= m->slow_recheck)) {
+        m->fs_resumed = 0;
         monitor_run(inst, s, &p);
     }
     nsb_waypoint wp_now[NSB_MAX_WP];
@@ -719,7 +791,6 @@ static void sample(Instance *inst, ModelState *s)
     const double f = m->speed_factor;
     if (m->cur < m->n && f > 0.0 && f < 1.0) {
         wp_now[m->cur].V_T *= f;
-        lim_now.V_max *= f;
     }
     nsb_nav nav = {wp_now, m->n, m->gains, lim_now, m->cur};
     nsb_nav_sample(&nav, &p, &out);
@@ -736,11 +807,33 @@ static void sample(Instance *inst, ModelState *s)
     }
     s->r[R_speed_setpoint] = m->cur < m->n && f > 0.0 ? (avoiding ? m->orbit.V : wp_now[m->cur].V_T) : 0.0;
     s->i[I_mode] = f == 0.0 ? 3 : (avoiding ? 1 : (f == 1.0 ? 0 : 2));
+    /* the command within the acceleration limits, then only if a verified stop follows */
+    const double dt = s->r[R_dt];
+    double V_cmd = nsb_speed_follow(m->V_prev, out.V, m->acc.a_max, m->acc.b_max,
+                                    m->lim.V_max, dt);
+    double tg = tan(out.gamma);
+    if (m->fs_on && m->cur < m->n) {
+        const int fm = failsafe(inst, s, &p, &V_cmd, &tg);
+        if (fm) {
+            s->i[I_mode] = fm;
+        }
+    } else {
+        s->b[B_failsafe_verified] = 0;
+    }
+    out.V = V_cmd;
+    out.gamma = atan(tg);
+    m->V_prev = V_cmd;
+    m->tg_prev = tg;
     if (s->i[I_mode] != prev_mode && m->cur < m->n) {
-        static const char *const MODE[4] = {"nominal", "avoid", "slow", "stop"};
+        static const char *const MODE[6] = {"nominal", "avoid", "slow", "stop", "failsafe",
+                                            "emergency"};
         nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: mode %s -> %s (speed set-point %.2f m/s)",
-                s->t_start + (double)s->steps * s->r[R_dt], MODE[prev_mode & 3],
+                s->t_start + (double)s->steps * s->r[R_dt], MODE[prev_mode % 6],
                 MODE[s->i[I_mode]], s->r[R_speed_setpoint]);
+        if (prev_mode >= 4 && s->i[I_mode] < 4) {
+            m->fs_resumed = 1; /* the segment's analysis assumed no braking: run it again */
+            m->avoid_dir = 0;  /* and an orbit starts afresh at the speed there is */
+        }
     }
     s->i[I_avoid_dir] = avoiding ? m->avoid_dir : 0;
     s->i[I_avoid_obstacle] = m->avoid_dir != 0 ? m->avoid_slot : -1;

@@ -3,7 +3,9 @@
 #define NSB_MODEL_DATA_H
 
 #include "avoid.h"
+#include "failsafe.h"
 #include "geometry.h"
+#include "plant.h"
 #include "reach.h"
 #include "sizes.h"
 #include "types.h"
@@ -36,6 +38,11 @@ typedef struct {
     int avoid_new;          /* avoidance just started: the monitor tries both directions */
     int avoid_cleared;      /* the monitor verified the nominal law clear of the obstacle */
     double cleared_x, cleared_y; /* standing at (cleared_x, cleared_y), until the next target */
+    nsb_accel acc;      /* longitudinal limits (INFINITY: none) */
+    double V_prev, tg_prev; /* the last command sent: speed, tan(gamma) */
+    int fs_on;          /* the verified fail-safe */
+    int fs_resumed;     /* left fail-safe braking: the monitor runs again */
+    double fs_margin;
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;

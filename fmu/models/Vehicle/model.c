@@ -2,7 +2,9 @@
  *
  * Each internal sample of dt draws w = (w_x, w_y, w_theta), each a Gaussian with
  * sigma = bound/2 truncated to +-bound (SPEC section 5), holds it and the inputs V, gamma
- * over the sample, and integrates the exact arc. The same seed gives the same run. */
+ * over the sample, and integrates the exact arc. The same seed gives the same run. The speed
+ * is a state: it follows the command V within a_max (accelerating) and b_emergency (the
+ * hardest braking), 0 meaning no limit (the paper's instantaneous speed). */
 
 #include "fmu_model.h"
 
@@ -11,8 +13,9 @@
 #include "nsb_math.h"
 #include "plant.h"
 
-static void write_outputs(ModelState *s, double V, double gamma)
+static void write_outputs(ModelState *s, double V, double gamma, double accel)
 {
+    s->r[R_accel] = accel;
     s->r[R_pose_x] = s->m.pose.x;
     s->r[R_pose_y] = s->m.pose.y;
     s->r[R_pose_theta] = s->m.pose.th;
@@ -31,8 +34,11 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     m->pose.x = s->r[R_x0];
     m->pose.y = s->r[R_y0];
     m->pose.th = nsb_wrap(s->r[R_theta0]);
+    m->a_max = s->r[R_a_max] > 0.0 ? s->r[R_a_max] : INFINITY;
+    m->b_emergency = s->r[R_b_emergency] > 0.0 ? s->r[R_b_emergency] : INFINITY;
+    m->V = nsb_clip(s->r[R_V0], 0.0, m->lim.V_max);
     nsb_rng_seed(&m->rng, (uint64_t)s->i[I_seed]);
-    write_outputs(s, 0.0, 0.0);
+    write_outputs(s, m->V, 0.0, 0.0);
     return fmi2OK;
 }
 
@@ -40,18 +46,23 @@ fmi2Status model_step(Instance *inst, ModelState *s, int n)
 {
     ModelData *m = &s->m;
     const double bound[3] = {s->r[R_w_x], s->r[R_w_y], s->r[R_w_theta]};
-    double Va = 0.0, ga = 0.0;
+    const double dt = s->r[R_dt], V_start = m->V;
+    double ga = 0.0;
     for (int k = 0; k < n; k++) {
         double w[3];
         for (int j = 0; j < 3; j++) {
             w[j] = nsb_rng_truncnorm(&m->rng, bound[j]);
         }
-        nsb_plant_step(&m->lim, &m->pose, s->r[R_V], s->r[R_gamma], w, s->r[R_dt], &Va, &ga);
+        /* the speed follows the command within the acceleration and emergency-braking
+         * limits, then is held over the sample */
+        m->V = nsb_speed_follow(m->V, s->r[R_V], m->a_max, m->b_emergency, m->lim.V_max, dt);
+        nsb_plant_step(&m->lim, &m->pose, m->V, s->r[R_gamma], w, dt, NULL, &ga);
     }
+    const double Va = m->V;
     if (!isfinite(m->pose.x) || !isfinite(m->pose.y) || !isfinite(m->pose.th)) {
         nsb_log(inst, fmi2Error, "logStatusError", "fmi2DoStep: the pose became non-finite");
         return fmi2Error;
     }
-    write_outputs(s, Va, ga);
+    write_outputs(s, Va, ga, n > 0 ? (Va - V_start) / (n * dt) : 0.0);
     return fmi2OK;
 }

@@ -3,11 +3,14 @@
 #define NSB_MODEL_DATA_H
 
 #include "rng.h"
+#include "plant.h"
 #include "types.h"
 
 typedef struct {
     nsb_pose pose;
     nsb_limits lim;
+    double V;       /* the speed applied over the last sample [m/s] */
+    double a_max, b_emergency; /* longitudinal limits [m/s^2] (INFINITY: none) */
     nsb_rng rng;
 } ModelData;
 
