@@ -155,9 +155,12 @@ def library() -> C.CDLL:
                                     C.c_int, C.POINTER(C.c_double), C.c_int, C.c_void_p,
                                     C.POINTER(C.c_double)]
     P = C.POINTER(C.c_double)
-    lib.nsb_failsafe_api.argtypes = [C.POINTER(CFsSpec), C.POINTER(C.c_double), C.c_double,
+    lib.nsb_failsafe_api.argtypes = [C.POINTER(CFsSpec), C.POINTER(CGains),
+                                     C.POINTER(CWaypoint), C.c_int, C.c_int,
+                                     C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double,
                                      C.c_double, C.c_void_p, C.c_int, C.c_void_p, C.c_int,
-                                     C.c_void_p, C.c_int, C.POINTER(CFsResult)]
+                                     C.c_void_p, C.c_int, C.POINTER(CFsResult),
+                                     C.POINTER(CFsPlan)]
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
@@ -561,23 +564,34 @@ def gain_table(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[float
 
 # ---------------------------------------------------------------- fail-safe
 
+NSB_FS_MAX = 1024
 
-def failsafe(lim: CLimits, x0: Sequence[Sequence[float]], V: float, tg: float, *, b: float,
+
+class CFsPlan(C.Structure):
+    _fields_ = [("n", C.c_int), ("V", C.c_double * NSB_FS_MAX), ("tg", C.c_double * NSB_FS_MAX)]
+
+
+def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: Sequence[float],
+             half: Sequence[float], V: float, tg: float = math.nan, *, b: float,
              dt: float = 0.02, w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
              obs_a_max: float = 3.0, footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
              left: np.ndarray | None = None, right: np.ndarray | None = None,
-             obstacles: Sequence[Sequence[float]] = ()) -> CFsResult:
-    """The verified fail-safe (fmu/src/failsafe.h) from box x0 = [[x_lo, x_hi], [y..],
-    [th..]] with command V [m/s], tan(gamma) ``tg``, braking ``b`` [m/s^2] after one sample;
-    borders as (n, 2) arrays, obstacles as (x, y, heading, length, width, speed) rows."""
+             obstacles: Sequence[Sequence[float]] = ()) -> tuple[CFsResult, np.ndarray]:
+    """The verified fail-safe (fmu/src/failsafe.h) from ``pose`` with the box of
+    half-widths ``half`` about it: the first command V [m/s], tan(gamma) ``tg`` (NaN: the
+    law's), then braking at ``b`` [m/s^2] along the law's path towards wps[cur:]; borders
+    as (n, 2) arrays, obstacles as (x, y, heading, length, width, speed) rows. Returns the
+    result and the plan as an (n, 2) array of (V, tan gamma) per sample."""
     spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b, margin,
                    obs_a_max)
     lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
     rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
     ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
-    res = CFsResult()
-    flat = (C.c_double * 6)(*[float(v) for pair in x0 for v in pair])
-    _check(library().nsb_failsafe_api(C.byref(spec), flat, V, tg, lf.ctypes.data, len(lf),
-                                      rt.ctypes.data, len(rt), ob.ctypes.data, len(ob),
-                                      C.byref(res)))
-    return res
+    res, plan = CFsResult(), CFsPlan()
+    box = (C.c_double * 6)(*[v for m, h in zip(pose, half) for v in (m - h, m + h)])
+    _check(library().nsb_failsafe_api(C.byref(spec), C.byref(g), wps, len(wps), cur,
+                                      (C.c_double * 3)(*pose), box, V, tg, lf.ctypes.data,
+                                      len(lf), rt.ctypes.data, len(rt), ob.ctypes.data, len(ob),
+                                      C.byref(res), C.byref(plan)))
+    n = plan.n
+    return res, np.column_stack([np.array(plan.V[:n]), np.array(plan.tg[:n])])

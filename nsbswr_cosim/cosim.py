@@ -48,9 +48,9 @@ from .scenario import ADAPT_MODES, MONITOR_MODES, Scenario
 from .world import Obstacle, ScenarioWorld, SumoWorld, World
 
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used",
-                 "speed_setpoint"]
+                 "speed_setpoint", "failsafe.clearance"]
 CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes", "mode",
-                "avoid.dir"]
+                "avoid.dir", "failsafe.kind", "failsafe.obstacle"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
              "risk.obstacle", "adapt.tried", "risk.count", "risk.beyond", "reach.pieces_used"]
@@ -58,8 +58,14 @@ RISK_REAL = ["risk.depth", "risk.theta_R"] + [f"clear.{k}{a}" for k in ("left", 
                               for a in ("", ".ax", ".ay", ".bx", ".by")]
 REACH_STATUS = {0: "NONE", 1: "VERIFIED", 2: "UNVERIFIED", 3: "ERROR"}
 RISK_KINDS = {0: None, 1: "left", 2: "right", 3: "obstacle"}
-MODES = {0: "nominal", 1: "avoid", 2: "slow", 3: "stop"}
-CTRL_OUT_BOOL = ["done", "steer_saturated"]
+MODES = {0: "nominal", 1: "avoid", 2: "slow", 3: "stop", 4: "failsafe", 5: "emergency"}
+CTRL_OUT_BOOL = ["done", "steer_saturated", "failsafe.verified"]
+VEH_OUT = ["V_applied", "accel"]
+
+
+def _limit(a: float) -> float:
+    """An acceleration limit as the FMUs take it: 0 for none (inf)."""
+    return 0.0 if math.isinf(a) else a
 POSE = ["pose.x", "pose.y", "pose.theta"]
 
 
@@ -70,7 +76,9 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
         "K_d": g.K_d, "K_l": g.K_l, "K_o": g.K_o, "K_x": g.K_x, "K_VT": g.K_VT,
         "K_theta": g.K_theta, "eps": g.eps, "literal_law": g.literal_law,
         "l_b": v.wheelbase, "V_max": v.V_max, "gamma_max": v.gamma_max, "dt": scn.dt,
-        "wp.count": len(scn.waypoints),
+        "wp.count": len(scn.waypoints), "a_max": _limit(v.a_max), "b_max": _limit(v.b_max),
+        "b_emergency": _limit(v.b_emergency), "failsafe.mode": scn.failsafe.enabled,
+        "failsafe.margin": scn.failsafe.margin,
     }
     for i, w in enumerate(scn.waypoints):
         p.update({f"wp[{i}].x": w.x, f"wp[{i}].y": w.y, f"wp[{i}].V_T": w.V_T,
@@ -115,6 +123,7 @@ def vehicle_parameters(scn: Scenario, seed: int | None = None) -> dict[str, Any]
     """Start values of Vehicle.fmu for a scenario."""
     v, d = scn.vehicle, scn.disturbance
     return {"l_b": v.wheelbase, "V_max": v.V_max, "gamma_max": v.gamma_max, "dt": scn.dt,
+            "a_max": _limit(v.a_max), "b_emergency": _limit(v.b_emergency),
             "x0": scn.start.x, "y0": scn.start.y, "theta0": scn.start.theta,
             "w.x": d.w_x, "w.y": d.w_y, "w.theta": d.w_theta,
             "seed": d.seed if seed is None else seed}
@@ -262,6 +271,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     geom = None
     seed_used = scn.disturbance.seed if seed is None else seed
     truncated = False  # obstacles_truncated reported
+    max_brake = max_accel = 0.0  # the plant's, over the run [m/s^2]
     try:
         if world is None:
             world = (SumoWorld(scn, seed_used, gui, out_dir / "sumo.log") if sumo
@@ -285,6 +295,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         c_real, c_int, c_bool = (ctrl.channel(CTRL_OUT_REAL), ctrl.channel(CTRL_OUT_INT),
                                  ctrl.channel(CTRL_OUT_BOOL))
         cmd_in = veh.channel(["V", "gamma"])
+        veh_out = veh.channel(VEH_OUT)
+        V_app, accel = veh_out.get()
+        still = 0  # consecutive samples standing still on the fail-safe
+        blocked_n = max(1, int(round(scn.failsafe.blocked_after / scn.dt)))
         r_real, r_int = ctrl.channel(REACH_OUT), ctrl.channel(REACH_INT)
         risk_real = ctrl.channel(RISK_REAL)
         hull_xy = ctrl.channel([f"hull[{m}].{a}" for a in ("x", "y")
@@ -314,9 +328,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             meas = pose  # perfect sensing in the loop (the EKF is in validate)
             pose_in.set(meas)
             ctrl.do_step(t, scn.dt)
-            V, gamma, V_L, e_d, e_th, e_VT, K_th, v_set = c_real.get()
-            target, switches, r_status, r_count, gain_changes, mode, a_dir = c_int.get()
-            done, sat = c_bool.get()
+            V, gamma, V_L, e_d, e_th, e_VT, K_th, v_set, fs_clear = c_real.get()
+            (target, switches, r_status, r_count, gain_changes, mode, a_dir, fs_kind,
+             fs_slot) = c_int.get()
+            done, sat, fs_ok = c_bool.get()
             if r_count != seen:  # a new analysis: keep its result and hull
                 seen = r_count
                 t_f, cpu = r_real.get()
@@ -358,6 +373,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
                 "steer_saturated": bool(sat), "reach_status": r_status,
                 "reach_count": r_count, "K_theta": K_th, "gain_changes": gain_changes,
                 "mode": MODES[mode], "speed_setpoint": v_set, "avoid_dir": a_dir,
+                "V_applied": V_app, "accel": accel, "failsafe_verified": bool(fs_ok),
+                "failsafe_clearance": fs_clear, "failsafe_kind": RISK_KINDS[fs_kind] or "",
+                "failsafe_obstacle": fs_slot,
                 "n_obstacles": len(obs), "nearest_obstacle": near,
                 "collision": bool(ev.collisions), "world_time": ev.time})
             modes[MODES[mode]] += 1
@@ -373,11 +391,24 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             if done:
                 reason, finish = "done", t
                 break
+            still = still + 1 if mode in (3, 4, 5) and V_app < 0.01 and V < 0.01 else 0
+            if still >= blocked_n:
+                near_obs = nearest_obstacles(obs, pose[0], pose[1])
+                who = (near_obs[fs_slot].id if 0 <= fs_slot < len(near_obs)
+                       else RISK_KINDS[fs_kind] or "unknown")
+                reason = "blocked"
+                error = (f"standing still for {scn.failsafe.blocked_after:g} s at t = {t:.2f} s: "
+                         f"no verified way on past {who} (the fail-safe's last check met "
+                         f"{RISK_KINDS[fs_kind] or 'nothing'})")
+                events.append({"step": k, "t": t, "event": "blocked", "by": who})
+                break
             if k == n_steps:
                 break
             cmd_in.set([V, gamma])
             veh.do_step(t, scn.dt)
             pose = pose_out.get()
+            V_app, accel = veh_out.get()
+            max_brake, max_accel = max(max_brake, -accel), max(max_accel, accel)
             world.place_ego(*pose, V)  # seen by the world at its next step
             bar.update(1)
         bar.close()
@@ -407,6 +438,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     result.extra = _clearances(scn, poses, obs_rows, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
     result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
+    result.extra["failsafe_samples"] = modes.get("failsafe", 0)
+    result.extra["emergency_samples"] = modes.get("emergency", 0)
+    result.extra["max_braking"] = round(max_brake, 4)  # m/s^2, the plant's largest
+    result.extra["max_acceleration"] = round(max_accel, 4)
     if analyses:
         cpu = [a["cpu_us"] for a in analyses]
         result.extra.update({

@@ -53,10 +53,22 @@ SCHEMA: tuple[Column, ...] = (
     Column("K_theta", "float64", "", "K_theta the controller uses (adapted per segment)"),
     Column("gain_changes", "int32", "", "segments run with an adapted K_theta so far"),
     Column("mode", "str", "", "driving mode: nominal, avoid (limit cycle), slow or stop "
-           "(speed fallback)"),
+           "(speed fallback), failsafe (braking at b_max: the command was not verified "
+           "safe), emergency (braking at b_emergency: not even the fail-safe verified)"),
     Column("avoid_dir", "int32", "", "orbit direction while avoiding: +1 counter-clockwise, "
            "-1 clockwise, 0 not avoiding"),
     Column("speed_setpoint", "float64", "m/s", "set-point speed in use (0 when stopped)"),
+    Column("V_applied", "float64", "m/s", "speed Vehicle.fmu applied over [t - dt, t) (the "
+           "command within its acceleration limits)"),
+    Column("accel", "float64", "m/s^2", "acceleration Vehicle.fmu applied over [t - dt, t) "
+           "(< 0: braking)"),
+    Column("failsafe_verified", "bool", "", "the command of sample k was sent with a "
+           "verified braking manoeuvre after it (false: the fail-safe or emergency braked)"),
+    Column("failsafe_clearance", "float64", "m", "smallest clearance of the last checked "
+           "braking manoeuvre to obstacles and borders (1e9: nothing near)"),
+    Column("failsafe_kind", "str", "", "what the unverified manoeuvre met: left, right, "
+           "obstacle (empty: nothing)"),
+    Column("failsafe_obstacle", "int32", "", "obstacle slot it met (-1: none)"),
     Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
     Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "
            "nearest obstacle centre (NaN: none)"),

@@ -26,7 +26,11 @@ class ScenarioError(ValueError):
 
 @dataclass(frozen=True)
 class Vehicle:
-    """Vehicle geometry and limits: ``wheelbase`` [m], footprint [m], ``gamma_max`` [rad]."""
+    """Vehicle geometry and limits: ``wheelbase`` [m], footprint [m], ``gamma_max`` [rad],
+    ``V_max`` [m/s]; longitudinal limits [m/s^2] (``inf``: none, the paper's instantaneous
+    speed): ``a_max`` accelerating, ``b_max`` the comfortable braking the controller and its
+    fail-safe use, ``b_emergency`` the hardest braking (only when the fail-safe cannot be
+    verified)."""
 
     wheelbase: float
     length: float
@@ -34,6 +38,9 @@ class Vehicle:
     rear_overhang: float
     gamma_max: float
     V_max: float
+    a_max: float = math.inf
+    b_max: float = math.inf
+    b_emergency: float = math.inf
 
 
 @dataclass(frozen=True)
@@ -189,6 +196,25 @@ def _avoidance(t: _Table | None) -> Avoidance:
 
 
 @dataclass(frozen=True)
+class Failsafe:
+    """The verified fail-safe of NSbSWR.fmu (fmu/src/failsafe.h): ``enabled``; the
+    clearance ``margin`` [m] its braking manoeuvre keeps from obstacles and road borders; a
+    run whose ego stands still on the fail-safe for ``blocked_after`` [s] ends ``blocked``."""
+
+    enabled: bool = True
+    margin: float = 0.2
+    blocked_after: float = 10.0
+
+
+def _failsafe(t: _Table | None) -> Failsafe:
+    if t is None:
+        return Failsafe()
+    d = Failsafe()
+    return Failsafe(t.boolean("enabled", d.enabled), t.num("margin", d.margin, lo=0.0, hi=100.0),
+                    t.num("blocked_after", d.blocked_after, lo=0.0, strict=True))
+
+
+@dataclass(frozen=True)
 class SumoSetup:
     """How the scenario runs in SUMO: the configuration (and its net file), the ego
     vehicle id, the edges of its route (for the road boundaries), the radius within which
@@ -233,6 +259,7 @@ class Scenario:
     sumo: SumoSetup | None
     raw: dict[str, Any] = field(repr=False, compare=False)
     avoidance: Avoidance = Avoidance()
+    failsafe: Failsafe = Failsafe()
 
 
 class _Table:
@@ -257,7 +284,7 @@ class _Table:
         return _Table(self.path, self._name(k), self.data[k])
 
     def num(self, k: str, default: float | None = None, lo: float | None = None,
-            hi: float | None = None, strict: bool = False) -> float:
+            hi: float | None = None, strict: bool = False, allow_inf: bool = False) -> float:
         if k not in self.data:
             if default is None:
                 raise self.fail(k, "missing number")
@@ -266,7 +293,7 @@ class _Table:
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             raise self.fail(k, f"expected a number, got {v!r}")
         v = float(v)
-        if not math.isfinite(v):
+        if not math.isfinite(v) and not (allow_inf and v == math.inf):
             raise self.fail(k, f"expected a finite number, got {v}")
         if lo is not None and (v < lo or (strict and v <= lo)):
             raise self.fail(k, f"expected a value {'>' if strict else '>='} {lo}, got {v}")
@@ -459,7 +486,12 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
     vehicle = Vehicle(v.num("wheelbase", lo=0.0, strict=True), v.num("length", lo=0.0, strict=True),
                       v.num("width", lo=0.0, strict=True), v.num("rear_overhang", lo=0.0),
                       v.num("gamma_max_deg", lo=0.0, hi=89.0, strict=True) * DEG,
-                      v.num("V_max", lo=0.0, strict=True))
+                      v.num("V_max", lo=0.0, strict=True),
+                      *(v.num(k, math.inf, lo=0.0, strict=True, allow_inf=True)
+                        for k in ("a_max", "b_max", "b_emergency")))
+    if vehicle.b_emergency < vehicle.b_max:
+        raise v.fail("b_emergency", f"expected at least b_max = {vehicle.b_max}, got "
+                     f"{vehicle.b_emergency}")
     if vehicle.rear_overhang >= vehicle.length:
         raise v.fail("rear_overhang", f"expected less than length = {vehicle.length}")
     g = top.table("gains")
@@ -500,7 +532,8 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
-        sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)))
+        sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)),
+        failsafe=_failsafe(top.table("failsafe", optional=True)))
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:

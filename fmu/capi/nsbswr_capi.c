@@ -646,14 +646,18 @@ API int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_
     return NSB_OK;
 }
 
-API int nsb_failsafe_api(const nsb_fs_spec *spec, const double x0[6], double V, double tg,
-                         const double *left, int nl, const double *right, int nr,
-                         const double *obstacles, int no, nsb_fs_result *res)
+API int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
+                         int n_wp, int cur, const double p[3], const double x0[6], double V,
+                         double tg, const double *left, int nl, const double *right, int nr,
+                         const double *obstacles, int no, nsb_fs_result *res, nsb_fs_plan *plan)
 {
-    if (!spec || !x0 || !res || nl < 0 || nr < 0 || no < 0 || nl > NSB_MAX_BND ||
-        nr > NSB_MAX_BND || no > NSB_MAX_OBS || (nl && !left) || (nr && !right) ||
-        (no && !obstacles)) {
+    if (!spec || !g || !wp || !p || !x0 || !res || nl < 0 || nr < 0 || no < 0 ||
+        nl > NSB_MAX_BND || nr > NSB_MAX_BND || no > NSB_MAX_OBS || (nl && !left) ||
+        (nr && !right) || (no && !obstacles)) {
         return NSB_E_NULL;
+    }
+    if (n_wp < 1 || n_wp > NSB_MAX_WP || cur < 0 || cur > n_wp) {
+        return NSB_E_WAYPOINT;
     }
     nsb_pt L[NSB_MAX_BND], R[NSB_MAX_BND];
     nsb_obstacle O[NSB_MAX_OBS];
@@ -670,6 +674,20 @@ API int nsb_failsafe_api(const nsb_fs_spec *spec, const double x0[6], double V, 
         const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5]};
         O[k] = ob;
     }
+    nsb_fs_plan *pl = plan ? plan : malloc(sizeof *pl);
+    if (!pl) {
+        return NSB_E_RANGE;
+    }
+    const nsb_nav nav = {wp, n_wp, *g, spec->lim, cur};
+    const nsb_pose c = {p[0], p[1], p[2]};
     const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
-    return nsb_failsafe(spec, b, V, tg, L, nl, R, nr, O, no, res) == 0 ? NSB_OK : NSB_E_RANGE;
+    int rc = NSB_E_RANGE;
+    if (nsb_fs_make(&nav, &c, V, tg, spec->b, spec->dt, pl) >= 0 &&
+        nsb_fs_check(spec, b, &c, pl, 0, L, nl, R, nr, O, no, res) == 0) {
+        rc = NSB_OK;
+    }
+    if (!plan) {
+        free(pl);
+    }
+    return rc;
 }

@@ -105,12 +105,15 @@ int nsb_zono_reduce_api(double centre[3], double *gens, int m, int max_gen);
 int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_pose *start,
                     int K, const double dir[3], int max_iter, double *traj, double *value);
 
-/* The verified fail-safe (failsafe.h) from box x0 [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi]
- * with command (V, tg); borders as point lists [x0, y0, ...] (nl, nr points; fewer than 2:
- * none), obstacles as [x, y, heading, length, width, speed] rows. */
-int nsb_failsafe_api(const nsb_fs_spec *spec, const double x0[6], double V, double tg,
-                     const double *left, int nl, const double *right, int nr,
-                     const double *obstacles, int no, nsb_fs_result *res);
+/* The verified fail-safe (failsafe.h): the plan from pose p (nsb_fs_make: first command
+ * (V, tg), tg NaN for the law's; then braking at spec->b steering by the law towards
+ * wp[cur..n_wp)), checked from box x0 [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi] about p;
+ * borders as point lists [x0, y0, ...] (nl, nr points; fewer than 2: none), obstacles as
+ * [x, y, heading, length, width, speed] rows. The plan goes to *plan (may be NULL). */
+int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
+                     int n_wp, int cur, const double p[3], const double x0[6], double V,
+                     double tg, const double *left, int nl, const double *right, int nr,
+                     const double *obstacles, int no, nsb_fs_result *res, nsb_fs_plan *plan);
 
 /* Geometry kernels (for the shapely comparison tests and Python plots); points as
  * [x0, y0, x1, y1, ...]. */

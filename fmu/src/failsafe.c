@@ -1,97 +1,141 @@
-/* The verified fail-safe braking manoeuvre (failsafe.h). */
+/* The verified fail-safe: a path-holding braking plan and its enclosure (failsafe.h). */
 #include "failsafe.h"
 
 #include <math.h>
 #include <string.h>
 
+#include "controller.h"
+#include "nsb_math.h"
 #include "plant.h"
 
-#define MAX_SAMPLES 100000 /* a stop longer than this many samples is refused */
-#define TURN_PER_BLOCK 0.03 /* rad of the path's own turn per block, at the most (tightness) */
+#define FS_SLACK 1e-9 /* m or rad: covers the double nominal path's own rounding */
 
 static int spec_ok(const nsb_fs_spec *sp)
 {
     int ok = sp->dt > 0.0 && isfinite(sp->dt) && sp->b > 0.0 && isfinite(sp->b) &&
              sp->margin >= 0.0 && isfinite(sp->margin) && sp->obs_a_max >= 0.0 &&
              isfinite(sp->obs_a_max) && sp->lim.l_b > 0.0 && isfinite(sp->lim.l_b) &&
-             sp->lim.V_max > 0.0 && isfinite(sp->lim.V_max) && sp->fp.length > 0.0 &&
-             sp->fp.width > 0.0 && sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length;
+             sp->lim.V_max > 0.0 && isfinite(sp->lim.V_max) && sp->lim.gamma_max > 0.0 &&
+             sp->lim.gamma_max < 1.5 && sp->fp.length > 0.0 && sp->fp.width > 0.0 &&
+             sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length;
     for (int i = 0; i < 3 && ok; i++) {
         ok = sp->w_bound[i] >= 0.0 && isfinite(sp->w_bound[i]);
     }
     return ok;
 }
 
-/* The box of every state of the manoeuvre over the arc lengths S and times T (both within
- * the manoeuvre): the closed form of failsafe.h. */
-static void block_box(const nsb_fs_spec *sp, const nsb_iv x0[3], double c, nsb_iv S, nsb_iv T,
-                      nsb_iv B[3])
+int nsb_fs_make(const nsb_nav *nav, const nsb_pose *p, double V0, double tg0, double b,
+                double dt, nsb_fs_plan *plan)
 {
-    const nsb_iv C = iv_pt(c);
-    const nsb_iv half = iv_mul(iv_mul(C, S), iv_pt(0.5));
-    const nsb_iv thm = iv_add(x0[2], half);
-    const nsb_iv chord = iv_mul(S, iv_sinc(half));
-    const double t = T.hi;
-    const nsb_iv e3 = iv_mul(iv_pt(sp->w_bound[2]), iv_pt(t));          /* heading drift */
-    const nsb_iv lat = iv_mul(e3, iv_pt(S.hi));                           /* its position effect */
-    const nsb_iv ex = iv_add(lat, iv_mul(iv_pt(sp->w_bound[0]), iv_pt(t)));
-    const nsb_iv ey = iv_add(lat, iv_mul(iv_pt(sp->w_bound[1]), iv_pt(t)));
-    B[0] = iv_add(iv_add(x0[0], iv_mul(chord, iv_cos(thm))), iv(-ex.hi, ex.hi));
-    B[1] = iv_add(iv_add(x0[1], iv_mul(chord, iv_sin(thm))), iv(-ey.hi, ey.hi));
-    B[2] = iv_add(iv_add(x0[2], iv_mul(C, S)), iv(-e3.hi, e3.hi));
+    if (!nav || !p || !plan || !(b > 0.0) || !(dt > 0.0) || !(V0 >= 0.0) ||
+        !(V0 <= nav->lim.V_max) || !isfinite(p->x + p->y + p->th)) {
+        return -1;
+    }
+    nsb_nav nv = *nav; /* the plan's own target sequence */
+    nsb_pose q = *p;
+    const double tg_max = tan(nav->lim.gamma_max);
+    double V = V0;
+    int n = 0;
+    while (V > 0.0) {
+        if (n == NSB_FS_MAX) {
+            return -1;
+        }
+        double tg = tg0;
+        if (n > 0 || isnan(tg0)) {
+            nsb_control_out out;
+            nsb_nav_sample(&nv, &q, &out); /* done: gamma 0, straight on */
+            tg = tan(out.gamma);
+        }
+        tg = tg < -tg_max ? -tg_max : (tg > tg_max ? tg_max : tg);
+        plan->V[n] = V;
+        plan->tg[n] = tg;
+        nsb_plant_step(&nav->lim, &q, V, atan(tg), NULL, dt, NULL, NULL);
+        n++;
+        V = nsb_speed_follow(V, 0.0, INFINITY, b, nav->lim.V_max, dt);
+    }
+    plan->n = n;
+    return n;
 }
 
 static void not_verified(nsb_fs_result *res)
 {
     memset(res, 0, sizeof *res);
-    res->kind = NSB_RISK_NONE;
     res->obstacle = -1;
     res->clearance = -1e9;
 }
 
-int nsb_failsafe(const nsb_fs_spec *sp, const nsb_iv x0[3], double V_cmd, double tg,
-                 const nsb_pt *left, int nl, const nsb_pt *right, int nr,
-                 const nsb_obstacle *obs, int no, nsb_fs_result *res)
+/* The box of the states at a nominal displacement D from the start (an interval: a
+ * stretch of the path) and turn TH (likewise), with the disturbance's effect e (x, y,
+ * heading): D rotated by the start heading's offset alpha (cos, sin of A) about the true
+ * start in box x0. */
+static void place(const nsb_iv x0[3], nsb_iv cA, nsb_iv sA, nsb_iv Dx, nsb_iv Dy, nsb_iv TH,
+                  const double e[3], nsb_iv B[3])
+{
+    const nsb_iv rx = iv_sub(iv_mul(cA, Dx), iv_mul(sA, Dy));
+    const nsb_iv ry = iv_add(iv_mul(sA, Dx), iv_mul(cA, Dy));
+    B[0] = iv_add(iv_add(x0[0], rx), iv(-e[0], e[0]));
+    B[1] = iv_add(iv_add(x0[1], ry), iv(-e[1], e[1]));
+    B[2] = iv_add(iv_add(x0[2], TH), iv(-e[2], e[2]));
+}
+
+int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                 const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                 const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                 nsb_fs_result *res)
 {
     if (!res) {
         return -1;
     }
     not_verified(res);
-    if (!sp || !x0 || !spec_ok(sp) || !(V_cmd >= 0.0 && V_cmd <= sp->lim.V_max) ||
-        !isfinite(tg) || (no > 0 && !obs) || no < 0 || !iv_is_finite(x0[0]) ||
-        !iv_is_finite(x0[1]) || !iv_is_finite(x0[2])) {
+    if (!sp || !x0 || !c || !plan || !spec_ok(sp) || plan->n < 0 || plan->n > NSB_FS_MAX ||
+        from < 0 || (no > 0 && !obs) || no < 0 || !iv_is_finite(x0[0]) ||
+        !iv_is_finite(x0[1]) || !iv_is_finite(x0[2]) || !isfinite(c->x + c->y + c->th)) {
         return -1;
     }
-    const double dt = sp->dt, c = tg / sp->lim.l_b;
-    /* the speed profile as the controller commands it: V_cmd, then braking to 0 */
-    int n = 1;
-    for (double V = V_cmd; V > 0.0 && n < MAX_SAMPLES; n++) {
-        V = nsb_speed_follow(V, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
-    }
-    if (n >= MAX_SAMPLES) {
-        return -1;
-    }
-    /* arc lengths at the sample times (outward rounded) */
-    double V = V_cmd;
-    nsb_iv s = iv_pt(0.0);
-    const double s_total_est = V_cmd * V_cmd / (2.0 * sp->b) + V_cmd * dt;
-    int nb = (int)ceil(fabs(c) * s_total_est / TURN_PER_BLOCK);
-    nb = nb < 8 ? 8 : (nb > NSB_FS_BLOCKS ? NSB_FS_BLOCKS : nb);
-    nb = nb > n ? n : nb;
-    const int per = (n + nb - 1) / nb;
+    const double dt = sp->dt;
+    const int n = plan->n - from > 0 ? plan->n - from : 0;
+    /* the start offsets: alpha = theta - c.th over the box */
+    const nsb_iv A = iv_sub(x0[2], iv_pt(c->th));
+    const nsb_iv cA = iv_cos(A), sA = iv_sin(A);
+    /* the nominal path from c, open loop, block by block */
+    int nb = n < NSB_FS_BLOCKS ? n : NSB_FS_BLOCKS;
+    nb = nb < 1 ? 1 : nb;
+    const int per = n > 0 ? (n + nb - 1) / nb : 1;
     double apriori[NSB_FS_BLOCKS * 6];
-    nsb_pt pts[NSB_FS_BLOCKS * 12 + 12], tmp[2 * (NSB_FS_BLOCKS * 12 + 12)];
+    nsb_pt pts[(NSB_FS_BLOCKS + 1) * 12], tmp[2 * (NSB_FS_BLOCKS + 1) * 12];
     int np = 0, blocks = 0;
+    /* displacement from c's position and the heading, unwrapped, along the nominal path */
+    nsb_pose q = {0.0, 0.0, c->th};
+    double s = 0.0, t = 0.0;
+    const double W3 = sp->w_bound[2];
     for (int k0 = 0; k0 < n; k0 += per, blocks++) {
         const int k1 = k0 + per < n ? k0 + per : n;
-        const nsb_iv s0 = s;
+        nsb_iv Dx = iv_pt(q.x), Dy = iv_pt(q.y), TH = iv_pt(q.th - c->th);
+        double sag = 0.0;
         for (int k = k0; k < k1; k++) {
-            s = iv_add(s, iv_mul(iv_pt(V), iv_pt(dt)));
-            V = nsb_speed_follow(V, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
+            const double V = plan->V[from + k], tg = plan->tg[from + k];
+            const double L = V * dt, cv = fabs(tg) / sp->lim.l_b;
+            const double sg = L * L * cv / 8.0;
+            sag = sg > sag ? sg : sag;
+            nsb_pose nq = q;
+            nsb_plant_step(&sp->lim, &nq, V, atan(tg), NULL, dt, NULL, NULL);
+            nq.th = q.th + nsb_wrap(nq.th - q.th); /* unwrapped (the step wraps) */
+            q = nq;
+            s += L;
+            t += dt;
+            Dx = iv_hull(Dx, iv_pt(q.x));
+            Dy = iv_hull(Dy, iv_pt(q.y));
+            TH = iv_hull(TH, iv_pt(q.th - c->th));
         }
+        const double slack = FS_SLACK * (1.0 + s);
+        const double e3 = iv_mul_up(W3, t) + slack;
+        const double e[3] = {iv_add_up(iv_add_up(iv_mul_up(e3, s), iv_mul_up(sp->w_bound[0], t)),
+                                       sag + slack),
+                             iv_add_up(iv_add_up(iv_mul_up(e3, s), iv_mul_up(sp->w_bound[1], t)),
+                                       sag + slack),
+                             e3};
         nsb_iv B[3];
-        /* the last block: the stand-still at its end too */
-        block_box(sp, x0, c, iv(s0.lo, s.hi), iv(k0 * dt, k1 * dt), B);
+        place(x0, cA, sA, Dx, Dy, TH, e, B);
         const int m = geo_footprint_hull(&sp->fp, B[0], B[1], B[2], pts + np);
         if (m == 0) {
             return 0; /* a heading range too wide for the footprint: not verified */
@@ -102,9 +146,21 @@ int nsb_failsafe(const nsb_fs_spec *sp, const nsb_iv x0[3], double V_cmd, double
             apriori[6 * blocks + 2 * i + 1] = B[i].hi;
         }
     }
+    if (n == 0) { /* standing: the box itself */
+        const int m = geo_footprint_hull(&sp->fp, x0[0], x0[1], x0[2], pts);
+        if (m == 0) {
+            return 0;
+        }
+        np = m;
+        for (int i = 0; i < 3; i++) {
+            apriori[2 * i] = x0[i].lo;
+            apriori[2 * i + 1] = x0[i].hi;
+        }
+        blocks = 1;
+    }
     res->samples = n;
     res->t_stop = n * dt;
-    res->dist = s.hi;
+    res->dist = s;
     int h = geo_convex_hull(pts, np, tmp);
     if (h > 32) {
         h = geo_hull_reduce(pts, h, 32);

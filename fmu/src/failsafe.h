@@ -1,29 +1,42 @@
 /* The verified fail-safe (Pek & Althoff 2020's fail-safe trajectories, the RSS safe
- * distance): a braking manoeuvre from a state box, its swept space enclosed and checked
- * against the obstacles (static as they stand, moving ones against their occupancy at the
- * same time) and the road borders.
+ * distance): a braking manoeuvre that holds the path, its swept space enclosed from a state
+ * box and checked against the obstacles (static as they stand, moving ones against their
+ * occupancy at the same time) and the road borders.
  *
- * The manoeuvre: one sample with the command about to be sent (V_cmd, tan gamma), then
- * braking at b from V_cmd to a stop, one sample at a time as the controller commands it
- * (nsb_speed_follow), with the steering held at tan gamma (the vehicle holds the arc it is
- * on). Under a derivative disturbance |w| <= w_bound the state at arc length s(t) of the
- * braking obeys, for the path's own curvature c = tan(gamma) / l_b:
- *   theta(t) in theta0 + c s + [-w3 t, w3 t]
- *   x(t) in x0 + s sinc(c s / 2) cos(theta0 + c s / 2) + [-1, 1] (w3 t s + w1 t)
- *   (y likewise with sin), since |int V (cos theta - cos theta_nominal)| <= int V |w3| t
- *   and int V cos theta_nominal dt is the exact arc, whatever V(t) >= 0 does.
- * Boxes over time blocks [t_j, t_j+1] (s and t as intervals there) give the footprints,
+ * The plan (nsb_fs_make): a first command (V_0, tan gamma_0), then braking at b, one sample
+ * at a time as the controller commands it (nsb_speed_follow), while steering as the control
+ * law would from the plan's own nominal poses (waypoint switches included): the path the
+ * law drives from here, driven slower to a stand-still. Executed, it is open loop: the
+ * steering tan gamma_j of sample j is replayed whatever the true pose.
+ *
+ * The enclosure (nsb_fs_check): with open-loop inputs the motion does not depend on the
+ * position, so from a true start (p, theta) = (c_p, c_theta) + (dp, alpha) of the box
+ * about the plan's start c, without disturbance, the path is the nominal one rotated by
+ * alpha about its start and shifted by dp: p_j = p + R(alpha) D_j, theta_j = theta +
+ * Theta_j, with D_j, Theta_j the nominal displacement and turn. A derivative disturbance
+ * |w| <= w_bound adds at most w3 t to the heading and w3 t s + w_xy t to the position at
+ * time t after arc length s (|int V (cos theta - cos theta_nominal)| <= int V |w3| t).
+ * Between samples the path is an arc of length V_j dt: its sagitta (V_j dt)^2 |c_j| / 8
+ * bounds how far it leaves the chord. Boxes over blocks of samples give the footprints,
  * whose hull is checked (risk.h) with the margin as LD; a moving obstacle is compared block
- * by block with its occupancy (speed +- obs_a_max t^2 / 2, so its own braking too). */
+ * by block with its occupancy (its speed +- obs_a_max t^2 / 2: its own braking too). */
 #ifndef NSB_FAILSAFE_H
 #define NSB_FAILSAFE_H
 
+#include "assign.h"
 #include "geometry.h"
 #include "interval.h"
 #include "risk.h"
 #include "types.h"
 
-#define NSB_FS_BLOCKS 48 /* time blocks of one manoeuvre at the most */
+#define NSB_FS_MAX 1024  /* samples of a plan at the most (V_max / (b dt) must stay below) */
+#define NSB_FS_BLOCKS 48 /* time blocks of one enclosure at the most */
+
+typedef struct {
+    int n;                 /* samples; the vehicle stands still after them */
+    double V[NSB_FS_MAX];  /* speed command of sample j [m/s] */
+    double tg[NSB_FS_MAX]; /* tan(gamma) of sample j */
+} nsb_fs_plan;
 
 typedef struct {
     nsb_limits lim;
@@ -37,23 +50,30 @@ typedef struct {
 
 typedef struct {
     int verified;     /* 1: the swept space meets nothing within the margin */
-    int kind;         /* what it meets first by depth: NSB_RISK_... */
+    int kind;         /* what it meets by depth: NSB_RISK_... */
     int obstacle;     /* index into the obstacles of the check (-1: none) */
     double depth;     /* how deep [m] */
     double clearance; /* the smallest clearance to anything checked [m] (1e9: nothing) */
     double t_stop;    /* time to a stand-still [s] */
-    double dist;      /* upper bound of the distance travelled [m] */
+    double dist;      /* distance travelled [m] (nominal) */
     int samples;      /* samples to a stand-still */
     int hull_n;
     nsb_pt hull[32];  /* the swept space */
 } nsb_fs_result;
 
-/* Check the manoeuvre from box x0 (the state now: measured pose +- its bounds) with the
- * command (V_cmd, tg) for this sample and braking at sp->b after it. Borders as in
- * nsb_risk_check (fewer than 2 points: not given). Returns 0, or -1 for bad arguments
- * (then res says not verified). */
-int nsb_failsafe(const nsb_fs_spec *sp, const nsb_iv x0[3], double V_cmd, double tg,
-                 const nsb_pt *left, int nl, const nsb_pt *right, int nr,
-                 const nsb_obstacle *obs, int no, nsb_fs_result *res);
+/* The plan from pose p for navigator nav (its current target and the ones after it): the
+ * first command (V0, tg0) (tg0 NaN: the law's steering at p), then braking at b with the
+ * law's steering. Returns the number of samples, or -1 when the stop takes more than
+ * NSB_FS_MAX samples or an argument is bad. */
+int nsb_fs_make(const nsb_nav *nav, const nsb_pose *p, double V0, double tg0, double b,
+                double dt, nsb_fs_plan *plan);
+
+/* Check samples from..n-1 of a plan, started at pose c (the box x0's nominal start) as if
+ * sample `from` were the first. Borders as in nsb_risk_check (fewer than 2 points: not
+ * given). Returns 0, or -1 for bad arguments (then res says not verified). */
+int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                 const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                 const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                 nsb_fs_result *res);
 
 #endif

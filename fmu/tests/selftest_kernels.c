@@ -198,12 +198,17 @@ int main(void)
         CHECK(rr.status == NSB_RS_ERROR);
         /* the fail-safe: clear on an empty road, not verified with a car just ahead */
         const nsb_fs_spec fs = {fast, {4.0, 1.8, 0.7}, 0.02, {0.05, 0.05, 0.01}, 4.5, 0.2, 3.0};
+        const double p0[3] = {0.0, 0.0, 0.0};
         const double bx[6] = {-0.1, 0.1, -0.1, 0.1, -0.01, 0.01};
+        const nsb_waypoint far = {60.0, 0.0, 0.0, 8.0, 0.0, 1.0, 15 * D};
         nsb_fs_result fr;
-        CHECK(nsb_failsafe_api(&fs, bx, 8.0, 0.0, NULL, 0, NULL, 0, NULL, 0, &fr) == NSB_OK);
-        CHECK(fr.verified == 1 && fr.samples > 80 && fr.dist > 7.0);
+        static nsb_fs_plan plan;
+        CHECK(nsb_failsafe_api(&fs, &g, &far, 1, 0, p0, bx, 8.0, NAN, NULL, 0, NULL, 0, NULL,
+                               0, &fr, &plan) == NSB_OK);
+        CHECK(fr.verified == 1 && fr.samples > 80 && fr.dist > 7.0 && plan.n == fr.samples);
         const double car[6] = {12.0, 0.0, 0.0, 4.5, 1.8, 0.0};
-        CHECK(nsb_failsafe_api(&fs, bx, 8.0, 0.0, NULL, 0, NULL, 0, car, 1, &fr) == NSB_OK);
+        CHECK(nsb_failsafe_api(&fs, &g, &far, 1, 0, p0, bx, 8.0, NAN, NULL, 0, NULL, 0, car, 1,
+                               &fr, NULL) == NSB_OK);
         CHECK(fr.verified == 0 && fr.obstacle == 0);
     }
     {

@@ -707,12 +707,15 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     return 1;
 }
 
-/* The verified fail-safe (failsafe.h) before a command (*V, *tg) is sent from pose p: the
- * command goes if braking at b_max after it is verified clear; else the manoeuvre held from
- * the last sample (braking from the last command with its steering) if that still
- * verifies; else braking at b_emergency, reported. Returns the mode it imposes (4: fail-safe
- * braking, 5: emergency) or 0. */
-static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, double *V, double *tg)
+/* The verified fail-safe (failsafe.h) before a command (*V, *tg) is sent from pose p:
+ * A. the command goes if it is followed by a verified path-holding stop at b_max (that
+ *    stop becomes the held plan);
+ * B. else braking now along the law's path, if that verifies;
+ * C. else the held plan's next sample, if the rest of it still verifies from here;
+ * D. else braking at b_emergency with the held steering, reported.
+ * Returns the mode it imposes (4: fail-safe braking, 5: emergency) or 0. */
+static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_nav *nav,
+                    double *V, double *tg)
 {
     ModelData *m = &s->m;
     const double dt = s->r[R_dt], t = s->t_start + (double)s->steps * dt;
@@ -727,37 +730,60 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, double *V,
                             b, m->fs_margin, s->r[R_obs_a_max]};
     Env env;
     gather(s, &env);
-    nsb_fs_result r;
-    nsb_failsafe(&fs, x0, *V, *tg, env.left, env.nl, env.right, env.nr, env.obs, env.no, &r);
+    nsb_fs_plan *plan = &nsb_scratch(inst)->plan;
+    nsb_fs_result r, rb;
+    memset(&r, 0, sizeof r);
+    r.obstacle = rb.obstacle = -1;
+    r.clearance = -1e9;
+    rb.kind = NSB_RISK_NONE;
+    rb.depth = 0.0;
+    int ok = nsb_fs_make(nav, p, *V, *tg, b, dt, plan) >= 0 &&
+             nsb_fs_check(&fs, x0, p, plan, 0, env.left, env.nl, env.right, env.nr, env.obs,
+                          env.no, &r) == 0 &&
+             r.verified;
     s->r[R_failsafe_clearance] = r.clearance;
     s->r[R_failsafe_t_stop] = r.t_stop;
-    s->b[B_failsafe_verified] = r.verified;
-    if (r.verified) {
+    s->b[B_failsafe_verified] = ok;
+    if (ok) {
         s->i[I_failsafe_kind] = 0;
         s->i[I_failsafe_obstacle] = -1;
+        m->held = *plan;
+        m->held_from = 1;
         return 0;
     }
     s->i[I_failsafe_kind] = r.kind;
     s->i[I_failsafe_obstacle] = r.obstacle >= 0 ? env.slot[r.obstacle] : -1;
+    s->i[I_failsafe_count]++;
     const double Vb = nsb_speed_follow(m->V_prev, 0.0, INFINITY, b, m->lim.V_max, dt);
-    nsb_fs_result held;
-    nsb_failsafe(&fs, x0, Vb, m->tg_prev, env.left, env.nl, env.right, env.nr, env.obs, env.no,
-                 &held);
-    *tg = m->tg_prev;
-    if (held.verified) {
-        *V = Vb;
-        s->i[I_failsafe_count]++;
+    if (nsb_fs_make(nav, p, Vb, NAN, b, dt, plan) >= 0 &&
+        nsb_fs_check(&fs, x0, p, plan, 0, env.left, env.nl, env.right, env.nr, env.obs, env.no,
+                     &rb) == 0 && rb.verified) {
+        *V = plan->n > 0 ? plan->V[0] : 0.0;
+        *tg = plan->n > 0 ? plan->tg[0] : m->tg_prev;
+        m->held = *plan;
+        m->held_from = 1;
+        return 4;
+    }
+    const int hf = m->held_from;
+    if (hf < m->held.n && m->held.V[hf] == Vb &&
+        nsb_fs_check(&fs, x0, p, &m->held, hf, env.left, env.nl, env.right, env.nr, env.obs,
+                     env.no, &rb) == 0 && rb.verified) {
+        *V = m->held.V[hf];
+        *tg = m->held.tg[hf];
+        m->held_from++;
         return 4;
     }
     const double be = isfinite(m->acc.b_emergency) ? m->acc.b_emergency : 1e12;
     *V = nsb_speed_follow(m->V_prev, 0.0, INFINITY, be, m->lim.V_max, dt);
+    *tg = hf < m->held.n ? m->held.tg[hf] : m->tg_prev;
+    m->held_from = m->held.n; /* the held plan no longer holds */
     s->i[I_emergency_count]++;
-    if (s->i[I_mode] != 5) {
+    if (m->fs_mode != 5) {
         nsb_log(inst, fmi2OK, "logEvents",
-                "t = %.3f s: emergency braking at %.3g m/s^2 from %.2f m/s: the fail-safe stop "
-                "is not verified (it meets %s%s%d, depth %.3f m)", t, be, m->V_prev,
-                WHAT[held.kind], held.obstacle >= 0 ? " slot " : "",
-                held.obstacle >= 0 ? env.slot[held.obstacle] : -1, held.depth);
+                "t = %.3f s: emergency braking at %.3g m/s^2 from %.2f m/s: no fail-safe stop "
+                "verifies (it meets %s%s%d, depth %.3f m)", t, be, m->V_prev, WHAT[rb.kind],
+                rb.obstacle >= 0 ? " slot " : "", rb.obstacle >= 0 ? env.slot[rb.obstacle] : -1,
+                rb.depth);
     }
     return 5;
 }
@@ -813,7 +839,15 @@ static void sample(Instance *inst, ModelState *s)
                                     m->lim.V_max, dt);
     double tg = tan(out.gamma);
     if (m->fs_on && m->cur < m->n) {
-        const int fm = failsafe(inst, s, &p, &V_cmd, &tg);
+        const nsb_nav fnav = {m->wp, m->n, m->gains, m->lim, m->cur};
+        const int fm = failsafe(inst, s, &p, &fnav, &V_cmd, &tg);
+        if (fm == 4 && m->fs_mode == 0) {
+            nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking from %.2f m/s: the "
+                    "command's stop meets %s (slot %d, clearance %.3f m)",
+                    s->t_start + (double)s->steps * dt, m->V_prev, WHAT[s->i[I_failsafe_kind]],
+                    s->i[I_failsafe_obstacle], s->r[R_failsafe_clearance]);
+        }
+        m->fs_mode = fm;
         if (fm) {
             s->i[I_mode] = fm;
         }

@@ -42,6 +42,9 @@ typedef struct {
     double V_prev, tg_prev; /* the last command sent: speed, tan(gamma) */
     int fs_on;          /* the verified fail-safe */
     int fs_resumed;     /* left fail-safe braking: the monitor runs again */
+    nsb_fs_plan held;   /* the last verified fail-safe plan, executed from held_from on */
+    int held_from;
+    int fs_mode;        /* what the fail-safe imposed last sample: 0, 4 or 5 */
     double fs_margin;
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
@@ -55,6 +58,7 @@ typedef struct {
     nsb_hull_acc acc;
     double apriori[NSB_MAX_HORIZON * 6];
     double work[(2 * NSB_MAX_HORIZON + 1) * 6]; /* nsb_reach_avoid's rows of its second part */
+    nsb_fs_plan plan; /* a fail-safe plan being checked */
 } ModelScratch;
 
 #endif
