@@ -274,7 +274,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     max_brake = max_accel = 0.0  # the plant's, over the run [m/s^2]
     try:
         if world is None:
-            world = (SumoWorld(scn, seed_used, gui, out_dir / "sumo.log") if sumo
+            world = (SumoWorld(scn, seed_used, gui, out_dir / "sumo.log",
+                               out_dir / "collisions.xml") if sumo
                      else ScenarioWorld(scn))
         ctrl = FMU(fmu_path("NSbSWR"), "nsbswr", sink, debug_logging=True)
         veh = FMU(fmu_path("Vehicle"), "vehicle", sink)

@@ -370,24 +370,52 @@ def _road(t: _Table) -> Road:
     return road
 
 
+def _route_lane(gen: _Table) -> str | int:
+    """``lane`` of a route-based generation: "right", "left" or an index from the right."""
+    v = gen.data.get("lane", "right")
+    if v in ("right", "left") or (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
+        return v
+    raise gen.fail("lane", f"expected \"right\", \"left\" or a lane index >= 0, got {v!r}")
+
+
+def _generate(gen: _Table, sumo: SumoSetup | None) -> list[tuple[float, float]]:
+    """Waypoint positions along a lane, or (``route = true``) along the [sumo] route's lane
+    chain through its junctions, from ``start`` + ``spacing`` (``start``: the ego's place
+    when [start] is not given) to ``end`` [m]; an ``end`` past the lane is an error."""
+    if sumo is None:
+        raise gen.fail("lane", "generating waypoints needs the [sumo] table (its network)")
+    from .sumo.network import NetworkError, lane_points, route_points
+
+    start = gen.num("start", 0.0, lo=0.0)
+    spacing = gen.num("spacing", lo=0.0, strict=True)
+    offset = gen.num("offset", 0.0)
+    end = gen.num("end", math.inf, lo=0.0, allow_inf=True)
+    try:
+        if gen.boolean("route", False):
+            xy, length = route_points(sumo.net, list(sumo.route), _route_lane(gen),
+                                      start + spacing, end, spacing, offset)
+        else:
+            xy = lane_points(sumo.net, gen.string("lane"), start, min(end, 1e9), spacing,
+                             offset)
+            length = math.inf
+    except NetworkError as exc:
+        raise gen.fail("route" if gen.data.get("route") else
+                       ("end" if "lies past" in str(exc) else "lane"), str(exc)) from None
+    if math.isfinite(end) and math.isfinite(length) and end > length + 1e-6:
+        raise gen.fail("end", f"{end:g} m lies past the end of the route's lane chain "
+                       f"({length:.1f} m)")
+    if not xy:
+        raise gen.fail("spacing", "no waypoint between start and end")
+    return xy
+
+
 def _waypoints(t: _Table, sumo: SumoSetup | None) -> tuple[Waypoint, ...]:
     V_T = t.num("V_T", lo=0.0, strict=True)
     E_d = t.num("E_d", 1.0, lo=0.0)
     E_a = t.num("E_angle_deg", 15.0, lo=0.0, hi=180.0)
     gen = t.table("generate", optional=True)
     if gen is not None:
-        if sumo is None:
-            raise gen.fail("lane", "generating waypoints needs the [sumo] table (its network)")
-        from .sumo.network import NetworkError, lane_points
-
-        try:
-            xy = lane_points(sumo.net, gen.string("lane"), gen.num("start", 0.0, lo=0.0),
-                             gen.num("end", 1e9, lo=0.0), gen.num("spacing", lo=0.0, strict=True),
-                             gen.num("offset", 0.0))
-        except NetworkError as exc:
-            raise gen.fail("lane", str(exc)) from None
-        if not xy:
-            raise gen.fail("spacing", "no waypoint between start and end")
+        xy = _generate(gen, sumo)
         pts = [{"name": f"P{i + 1}", "x": x, "y": y} for i, (x, y) in enumerate(xy)]
         if "points" in t.data:
             raise t.fail("points", "give either points or generate, not both")
@@ -528,12 +556,32 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
     return Scenario(
         id=scenario_id, path=path, description=s.string("description", ""),
         duration=s.num("duration", lo=0.0, strict=True), dt=s.num("dt", 0.02, lo=0.0, strict=True),
-        vehicle=vehicle, gains=gains, start=_pose(top.table("start")),
+        vehicle=vehicle, gains=gains, start=_start(top, sumo),
         road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
         sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)),
         failsafe=_failsafe(top.table("failsafe", optional=True)))
+
+
+def _start(top: _Table, sumo: SumoSetup | None) -> Pose:
+    """[start], or without it for waypoints generated along the route: the route's lane
+    chain at generate.start (the rear axle there, heading along the lane)."""
+    if "start" in top.data:
+        return _pose(top.table("start"))
+    wt = top.table("waypoints")
+    gen = wt.table("generate", optional=True)
+    if gen is None or not gen.boolean("route", False) or sumo is None:
+        raise top.fail("start", "missing table (needed unless waypoints are generated along "
+                       "the [sumo] route: generate = { route = true, ... })")
+    from .sumo.network import NetworkError, route_start
+
+    try:
+        x, y, th = route_start(sumo.net, list(sumo.route), _route_lane(gen),
+                               gen.num("start", 0.0, lo=0.0))
+    except NetworkError as exc:
+        raise gen.fail("route", str(exc)) from None
+    return Pose(x, y, th)
 
 
 def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:

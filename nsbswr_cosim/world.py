@@ -7,6 +7,8 @@ geometry from the net, obstacle vehicles read each step, the ego mirrored into S
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
@@ -89,13 +91,36 @@ class ScenarioWorld:
         pass
 
 
+def ego_spec(scn: Scenario):  # noqa: ANN201  (a sumo.session.EgoSpec)
+    """The ego as SUMO should know it: the scenario's footprint and longitudinal limits,
+    and, should the routes not define it, its route (the [sumo] route) with the lane and
+    front-bumper position of the start pose on the first edge."""
+    from . import frames
+    from .sumo.network import read_net
+    from .sumo.session import EgoSpec
+
+    v, cfg = scn.vehicle, scn.sumo
+    assert cfg is not None
+    fx, fy = frames.front_from_rear(scn.start.x, scn.start.y, scn.start.theta, v.length,
+                                    v.rear_overhang)
+    edge = read_net(cfg.net).getEdge(cfg.route[0])
+    best = min(((ln.getIndex(), *ln.getClosestLanePosAndDist((fx, fy))) for ln in edge.getLanes()),
+               key=lambda r: r[2])
+
+    def lim(a: float) -> float | None:
+        return a if math.isfinite(a) else None
+
+    return EgoSpec(v.length, v.width, lim(v.a_max), lim(v.b_max), lim(v.b_emergency),
+                   tuple(cfg.route), int(best[0]), float(best[1]))
+
+
 class SumoWorld:
     """A SUMO simulation of the scenario's ``.sumocfg`` (see sumo/session.py)."""
 
     name = "sumo"
 
     def __init__(self, scn: Scenario, seed: int, gui: bool = False,
-                 log_file: Path | None = None):
+                 log_file: Path | None = None, collision_file: Path | None = None):
         from .sumo.network import route_geometry
         from .sumo.session import SumoSession
 
@@ -107,7 +132,8 @@ class SumoWorld:
         self.scn, self.cfg = scn, scn.sumo
         self.session = SumoSession(self.cfg.config, self.cfg.ego, seed=seed, step_length=scn.dt,
                                    lateral_resolution=self.cfg.lateral_resolution, gui=gui,
-                                   log_file=log_file)
+                                   log_file=log_file, ego_spec=ego_spec(scn),
+                                   collision_file=collision_file)
         self._road = route_geometry(self.cfg.net, list(self.cfg.route),
                                     scn.road.LD if scn.road else 1.0)
 

@@ -15,22 +15,37 @@ CAR = {"x": 30.0, "y": 0.4, "theta": 0.0, "length": 4.5, "width": 1.8, "speed": 
 LD = 1.0
 
 
-def drive(nsbswr_fmu, vehicle_fmu, car: dict, avoid: bool, steps: int = 1500) -> dict:
-    """Close the loop controller -> vehicle with one static obstacle; return the trace."""
+def drive(nsbswr_fmu, vehicle_fmu, car: dict, avoid: bool, steps: int = 1500,
+          grow: float = LD, **extra) -> dict:
+    """Close the loop controller -> vehicle with one static obstacle; return the trace
+    (gap: to the car grown by ``grow``)."""
     params = {"wp.count": 1, "wp[0].x": 60.0, "wp[0].y": 0.0, "wp[0].fixed_theta": True,
               "wp[0].theta": 0.0, "wp[0].V_T": 4.0, "LD": LD, "avoid.mode": avoid,
-              "reach.mode": 0}
+              "reach.mode": 0, **extra}
     tr = drive_past(nsbswr_fmu, vehicle_fmu, params, lambda t: car,
-                    ["mode", "avoid.dir", "avoid.radius"], steps, grow=LD)
+                    ["mode", "avoid.dir", "avoid.radius"], steps, grow=grow)
     tr["dir"], tr["R"] = tr["avoid.dir"], max(tr["avoid.radius"])
     return tr
 
 
 def test_without_avoidance_the_ego_drives_into_the_parked_car(nsbswr_fmu, vehicle_fmu) -> None:
-    """The baseline that makes the next test mean something: the nominal law alone hits it."""
-    tr = drive(nsbswr_fmu, vehicle_fmu, CAR, avoid=False)
+    """The baseline that makes the next tests mean something: the nominal law alone (no
+    fail-safe) drives into the car itself."""
+    tr = drive(nsbswr_fmu, vehicle_fmu, CAR, avoid=False, grow=0.0, **{"failsafe.mode": False})
     assert tr["gap"] < 0.0
     assert set(tr["mode"]) == {0}
+
+
+@pytest.mark.parametrize("limits", [{}, {"a_max": 2.6, "b_max": 4.5, "b_emergency": 9.0}])
+def test_without_avoidance_the_failsafe_stops_before_the_parked_car(nsbswr_fmu, vehicle_fmu,
+                                                                    limits) -> None:
+    """With the fail-safe (the default), the same run stops short of the car: braking at
+    b_max (or at once, with no limit) is verified clear of the car grown by its margin, so the
+    footprint never reaches the car, and the ego stands still in fail-safe mode (4)."""
+    tr = drive(nsbswr_fmu, vehicle_fmu, CAR, avoid=False, grow=0.0, **limits)
+    assert tr["gap"] > 0.0, "the footprint stays clear of the car itself"
+    assert 4 in tr["mode"] and tr["mode"][-1] == 4 and not tr["done"]
+    assert 5 not in tr["mode"], "no emergency: the stop was planned"
 
 
 def test_limit_cycle_goes_around_the_parked_car(nsbswr_fmu, vehicle_fmu, tmp_path) -> None:
@@ -105,7 +120,7 @@ def test_scenario_avoidance_through_the_master(tmp_path, enabled: str) -> None:
     scn = scenario.load(str(f))
     assert scn.avoidance.enabled is (enabled == "true")
     res = cosim.run(scn, tmp_path / "out", progress=False)
-    assert res.stop_reason == "done"
+    assert res.stop_reason == ("done" if enabled == "true" else "blocked")
     df = pd.read_parquet(tmp_path / "out" / "steps.parquet")
     grown = road.rectangle(30.0, 0.4, 0.0, 4.5, 1.8).buffer(LD, join_style=2)
     gap = min(road.rectangle(x, y, th, 4.0, 1.8, back=0.7).distance(grown)
@@ -114,9 +129,12 @@ def test_scenario_avoidance_through_the_master(tmp_path, enabled: str) -> None:
         assert (df["mode"] == "avoid").sum() > 50
         assert set(df.loc[df["mode"] == "avoid", "avoid_dir"]) == {1}
         assert gap > 0.0 and res.switches == 2
-    else:
-        assert set(df["mode"]) == {"nominal"} and set(df["avoid_dir"]) == {0}
-        assert gap == 0.0  # the nominal law drives through the LD-grown car
+    else:  # the nominal law would drive through the car: the fail-safe stops it before
+        assert set(df["mode"]) <= {"nominal", "failsafe"} and set(df["avoid_dir"]) == {0}
+        assert gap == 0.0  # it enters the LD-grown car ...
+        car = road.rectangle(30.0, 0.4, 0.0, 4.5, 1.8)
+        assert min(road.rectangle(x, y, th, 4.0, 1.8, back=0.7).distance(car)
+                   for x, y, th in zip(df["x"], df["y"], df["theta"])) > 0.1  # ... not the car
 
 
 def test_bad_avoidance_value_names_file_and_key(tmp_path) -> None:

@@ -52,7 +52,8 @@ def test_sumo_reports_the_ego_driving_into_a_stopped_car(tmp_path: Path) -> None
     lane: SUMO's collision check (on the lane it matched the ego to) ends the run within a
     few steps of the first geometric overlap of the footprints."""
     scn = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"),
-                        overrides=["avoidance.enabled=false", "monitor.mode=off"])
+                        overrides=["avoidance.enabled=false", "monitor.mode=off",
+                                       "failsafe.enabled=false"])
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
     assert res.stop_reason == "collision" and res.extra["collisions"] == 1
     df = pd.read_parquet(tmp_path / "steps.parquet")

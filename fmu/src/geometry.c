@@ -673,9 +673,52 @@ static nsb_pt at_arc(const nsb_pt *line, const double *s, int n, double u, int *
     return L > 0.0 ? lerp(line[*k], line[*k + 1], (u - s[*k]) / L) : line[*k];
 }
 
+/* The window as the polyline's own vertices strictly inside (lo, hi) between its two end
+ * points, the longest pieces halved until there are m points: exact (every chord lies on
+ * the polyline) where it has few enough vertices there. 0 when it has too many. */
+static int window_exact(const nsb_pt *line, const double *s, int n, double lo, double hi, int m,
+                        nsb_pt *out)
+{
+    int inside = 0;
+    for (int v = 0; v < n; v++) {
+        inside += s[v] > lo && s[v] < hi;
+    }
+    if (inside + 2 > m) {
+        return 0;
+    }
+    double sv[NSB_MAX_BND];
+    int c = 0, k = 0;
+    sv[c] = lo;
+    out[c++] = at_arc(line, s, n, lo, &k);
+    for (int v = 0; v < n; v++) {
+        if (s[v] > lo && s[v] < hi) {
+            sv[c] = s[v];
+            out[c++] = line[v];
+        }
+    }
+    sv[c] = hi;
+    out[c++] = at_arc(line, s, n, hi, &k);
+    while (c < m) {
+        int j = 0;
+        for (int i = 1; i + 1 < c; i++) {
+            j = sv[i + 1] - sv[i] > sv[j + 1] - sv[j] ? i : j;
+        }
+        memmove(out + j + 2, out + j + 1, sizeof *out * (size_t)(c - j - 1));
+        memmove(sv + j + 2, sv + j + 1, sizeof *sv * (size_t)(c - j - 1));
+        sv[j + 1] = 0.5 * (sv[j] + sv[j + 2]);
+        out[j + 1].x = 0.5 * (out[j].x + out[j + 2].x);
+        out[j + 1].y = 0.5 * (out[j].y + out[j + 2].y);
+        c++;
+    }
+    return 1;
+}
+
 void geo_polyline_window(const nsb_pt *line, const double *s, int n, double lo, double hi,
                          int m, double inward, nsb_pt *out)
 {
+    if (m <= NSB_MAX_BND && window_exact(line, s, n, lo, hi, m, out)) {
+        return;
+    }
     const double step = (hi - lo) / (m - 1);
     int k = 0;
     for (int i = 0; i < m; i++) {

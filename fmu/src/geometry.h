@@ -74,7 +74,11 @@ void geo_polyline_locate(const nsb_pt *line, const double *s, int n, const nsb_p
  * with inward = +1 (-1) offset to its left (right) by the largest distance of the original
  * vertices within [lo, hi] from the chord spanning them (+1e-9), so that the side it bounds
  * still contains the original polyline's (chords of a bend cut into it otherwise); inward =
- * 0: no offset. Writes m points (2 <= m <= NSB_MAX_BND) into out. */
+ * 0: no offset. Where the polyline has at most m - 2 vertices strictly inside (lo, hi),
+ * those vertices between the two end points instead, its longest pieces halved to make m
+ * points: exact, no offset (a corner of a junction is kept as it is, not cut by a chord
+ * and made up for by shifting the whole window inward). Writes m points (2 <= m <=
+ * NSB_MAX_BND) into out. */
 void geo_polyline_window(const nsb_pt *line, const double *s, int n, double lo, double hi,
                          int m, double inward, nsb_pt *out);
 

@@ -21,16 +21,174 @@ def _offset(shape: list[tuple[float, float]], d: float) -> np.ndarray:
     """A polyline offset by d to the left (d < 0: right), in the polyline's direction."""
     line = LineString(shape)
     off = line.offset_curve(d, join_style="mitre", mitre_limit=5.0)
-    pts = np.array(off.coords)
+    if off.geom_type == "MultiLineString":  # a tight bend: the parts in their order
+        parts = sorted(off.geoms, key=lambda g: line.project(g.interpolate(0.0)))
+        pts = np.vstack([np.array(g.coords) for g in parts])
+    else:
+        pts = np.array(off.coords)
     # shapely keeps the direction for offset_curve; make sure it starts near the start
     if np.hypot(*(pts[0] - shape[0])) > np.hypot(*(pts[-1] - shape[0])):
         pts = pts[::-1]
     return pts
 
 
+@functools.lru_cache(maxsize=8)
+def _read(net_file: str, mtime_ns: int):  # noqa: ANN202  (a sumolib Net)
+    import sumolib
+
+    del mtime_ns  # part of the cache key
+    try:
+        return sumolib.net.readNet(net_file, withInternal=True)
+    except Exception as exc:  # a truncated or foreign file: expat or sumolib errors
+        raise NetworkError(f"{net_file}: not a readable SUMO network: {exc}") from None
+
+
+def read_net(net_file: Path):  # noqa: ANN201
+    """The sumolib network of a file (with internal lanes), parsed once per file version."""
+    p = Path(net_file)
+    if not p.is_file():
+        raise NetworkError(f"{net_file}: network file not found")
+    return _read(str(p), p.stat().st_mtime_ns)
+
+
+def _edges(net, net_file: Path, edges: list[str]) -> list:  # noqa: ANN001
+    """The route's edges, each connected to the next (else a NetworkError naming the pair)."""
+    out = []
+    for eid in edges:
+        if not net.hasEdge(eid):
+            raise NetworkError(f"{net_file}: the route edge {eid!r} is not in the network")
+        out.append(net.getEdge(eid))
+    for a, b in zip(out, out[1:]):
+        if not a.getConnections(b):
+            raise NetworkError(f"{net_file}: the route edges {a.getID()!r} and {b.getID()!r} "
+                               "are not connected (a route must list consecutive edges)")
+    return out
+
+
+def _lane_index(edge, lane: str | int) -> int:  # noqa: ANN001
+    n = edge.getLaneNumber()
+    if lane == "right":
+        return 0
+    if lane == "left":
+        return n - 1
+    return max(0, min(int(lane), n - 1))
+
+
+def _substring(shape: list, a: float, b: float) -> list[tuple[float, float]]:
+    """The part of a polyline between arc lengths a and b (clipped to it)."""
+    from shapely.ops import substring
+
+    line = LineString(shape)
+    part = substring(line, max(0.0, a), min(b, line.length))
+    return [tuple(p) for p in part.coords] if part.length > 0 else [tuple(part.coords[0])]
+
+
+LANE_CHANGE = 30.0  # m over which the chain moves to the lane a connection leaves from
+
+
+def lane_chain(net_file: Path, edges: list[str], lane: str | int = "right"
+               ) -> tuple[np.ndarray, list[float]]:
+    """The centre line along the route in one lane (``right``, ``left`` or an index from
+    the right, clipped to each edge's lanes), through the junctions' internal lanes of the
+    connections between consecutive edges: an (N, 2) polyline and the lane widths met.
+    Where a connection leaves from another lane of an edge (a left turn from the left lane),
+    the chain changes lane along that edge over up to LANE_CHANGE metres before it."""
+    net = read_net(net_file)
+    es = _edges(net, net_file, edges)
+    # per edge the lane to leave it by: the wanted one if it connects to the next edge,
+    # else the connection's lane nearest the wanted one
+    leave: list[int] = []
+    conn = []
+    for k, e in enumerate(es):
+        want = _lane_index(e, lane)
+        if k + 1 == len(es):
+            leave.append(want)
+            conn.append(None)
+            continue
+        nxt = es[k + 1]
+        wnext = _lane_index(nxt, lane)
+        c = min(e.getConnections(nxt), key=lambda c: (abs(c.getFromLane().getIndex() - want),
+                                                       abs(c.getToLane().getIndex() - wnext)))
+        leave.append(c.getFromLane().getIndex())
+        conn.append(c)
+    pts: list[tuple[float, float]] = []
+    widths: list[float] = []
+    enter = leave[0]  # the start: in the lane the first edge is left by
+    for k, e in enumerate(es):
+        out_lane = e.getLane(leave[k])
+        widths.append(out_lane.getWidth())
+        if enter == leave[k]:
+            pts += [tuple(p) for p in out_lane.getShape()]
+        else:  # change lanes: the entering lane first, then the leaving one
+            L = out_lane.getLength()
+            a = 0.2 * L
+            b = min(L, a + LANE_CHANGE) if L > 1.0 else L
+            pts += _substring(e.getLane(enter).getShape(), 0.0, a)
+            pts += _substring(out_lane.getShape(), b, L)
+        c = conn[k]
+        if c is None:
+            break
+        via = c.getViaLaneID()
+        if via:
+            pts += [tuple(p) for p in net.getLane(via).getShape()]
+        enter = c.getToLane().getIndex()
+    line = np.array(pts, dtype=float)
+    keep = np.r_[True, np.hypot(*np.diff(line, axis=0).T) > 1e-6]  # joints repeat points
+    return line[keep], widths
+
+
+def _junction_arc(shape: list, a: np.ndarray, b: np.ndarray, avoid: list[np.ndarray]
+                  ) -> np.ndarray:
+    """The part of a junction's outline from a to b (a border's end on the incoming edge,
+    its start on the outgoing one, each projected onto the outline) that keeps to that
+    border's side: of the two ways round, the one that passes neither point of ``avoid``
+    (the other border's end and start: the way past them crosses the road's mouths). Empty
+    (a chord) when the outline is degenerate or neither way qualifies."""
+    ring = np.array(shape, dtype=float)
+    if len(ring) < 3:
+        return np.zeros((0, 2))
+    if np.hypot(*(ring[0] - ring[-1])) > 1e-9:
+        ring = np.vstack([ring, ring[:1]])
+    seg = np.diff(ring, axis=0)
+    slen = np.hypot(*seg.T)
+    cum = np.r_[0.0, np.cumsum(slen)]
+    P = cum[-1]
+    if P <= 0.0:
+        return np.zeros((0, 2))
+
+    def u(p: np.ndarray) -> float:  # the arc length of p's projection on the outline
+        t = np.clip(np.einsum("ij,ij->i", p - ring[:-1], seg) / np.maximum(slen ** 2, 1e-12),
+                    0.0, 1.0)
+        q = ring[:-1] + t[:, None] * seg
+        k = int(np.argmin(np.hypot(*(q - p).T)))
+        return float(cum[k] + t[k] * slen[k])
+
+    ua, ub = u(a), u(b)
+    bad = [u(p) for p in avoid]
+
+    def inside(x: float, lo: float, length: float) -> bool:
+        return 1e-6 < (x - lo) % P < length - 1e-6
+
+    fwd_len, bwd_len = (ub - ua) % P, (ua - ub) % P
+    fwd_ok = not any(inside(x, ua, fwd_len) for x in bad)
+    bwd_ok = not any(inside(x, ub, bwd_len) for x in bad)
+    if fwd_ok == bwd_ok:
+        return np.zeros((0, 2))
+    verts = cum[:-1]
+    if fwd_ok:
+        mid = [ring[k] for k in sorted(range(len(verts)), key=lambda k: (verts[k] - ua) % P)
+               if inside(verts[k], ua, fwd_len)]
+    else:
+        mid = [ring[k] for k in sorted(range(len(verts)), key=lambda k: (ua - verts[k]) % P)
+               if inside(verts[k], ub, bwd_len)]
+    return np.array([a, *mid, b], dtype=float)
+
+
 def route_geometry(net_file: Path, edges: list[str], LD: float) -> RoadGeometry:
-    """Boundaries of the ego route's edges (concatenated in route order); parsed once per
-    net file version (sumolib reads a net in tens of milliseconds)."""
+    """Boundaries of the ego route: the outer borders of its edges' outermost lanes and,
+    where edges meet, the outline of the junction between them on each side of the path
+    the route takes through it (SUMO's junction shape), so that the borders follow the
+    drivable area rather than a chord; parsed once per net file version."""
     if not Path(net_file).is_file():
         raise NetworkError(f"{net_file}: network file not found")
     return _route_geometry(str(net_file), Path(net_file).stat().st_mtime_ns, tuple(edges), LD)
@@ -39,23 +197,58 @@ def route_geometry(net_file: Path, edges: list[str], LD: float) -> RoadGeometry:
 @functools.lru_cache(maxsize=8)
 def _route_geometry(net_file: str, mtime_ns: int, edges: tuple[str, ...],
                     LD: float) -> RoadGeometry:
-    import sumolib
-
-    del mtime_ns  # part of the cache key
-    net = sumolib.net.readNet(str(net_file), withInternal=True)
+    del mtime_ns  # part of the cache key (read_net checks it again)
+    net = read_net(Path(net_file))
+    es = _edges(net, Path(net_file), list(edges))
     left, right, centre = [], [], []
-    for eid in edges:
-        if not net.hasEdge(eid):
-            raise NetworkError(f"{net_file}: the route edge {eid!r} is not in the network")
-        lanes = net.getEdge(eid).getLanes()
+    for k, e in enumerate(es):
+        lanes = e.getLanes()
         lo, hi = lanes[0], lanes[-1]  # lane 0 is the rightmost
-        right.append(_offset(lo.getShape(), -0.5 * lo.getWidth()))
-        left.append(_offset(hi.getShape(), 0.5 * hi.getWidth()))
+        R = _offset(lo.getShape(), -0.5 * lo.getWidth())
+        L = _offset(hi.getShape(), 0.5 * hi.getWidth())
+        if k > 0:  # through the junction from the previous edge
+            J = e.getFromNode().getShape()
+            r_end, l_end = right[-1][-1], left[-1][-1]
+            right.append(_junction_arc(J, r_end, R[0], [l_end, L[0]]))
+            left.append(_junction_arc(J, l_end, L[0], [r_end, R[0]]))
+        right.append(R)
+        left.append(L)
         c0, c1 = np.array(lo.getShape()), np.array(hi.getShape())
         centre.append(0.5 * (c0 + c1) if len(c0) == len(c1) else c0)
-    L, R, C = (np.vstack(x) for x in (left, right, centre))
-    return RoadGeometry(C, L, R, _offset(list(map(tuple, L)), -LD) if LD else L,
-                        _offset(list(map(tuple, R)), LD) if LD else R)
+    def join(parts: list[np.ndarray], d: float) -> np.ndarray:
+        parts = [x for x in parts if len(x) >= 2]
+        line = np.vstack([_offset(list(map(tuple, x)), d) if d else x for x in parts])
+        keep = np.r_[True, np.hypot(*np.diff(line, axis=0).T) > 1e-6]  # joints repeat
+        return line[keep]
+
+    L, R, C = join(left, 0.0), join(right, 0.0), np.vstack(centre)
+    return RoadGeometry(C, L, R, join(left, -LD), join(right, LD))
+
+
+def route_points(net_file: Path, edges: list[str], lane: str | int, start: float, end: float,
+                 spacing: float, offset: float) -> tuple[list[tuple[float, float]], float]:
+    """Points along the route's lane chain (:func:`lane_chain`) from ``start`` to ``end`` [m
+    along it] every ``spacing`` metres, shifted ``offset`` metres to the left: waypoint
+    generation along a route. Also returns the chain's length (so a caller can say when
+    ``end`` lies past it)."""
+    line_xy, _ = lane_chain(net_file, edges, lane)
+    line = LineString(_offset(list(map(tuple, line_xy)), offset) if offset else line_xy)
+    stop = min(end, line.length)
+    n = int(np.floor((stop - start) / spacing + 1e-9)) + 1 if stop >= start else 0
+    return [(p.x, p.y) for p in (line.interpolate(start + i * spacing) for i in range(n))], \
+        line.length
+
+
+def route_start(net_file: Path, edges: list[str], lane: str | int, at: float
+                ) -> tuple[float, float, float]:
+    """The pose (x, y, heading [rad]) at ``at`` metres along the route's lane chain."""
+    line_xy, _ = lane_chain(net_file, edges, lane)
+    line = LineString(line_xy)
+    a = line.interpolate(max(0.0, min(at, line.length)))
+    b = line.interpolate(max(0.0, min(at + 0.5, line.length)))
+    if a.distance(b) < 1e-9:
+        b, a = a, line.interpolate(max(0.0, at - 0.5))
+    return a.x, a.y, float(np.arctan2(b.y - a.y, b.x - a.x))
 
 
 def lane_points(net_file: Path, lane: str, start: float, end: float, spacing: float,
@@ -63,16 +256,15 @@ def lane_points(net_file: Path, lane: str, start: float, end: float, spacing: fl
     """Points along a lane's centre line from ``start`` to ``end`` [m of lane length] every
     ``spacing`` metres, shifted ``offset`` metres to the left of the lane (waypoint
     generation)."""
-    import sumolib
-
-    if not Path(net_file).is_file():
-        raise NetworkError(f"{net_file}: network file not found")
-    net = sumolib.net.readNet(str(net_file), withInternal=True)
+    net = read_net(net_file)
     try:
         ln = net.getLane(lane)
     except Exception:
         raise NetworkError(f"{net_file}: no lane {lane!r}") from None
     line = LineString(_offset(ln.getShape(), offset) if offset else ln.getShape())
+    if end < 1e9 and end > line.length + 1e-6:
+        raise NetworkError(f"{net_file}: end = {end:g} m lies past the end of lane {lane!r} "
+                           f"({line.length:.1f} m)")
     end = min(end, line.length)
     n = int(np.floor((end - start) / spacing + 1e-9)) + 1
     return [(p.x, p.y) for p in (line.interpolate(start + i * spacing) for i in range(n))]

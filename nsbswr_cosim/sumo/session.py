@@ -57,6 +57,42 @@ def _sumo_home() -> str:
         return ""
 
 
+@dataclass(frozen=True)
+class EgoSpec:
+    """The ego as SUMO should know it: size [m] and longitudinal limits [m/s^2] (None:
+    SUMO's default), and, for an ego the routes do not define, its route edges, lane index
+    and front-bumper position on the first edge [m] (the tool inserts it)."""
+
+    length: float
+    width: float
+    accel: float | None = None
+    decel: float | None = None
+    emergency_decel: float | None = None
+    route: tuple[str, ...] = ()
+    lane: int = 0
+    depart_pos: float = 0.0
+
+
+def routes_define(config: Path, vehicle: str) -> bool:
+    """Whether a route file of a .sumocfg defines a vehicle (or flow) with this id."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(config).getroot()
+    except (ET.ParseError, OSError):
+        return False
+    el = root.find("./input/route-files")
+    for name in (el.get("value", "").split(",") if el is not None else []):
+        path = Path(config).parent / name.strip()
+        try:
+            for ev, node in ET.iterparse(path):
+                if node.tag in ("vehicle", "trip", "flow") and node.get("id") == vehicle:
+                    return True
+        except (ET.ParseError, OSError):
+            continue
+    return False
+
+
 class SumoSession:
     """One running SUMO simulation (use as a context manager)."""
 
@@ -64,9 +100,13 @@ class SumoSession:
 
     def __init__(self, config: Path, ego: str, seed: int = 1, step_length: float = 0.02,
                  lateral_resolution: float = 0.1, gui: bool = False,
-                 log_file: Path | None = None):
+                 log_file: Path | None = None, ego_spec: EgoSpec | None = None,
+                 collision_file: Path | None = None, seed_from_config: bool = False):
         self.config, self.ego = Path(config), ego
-        self.log_file = log_file
+        self.log_file, self.collision_file = log_file, collision_file
+        self.ego_spec = ego_spec
+        self.seed_from_config = seed_from_config
+        self.inserted = False  # the ego was inserted by the tool (not in the routes)
         self._edge = ""
         self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
         self.ls = None
@@ -84,28 +124,62 @@ class SumoSession:
                             "runs one per process)")
         ls = _libsumo()
         args = ["sumo-gui" if self.gui else "sumo", "-c", str(self.config),
-                "--step-length", repr(self.dt), "--seed", str(self.seed),
+                "--step-length", repr(self.dt),
                 "--collision.action", "warn", "--collision.check-junctions", "true",
                 "--collision.mingap-factor", "0", "--lateral-resolution", repr(self.lat_res),
-                "--no-step-log", "true", "--duration-log.disable", "true",
-                # SUMO's warnings are about its own model of the remote-controlled ego
-                # (implied speeds, "emergency braking"), not about the run: off
-                "--no-warnings", "true"]
+                "--no-step-log", "true", "--duration-log.disable", "true"]
+        if not self.seed_from_config:
+            args += ["--seed", str(self.seed)]
         if self.log_file:
+            # warnings and errors (SUMO's own collision warnings too) go to the run's log
             args += ["--log", str(self.log_file)]
+        if self.collision_file:
+            args += ["--collision-output", str(self.collision_file)]
         try:
             ls.start(args)
         except Exception as exc:
             raise SumoError(f"{self.config}: SUMO did not start: {exc}") from None
         SumoSession._active = True
         self.ls = ls
-        ls.simulationStep()  # inserts the vehicles departing at t = 0
+        spec = self.ego_spec
+        if spec is not None and spec.route and not routes_define(self.config, self.ego):
+            self._insert_ego(spec)
+        try:
+            ls.simulationStep()  # inserts the vehicles departing at t = 0
+        except Exception as exc:  # e.g. a vehicle of the routes with no valid route
+            self.close()
+            raise SumoError(f"{self.config}: SUMO failed at its first step: {exc}") from None
         if self.ego not in ls.vehicle.getIDList():
             self.close()
             raise SumoError(f"{self.config}: the ego vehicle {self.ego!r} was not inserted "
                             "at t = 0 (check its route and depart time)")
         ls.vehicle.setSpeedMode(self.ego, 0)
         ls.vehicle.setLaneChangeMode(self.ego, 0)
+        if spec is not None:  # what other drivers expect of the ego
+            for setter, v in ((ls.vehicle.setAccel, spec.accel), (ls.vehicle.setDecel, spec.decel),
+                              (ls.vehicle.setEmergencyDecel, spec.emergency_decel)):
+                if v is not None and math.isfinite(v):
+                    setter(self.ego, v)
+
+    def _insert_ego(self, spec: EgoSpec) -> None:
+        """Add the ego with a route and a vType of its own, departing at t = 0."""
+        ls = self.ls
+        rid, tid = f"{self.ego}__route", f"{self.ego}__type"
+        try:
+            ls.route.add(rid, list(spec.route))
+            ls.vehicletype.copy("DEFAULT_VEHTYPE", tid)
+            ls.vehicletype.setLength(tid, spec.length)
+            ls.vehicletype.setWidth(tid, spec.width)
+            ls.vehicletype.setMinGap(tid, 0.5)
+            ls.vehicletype.setColor(tid, (0, 102, 255, 255))
+            ls.vehicle.add(self.ego, rid, typeID=tid, depart="0", departLane=str(spec.lane),
+                           departPos=f"{max(spec.depart_pos, spec.length):.3f}",
+                           departSpeed="0")
+        except Exception as exc:
+            self.close()
+            raise SumoError(f"{self.config}: the ego {self.ego!r} could not be added on route "
+                            f"{list(spec.route)}: {exc}") from None
+        self.inserted = True
 
     def place_ego(self, x: float, y: float, theta: float, length: float,
                   rear_overhang: float, speed: float | None = None) -> None:

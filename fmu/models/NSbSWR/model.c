@@ -773,6 +773,11 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
         m->held_from++;
         return 4;
     }
+    if (m->V_prev == 0.0) { /* standing: nothing to brake; stay (already as close as it is) */
+        *V = 0.0;
+        *tg = m->tg_prev;
+        return 4;
+    }
     const double be = isfinite(m->acc.b_emergency) ? m->acc.b_emergency : 1e12;
     *V = nsb_speed_follow(m->V_prev, 0.0, INFINITY, be, m->lim.V_max, dt);
     *tg = hf < m->held.n ? m->held.tg[hf] : m->tg_prev;

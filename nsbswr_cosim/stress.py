@@ -1,0 +1,290 @@
+"""Random SUMO scenarios as the judge of the closed loop: ``nsbswr-cosim stress``.
+
+A product tuned to its own handful of scenarios proves little. This module writes scenario
+folders the project never saw: a network from SUMO's ``netgenerate`` (a grid, a spider web
+or a random network; 1-3 lanes; junction corners rounded at 10 m), a random connected
+route of 150-400 m through it, waypoints generated along the route's lane chain (through
+the junctions), and traffic on and around it: cars parked on the ego's lane or beside it,
+a slow car ahead, oncoming cars, a flow across the network. The ego is inserted by the
+tool (the routes file does not name it). Each scenario then runs in SUMO through both
+FMUs (``batch.run_batch``: a process per run), with avoidance off and on, and every run is
+judged by SUMO's own collision output (``collisions.xml``), not by our geometry.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+KINDS = ("grid", "spider", "rand")
+
+
+@dataclass(frozen=True)
+class Spec:
+    """What one generated scenario is made of (drawn from its seed)."""
+
+    name: str
+    kind: str
+    lanes: int
+    seed: int
+    V_T: float
+    parked_on_lane: int
+    parked_beside: int
+    slow_ahead: bool
+    oncoming: int
+    flow_period: float  # s between the flow's vehicles (0: no flow)
+
+
+def _sumo_bin(tool: str) -> Path:
+    import sumo
+
+    exe = Path(sumo.SUMO_HOME) / "bin" / tool
+    if not exe.is_file():
+        raise FileNotFoundError(f"{exe}: not found in the eclipse-sumo package")
+    return exe
+
+
+def netgenerate(kind: str, lanes: int, seed: int, out: Path) -> Path:
+    """Write a network with SUMO's netgenerate (no turnarounds, rounded junction corners)."""
+    import os
+
+    import sumo
+
+    env = dict(os.environ, SUMO_HOME=str(sumo.SUMO_HOME))
+    common = ["-L", str(lanes), "--default.lanewidth", "3.2", "--default.speed", "13.89",
+              "--default.junctions.radius", "10", "--junctions.corner-detail", "8",
+              "--no-turnarounds", "true", "--seed", str(seed), "--no-warnings", "true",
+              "-o", str(out)]
+    by_kind = {
+        "grid": ["--grid", "--grid.number", "3", "--grid.length", "120"],
+        "spider": ["--spider", "--spider.arm-number", str(4 + seed % 3),
+                   "--spider.circle-number", "3", "--spider.space-radius", "70"],
+        "rand": ["--rand", "--rand.iterations", "40", "--rand.min-distance", "70",
+                 "--rand.max-distance", "160", "--rand.min-angle", "60"],
+    }
+    res = subprocess.run([str(_sumo_bin("netgenerate")), *by_kind[kind], *common],
+                         capture_output=True, text=True, env=env)
+    if res.returncode != 0 or not out.is_file():
+        raise RuntimeError(f"netgenerate {kind} failed: {res.stdout}{res.stderr}")
+    return out
+
+
+def _turn(a, b) -> float:  # noqa: ANN001  (sumolib edges)
+    """The heading change from the end of edge a to the start of edge b [rad]."""
+    sa, sb = a.getShape(), b.getShape()
+    ha = math.atan2(sa[-1][1] - sa[-2][1], sa[-1][0] - sa[-2][0])
+    hb = math.atan2(sb[1][1] - sb[0][1], sb[1][0] - sb[0][0])
+    return (hb - ha + math.pi) % (2 * math.pi) - math.pi
+
+
+def turn_radius(net, a, b) -> float:  # noqa: ANN001
+    """The tightest radius [m] of the internal lanes that connect edge a to edge b (by the
+    circle through each three consecutive shape points; inf when straight)."""
+    best = math.inf
+    for c in a.getConnections(b):
+        via = c.getViaLaneID()
+        if not via:
+            continue
+        p = np.array(net.getLane(via).getShape(), dtype=float)
+        for i in range(1, len(p) - 1):
+            u, v, w = p[i - 1], p[i], p[i + 1]
+            area2 = abs((v[0] - u[0]) * (w[1] - u[1]) - (v[1] - u[1]) * (w[0] - u[0]))
+            if area2 > 1e-9:
+                r = (np.hypot(*(v - u)) * np.hypot(*(w - v)) * np.hypot(*(w - u))) / (2 * area2)
+                best = min(best, float(r))
+    return best
+
+
+def pick_route(net, rng: np.random.Generator, min_len: float = 150.0,  # noqa: ANN001
+               max_len: float = 400.0, tries: int = 200, min_radius: float = 8.0) -> list[str]:
+    """A random connected route the vehicle can drive: a walk from a random edge of at least
+    40 m over outgoing connections with heading changes below 100 degrees and junction
+    curves no tighter than min_radius (the vehicle turns at 6.9 m at the most), no edge
+    twice, until it is at least min_len long (at most max_len)."""
+    edges = [e for e in net.getEdges() if e.getFunction() != "internal"]
+    for _ in range(tries):
+        e = edges[int(rng.integers(len(edges)))]
+        if e.getLength() < 40.0:
+            continue
+        route, length = [e], e.getLength()
+        while length < min_len:
+            nxt = [o for o in e.getOutgoing() if o.getFunction() != "internal"
+                   and o not in route and abs(_turn(e, o)) < math.radians(100)
+                   and e.getConnections(o) and turn_radius(net, e, o) >= min_radius]
+            if not nxt:
+                break
+            e = nxt[int(rng.integers(len(nxt)))]
+            if length + e.getLength() > max_len and length >= 0.6 * min_len:
+                break
+            route.append(e)
+            length += e.getLength()
+        if length >= min_len:
+            return [x.getID() for x in route]
+    raise RuntimeError("no route of the wanted length in this network")
+
+
+def _reverse(net, edge):  # noqa: ANN001, ANN202
+    """The edge from edge's end node to its start node, if any."""
+    for o in edge.getToNode().getOutgoing():
+        if o.getToNode() == edge.getFromNode():
+            return o
+    return None
+
+
+def write_routes(path: Path, net, route: list[str], spec: Spec,  # noqa: ANN001
+                 rng: np.random.Generator) -> None:
+    """The traffic of a scenario: parked cars (stopped on their lane, parking="false"),
+    a slow car ahead on the ego's route, oncoming cars, a flow between random edges."""
+    root = ET.Element("routes")
+    ET.SubElement(root, "vType", id="car_t", length="4.5", width="1.8", vClass="passenger")
+    ET.SubElement(root, "vType", id="slow_t", length="4.5", width="1.8", vClass="passenger",
+                  maxSpeed=f"{rng.uniform(2.0, 4.0):.2f}")
+    edges = [net.getEdge(e) for e in route]
+    # places along the route, 45 m past the start at least, 15 m before an edge's end
+    places = []
+    s0 = 0.0
+    for e in edges:
+        for pos in np.arange(20.0, e.getLength() - 15.0, 8.0):
+            if s0 + pos >= 45.0:
+                places.append((e, float(pos)))
+        s0 += e.getLength()
+    rng.shuffle(places)
+    used: list[tuple[str, float]] = []
+    n = 0
+
+    def free(e, pos: float) -> bool:  # noqa: ANN001
+        return all(eid != e.getID() or abs(p - pos) > 12.0 for eid, p in used)
+
+    def parked(e, pos: float, lane: int, lat: float) -> None:  # noqa: ANN001
+        nonlocal n
+        rid = f"park_r{n}"
+        ET.SubElement(root, "route", id=rid, edges=e.getID())
+        v = ET.SubElement(root, "vehicle", id=f"parked{n}", type="car_t", route=rid, depart="0",
+                          departLane=str(lane), departPos=f"{pos:.2f}", departSpeed="0",
+                          departPosLat=f"{lat:.2f}")
+        ET.SubElement(v, "stop", lane=f"{e.getID()}_{lane}", endPos=f"{pos:.2f}",
+                      posLat=f"{lat:.2f}", duration="100000", parking="false")
+        used.append((e.getID(), pos))
+        n += 1
+
+    k = 0
+    for _ in range(spec.parked_on_lane):
+        while k < len(places) and not free(*places[k]):
+            k += 1
+        if k == len(places):
+            break
+        e, pos = places[k]
+        parked(e, pos, 0, float(rng.uniform(-0.4, 0.4)))  # on the ego's (right) lane
+    for _ in range(spec.parked_beside):
+        while k < len(places) and not free(*places[k]):
+            k += 1
+        if k == len(places):
+            break
+        e, pos = places[k]
+        w = e.getLane(e.getLaneNumber() - 1).getWidth()
+        # at the far (left) kerb of the leftmost lane: beside the ego's way
+        parked(e, pos, e.getLaneNumber() - 1, 0.5 * w - 0.9 - 0.05)
+    if spec.slow_ahead:
+        ET.SubElement(root, "route", id="slow_r", edges=" ".join(route))
+        ET.SubElement(root, "vehicle", id="slow0", type="slow_t", route="slow_r", depart="0",
+                      departLane="0", departPos=f"{rng.uniform(35.0, 60.0):.2f}",
+                      departSpeed="0")
+    rev = [r for r in (_reverse(net, e) for e in reversed(edges)) if r is not None]
+    for i in range(spec.oncoming if rev else 0):
+        ET.SubElement(root, "route", id=f"onc_r{i}", edges=rev[i % len(rev)].getID())
+        ET.SubElement(root, "vehicle", id=f"oncoming{i}", type="car_t", route=f"onc_r{i}",
+                      depart=f"{2.0 + 6.0 * i:.1f}", departLane="0", departSpeed="max")
+    if spec.flow_period > 0:
+        all_e = [e for e in net.getEdges() if e.getFunction() != "internal"]
+        a, b = (all_e[int(rng.integers(len(all_e)))] for _ in range(2))
+        way, _ = net.getShortestPath(a, b)
+        if a != b and way:
+            ET.SubElement(root, "flow", id="flow0", type="car_t", begin="0", end="120",
+                          period=f"{spec.flow_period:.1f}", attrib={"from": a.getID(),
+                                                                     "to": b.getID()})
+    # SUMO wants vehicles sorted by depart time
+    vehicles = [el for el in root if el.tag in ("vehicle", "flow")]
+    for el in vehicles:
+        root.remove(el)
+    for el in sorted(vehicles, key=lambda el: float(el.get("depart", el.get("begin", "0")))):
+        root.append(el)
+    ET.indent(root)
+    ET.ElementTree(root).write(path, encoding="UTF-8", xml_declaration=True)
+
+
+SCENARIO = """# Generated by nsbswr-cosim stress ({kind}, {lanes} lane(s), seed {seed}): a network
+# from netgenerate, a random route, waypoints along its lane chain, random traffic.
+[scenario]
+description = "stress {name}: {kind} network, {lanes} lane(s)"
+duration = {duration:.1f}
+
+[sumo]
+config = "{name}.sumocfg"
+route = {route}
+ego = "ego"
+
+[waypoints]
+V_T = {V_T:.2f}
+generate = {{ route = true, spacing = 8.0, lane = "right", start = 2.0, end = {end:.1f} }}
+
+[disturbance]          # realistic bounds (Table 3 scale), truncated Gaussian per sample
+w_x = 0.05
+w_y = 0.05
+w_theta_deg = 0.5
+"""
+
+
+def draw(name: str, seed: int) -> Spec:
+    """The make-up of scenario ``name`` from its seed."""
+    rng = np.random.default_rng(seed)
+    return Spec(name, KINDS[seed % 3], int(rng.integers(1, 4)), seed,
+                float(rng.uniform(3.0, 8.0)), int(rng.integers(0, 3)), int(rng.integers(0, 3)),
+                bool(rng.random() < 0.4), int(rng.integers(0, 3)),
+                float(rng.choice([0.0, 0.0, 6.0, 10.0])))
+
+
+def generate(folder: Path, spec: Spec) -> Path:
+    """Write the scenario folder (net, routes, sumocfg, scenario.toml); returns the folder."""
+    from .sumo.network import read_net
+
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    net_file = folder / f"{spec.name}.net.xml"
+    netgenerate(spec.kind, spec.lanes, spec.seed, net_file)
+    net = read_net(net_file)
+    rng = np.random.default_rng(spec.seed + 1000)
+    route = pick_route(net, rng)
+    write_routes(folder / f"{spec.name}.rou.xml", net, route, spec, rng)
+    (folder / f"{spec.name}.sumocfg").write_text(
+        "<configuration>\n  <input>\n"
+        f'    <net-file value="{spec.name}.net.xml"/>\n'
+        f'    <route-files value="{spec.name}.rou.xml"/>\n'
+        "  </input>\n</configuration>\n")
+    length = sum(net.getEdge(e).getLength() for e in route)
+    end = max(30.0, length - 12.0)
+    (folder / "scenario.toml").write_text(SCENARIO.format(
+        name=spec.name, kind=spec.kind, lanes=spec.lanes, seed=spec.seed,
+        duration=2.5 * length / spec.V_T + 30.0, route="[" + ", ".join(f'"{e}"' for e in route)
+        + "]", V_T=spec.V_T, end=end))
+    return folder
+
+
+def ego_collisions(run_dir: Path, ego: str = "ego") -> int:
+    """Collisions SUMO's own collision output (collisions.xml) records for the ego: its
+    <collision> elements naming the ego as collider or victim (read as text, so a file cut
+    short by a killed run still counts what it holds)."""
+    import re
+
+    f = Path(run_dir) / "collisions.xml"
+    if not f.is_file():
+        return 0
+    n = 0
+    for m in re.finditer(r"<collision\b[^>]*>", f.read_text(errors="replace")):
+        attrs = dict(re.findall(r'(\w+)="([^"]*)"', m.group(0)))
+        n += ego in (attrs.get("collider"), attrs.get("victim"))
+    return n
