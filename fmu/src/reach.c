@@ -7,6 +7,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "plant.h"
 #include "reach_law.h"
 #include "zonotope.h"
 
@@ -1346,11 +1347,24 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     nsb_iv B[3], A[3];
     nsb_zono z;
     begin(sp, t, x0, acc, &c, B, &z);
-    c.vset = 0; /* the orbit's speed is constant: the command holds it */
+    /* the orbit's speed is no function of the state: the command reaches it from v0 within
+     * the limits as the controller's own doubles do (nsb_speed_follow), one known speed a
+     * step (the paper's instantaneous model: the orbit's speed at once) */
+    c.vset = 0;
+    const int rated = isfinite(sp->a_max) || isfinite(sp->b_max);
+    double vprev = sp->v0.hi; /* the command of the sample before (a point in the FMU) */
+    if (rated && sp->v0.lo != sp->v0.hi) {
+        res->status = NSB_RS_ERROR;
+        res->reason = NSB_RR_BAD_INPUT;
+        snprintf(res->message, sizeof res->message,
+                 "ERROR: avoidance expects the previous speed command v0 as a point, got "
+                 "[%g, %g]", sp->v0.lo, sp->v0.hi);
+        return finish(res->status, acc, res, c0);
+    }
     /* the states that may leave avoidance, in chunks of at most CHUNK consecutive steps
      * (one box over all of them would be too wide for the nominal part) */
     enum { CHUNK = 8, MAX_CHUNKS = 64 };
-    struct { nsb_iv E[3]; int k1, k2; } ch[MAX_CHUNKS];
+    struct { nsb_iv E[3]; int k1, k2; double v1, v2; } ch[MAX_CHUNKS];
     int nch = 0, have_exit = 0, k = 0;
     for (;; k++) {
         const int first_leave = nch > 0 ? ch[0].k1 : -1;
@@ -1384,12 +1398,15 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
             if (!open) {
                 memcpy(ch[nch].E, B, sizeof B);
                 ch[nch].k1 = k;
+                ch[nch].v1 = ch[nch].v2 = vprev;
                 nch++;
             }
             for (int i = 0; i < 3; i++) {
                 ch[nch - 1].E[i] = iv_hull(ch[nch - 1].E[i], B[i]);
             }
             ch[nch - 1].k2 = k;
+            ch[nch - 1].v1 = vprev < ch[nch - 1].v1 ? vprev : ch[nch - 1].v1;
+            ch[nch - 1].v2 = vprev > ch[nch - 1].v2 ? vprev : ch[nch - 1].v2;
         }
         if (left == 2) {
             break;
@@ -1400,7 +1417,18 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
                                    fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why)),
                           acc, res, c0);
         }
-        if (!step_avoid(&c, o, &z, B, A)) {
+        nsb_orbit ok = *o; /* this step's speed */
+        if (rated) {
+            ok.V = nsb_speed_follow(vprev, o->V, sp->a_max, sp->b_max, sp->lim.V_max, sp->dt);
+            vprev = ok.V;
+        }
+        if (!(ok.V > 0.0)) {
+            return finish(cut_rows(res, first_leave,
+                                   fail(res, NSB_RS_UNVERIFIED, NSB_RR_BAD_INPUT, k,
+                                        "the orbit's speed command is 0 (avoidance)")),
+                          acc, res, c0);
+        }
+        if (!step_avoid(&c, &ok, &z, B, A)) {
             return finish(cut_rows(res, first_leave,
                                    fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
                                         "the heading error may reach pi/2 (avoidance)")),
@@ -1417,7 +1445,8 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     double *wb = work, *wa = work ? work + 6 * (sp->horizon + 1) : NULL;
     for (int j = 0; j < nch; j++) {
         nsb_reach_spec s2 = *sp;
-        s2.v0 = iv_pt(o->V); /* the nominal law takes over from the orbit's speed */
+        /* the nominal law takes over from the orbit's speed command of the step before */
+        s2.v0 = rated ? iv(ch[j].v1, ch[j].v2) : iv_pt(o->V);
         s2.horizon = sp->horizon - ch[j].k2;
         nsb_reach_result r2;
         memset(&r2, 0, sizeof r2);

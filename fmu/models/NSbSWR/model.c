@@ -153,17 +153,51 @@ static void check(const Env *e, const nsb_reach_result *res, const nsb_motion *m
     }
 }
 
+/* Which predictions act (docs/method.md): a reachable space that enters an obstacle grown
+ * by LD, or crosses the road border itself, is a risk the ego must not drive into; one that
+ * only enters the road's LD margin is reported (and adapts K_theta, Algorithm 3) but acts
+ * no further. Whether rk's prediction acts: rk as reported, and the borders again with no
+ * margin when rk entered one. */
+static int acts(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
+                const nsb_risk *rk)
+{
+    if (!rk->risk) {
+        return 0;
+    }
+    if (rk->kind == NSB_RISK_OBSTACLE) {
+        return 1; /* the deepest entry is an obstacle's: grown by LD, it acts */
+    }
+    Env road = *e; /* the borders themselves; the obstacles on their own */
+    road.LD = 0.0;
+    road.no = 0;
+    nsb_risk r0;
+    check(&road, res, mv, &r0);
+    if (r0.risk) {
+        return 1;
+    }
+    if (e->no == 0) {
+        return 0;
+    }
+    Env obs = *e;
+    obs.nl = obs.nr = 0;
+    check(&obs, res, mv, &r0);
+    return r0.risk;
+}
+
 /* The check while avoiding: the one hull of the segment would cover the obstacle it goes
  * around, so the road limits are checked on the hull and every obstacle step by step on the
- * footprints of the inter-sample boxes (a static one as it stands). */
-static void check_avoid(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
-                        nsb_risk *rk)
+ * footprints of the inter-sample boxes (a static one as it stands). Returns whether the
+ * prediction acts (acts(): an obstacle grown by LD or a border itself). */
+static int check_avoid(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
+                       nsb_risk *rk)
 {
     nsb_motion m = *mv;
     m.steps = res->steps < NSB_MAX_HORIZON ? res->steps : NSB_MAX_HORIZON;
     Env road = *e; /* the road alone: its obstacles are checked below */
     road.no = 0;
     check(&road, res, mv, rk);
+    const nsb_risk road_rk = *rk;
+    int obstacle_hit = 0;
     rk->obstacle = -1;
     for (int j = 0; j < e->no; j++) {
         nsb_obstacle o = e->obs[j];
@@ -189,7 +223,19 @@ static void check_avoid(const Env *e, const nsb_reach_result *res, const nsb_mot
             rk->obstacle = j;
             rk->clear[2] = cl, rk->a[2] = a, rk->b[2] = b;
         }
+        obstacle_hit |= cl <= 0.0;
     }
+    if (obstacle_hit) {
+        return 1;
+    }
+    if (!road_rk.risk) {
+        return 0;
+    }
+    Env bare = road; /* the borders themselves */
+    bare.LD = 0.0;
+    nsb_risk r0;
+    check(&bare, res, mv, &r0);
+    return r0.risk;
 }
 
 /* theta_R of a prediction: the border the deepest entry crossed (LD-offset boundary, or the
@@ -315,7 +361,12 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     nsb_reach(sp, w, x0, &scr->acc, &res, NULL, scr->apriori);
     check(env, &res, mv, &rk);
     m->analyses++;
-    if (res.status == NSB_RS_VERIFIED && !rk.risk) {
+    /* clear of it up to the current target says the way is clear only when the obstacle
+     * lies before that target (else the law has yet to pass it, in a later segment) */
+    const nsb_pose here = {iv_mid(x0[0]), iv_mid(x0[1]), iv_mid(x0[2])};
+    const int passes = (m->orbit.cx - w->x) * (w->x - here.x) +
+                       (m->orbit.cy - w->y) * (w->y - here.y) <= 0.0;
+    if (res.status == NSB_RS_VERIFIED && passes && !acts(env, &res, mv, &rk)) {
         nsb_log(inst, fmi2OK, "logEvents",
                 "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
                 t, m->cur, res.message, m->avoid_new ? "no need to avoid" : "leaving the orbit of",
@@ -334,19 +385,30 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     const int both = m->avoid_new || m->speed_factor == 0.0;
     int ok = 0, tried = 0;
     best_res = res, best_rk = rk;
-    for (int c = 0; c < (both ? 2 : 1) && !ok; c++) {
+    /* the orbit at its speed, then (a new or a stopped avoidance) slower: a narrow way
+     * round may verify at half or a quarter of it (never below 1 m/s) */
+    const double V_full = m->wp[m->cur].V_T < m->lim.V_max ? m->wp[m->cur].V_T : m->lim.V_max;
+    static const double SLOWER[3] = {1.0, 0.5, 0.25};
+    for (int c = 0; c < (both ? 6 : 1) && !ok; c++) {
         nsb_orbit o = m->orbit;
-        o.dir = c == 0 ? m->orbit.dir : -m->orbit.dir;
+        o.dir = c % 2 == 0 ? m->orbit.dir : -m->orbit.dir;
+        if (both) {
+            o.V = V_full * SLOWER[c / 2];
+            if (o.V < 1.0 && c >= 2) {
+                break;
+            }
+        }
         nsb_reach_avoid(sp, w, &o, fixed, x0, &scr->acc, &res, NULL, scr->apriori, scr->work);
-        check_avoid(env, &res, mv, &rk);
+        const int act = check_avoid(env, &res, mv, &rk);
         m->analyses++;
         tried++;
-        const int clear = !rk.risk && res.status == NSB_RS_VERIFIED;
+        const int clear = !act && res.status == NSB_RS_VERIFIED;
         nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: avoiding obstacle slot %d %s: %s, %s%s", t, m->cur,
-                m->avoid_slot, o.dir > 0 ? "counter-clockwise" : "clockwise", res.message,
-                rk.risk ? "enters " : (clear ? "clear" : "not verified"),
-                rk.risk ? WHAT[rk.kind] : "");
+                "t = %.3f s: wp[%d]: avoiding obstacle slot %d %s at %.2f m/s: %s, %s%s", t,
+                m->cur, m->avoid_slot, o.dir > 0 ? "counter-clockwise" : "clockwise", o.V,
+                res.message, act ? "enters " : (clear ? (rk.risk ? "clear of the borders "
+                "themselves and of the LD-grown obstacles (within the road's LD margin)" :
+                "clear") : "not verified"), act ? WHAT[rk.kind] : "");
         if (clear || c == 0) {
             best_res = res, best_rk = rk;
         }
@@ -621,6 +683,18 @@ static void write_outputs(ModelState *s, const nsb_control_out *o)
     s->b[B_steer_saturated] = o->steer_sat;
 }
 
+/* Where avoidance looks: the first waypoint from the current one at least avoid.activation
+ * from p (else the last), so that an obstacle past a near waypoint still obstructs the way
+ * (with waypoints a few metres apart the current one is often short of it). */
+static const nsb_waypoint *lookahead(const ModelData *m, const nsb_pose *p)
+{
+    int j = m->cur;
+    while (j + 1 < m->n && hypot(m->wp[j].x - p->x, m->wp[j].y - p->y) < m->avoid.activation) {
+        j++;
+    }
+    return &m->wp[j];
+}
+
 /* The same static obstacle as the one at (cx, cy): input slots are in distance order, so a
  * parked car is known by where it stands. */
 static int same_obstacle(const nsb_obstacle *o, double cx, double cy)
@@ -643,7 +717,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     }
     Env env;
     gather(s, &env);
-    const nsb_waypoint *w = &m->wp[m->cur];
+    const nsb_waypoint *w = lookahead(m, p);
     if (m->avoid_dir != 0) {
         /* keep the obstacle being avoided while it is in the inputs and, with the monitor
          * on, until the monitor verifies the nominal law clear (monitor_avoid); without
@@ -664,15 +738,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     }
     /* the nearest static obstacle that obstructs within the activation distance */
     const double q = env.LD + 0.5 * m->reach.fp.width + m->avoid.margin;
-    double V = w->V_T < m->lim.V_max ? w->V_T : m->lim.V_max;
-    if (isfinite(m->acc.a_max) || isfinite(m->acc.b_max)) {
-        /* the avoidance analysis holds the orbit's speed constant: take the one the
-         * vehicle has (it cannot jump there); from (near) a stand-still, none */
-        V = V < m->V_prev ? V : m->V_prev;
-        if (V < 0.5) {
-            return 0;
-        }
-    }
+    const double V = w->V_T < m->lim.V_max ? w->V_T : m->lim.V_max;
     double best = INFINITY;
     int found = -1;
     nsb_orbit ob;
