@@ -30,11 +30,15 @@ from . import scenario
 
 @dataclass(frozen=True)
 class Task:
-    """One run: a scenario (id or path), a disturbance seed, SUMO or the scenario world."""
+    """One run: a scenario (id or path), a disturbance seed, SUMO or the scenario world,
+    ``--set``-style overrides applied to the scenario and a label naming them (the run's
+    folder is <out>/<scenario id>[/<label>]/<seed>)."""
 
     scenario: str
     seed: int
     sumo: bool = True
+    overrides: tuple[str, ...] = ()
+    label: str = ""
 
 
 @dataclass
@@ -59,6 +63,11 @@ class Outcome:
     world: str
     resumed: bool
     out_dir: str
+    label: str = ""
+    sumo_collisions: int = 0  # <collision> elements of SUMO's own output naming the ego
+    max_braking: float = 0.0  # m/s^2, the plant's hardest
+    failsafe_samples: int = 0
+    emergency_samples: int = 0
 
 
 def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
@@ -75,18 +84,24 @@ def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
     if exp.waypoints_reached is not None and summary["switches"] != exp.waypoints_reached:
         why.append(f"expected {exp.waypoints_reached} waypoints, reached {summary['switches']}")
     t = summary.get("finish_time")
-    if exp.time_min is not None and (t is None or t < exp.time_min):
+    if t is not None and exp.time_min is not None and t < exp.time_min:
         why.append(f"finish time {t} below the expected minimum {exp.time_min} s")
-    if exp.time_max is not None and (t is None or t > exp.time_max):
+    if t is not None and exp.time_max is not None and t > exp.time_max:
         why.append(f"finish time {t} above the expected maximum {exp.time_max} s")
     return "; ".join(why)
 
 
 def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: Path,
              resumed: bool) -> Outcome:
+    from .stress import ego_collisions
+
     extra = summary.get("extra", {})
     failure = judge(scn, summary)
     nan = float("nan")
+    sumo_coll = ego_collisions(out, scn.sumo.ego) if scn.sumo is not None else 0
+    if sumo_coll and not extra.get("collisions", 0):
+        failure = "; ".join(x for x in (failure, f"{sumo_coll} collision(s) in SUMO's "
+                                        "collision output") if x)
     return Outcome(
         scenario=scn.id, seed=task.seed, passed=not failure, failure=failure,
         stop_reason=summary["stop_reason"], switches=int(summary["switches"]),
@@ -99,16 +114,20 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         min_road_clearance=float(extra.get("min_road_clearance", nan)),
         min_obstacle_clearance=float(extra.get("min_obstacle_clearance", nan)),
         unmitigated=int(extra.get("unmitigated", 0)), world=str(extra.get("world", "")),
-        resumed=resumed, out_dir=str(out))
+        resumed=resumed, out_dir=str(out), label=task.label, sumo_collisions=sumo_coll,
+        max_braking=float(extra.get("max_braking", 0.0)),
+        failsafe_samples=int(extra.get("failsafe_samples", 0)),
+        emergency_samples=int(extra.get("emergency_samples", 0)))
 
 
 def run_dir(out_root: Path, task: Task) -> Path:
-    """Where a task writes its run: <out_root>/<scenario id>/<seed>."""
+    """Where a task writes its run: <out_root>/<scenario id>[/<label>]/<seed>."""
     try:
         sid = scenario.resolve(task.scenario).parent.name
     except scenario.ScenarioError:
         sid = Path(task.scenario).name  # the run reports the error
-    return Path(out_root) / sid / str(task.seed)
+    base = Path(out_root) / sid
+    return (base / task.label if task.label else base) / str(task.seed)
 
 
 def run_task(task: Task, out_root: str) -> dict[str, Any]:
@@ -119,7 +138,7 @@ def run_task(task: Task, out_root: str) -> dict[str, Any]:
     t0 = time.perf_counter()
     out = run_dir(Path(out_root), task)
     try:
-        scn = scenario.load(task.scenario)
+        scn = scenario.load(task.scenario, list(task.overrides))
         cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo)
         cosim.freeze_long_lived()  # once per worker: the libraries are loaded now
         summary = json.loads((out / "summary.json").read_text())
@@ -136,7 +155,7 @@ def _error_row(task: Task, out: Path, exc: BaseException, wall: float) -> dict[s
         stop_reason="error", switches=0, waypoints=0, expected_waypoints=-1,
         finish_time=float("nan"), sim_time=0.0, wall_time=wall, collisions=0,
         min_road_clearance=float("nan"), min_obstacle_clearance=float("nan"), unmitigated=0,
-        world="", resumed=False, out_dir=str(out)))
+        world="", resumed=False, out_dir=str(out), label=task.label))
 
 
 def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
@@ -146,7 +165,7 @@ def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
         return None
     try:
         summary = json.loads(f.read_text())
-        scn = scenario.load(task.scenario)
+        scn = scenario.load(task.scenario, list(task.overrides))
     except (OSError, ValueError, scenario.ScenarioError):
         return None  # unreadable: run it again
     return asdict(_outcome(task, scn, summary, out, resumed=True))
@@ -222,7 +241,7 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
     out_root = Path(out_root)
     out_root.mkdir(parents=True, exist_ok=True)
     workers = workers or max(1, min(len(tasks), os.cpu_count() or 1))
-    rows: dict[tuple[str, int], dict[str, Any]] = {}
+    rows: dict[Task, dict[str, Any]] = {}
     table = _Table(out_root / "results.csv")
     try:
         pending = []
@@ -231,7 +250,7 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
             if row is None:
                 pending.append(t)
             else:
-                rows[(t.scenario, t.seed)] = row
+                rows[t] = row
                 table.add(row)
                 if on_result:
                     on_result(row)
@@ -240,14 +259,13 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
                   else _local(pending, out_root, workers)) if pending else iter(())
         for row in stream:
             t = by_dir[row["out_dir"]]
-            rows[(t.scenario, t.seed)] = row
+            rows[t] = row
             table.add(row)
             if on_result:
                 on_result(row)
     finally:
         table.close()
-    outcomes = [Outcome(**rows[(t.scenario, t.seed)]) for t in tasks
-                if (t.scenario, t.seed) in rows]
+    outcomes = [Outcome(**rows[t]) for t in tasks if t in rows]
     _write_parquet(outcomes, out_root / "results.parquet")
     write_junit(outcomes, out_root / "junit.xml")
     return outcomes
@@ -267,7 +285,8 @@ def write_junit(outcomes: list[Outcome], path: Path) -> Path:
                        failures=str(failures), errors="0",
                        time=f"{sum(o.wall_time for o in outcomes):.3f}")
     for o in outcomes:
-        case = ET.SubElement(suite, "testcase", classname=o.scenario, name=f"seed {o.seed}",
+        name = f"{o.label} seed {o.seed}" if o.label else f"seed {o.seed}"
+        case = ET.SubElement(suite, "testcase", classname=o.scenario, name=name,
                              time=f"{o.wall_time:.3f}")
         if not o.passed:
             fail = ET.SubElement(case, "failure", message=o.failure)

@@ -44,7 +44,33 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"  error: {res.error}", file=sys.stderr)
     print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, reach.json, "
           "events.json, fmu.log, plots/)")
-    return 1 if res.stop_reason in ("fmu_error", "sumo_error", "collision", "ego_removed") else 0
+    return 1 if res.stop_reason in ("fmu_error", "sumo_error", "collision", "ego_removed",
+                                    "blocked") else 0
+
+
+def _cmd_stress(args: argparse.Namespace) -> int:
+    from . import batch, stress
+
+    try:
+        seeds = batch.parse_seeds(args.seeds)
+    except ValueError as exc:
+        print(f"nsbswr-cosim stress: --seeds: {exc}", file=sys.stderr)
+        return 2
+    modes = ("off", "on") if args.avoidance == "both" else (args.avoidance,)
+    rows, summary = stress.run(Path(args.out), args.count, seeds, args.first, modes,
+                               args.workers, progress=not args.no_progress)
+    print(f"{summary['runs']} runs of {args.count} generated scenarios x {len(seeds)} seed(s) "
+          f"x avoidance {'/'.join(modes)}; outputs in {args.out}/ (results.csv, stress.json, "
+          "scenarios/)")
+    for label, counts in summary["by_stop_reason"].items():
+        print(f"  {label}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    print(f"  ego collisions (SUMO's collision output): {summary['sumo_collisions']}")
+    print(f"  hardest braking: {summary['max_braking']:.3f} m/s^2; runs with emergency "
+          f"braking: {summary['runs_with_emergency']}")
+    errors = [r for r in rows if r.stop_reason in ("error", "fmu_error", "sumo_error")]
+    for r in errors[:10]:
+        print(f"  ERROR {r.scenario} {r.label} seed {r.seed}: {r.failure}", file=sys.stderr)
+    return 1 if summary["sumo_collisions"] or errors else 0
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:
@@ -284,6 +310,25 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_cmd_run)
+
+    st = sub.add_parser("stress", help="generated SUMO scenarios judged by SUMO's collisions",
+                        description="Generate --count scenarios the project never saw (SUMO "
+                        "netgenerate grids, spiders and random networks, 1-3 lanes, a random "
+                        "route, waypoints along it, parked, slow, oncoming and flowing "
+                        "traffic), run each per seed with avoidance off and on (a process per "
+                        "run) and judge every run by SUMO's own collision output. Writes "
+                        "results.csv, results.parquet, junit.xml, stress.json and the "
+                        "scenario folders. Exit code 1 on any ego collision or run error.")
+    st.add_argument("--count", type=int, default=20, help="scenarios to generate (default 20)")
+    st.add_argument("--first", type=int, default=1, help="seed of the first scenario "
+                    "(default 1; scenario k is drawn from seed k)")
+    st.add_argument("--seeds", default="1", help="disturbance seeds per scenario, e.g. 1-2")
+    st.add_argument("--avoidance", choices=["off", "on", "both"], default="both",
+                    help="limit-cycle avoidance setting(s) (default both)")
+    st.add_argument("--out", default="runs/stress", help="output folder (default runs/stress)")
+    st.add_argument("--workers", type=int, help="worker processes (default: one per core)")
+    st.add_argument("--no-progress", action="store_true", help="no progress bars")
+    st.set_defaults(func=_cmd_stress)
 
     b = sub.add_parser("batch", help="regression batch: many scenarios x seeds, JUnit XML",
                        description="Run every (scenario, seed) pair, each in its own worker "

@@ -105,7 +105,8 @@ def pick_route(net, rng: np.random.Generator, min_len: float = 150.0,  # noqa: A
     """A random connected route the vehicle can drive: a walk from a random edge of at least
     40 m over outgoing connections with heading changes below 100 degrees and junction
     curves no tighter than min_radius (the vehicle turns at 6.9 m at the most), no edge
-    twice, until it is at least min_len long (at most max_len)."""
+    twice, until it is at least min_len long (at most max_len); one through a junction at
+    least, unless none is found in half the tries."""
     edges = [e for e in net.getEdges() if e.getFunction() != "internal"]
     for _ in range(tries):
         e = edges[int(rng.integers(len(edges)))]
@@ -123,7 +124,7 @@ def pick_route(net, rng: np.random.Generator, min_len: float = 150.0,  # noqa: A
                 break
             route.append(e)
             length += e.getLength()
-        if length >= min_len:
+        if length >= min_len and (len(route) >= 2 or _ > tries // 2):  # junctions first
             return [x.getID() for x in route]
     raise RuntimeError("no route of the wanted length in this network")
 
@@ -284,7 +285,71 @@ def ego_collisions(run_dir: Path, ego: str = "ego") -> int:
     if not f.is_file():
         return 0
     n = 0
-    for m in re.finditer(r"<collision\b[^>]*>", f.read_text(errors="replace")):
+    for m in re.finditer(r"<collision\b[^>]*(?:>|$)", f.read_text(errors="replace")):
         attrs = dict(re.findall(r'(\w+)="([^"]*)"', m.group(0)))
         n += ego in (attrs.get("collider"), attrs.get("victim"))
     return n
+
+
+AVOIDANCE = {"off": ("avoidance.enabled=false",), "on": ("avoidance.enabled=true",)}
+
+
+def tasks(folders: list[Path], seeds: list[int], avoidance: tuple[str, ...] = ("off", "on")):
+    """The batch tasks: every scenario folder x seed x avoidance setting."""
+    from .batch import Task
+
+    return [Task(str(f), seed, True, AVOIDANCE[a], f"avoid-{a}")
+            for f in folders for a in avoidance for seed in seeds]
+
+
+def summarize(rows: list) -> dict:  # rows: batch.Outcome
+    """The outcome counts: runs, by stop reason per avoidance setting, ego collisions in
+    SUMO's own output, the hardest braking, runs and samples with emergency braking."""
+    from collections import Counter
+
+    out: dict = {"runs": len(rows), "sumo_collisions": sum(r.sumo_collisions for r in rows),
+                 "max_braking": max((r.max_braking for r in rows), default=0.0),
+                 "runs_with_emergency": sum(r.emergency_samples > 0 for r in rows),
+                 "emergency_samples": sum(r.emergency_samples for r in rows),
+                 "by_stop_reason": {}}
+    for label in sorted({r.label for r in rows}):
+        out["by_stop_reason"][label] = dict(Counter(r.stop_reason for r in rows
+                                                    if r.label == label).most_common())
+    return out
+
+
+def run(out: Path, count: int, seeds: list[int], first: int = 1,
+        avoidance: tuple[str, ...] = ("off", "on"), workers: int | None = None,
+        progress: bool = True) -> tuple[list, dict]:
+    """Generate ``count`` scenarios (seeds first..first+count-1) under out/scenarios and run
+    each with every seed and avoidance setting (batch.run_batch; results.csv, junit.xml in
+    out). Returns the outcomes and :func:`summarize`'s counts (also out/stress.json)."""
+    from tqdm import tqdm
+
+    out = Path(out)
+    folders = []
+    for k in tqdm(range(first, first + count), desc="generate", disable=not progress,
+                  leave=False):
+        name = f"stress_{k:04d}"
+        folders.append(generate(out / "scenarios" / name, draw(name, k)))
+    return run_folders(folders, seeds, out, avoidance, workers, progress)
+
+
+def run_folders(folders: list[Path], seeds: list[int], out: Path,
+                avoidance: tuple[str, ...] = ("off", "on"), workers: int | None = None,
+                progress: bool = False) -> tuple[list, dict]:
+    """Run scenario folders with every seed and avoidance setting; results as in :func:`run`."""
+    import json
+
+    from tqdm import tqdm
+
+    from .batch import run_batch
+
+    out = Path(out)
+    ts = tasks(folders, seeds, avoidance)
+    bar = tqdm(total=len(ts), desc="runs", disable=not progress, leave=False)
+    rows = run_batch(ts, out, workers=workers, on_result=lambda r: bar.update(1))
+    bar.close()
+    summary = summarize(rows)
+    (out / "stress.json").write_text(json.dumps(summary, indent=1) + "\n")
+    return rows, summary

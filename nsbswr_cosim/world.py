@@ -8,7 +8,6 @@ geometry from the net, obstacle vehicles read each step, the ego mirrored into S
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol

@@ -160,7 +160,7 @@ def test_monitored_detour_is_verified_stretch_by_stretch(nsbswr_fmu, vehicle_fmu
     tr = drive_monitored(nsbswr_fmu, vehicle_fmu, CAR)
     assert tr["done"] and tr["gap"] > 0.5
     log = tr["log"]
-    assert log.count("counter-clockwise: VERIFIED: avoiding over 75 steps, clear") >= 5
+    assert log.count("counter-clockwise at 4.00 m/s: VERIFIED: avoiding over 75 steps, clear") >= 5
     assert "enters" not in log.split("limit-cycle avoidance")[1]
     assert "the nominal law is verified clear" in log and "leaving the orbit" in log
     assert 3 not in tr["mode"], "never stopped"

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import shutil
 from contextlib import contextmanager
 from pathlib import Path
@@ -247,7 +248,7 @@ def test_lane_blocked_goes_around_the_car_on_the_waypoints_line(tmp_path: Path) 
     assert min(e.distance(grown) for e in ego) > 0.3
     assert max(abs(y) for e in ego for _, y in e.exterior.coords) < 3.5 - scn.road.LD
     log = (tmp_path / "fmu.log").read_text()
-    assert "clockwise: VERIFIED: avoiding over 75 steps, clear" in log
+    assert re.search(r"clockwise at [0-9.]+ m/s: VERIFIED: avoiding over 75 steps, clear", log)
     assert "enters" not in log and "leaving the orbit" in log
     assert "mode nominal -> avoid (speed set-point 4.00 m/s)" in log
     assert "mode avoid -> nominal" in log  # every mode change is a logger event

@@ -4,6 +4,7 @@ error), and a check with teeth: the same points leave boxes narrowed by 2 %."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from nsbswr_cosim import cli, core, sweep, sweep_avoid
@@ -124,3 +125,29 @@ def test_detours_hold_every_monte_carlo_run() -> None:
     r = sweep_avoid.check_avoid(sweep_avoid.avoid_segments(500, 8)[59], runs=30)
     assert r.status == "UNVERIFIED" and r.steps == 278 and r.mc_outside == 0, r
     assert r.hull_outside == 0
+
+
+def test_rate_limited_segments_are_enclosed() -> None:
+    """With a rate-limited speed command (a_max 1-4, b_max 2-8 m/s^2, the previous command
+    anywhere in [0, V_max]: starting from a stand-still, slowing from speed) no Monte Carlo
+    point, switching state or footprint leaves the enclosure in either mode; the same runs
+    leave the enclosure of the instantaneous-speed model in most segments, so the model the
+    monitor carries (the speed command's interval through the steps) is what holds them."""
+    cases = sweep.rate_segments(30, seed=11)
+    assert {c.v0 for c in cases} >= {0.0} and any(c.v0 == c.limits.V_max for c in cases)
+    s = sweep.summary(sweep.run(cases, runs=60, seed=5))
+    for mode in ("enhanced", "paper"):
+        assert s[mode]["mc_outside"] == 0 and s[mode]["exit_outside"] == 0, s[mode]
+        assert s[mode]["hull_outside"] == 0 and s[mode]["mc_points"] > 100_000, s[mode]
+    assert s["enhanced"]["verified"] >= 15, s["enhanced"]  # measured 39 of 60
+    missed = 0
+    for c in cases:
+        spec = core.reach_spec(c.gains, c.limits, w_bound=c.w, n_bound=c.n, horizon=600,
+                               footprint=c.footprint)  # no speed limits
+        r = core.reach(spec, c.target, c.box)
+        st, _ = c.monte_carlo(40, r.steps, 1)
+        live = ~np.isnan(st).any(axis=2)
+        ok = np.all((st >= r.boxes[None, :, :, 0] - 1e-9) & (st <= r.boxes[None, :, :, 1] + 1e-9),
+                    axis=2)
+        missed += bool((live & ~ok).any())
+    assert missed >= 20, missed  # measured 57 of 60

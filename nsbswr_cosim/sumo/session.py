@@ -85,7 +85,7 @@ def routes_define(config: Path, vehicle: str) -> bool:
     for name in (el.get("value", "").split(",") if el is not None else []):
         path = Path(config).parent / name.strip()
         try:
-            for ev, node in ET.iterparse(path):
+            for _, node in ET.iterparse(path):
                 if node.tag in ("vehicle", "trip", "flow") and node.get("id") == vehicle:
                     return True
         except (ET.ParseError, OSError):
@@ -127,7 +127,10 @@ class SumoSession:
                 "--step-length", repr(self.dt),
                 "--collision.action", "warn", "--collision.check-junctions", "true",
                 "--collision.mingap-factor", "0", "--lateral-resolution", repr(self.lat_res),
-                "--no-step-log", "true", "--duration-log.disable", "true"]
+                "--no-step-log", "true", "--duration-log.disable", "true",
+                # SUMO judges the remote-controlled ego's braking by its own model and calls
+                # every stop of it an "emergency braking": not a warning about the run
+                "--emergencydecel.warning-threshold", "1.1", "--aggregate-warnings", "5"]
         if not self.seed_from_config:
             args += ["--seed", str(self.seed)]
         if self.log_file:
@@ -135,9 +138,11 @@ class SumoSession:
             args += ["--log", str(self.log_file)]
         if self.collision_file:
             args += ["--collision-output", str(self.collision_file)]
+        self._quiet()
         try:
             ls.start(args)
         except Exception as exc:
+            self._loud()
             raise SumoError(f"{self.config}: SUMO did not start: {exc}") from None
         SumoSession._active = True
         self.ls = ls
@@ -250,6 +255,42 @@ class SumoSession:
         self._dims.pop(vid, None)
         self._ids = None
 
+    def _quiet(self) -> None:
+        """With a log file, SUMO's console messages (it prints every warning to the process's
+        standard error as well as to --log) go to the log alone: the C-level stderr is sent
+        to the null device while SUMO runs, and Python's sys.stderr keeps the terminal."""
+        self._saved = None
+        if not self.log_file:
+            return
+        import sys
+
+        try:
+            sys.stderr.flush()
+            saved = os.dup(2)
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, 2)
+            os.close(null)
+        except OSError:
+            return
+        self._saved = (saved, sys.stderr)
+        sys.stderr = os.fdopen(os.dup(saved), "w", buffering=1)
+
+    def _loud(self) -> None:
+        """Undo :meth:`_quiet`."""
+        if getattr(self, "_saved", None) is None:
+            return
+        import sys
+
+        saved, old = self._saved
+        self._saved = None
+        try:
+            sys.stderr.flush()
+            sys.stderr.close()
+        finally:
+            sys.stderr = old
+            os.dup2(saved, 2)
+            os.close(saved)
+
     def close(self) -> None:
         if self.ls is not None and SumoSession._active:
             try:
@@ -265,6 +306,7 @@ class SumoSession:
             finally:
                 SumoSession._active = False
                 self.ls = None
+                self._loud()
 
     def __enter__(self) -> SumoSession:
         self.start()

@@ -1,0 +1,146 @@
+"""The verified fail-safe (fmu/src/failsafe.h) through the C API, and the longitudinal limits
+of the FMUs: the braking plan's swept space holds every state its open-loop execution can
+reach (sampled at the box's corners and inside, with extreme and random disturbances, and
+between samples), it stops where physics says, and it is not verified exactly where an
+obstacle or a border lies in the way."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from shapely import contains_xy
+from shapely.geometry import Polygon
+
+from nsbswr_cosim import core, road
+
+DEG = math.pi / 180.0
+LIM = core.CLimits(2.5, 20 * DEG, 10.0)
+GAINS = core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0)
+LEFT = np.array([[-20.0, 12.0], [120.0, 12.0]])
+RIGHT = np.array([[-20.0, -3.5], [120.0, -3.5]])
+
+
+def waypoints(*pts: tuple[float, float]):
+    wps = core.waypoint_array([(x, y, 0.0, 8.0, 1.0, 15 * DEG) for x, y in pts])
+    core.headings(wps)
+    return wps
+
+
+def swept(plan: np.ndarray, start: np.ndarray, w: np.ndarray, sub: int = 4) -> np.ndarray:
+    """Footprint corners of one open-loop execution of the plan from start with per-sample
+    disturbances w (n, 3), at sub points within every sample (exact arcs)."""
+    p = tuple(start)
+    corners = []
+    for (V, tg), wk in zip(plan, w):
+        for _ in range(sub):
+            p = core.plant_step(LIM, p, V, math.atan(tg), wk, 0.02 / sub)
+            corners.append(road.rectangle_corners(p[0], p[1], p[2], 4.0, 1.8, 0.7))
+    return np.array(corners).reshape(-1, 2)
+
+
+def outside(res, plan: np.ndarray, centre, half, wb, runs: int = 120, seed: int = 3) -> int:
+    """Footprint corners of Monte Carlo executions (every fourth run from a corner of the
+    box with bang-bang disturbances) outside the fail-safe's hull."""
+    rng = np.random.default_rng(seed)
+    hull = Polygon([(h.x, h.y) for h in res.hull[: res.hull_n]])
+    bad = 0
+    for r in range(runs):
+        n = len(plan)
+        if r % 4 == 0:
+            start = np.asarray(centre) + rng.choice([-1.0, 1.0], 3) * half
+            w = rng.choice([-1.0, 1.0], (n, 3)) * wb
+        else:
+            start = np.asarray(centre) + rng.uniform(-1, 1, 3) * half
+            w = rng.uniform(-1, 1, (n, 3)) * wb
+        c = swept(plan, start, w)
+        bad += int((~contains_xy(hull.buffer(1e-9), c[:, 0], c[:, 1])).sum())
+    return bad
+
+
+@pytest.mark.parametrize("target", [(60.0, 0.0), (22.0, 9.0)])
+def test_failsafe_hull_holds_every_execution(target) -> None:
+    """Straight on and turning: no footprint of 120 executions (corners of the box with
+    bang-bang w among them) leaves the swept space; with the disturbance left out of the
+    enclosure, footprints do (the check has teeth)."""
+    half, wb = np.array([0.1, 0.1, 1.0 * DEG]), np.array([0.1, 0.1, 1.0 * DEG])
+    wps = waypoints(target)
+    res, plan = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), half, 8.0, b=4.5,
+                              w_bound=wb, left=LEFT, right=RIGHT)
+    assert res.verified == 1 and len(plan) == res.samples
+    if target[1] > 0:
+        assert plan[:, 1].max() > 0.05, "the plan steers as the law does"
+    assert outside(res, plan, (0.0, 0.0, 0.0), half, wb) == 0
+    loose, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), half, 8.0, b=4.5,
+                             w_bound=(0.0, 0.0, 0.0), left=LEFT, right=RIGHT)
+    assert outside(loose, plan, (0.0, 0.0, 0.0), half, wb) > 0
+
+
+def test_failsafe_stops_where_physics_says() -> None:
+    """From 8 m/s at 4.5 m/s^2 after one sample: 8 dt + the sampled braking distance; a
+    parked car just beyond the stop (and the margin) is clear, one just inside is not."""
+    wps = waypoints((60.0, 0.0))
+    res, plan = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0,
+                              b=4.5, margin=0.2)
+    dist = 0.02 * plan[:, 0].sum()
+    assert dist == pytest.approx(res.dist, rel=1e-9)
+    assert 8.0 ** 2 / (2 * 4.5) < dist < 8.0 ** 2 / (2 * 4.5) + 2 * 8.0 * 0.02
+    assert np.all(np.diff(plan[:, 0]) < 0) and plan[-1, 0] <= 4.5 * 0.02 + 1e-12
+    front = dist + 3.3  # the rear axle's travel plus the overhang ahead of it
+    for gap, verified in ((0.25, 1), (0.1, 0)):
+        car = (front + gap + 2.25, 0.0, 0.0, 4.5, 1.8, 0.0)
+        r, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0, b=4.5,
+                             margin=0.2, obstacles=[car])
+        assert r.verified == verified, f"car {gap} m past the stop"
+        assert r.verified or r.kind == 3
+
+
+def test_failsafe_sees_borders_and_moving_cars() -> None:
+    """A border cutting across the way is met; a car ahead driving away faster than the ego
+    is clear, the same car coming towards it is not (its occupancy over time)."""
+    wps = waypoints((60.0, 0.0))
+    narrow = np.array([[-20.0, 0.5], [120.0, 0.5]])
+    r, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.05, 0.05, 0.0), 8.0, b=4.5,
+                         left=narrow, right=RIGHT)
+    assert r.verified == 0 and r.kind == 1
+    away = (14.0, 0.0, 0.0, 4.5, 1.8, 10.0)
+    towards = (30.0, 0.0, math.pi, 4.5, 1.8, 10.0)
+    ra, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.05, 0.05, 0.0), 8.0, b=4.5,
+                          obs_a_max=1.0, obstacles=[away])
+    rt, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.05, 0.05, 0.0), 8.0, b=4.5,
+                          obs_a_max=1.0, obstacles=[towards])
+    assert ra.verified == 1 and rt.verified == 0 and rt.kind == 3
+
+
+def test_failsafe_rejects_bad_input() -> None:
+    wps = waypoints((60.0, 0.0))
+    for kw in ({"b": 0.0}, {"b": 4.5, "margin": -1.0}, {"b": math.inf}):
+        with pytest.raises(core.CoreError):
+            core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0, **kw)
+    with pytest.raises(core.CoreError):  # faster than V_max
+        core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 12.0, b=4.5)
+
+
+def test_vehicle_fmu_follows_the_speed_within_its_limits(vehicle_fmu) -> None:
+    """Vehicle.fmu's speed is a state: a jump of the command becomes a ramp of a_max up and
+    b_emergency down; its accel output says what it applied; 0 means no limit."""
+    from nsbswr_cosim.fmu import FMU
+
+    with FMU(vehicle_fmu, "v") as v:
+        v.initialize(0.0, {"a_max": 2.0, "b_emergency": 6.0})
+        V = []
+        for k in range(300):
+            v.set({"V": 8.0 if k < 200 else 0.0, "gamma": 0.0})
+            v.do_step(k * 0.02, 0.02)
+            out = v.get(["V_applied", "accel"])
+            V.append(out["V_applied"])
+            assert -6.0 - 1e-9 <= out["accel"] <= 2.0 + 1e-9
+        dV = np.diff(V)
+        assert V[0] == pytest.approx(0.04) and V[199] == pytest.approx(8.0)
+        assert dV.max() == pytest.approx(0.04) and dV.min() == pytest.approx(-0.12)
+    with FMU(vehicle_fmu, "v2") as v:
+        v.initialize(0.0, {})
+        v.set({"V": 8.0, "gamma": 0.0})
+        v.do_step(0.0, 0.02)
+        assert v.get(["V_applied"])["V_applied"] == 8.0

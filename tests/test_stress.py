@@ -1,0 +1,73 @@
+"""Generated scenarios as the judge (a smoke of ``nsbswr-cosim stress``; the full run is in
+benchmarks/stress.py): netgenerate networks the project never saw, a random route, random
+traffic, the ego inserted by the tool; SUMO's own collision output says whether the ego hit
+anything, and it never does."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from nsbswr_cosim import scenario, stress
+from nsbswr_cosim.sumo.network import NetworkError, read_net, route_geometry
+from nsbswr_cosim.sumo.session import routes_define
+
+SEEDS = (3, 5, 7)  # a grid, a random network and a spider web; parked, slow, oncoming cars
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory) -> list[Path]:
+    root = tmp_path_factory.mktemp("stress")
+    return [stress.generate(root / f"g{k}", stress.draw(f"g{k}", k)) for k in SEEDS]
+
+
+def test_generated_scenarios_load_and_insert_their_ego(generated) -> None:
+    kinds = set()
+    for folder in generated:
+        scn = scenario.load(str(folder))
+        spec = stress.draw(folder.name, int(folder.name[1:]))
+        kinds.add(spec.kind)
+        assert not routes_define(scn.sumo.config, scn.sumo.ego), "the tool inserts the ego"
+        assert len(scn.waypoints) >= 10 and len(scn.sumo.route) >= 2
+        net = read_net(scn.sumo.net)
+        length = sum(net.getEdge(e).getLength() for e in scn.sumo.route)
+        assert 150.0 <= length <= 400.0
+        geom = route_geometry(scn.sumo.net, list(scn.sumo.route), 1.0)
+        assert len(geom.left) > 4 and len(geom.right) > 4
+    assert kinds == {"grid", "spider", "rand"}
+
+
+def test_generated_runs_never_collide(generated, tmp_path) -> None:
+    """Every scenario with avoidance off and on: no ego collision in SUMO's collision output,
+    braking never harder than b_max (no emergency was needed), and each run ends done or
+    blocked by a named obstacle or border."""
+    rows, summary = stress.run_folders(generated, [1], tmp_path, workers=2)
+    assert len(rows) == 2 * len(SEEDS)
+    assert summary["sumo_collisions"] == 0, summary
+    assert summary["max_braking"] <= 4.5 + 1e-9 and summary["runs_with_emergency"] == 0
+    for r in rows:
+        assert r.stop_reason in ("done", "blocked"), (r.scenario, r.label, r.failure)
+        assert Path(r.out_dir, "collisions.xml").is_file()
+        if r.stop_reason == "blocked":
+            s = json.loads(Path(r.out_dir, "summary.json").read_text())
+            assert "no verified way on past" in s["error"]
+    assert sum(r.stop_reason == "done" for r in rows) >= 3, summary
+    assert json.loads((tmp_path / "stress.json").read_text())["runs"] == len(rows)
+
+
+def test_route_edges_must_be_connected(generated, tmp_path) -> None:
+    scn = scenario.load(str(generated[0]))
+    edges = list(scn.sumo.route)
+    with pytest.raises(NetworkError, match=r"are not connected"):
+        route_geometry(scn.sumo.net, [edges[0], edges[0]], 1.0)
+
+
+def test_sumo_collision_output_is_read_as_the_judge(tmp_path) -> None:
+    (tmp_path / "collisions.xml").write_text(
+        '<collisions>\n  <collision time="3.2" type="collision" lane="a_0" pos="1" '
+        'collider="ego" victim="parked0"/>\n  <collision time="4" collider="x" victim="y"/>\n'
+        '  <collision time="5" collider="car3" victim="ego"')  # cut short by a kill
+    assert stress.ego_collisions(tmp_path) == 2
+    assert stress.ego_collisions(tmp_path / "nothing") == 0
