@@ -206,10 +206,14 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "space so far enters a forbidden region at least as deep as the best result "
                 "so far (it can then be neither chosen nor clear)", True),
         boolean("slow.mode", "parameter", "Speed fallback: when a moving obstacle's predicted "
-                "intersection survives the K_theta adaptation, re-verify at half and a quarter "
+                "intersection survives the K_theta adaptation, re-verify at 0.75, 0.5 and 0.25 "
                 "of the set-point speed, else stop; re-check every slow.recheck samples", True),
         integer("slow.recheck", "parameter", "Samples between re-checks while slowed or "
                 "stopped", 25, 1, 10000),
+        boolean("slow.static", "parameter", "Speed as a mitigation lever for predictions that "
+                "act on a static obstacle grown by LD or a road border itself: re-verify at 0.75, "
+                "0.5 and 0.25 of the set-point speed when K_theta does not clear them "
+                "(needs slow.mode)", True),
         boolean("avoid.mode", "parameter", "Limit-cycle obstacle avoidance: orbit a static "
                 "obstacle that obstructs the way to the target (avoid.h)", False),
         real("avoid.mu", "parameter", "Radial gain of the elliptic limit cycle (in the frame "
@@ -308,6 +312,8 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("speed_setpoint", "output", "Set-point speed in use (V_T times the fallback "
              "factor)", unit="m/s"),
         integer("gain_changes", "output", "Segments run with an adapted K_theta so far"),
+        integer("speed_changes", "output", "Segments run at a reduced set-point speed chosen by "
+                "the risk management (speed as a mitigation lever) so far"),
         boolean("failsafe.verified", "output", "This sample's command was sent with a verified "
                 "braking manoeuvre after it"),
         integer("failsafe.kind", "output", "What the unverified manoeuvre met: 0 nothing, 1 "

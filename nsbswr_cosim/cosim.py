@@ -50,7 +50,8 @@ from .world import Obstacle, ScenarioWorld, SumoWorld, World
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used",
                  "speed_setpoint", "failsafe.clearance"]
 CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes", "mode",
-                "avoid.dir", "failsafe.kind", "failsafe.obstacle"]
+                "avoid.dir", "failsafe.kind", "failsafe.obstacle", "speed_changes",
+                "avoid.obstacle"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
              "risk.obstacle", "adapt.tried", "risk.count", "risk.beyond", "reach.pieces_used"]
@@ -92,6 +93,7 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
               "reach.generators": m.generators, "reach.pieces": m.pieces,
               "reach.horizon": m.horizon,
               "reach.rerun": m.rerun, "adapt.early_stop": m.early_stop,
+              "slow.static": m.speed_lever,
               "veh.length": v.length, "veh.width": v.width, "veh.rear": v.rear_overhang})
     if m.adapt == "table" and m.table is not None:
         K, rot = offline_table(m.table)
@@ -272,6 +274,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     seed_used = scn.disturbance.seed if seed is None else seed
     truncated = False  # obstacles_truncated reported
     max_brake = max_accel = 0.0  # the plant's, over the run [m/s^2]
+    speed_changes = 0
     try:
         if world is None:
             world = (SumoWorld(scn, seed_used, gui, out_dir / "sumo.log",
@@ -331,7 +334,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             ctrl.do_step(t, scn.dt)
             V, gamma, V_L, e_d, e_th, e_VT, K_th, v_set, fs_clear = c_real.get()
             (target, switches, r_status, r_count, gain_changes, mode, a_dir, fs_kind,
-             fs_slot) = c_int.get()
+             fs_slot, speed_changes, a_slot) = c_int.get()
             done, sat, fs_ok = c_bool.get()
             if r_count != seen:  # a new analysis: keep its result and hull
                 seen = r_count
@@ -395,8 +398,9 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             still = still + 1 if mode in (3, 4, 5) and V_app < 0.01 and V < 0.01 else 0
             if still >= blocked_n:
                 near_obs = nearest_obstacles(obs, pose[0], pose[1])
-                who = (near_obs[fs_slot].id if 0 <= fs_slot < len(near_obs)
-                       else RISK_KINDS[fs_kind] or "unknown")
+                slot = fs_slot if fs_slot >= 0 else a_slot  # met, or not verified around
+                who = (near_obs[slot].id if 0 <= slot < len(near_obs)
+                       else f"the {RISK_KINDS[fs_kind]} border" if fs_kind else "the road")
                 reason = "blocked"
                 error = (f"standing still for {scn.failsafe.blocked_after:g} s at t = {t:.2f} s: "
                          f"no verified way on past {who} (the fail-safe's last check met "
@@ -439,6 +443,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     result.extra = _clearances(scn, poses, obs_rows, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
     result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
+    result.extra["speed_changes"] = speed_changes
     result.extra["failsafe_samples"] = modes.get("failsafe", 0)
     result.extra["emergency_samples"] = modes.get("emergency", 0)
     result.extra["max_braking"] = round(max_brake, 4)  # m/s^2, the plant's largest

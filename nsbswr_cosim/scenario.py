@@ -151,7 +151,9 @@ class Monitor:
     ``rerun`` every N samples (0: at each waypoint assignment only), default initial-box
     half-widths ``x0`` and disturbance bounds ``w`` (used where the scenario has no
     [uncertainty] period), perception-error bounds ``n`` [m, m, rad], ``early_stop``: a
-    re-verification of a K_theta candidate ends once it can no longer be chosen."""
+    re-verification of a K_theta candidate ends once it can no longer be chosen,
+    ``speed_lever``: a prediction that acts (an obstacle grown by LD, a border itself) and
+    that K_theta does not clear is re-verified at 0.75, 0.5 and 0.25 of the set-point speed."""
 
     mode: str = "enhanced"
     adapt: str = "online"
@@ -165,6 +167,7 @@ class Monitor:
     w: tuple[float, float, float] = (0.05, 0.05, 0.5 * DEG)
     n: tuple[float, float, float] = (0.0, 0.0, 0.0)
     early_stop: bool = True
+    speed_lever: bool = True
 
 
 MONITOR_MODES = {"off": 0, "paper": 1, "enhanced": 2}
@@ -471,7 +474,7 @@ def _monitor(t: _Table | None) -> Monitor:
                 t.integer("pieces", d.pieces, lo=1),
                 t.integer("horizon", d.horizon, lo=1), t.integer("rerun", d.rerun, lo=0),
                 _triple(t, "x0", d.x0), _triple(t, "w", d.w), _triple(t, "n", d.n),
-                t.boolean("early_stop", d.early_stop))
+                t.boolean("early_stop", d.early_stop), t.boolean("speed_lever", d.speed_lever))
     if m.order > 8:
         raise t.fail("order", f"expected an integer <= 8, got {m.order}")
     if m.generators > 64:

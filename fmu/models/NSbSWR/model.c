@@ -89,6 +89,7 @@ static void read_monitor(ModelState *s)
     m->adapt_early_stop = s->b[B_adapt_early_stop] != 0;
     m->slow_on = s->b[B_slow_mode] != 0;
     m->slow_recheck = s->i[I_slow_recheck];
+    m->slow_static = s->b[B_slow_static] != 0;
     m->avoid_on = s->b[B_avoid_mode] != 0;
     m->avoid.mu = s->r[R_avoid_mu];
     m->avoid.margin = s->r[R_avoid_margin];
@@ -595,11 +596,16 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         }
     }
     m->speed_factor = 1.0;
-    if (best_rk.risk && !mitigated && m->slow_on && best_rk.kind == NSB_RISK_OBSTACLE &&
-        best_rk.first_step >= 0) {
-        /* the speed fallback: a moving obstacle's occupancy still overlaps */
-        static const double F[2] = {0.5, 0.25};
-        for (int c = 0; c < 2 && !mitigated; c++) {
+    const int moving = best_rk.kind == NSB_RISK_OBSTACLE && best_rk.first_step >= 0;
+    if (best_rk.risk && !mitigated && m->slow_on &&
+        (moving || (m->slow_static && acts(&env, &best_res, &mv, &best_rk)))) {
+        /* speed as a lever (after K_theta): a moving obstacle's occupancy that still
+         * overlaps, or a prediction that acts (an LD-grown obstacle, a border itself), is
+         * re-verified at lower set-point speeds, the first clear one kept; a moving obstacle
+         * that none clears is waited for (stop), anything else is left to the fail-safe,
+         * which stops the ego before it if the risk is real */
+        static const double F[3] = {0.75, 0.5, 0.25};
+        for (int c = 0; c < 3 && !mitigated; c++) {
             nsb_reach_spec ss = sp;
             nsb_waypoint ts = m->wp[m->cur];
             ss.gains.K_th = K;
@@ -608,16 +614,23 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
             check(&env, &res, &mv, &rk);
             m->analyses++;
             tried++;
+            const int still = moving ? rk.risk : acts(&env, &res, &mv, &rk);
             nsb_log(inst, fmi2OK, "logRisk",
                     "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s", t, m->cur, F[c],
-                    ts.V_T, res.message, rk.risk ? "still overlaps" : "clear");
-            if (!rk.risk && res.status == NSB_RS_VERIFIED) {
+                    ts.V_T, res.message, still ? "still overlaps" : "clear");
+            if (!still && res.status == NSB_RS_VERIFIED) {
                 mitigated = 1;
                 m->speed_factor = F[c];
                 best_res = res, best_rk = rk;
+                s->i[I_speed_changes]++;
             }
         }
-        if (!mitigated) {
+        if (!mitigated && !moving) {
+            nsb_log(inst, fmi2OK, "logRisk",
+                    "t = %.3f s: wp[%d]: unmitigated at every speed: driving on under the "
+                    "verified fail-safe", t, m->cur);
+        }
+        if (!mitigated && moving) {
             /* stop: the footprint of the current box against the occupancy over the recheck
              * interval (and twice that, for margin) */
             const int n = 2 * m->slow_recheck < NSB_MAX_HORIZON ? 2 * m->slow_recheck
@@ -996,6 +1009,7 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     m->avoid_slot = -1;
     m->avoid_cleared = 0;
     s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
+    s->i[I_speed_changes] = 0;
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",
                 "literal_law is on: the original 1/sin(e_theta) chatters and can pass a "

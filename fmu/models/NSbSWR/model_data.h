@@ -29,6 +29,7 @@ typedef struct {
     int adapt_tries;
     int adapt_early_stop; /* re-verifications stop once no better than the best */
     int slow_on, slow_recheck;
+    int slow_static; /* the speed lever for acting static and border predictions too */
     double speed_factor; /* 1 nominal, 0.5 / 0.25 slow, 0 stop (speed fallback) */
     int avoid_on;           /* limit-cycle avoidance enabled */
     nsb_avoid_params avoid; /* its parameters */
