@@ -2,6 +2,9 @@
 in one run:
 
 * the whole loop with SUMO and logging (``cosim.run(..., sumo=True)``), monitor on,
+* the same with SUMO's passenger-car limits (a_max 2.6, b_max 4.5, b_emergency 9 m/s^2),
+  where the fail-safe plans and checks a real stop every sample (a longer run: its own
+  simulated time),
 * the same with the monitor off (what the loop itself costs),
 * the loop without SUMO (scenario world), monitor on,
 * SUMO stepping alone (libsumo, the ego moved by moveToXY every step along the path of
@@ -69,6 +72,7 @@ def main() -> None:
     args = ap.parse_args()
     scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
     off = replace(scn, monitor=replace(scn.monitor, mode="off"))
+    car = replace(scn, vehicle=replace(scn.vehicle, a_max=2.6, b_max=4.5, b_emergency=9.0))
     with tempfile.TemporaryDirectory() as tmp:
         res = cosim.run(scn, Path(tmp) / "warm", progress=False, sumo=True)
         cosim.freeze_long_lived()  # as a batch worker does after its first run
@@ -76,7 +80,10 @@ def main() -> None:
         log = pd.read_parquet(Path(tmp) / "warm" / "steps.parquet")
         path = list(zip(log.x, log.y, log.theta, log.V))[:steps]
         sim = steps * scn.dt
+        sim_car = cosim.run(car, Path(tmp) / "warm_car", progress=False, sumo=True).steps * scn.dt
         runs = [("whole loop: SUMO + FMUs + logs, monitor on", scn, True),
+                ("whole loop, passenger-car limits: the fail-safe plans a real stop each sample",
+                 car, True),
                 ("whole loop: SUMO + FMUs + logs, monitor off", off, True),
                 ("loop without SUMO (scenario world), monitor on", scn, False)]
         fns = [lambda s=s, sumo=sumo: cosim.run(s, Path(tmp) / "r", progress=False, sumo=sumo)
@@ -92,9 +99,11 @@ def main() -> None:
           "share of the whole loop |")
     print("|---|---:|---:|---:|---:|")
     whole = rows[0][1][0]
-    for name, (t, med) in rows:
-        print(f"| {name} | {t * 1e3:.1f} | {med * 1e3:.1f} | {sim / t:,.0f}x / {sim / med:,.0f}x"
+    for i, (name, (t, med)) in enumerate(rows):
+        s = sim_car if i == 1 else sim
+        print(f"| {name} | {t * 1e3:.1f} | {med * 1e3:.1f} | {s / t:,.0f}x / {s / med:,.0f}x"
               f" | {t / whole:.2f} |")
+    print(f"(the passenger-car run simulates {sim_car:.2f} s)")
 
 
 if __name__ == "__main__":

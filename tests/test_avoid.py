@@ -166,19 +166,31 @@ def test_monitored_detour_is_verified_stretch_by_stretch(nsbswr_fmu, vehicle_fmu
     assert 3 not in tr["mode"], "never stopped"
 
 
-def test_no_room_on_either_side_stops_before_the_car(nsbswr_fmu, vehicle_fmu) -> None:
+@pytest.mark.parametrize("failsafe", [False, True])
+def test_no_room_on_either_side_stops_before_the_car(nsbswr_fmu, vehicle_fmu, failsafe) -> None:
     """A corridor too narrow for the orbit (road borders 2.5 m from the line on both sides):
-    neither direction verifies, the ego stops and never touches the grown car."""
+    neither direction verifies. Without the fail-safe the ego stops at once and never
+    touches the grown car; with it, the nominal law drives on and the fail-safe stops the
+    ego short of the car itself (its margin), where it stands still."""
     import numpy as np
 
-    bnd = {"bnd_left.count": 2, "bnd_right.count": 2}
+    bnd = {"bnd_left.count": 2, "bnd_right.count": 2, "failsafe.mode": failsafe}
     for k, x in enumerate((-10.0, 80.0)):
         bnd |= {f"bnd_left[{k}].x": x, f"bnd_left[{k}].y": 2.5 + LD,
                 f"bnd_right[{k}].x": x, f"bnd_right[{k}].y": -2.5 - LD}
     tr = drive_monitored(nsbswr_fmu, vehicle_fmu, CAR, **bnd)
-    assert not tr["done"] and tr["gap"] > 0.5
-    assert 3 in tr["mode"] and "no verified way around obstacle slot 0: stop" in tr["log"]
+    assert not tr["done"]
     assert np.ptp(tr["x"][-100:]) < 1e-9, "standing still"
+    if failsafe:
+        assert tr["mode"][-1] == 4 and 5 not in tr["mode"]
+        assert "no verified way around obstacle slot 0: the nominal law under the fail-safe" \
+            in tr["log"]
+        ego = road.rectangle(tr["x"][-1], tr["y"][-1], 0.0, 4.0, 1.8, back=0.7)
+        car = road.rectangle(CAR["x"], CAR["y"], CAR["theta"], CAR["length"], CAR["width"])
+        assert 0.2 <= ego.distance(car) < 1.0  # at the fail-safe's margin, not before
+    else:
+        assert tr["gap"] > 0.5
+        assert 3 in tr["mode"] and "no verified way around obstacle slot 0: stop" in tr["log"]
 
 
 @pytest.mark.parametrize("exit_rule,seen", [(False, False), (True, False), (False, True)])

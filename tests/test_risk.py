@@ -394,3 +394,29 @@ def test_streamed_hull_is_the_exact_hull(name: str) -> None:
     assert np.array_equal(h, core.convex_hull(pts))
     poly = Polygon(h)
     assert poly.buffer(1e-9 * (1 + np.abs(pts).max())).contains(MultiPoint(pts))
+
+
+@pytest.mark.parametrize("turn_deg", [100.0, -100.0, 150.0, -150.0, 60.0])
+def test_polyline_side_at_sharp_joints(turn_deg: float) -> None:
+    """Points around a joint, against the exact side (the left region of the polyline with
+    its end segments extended far, by shapely): where a point is nearest the joint itself
+    and left of one segment but right of the other, the joint's normal cone decides (the
+    outer side of the turn). A junction outline turning sharply off a border made the
+    left border's joint count every point round the corner as beyond it."""
+    a = math.radians(turn_deg)
+    line = [(0.0, 0.0), (10.0, 0.0), (10.0 + 10.0 * math.cos(a), 10.0 * math.sin(a))]
+    far = 1e4
+    d0 = np.subtract(line[1], line[0]) / 10.0
+    d1 = np.subtract(line[2], line[1]) / 10.0
+    ext = [tuple(np.asarray(line[0]) - far * d0), *line, tuple(np.asarray(line[2]) + far * d1)]
+    ln = LineString(ext)
+    left_side = ln.buffer(far, single_sided=True)  # positive distance: the left side
+    rng = np.random.default_rng(1)
+    pts = np.asarray(line[1]) + rng.uniform(-6, 6, (400, 2))
+    wrong = 0
+    for p in pts:
+        if ln.distance(Point(p)) < 1e-6:
+            continue
+        s = core.polyline_side(line, tuple(p))
+        wrong += (s > 0) != left_side.contains(Point(p))
+    assert wrong == 0

@@ -554,18 +554,30 @@ double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p)
     /* lim2: a squared distance beyond which a segment changes nothing (d > best + 1e-12;
      * the factor covers the rounding of the square against hypot's) */
     double best = INFINITY, sign = 1.0, lim2 = INFINITY;
+    int bi = -1;
+    nsb_pt bc = {0.0, 0.0};
     for (int i = 0; i + 1 < n; i++) {
         nsb_pt c;
         if (pt_seg_sq(p, line[i], line[i + 1], &c) > lim2) {
             continue;
         }
         const double d = hypot(p.x - c.x, p.y - c.y);
+        const double side = cross(line[i], line[i + 1], p) >= 0.0 ? 1.0 : -1.0;
         if (d < best - 1e-12) {
-            best = d;
-            sign = cross(line[i], line[i + 1], p) >= 0.0 ? 1.0 : -1.0;
+            best = d, sign = side, bi = i, bc = c;
             lim2 = (best + 1e-12) * (best + 1e-12) * (1.0 + 1e-9);
-        } else if (d <= best + 1e-12 && cross(line[i], line[i + 1], p) >= 0.0) {
-            sign = 1.0; /* at a joint, left of either adjacent segment counts as left */
+        } else if (d <= best + 1e-12) {
+            const nsb_pt v = line[i];
+            if (i == bi + 1 && hypot(bc.x - v.x, bc.y - v.y) <= 1e-12 &&
+                hypot(c.x - v.x, c.y - v.y) <= 1e-12) {
+                /* nearest to the joint of two adjacent segments: p lies in the joint's
+                 * normal cone, on the outer side of the turn (right of a left turn) */
+                const double turn = (line[i].x - line[i - 1].x) * (line[i + 1].y - line[i].y) -
+                                    (line[i].y - line[i - 1].y) * (line[i + 1].x - line[i].x);
+                sign = turn > 0.0 ? -1.0 : (turn < 0.0 ? 1.0 : side);
+            } else if (side > 0.0) {
+                sign = 1.0; /* two parts of the line equally near: left of either is left */
+            }
         }
     }
     return sign * best;

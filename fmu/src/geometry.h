@@ -54,7 +54,9 @@ double geo_convex_dist(const nsb_pt *P, int n, const nsb_pt *Q, int m, nsb_pt *p
 double geo_convex_depth(const nsb_pt *P, int n, const nsb_pt *Q, int m);
 
 /* Signed distance from p to a polyline (n >= 2): positive on its left (driving
- * direction), by the nearest segment. */
+ * direction), by the nearest segment; where p is nearest to the joint of two adjacent
+ * segments, by the joint's normal cone (the outer side of the turn: right of a left turn),
+ * which is where such points lie. */
 double geo_polyline_side(const nsb_pt *line, int n, nsb_pt p);
 /* Whether one of pts lies past an end of the polyline (n >= 2): its nearest segment is the
  * first (last) one and it projects before that segment's start (after its end). */

@@ -26,6 +26,8 @@ def _offset(shape: list[tuple[float, float]], d: float) -> np.ndarray:
         pts = np.vstack([np.array(g.coords) for g in parts])
     else:
         pts = np.array(off.coords)
+    if len(pts) == 0:  # a piece shorter than the offset folds away: none
+        return np.zeros((0, 2))
     # shapely keeps the direction for offset_curve; make sure it starts near the start
     if np.hypot(*(pts[0] - shape[0])) > np.hypot(*(pts[-1] - shape[0])):
         pts = pts[::-1]
@@ -217,7 +219,8 @@ def _route_geometry(net_file: str, mtime_ns: int, edges: tuple[str, ...],
         centre.append(0.5 * (c0 + c1) if len(c0) == len(c1) else c0)
     def join(parts: list[np.ndarray], d: float) -> np.ndarray:
         parts = [x for x in parts if len(x) >= 2]
-        line = np.vstack([_offset(list(map(tuple, x)), d) if d else x for x in parts])
+        offs = [_offset(list(map(tuple, x)), d) if d else x for x in parts]
+        line = np.vstack([x for x in offs if len(x)])
         keep = np.r_[True, np.hypot(*np.diff(line, axis=0).T) > 1e-6]  # joints repeat
         return line[keep]
 

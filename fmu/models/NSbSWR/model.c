@@ -383,7 +383,7 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
         return;
     }
     const int fixed = 3 * m->slow_recheck < sp->horizon ? 3 * m->slow_recheck : sp->horizon;
-    const int both = m->avoid_new || m->speed_factor == 0.0;
+    const int both = m->avoid_new || !m->avoid_ok;
     int ok = 0, tried = 0;
     best_res = res, best_rk = rk;
     /* the orbit at its speed, then (a new or a stopped avoidance) slower: a narrow way
@@ -419,19 +419,25 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
             m->avoid_dir = o.dir;
         }
     }
-    m->avoid_new = 0;
-    if (ok && m->speed_factor == 0.0) {
+    if (ok && !m->avoid_ok && !m->avoid_new) {
         nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: a way around obstacle slot %d is verified: moving again "
+                "t = %.3f s: wp[%d]: a way around obstacle slot %d is verified: on the orbit "
                 "(%s)", t, m->cur, m->avoid_slot, m->avoid_dir > 0 ? "counter-clockwise"
-                                                                     : "clockwise");
+                                                                    : "clockwise");
     }
-    m->speed_factor = ok ? 1.0 : 0.0;
+    m->avoid_new = 0;
+    m->avoid_ok = ok;
+    /* no verified way round: with the fail-safe, the nominal law goes on (the fail-safe
+     * stops the ego before the obstacle, not wherever this check happens to fail, e.g. in
+     * a junction), and the orbit is tried again every slow.recheck samples; without it,
+     * stop */
+    m->speed_factor = ok || m->fs_on ? 1.0 : 0.0;
     if (!ok) {
         s->i[I_risk_unmitigated]++;
         nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: no verified way around obstacle slot %d: stop (re-check "
-                "every %d samples)", t, m->cur, m->avoid_slot, m->slow_recheck);
+                "t = %.3f s: wp[%d]: no verified way around obstacle slot %d: %s (re-check "
+                "every %d samples)", t, m->cur, m->avoid_slot,
+                m->fs_on ? "the nominal law under the fail-safe" : "stop", m->slow_recheck);
     }
     if (best_rk.risk) {
         s->i[I_risk_count]++;
@@ -778,6 +784,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     m->orbit.dir = nsb_avoid_dir(&m->orbit, p, w->x, w->y);
     m->avoid_dir = m->orbit.dir;
     m->avoid_new = 1;
+    m->avoid_ok = 0;
     m->avoid_slot = env.slot[found];
     nsb_log(inst, fmi2OK, "logEvents",
             "t = %.3f s: obstacle slot %d obstructs the way to wp[%d]: limit-cycle avoidance "
@@ -865,9 +872,8 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     if (m->fs_mode != 5) {
         nsb_log(inst, fmi2OK, "logEvents",
                 "t = %.3f s: emergency braking at %.3g m/s^2 from %.2f m/s: no fail-safe stop "
-                "verifies (it meets %s%s%d, depth %.3f m)", t, be, m->V_prev, WHAT[rb.kind],
-                rb.obstacle >= 0 ? " slot " : "", rb.obstacle >= 0 ? env.slot[rb.obstacle] : -1,
-                rb.depth);
+                "verifies (it meets %s, slot %d, depth %.3f m)", t, be, m->V_prev,
+                WHAT[rb.kind], rb.obstacle >= 0 ? env.slot[rb.obstacle] : -1, rb.depth);
     }
     return 5;
 }
@@ -904,7 +910,8 @@ static void sample(Instance *inst, ModelState *s)
     }
     nsb_nav nav = {wp_now, m->n, m->gains, lim_now, m->cur};
     nsb_nav_sample(&nav, &p, &out);
-    const int avoiding = m->avoid_dir != 0 && f > 0.0 && m->cur < m->n;
+    const int avoiding = m->avoid_dir != 0 && (m->avoid_ok || m->reach.mode == NSB_REACH_OFF) &&
+                         f > 0.0 && m->cur < m->n; /* (no monitor: the orbit unverified) */
     if (avoiding) { /* the orbit the monitor verified, at its speed */
         int sat = 0;
         out.gamma = nsb_avoid_steer(&m->orbit, &m->lim, &p, &sat);

@@ -37,6 +37,7 @@ typedef struct {
     int avoid_slot;         /* obstacle slot avoided (-1: none) */
     nsb_orbit orbit;        /* the orbit while avoid_dir != 0 */
     int avoid_new;          /* avoidance just started: the monitor tries both directions */
+    int avoid_ok;           /* the orbit in use is verified (else the nominal law drives) */
     int avoid_cleared;      /* the monitor verified the nominal law clear of the obstacle */
     double cleared_x, cleared_y; /* standing at (cleared_x, cleared_y), until the next target */
     nsb_accel acc;      /* longitudinal limits (INFINITY: none) */

@@ -1,0 +1,55 @@
+"""Generated SUMO scenarios as the judge of the closed loop, in one run: ``--count`` networks
+from netgenerate (grid, spider, random; 1-3 lanes), a random route and random traffic each,
+run per seed with avoidance off and on; SUMO's own collision output counts the ego's
+collisions. Prints the outcome counts per avoidance setting, collisions, the hardest
+braking against b_max and b_emergency, and the runs' wall time.
+
+Target (issue): 0 ego collisions over >= 300 scenarios x 2 seeds, avoidance on and off;
+braking never above b_emergency, above b_max only in reported emergency stops.
+Usage: ``python benchmarks/stress.py [--count 300] [--seeds 1-2] [--out DIR]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+from nsbswr_cosim import batch, stress
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--count", type=int, default=300)
+    ap.add_argument("--seeds", default="1-2")
+    ap.add_argument("--first", type=int, default=1)
+    ap.add_argument("--workers", type=int)
+    ap.add_argument("--out", help="output folder (default: a temporary one)")
+    args = ap.parse_args()
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="stress_"))
+    t0 = time.perf_counter()
+    rows, s = stress.run(out, args.count, batch.parse_seeds(args.seeds), args.first,
+                         workers=args.workers)
+    wall = time.perf_counter() - t0
+    print(f"{s['runs']} runs ({args.count} scenarios x seeds {args.seeds} x avoidance off/on) "
+          f"in {wall:.0f} s wall; outputs in {out}")
+    print("| avoidance | runs | " + " | ".join(("done", "blocked", "timeout", "other")) + " |")
+    print("|---|---:|---:|---:|---:|---:|")
+    for label, counts in s["by_stop_reason"].items():
+        n = sum(counts.values())
+        other = n - sum(counts.get(k, 0) for k in ("done", "blocked", "timeout"))
+        print(f"| {label} | {n} | {counts.get('done', 0)} | {counts.get('blocked', 0)} | "
+              f"{counts.get('timeout', 0)} | {other} |")
+    emerg = [r for r in rows if r.emergency_samples]
+    print(f"ego collisions in SUMO's collision output: {s['sumo_collisions']}")
+    hard = [r for r in rows if r.max_braking > 4.5 + 1e-9]
+    print(f"hardest braking: {s['max_braking']:.3f} m/s^2 (b_max 4.5, b_emergency 9); above "
+          f"b_max: {len(hard)} runs, each with reported emergency samples: "
+          f"{all(r.emergency_samples for r in hard)}")
+    print(f"runs with emergency braking: {len(emerg)} ({s['emergency_samples']} samples)")
+    print(f"wall per run: mean {sum(r.wall_time for r in rows) / max(1, len(rows)):.2f} s")
+
+
+if __name__ == "__main__":
+    main()
