@@ -161,6 +161,11 @@ def library() -> C.CDLL:
                                      C.c_double, C.c_void_p, C.c_int, C.c_void_p, C.c_int,
                                      C.c_void_p, C.c_int, C.POINTER(CFsResult),
                                      C.POINTER(CFsPlan)]
+    lib.nsb_failsafe_decide_api.argtypes = [
+        C.POINTER(CFsSpec), C.POINTER(CGains), C.POINTER(CWaypoint), C.c_int, C.c_int,
+        C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double, C.c_double, C.c_double,
+        C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.POINTER(CFsState),
+        C.POINTER(CFsDecision)]
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
@@ -569,6 +574,53 @@ NSB_FS_MAX = 1024
 
 class CFsPlan(C.Structure):
     _fields_ = [("n", C.c_int), ("V", C.c_double * NSB_FS_MAX), ("tg", C.c_double * NSB_FS_MAX)]
+
+
+class CFsState(C.Structure):
+    _fields_ = [("held", CFsPlan), ("from_", C.c_int), ("V_prev", C.c_double),
+                ("tg_prev", C.c_double), ("mode", C.c_int)]
+
+
+class CFsDecision(C.Structure):
+    _fields_ = [("mode", C.c_int), ("V", C.c_double), ("tg", C.c_double),
+                ("first", CFsResult), ("last", CFsResult)]
+
+
+FS_MODES = {0: "nominal", 4: "brake", 5: "emergency"}
+_STRUCTS.update({"nsb_fs_state": CFsState, "nsb_fs_decision": CFsDecision})
+
+
+class FailSafe:
+    """The fail-safe decision of NSbSWR.fmu sample by sample (nsb_fs_decide), for tests and
+    studies without the FMU: ``decide`` takes the command and the surroundings of one
+    sample and returns (mode, V, tan gamma) to send; the held plan lives in ``state``."""
+
+    def __init__(self, g: CGains, lim: CLimits, wps: C.Array[CWaypoint], *, b: float,
+                 b_emergency: float = math.inf, dt: float = 0.02,
+                 w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
+                 obs_a_max: float = 3.0,
+                 footprint: tuple[float, float, float] = (4.0, 1.8, 0.7)):
+        self.spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b,
+                            margin, obs_a_max)
+        self.g, self.wps, self.b_emergency = g, wps, b_emergency
+        self.state = CFsState()
+        self.last = CFsDecision()
+
+    def decide(self, cur: int, pose: Sequence[float], half: Sequence[float], V: float,
+               tg: float, left: np.ndarray | None = None, right: np.ndarray | None = None,
+               obstacles: Sequence[Sequence[float]] = ()) -> tuple[str, float, float]:
+        lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
+        rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
+        ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
+        box = (C.c_double * 6)(*[v for m, h in zip(pose, half) for v in (m - h, m + h)])
+        d = CFsDecision()
+        _check(library().nsb_failsafe_decide_api(
+            C.byref(self.spec), C.byref(self.g), self.wps, len(self.wps), cur,
+            (C.c_double * 3)(*pose), box, V, tg, self.b_emergency, lf.ctypes.data, len(lf),
+            rt.ctypes.data, len(rt), ob.ctypes.data, len(ob), C.byref(self.state),
+            C.byref(d)))
+        self.last = d
+        return FS_MODES[d.mode], d.V, d.tg
 
 
 def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: Sequence[float],

@@ -144,3 +144,31 @@ def test_vehicle_fmu_follows_the_speed_within_its_limits(vehicle_fmu) -> None:
         v.set({"V": 8.0, "gamma": 0.0})
         v.do_step(0.0, 0.02)
         assert v.get(["V_applied"])["V_applied"] == 8.0
+
+
+def test_decision_sequence_brakes_in_time_and_reports_emergencies() -> None:
+    """nsb_fs_decide sample by sample (what NSbSWR.fmu does each sample), closing the loop
+    with the plant: approaching a parked car at 8 m/s, the commands go (nominal) until a
+    stop after one would reach the car's margin, then the ego brakes at b_max (never
+    harder) and stands still short of the car, never in emergency; a car that cuts in
+    just ahead of a fast ego leaves no verified stop: emergency braking, reported."""
+    wps = waypoints((80.0, 0.0))
+    car = (40.0, 0.0, 0.0, 4.5, 1.8, 0.0)
+    fs = core.FailSafe(GAINS, LIM, wps, b=4.5, b_emergency=9.0)
+    fs.state.V_prev = 8.0
+    p, modes, V_prev = (0.0, 0.0, 0.0), [], 8.0
+    for _ in range(400):
+        mode, V, tg = fs.decide(0, p, (0.0, 0.0, 0.0), 8.0, 0.0, obstacles=[car])
+        modes.append(mode)
+        assert V >= V_prev - 4.5 * 0.02 - 1e-12 and V <= 8.0
+        p, V_prev = core.plant_step(LIM, p, V, math.atan(tg)), V
+    assert modes[0] == "nominal" and "brake" in modes and "emergency" not in modes
+    assert V_prev == 0.0 and modes[-1] == "brake"
+    front = p[0] + 3.3
+    assert 0.2 <= (40.0 - 2.25) - front < 1.0  # stopped at the margin of the car
+    fs2 = core.FailSafe(GAINS, LIM, wps, b=4.5, b_emergency=9.0)
+    fs2.state.V_prev = 8.0
+    mode, V, _ = fs2.decide(0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0, 0.0,
+                            obstacles=[(9.0, 0.0, 0.0, 4.5, 1.8, 0.0)])
+    assert mode == "emergency" and V == pytest.approx(8.0 - 9.0 * 0.02)
+    assert fs2.last.last.kind == 3

@@ -44,6 +44,8 @@ API int nsb_sizeof(const char *type_name)
         {"nsb_risk", (int)sizeof(nsb_risk)},
         {"nsb_fs_spec", (int)sizeof(nsb_fs_spec)},
         {"nsb_fs_result", (int)sizeof(nsb_fs_result)},
+        {"nsb_fs_state", (int)sizeof(nsb_fs_state)},
+        {"nsb_fs_decision", (int)sizeof(nsb_fs_decision)},
     };
     for (size_t k = 0; type_name && k < sizeof T / sizeof T[0]; k++) {
         if (strcmp(type_name, T[k].name) == 0) {
@@ -646,21 +648,14 @@ API int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_
     return NSB_OK;
 }
 
-API int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
-                         int n_wp, int cur, const double p[3], const double x0[6], double V,
-                         double tg, const double *left, int nl, const double *right, int nr,
-                         const double *obstacles, int no, nsb_fs_result *res, nsb_fs_plan *plan)
+/* The border and obstacle arrays of the fail-safe calls as kernel types; 0 when bad. */
+static int fs_inputs(const double *left, int nl, const double *right, int nr,
+                     const double *obstacles, int no, nsb_pt *L, nsb_pt *R, nsb_obstacle *O)
 {
-    if (!spec || !g || !wp || !p || !x0 || !res || nl < 0 || nr < 0 || no < 0 ||
-        nl > NSB_MAX_BND || nr > NSB_MAX_BND || no > NSB_MAX_OBS || (nl && !left) ||
-        (nr && !right) || (no && !obstacles)) {
-        return NSB_E_NULL;
+    if (nl < 0 || nr < 0 || no < 0 || nl > NSB_MAX_BND || nr > NSB_MAX_BND ||
+        no > NSB_MAX_OBS || (nl && !left) || (nr && !right) || (no && !obstacles)) {
+        return 0;
     }
-    if (n_wp < 1 || n_wp > NSB_MAX_WP || cur < 0 || cur > n_wp) {
-        return NSB_E_WAYPOINT;
-    }
-    nsb_pt L[NSB_MAX_BND], R[NSB_MAX_BND];
-    nsb_obstacle O[NSB_MAX_OBS];
     for (int k = 0; k < nl; k++) {
         L[k].x = left[2 * k];
         L[k].y = left[2 * k + 1];
@@ -673,6 +668,23 @@ API int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_
         const double *o = obstacles + 6 * k;
         const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5]};
         O[k] = ob;
+    }
+    return 1;
+}
+
+API int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
+                         int n_wp, int cur, const double p[3], const double x0[6], double V,
+                         double tg, const double *left, int nl, const double *right, int nr,
+                         const double *obstacles, int no, nsb_fs_result *res, nsb_fs_plan *plan)
+{
+    nsb_pt L[NSB_MAX_BND], R[NSB_MAX_BND];
+    nsb_obstacle O[NSB_MAX_OBS];
+    if (!spec || !g || !wp || !p || !x0 || !res ||
+        !fs_inputs(left, nl, right, nr, obstacles, no, L, R, O)) {
+        return NSB_E_NULL;
+    }
+    if (n_wp < 1 || n_wp > NSB_MAX_WP || cur < 0 || cur > n_wp) {
+        return NSB_E_WAYPOINT;
     }
     nsb_fs_plan *pl = plan ? plan : malloc(sizeof *pl);
     if (!pl) {
@@ -690,4 +702,33 @@ API int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_
         free(pl);
     }
     return rc;
+}
+
+API int nsb_failsafe_decide_api(const nsb_fs_spec *spec, const nsb_gains *g,
+                                const nsb_waypoint *wp, int n_wp, int cur, const double p[3],
+                                const double x0[6], double V, double tg, double b_emergency,
+                                const double *left, int nl, const double *right, int nr,
+                                const double *obstacles, int no, nsb_fs_state *st,
+                                nsb_fs_decision *d)
+{
+    nsb_pt L[NSB_MAX_BND], R[NSB_MAX_BND];
+    nsb_obstacle O[NSB_MAX_OBS];
+    if (!spec || !g || !wp || !p || !x0 || !st || !d ||
+        !fs_inputs(left, nl, right, nr, obstacles, no, L, R, O)) {
+        return NSB_E_NULL;
+    }
+    if (n_wp < 1 || n_wp > NSB_MAX_WP || cur < 0 || cur > n_wp) {
+        return NSB_E_WAYPOINT;
+    }
+    nsb_fs_plan *scratch = malloc(sizeof *scratch);
+    if (!scratch) {
+        return NSB_E_RANGE;
+    }
+    const nsb_nav nav = {wp, n_wp, *g, spec->lim, cur};
+    const nsb_pose c = {p[0], p[1], p[2]};
+    const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
+    const int mode = nsb_fs_decide(spec, &nav, b, &c, V, tg, b_emergency, L, nl, R, nr, O, no,
+                                   scratch, st, d);
+    free(scratch);
+    return mode < 0 ? NSB_E_RANGE : NSB_OK;
 }

@@ -115,6 +115,16 @@ int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_wayp
                      double tg, const double *left, int nl, const double *right, int nr,
                      const double *obstacles, int no, nsb_fs_result *res, nsb_fs_plan *plan);
 
+/* One sample's fail-safe decision (failsafe.h, nsb_fs_decide) for the command (V, tg) from
+ * pose p with the box x0 [x_lo, x_hi, ...] about it; st carries the held plan between
+ * calls (zero it before the first). Borders and obstacles as for nsb_failsafe_api. */
+int nsb_failsafe_decide_api(const nsb_fs_spec *spec, const nsb_gains *g,
+                            const nsb_waypoint *wp, int n_wp, int cur, const double p[3],
+                            const double x0[6], double V, double tg, double b_emergency,
+                            const double *left, int nl, const double *right, int nr,
+                            const double *obstacles, int no, nsb_fs_state *st,
+                            nsb_fs_decision *d);
+
 /* Geometry kernels (for the shapely comparison tests and Python plots); points as
  * [x0, y0, x1, y1, ...]. */
 int nsb_geo_hull(const double *pts, int n, double *out); /* returns the vertex count */

@@ -184,3 +184,69 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
     }
     return 0;
 }
+
+static int checked(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                   const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                   const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                   nsb_fs_result *r)
+{
+    return nsb_fs_check(sp, x0, c, plan, from, left, nl, right, nr, obs, no, r) == 0 &&
+           r->verified;
+}
+
+int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
+                  const nsb_pose *c, double V, double tg, double b_emergency,
+                  const nsb_pt *left, int nl, const nsb_pt *right, int nr,
+                  const nsb_obstacle *obs, int no, nsb_fs_plan *scratch, nsb_fs_state *st,
+                  nsb_fs_decision *d)
+{
+    if (!d) {
+        return -1;
+    }
+    memset(d, 0, sizeof *d);
+    not_verified(&d->first);
+    not_verified(&d->last);
+    d->mode = NSB_FS_EMERGENCY;
+    if (!sp || !nav || !x0 || !c || !scratch || !st || !spec_ok(sp) || !isfinite(V + tg) ||
+        !(b_emergency > 0.0) || st->from < 0 || st->held.n < 0 || st->held.n > NSB_FS_MAX) {
+        return -1;
+    }
+    const double dt = sp->dt;
+    int hold = 0; /* the plan in scratch becomes the held one */
+    const int hf = st->from;
+    const double Vb = nsb_speed_follow(st->V_prev, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
+    if (nsb_fs_make(nav, c, V, tg, sp->b, dt, scratch) >= 0 &&
+        checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->first)) {
+        /* A: the command, then a verified stop */
+        d->mode = NSB_FS_NOMINAL, d->V = V, d->tg = tg, d->last = d->first, hold = 1;
+    } else if (nsb_fs_make(nav, c, Vb, NAN, sp->b, dt, scratch) >= 0 &&
+               checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last)) {
+        /* B: a stop from here along the law's path */
+        d->mode = NSB_FS_BRAKE, hold = 1;
+        d->V = scratch->n > 0 ? scratch->V[0] : 0.0;
+        d->tg = scratch->n > 0 ? scratch->tg[0] : st->tg_prev;
+    } else if (hf < st->held.n && st->held.V[hf] == Vb &&
+               checked(sp, x0, c, &st->held, hf, left, nl, right, nr, obs, no, &d->last)) {
+        /* C: the held plan goes on */
+        d->mode = NSB_FS_BRAKE, d->V = st->held.V[hf], d->tg = st->held.tg[hf];
+        st->from++;
+    } else if (st->V_prev == 0.0) {
+        /* standing: nothing to brake, stay */
+        d->mode = NSB_FS_BRAKE, d->V = 0.0, d->tg = st->tg_prev;
+    } else {
+        /* D: nothing verifies */
+        const double be = isfinite(b_emergency) ? b_emergency : 1e12;
+        d->mode = NSB_FS_EMERGENCY;
+        d->V = nsb_speed_follow(st->V_prev, 0.0, INFINITY, be, sp->lim.V_max, dt);
+        d->tg = hf < st->held.n ? st->held.tg[hf] : st->tg_prev;
+        st->from = st->held.n; /* the held plan no longer holds */
+    }
+    if (hold) {
+        st->held = *scratch;
+        st->from = 1;
+    }
+    st->V_prev = d->V;
+    st->tg_prev = d->tg;
+    st->mode = d->mode;
+    return d->mode;
+}

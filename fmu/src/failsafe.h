@@ -76,4 +76,36 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                  const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                  nsb_fs_result *res);
 
+/* The fail-safe's memory between samples: the last verified plan (executed from `from`
+ * on when it has to), the last command sent and what the fail-safe imposed then. */
+typedef struct {
+    nsb_fs_plan held;
+    int from;
+    double V_prev, tg_prev; /* the last command: speed [m/s], tan(gamma) */
+    int mode;               /* NSB_FS_... of the last sample */
+} nsb_fs_state;
+
+enum { NSB_FS_NOMINAL = 0, NSB_FS_BRAKE = 4, NSB_FS_EMERGENCY = 5 };
+
+typedef struct {
+    int mode;           /* NSB_FS_NOMINAL: the command goes; BRAKE: a verified stop; EMERGENCY */
+    double V, tg;       /* what to send */
+    nsb_fs_result first; /* the command's own check (A) */
+    nsb_fs_result last;  /* the last check made (what an emergency failed on) */
+} nsb_fs_decision;
+
+/* One sample's decision for the command (V, tg) from pose c with the true state in box x0
+ * (nav: the law and its targets, for the plans' steering; b_emergency: INFINITY for none):
+ *   A. the command, if followed by a verified path-holding stop at sp->b (held from now);
+ *   B. else braking now along the law's path, if that verifies (held from now);
+ *   C. else the held plan's next sample, if the rest of it still verifies from here;
+ *   D. else standing still when already still, or braking at b_emergency (EMERGENCY).
+ * Updates st (the held plan, the command sent). Returns the mode, or -1 for bad input
+ * (then nothing is changed and d says EMERGENCY with a zero command). */
+int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
+                  const nsb_pose *c, double V, double tg, double b_emergency,
+                  const nsb_pt *left, int nl, const nsb_pt *right, int nr,
+                  const nsb_obstacle *obs, int no, nsb_fs_plan *scratch, nsb_fs_state *st,
+                  nsb_fs_decision *d);
+
 #endif

@@ -334,7 +334,7 @@ static void monitor_setup(const ModelData *m, const nsb_pose *p, nsb_reach_spec 
 {
     *sp = m->reach;
     sp->gains = m->gains;
-    sp->v0 = iv_pt(m->V_prev); /* the command of the last sample */
+    sp->v0 = iv_pt(m->fs.V_prev); /* the command of the last sample */
     const double c[3] = {p->x, p->y, p->th};
     for (int j = 0; j < 3; j++) {
         const double u = m->unc[m->cur][j];
@@ -793,13 +793,9 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     return 1;
 }
 
-/* The verified fail-safe (failsafe.h) before a command (*V, *tg) is sent from pose p:
- * A. the command goes if it is followed by a verified path-holding stop at b_max (that
- *    stop becomes the held plan);
- * B. else braking now along the law's path, if that verifies;
- * C. else the held plan's next sample, if the rest of it still verifies from here;
- * D. else braking at b_emergency with the held steering, reported.
- * Returns the mode it imposes (4: fail-safe braking, 5: emergency) or 0. */
+/* The verified fail-safe before a command (*V, *tg) is sent from pose p (nsb_fs_decide:
+ * the command with a verified stop after it, else a verified stop now, else the held one,
+ * else emergency braking, reported). Returns the mode it imposes (4, 5) or 0. */
 static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_nav *nav,
                     double *V, double *tg)
 {
@@ -811,71 +807,43 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     for (int j = 0; j < 3; j++) { /* the true state: within the initial box and n */
         x0[j] = iv_add(x0[j], iv(-sp.n_bound[j], sp.n_bound[j]));
     }
-    const double b = isfinite(m->acc.b_max) ? m->acc.b_max : 1e12;
     const nsb_fs_spec fs = {m->lim, sp.fp, dt, {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
-                            b, m->fs_margin, s->r[R_obs_a_max]};
+                            isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
+                            s->r[R_obs_a_max]};
     Env env;
     gather(s, &env);
-    nsb_fs_plan *plan = &nsb_scratch(inst)->plan;
-    nsb_fs_result r, rb;
-    memset(&r, 0, sizeof r);
-    r.obstacle = rb.obstacle = -1;
-    r.clearance = -1e9;
-    rb.kind = NSB_RISK_NONE;
-    rb.depth = 0.0;
-    int ok = nsb_fs_make(nav, p, *V, *tg, b, dt, plan) >= 0 &&
-             nsb_fs_check(&fs, x0, p, plan, 0, env.left, env.nl, env.right, env.nr, env.obs,
-                          env.no, &r) == 0 &&
-             r.verified;
-    s->r[R_failsafe_clearance] = r.clearance;
-    s->r[R_failsafe_t_stop] = r.t_stop;
-    s->b[B_failsafe_verified] = ok;
-    if (ok) {
-        s->i[I_failsafe_kind] = 0;
-        s->i[I_failsafe_obstacle] = -1;
-        m->held = *plan;
-        m->held_from = 1;
-        return 0;
+    const int was = m->fs.mode;
+    nsb_fs_decision d;
+    const int mode = nsb_fs_decide(&fs, nav, x0, p, *V, *tg, m->acc.b_emergency, env.left,
+                                   env.nl, env.right, env.nr, env.obs, env.no,
+                                   &nsb_scratch(inst)->plan, &m->fs, &d);
+    s->r[R_failsafe_clearance] = d.first.clearance;
+    s->r[R_failsafe_t_stop] = d.first.t_stop;
+    s->b[B_failsafe_verified] = mode == NSB_FS_NOMINAL;
+    s->i[I_failsafe_kind] = mode == NSB_FS_NOMINAL ? 0 : d.first.kind;
+    s->i[I_failsafe_obstacle] = mode != NSB_FS_NOMINAL && d.first.obstacle >= 0
+                                    ? env.slot[d.first.obstacle] : -1;
+    *V = d.V;
+    *tg = d.tg;
+    if (mode != NSB_FS_NOMINAL) {
+        s->i[I_failsafe_count]++;
     }
-    s->i[I_failsafe_kind] = r.kind;
-    s->i[I_failsafe_obstacle] = r.obstacle >= 0 ? env.slot[r.obstacle] : -1;
-    s->i[I_failsafe_count]++;
-    const double Vb = nsb_speed_follow(m->V_prev, 0.0, INFINITY, b, m->lim.V_max, dt);
-    if (nsb_fs_make(nav, p, Vb, NAN, b, dt, plan) >= 0 &&
-        nsb_fs_check(&fs, x0, p, plan, 0, env.left, env.nl, env.right, env.nr, env.obs, env.no,
-                     &rb) == 0 && rb.verified) {
-        *V = plan->n > 0 ? plan->V[0] : 0.0;
-        *tg = plan->n > 0 ? plan->tg[0] : m->tg_prev;
-        m->held = *plan;
-        m->held_from = 1;
-        return 4;
+    if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL) {
+        nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking: the command's stop "
+                "meets %s (slot %d, clearance %.3f m)", t, WHAT[d.first.kind],
+                s->i[I_failsafe_obstacle], d.first.clearance);
     }
-    const int hf = m->held_from;
-    if (hf < m->held.n && m->held.V[hf] == Vb &&
-        nsb_fs_check(&fs, x0, p, &m->held, hf, env.left, env.nl, env.right, env.nr, env.obs,
-                     env.no, &rb) == 0 && rb.verified) {
-        *V = m->held.V[hf];
-        *tg = m->held.tg[hf];
-        m->held_from++;
-        return 4;
+    if (mode == NSB_FS_EMERGENCY) {
+        s->i[I_emergency_count]++;
+        if (was != NSB_FS_EMERGENCY) {
+            nsb_log(inst, fmi2OK, "logEvents",
+                    "t = %.3f s: emergency braking at %.3g m/s^2: no fail-safe stop verifies "
+                    "(it meets %s, slot %d, depth %.3f m)", t, m->acc.b_emergency,
+                    WHAT[d.last.kind], d.last.obstacle >= 0 ? env.slot[d.last.obstacle] : -1,
+                    d.last.depth);
+        }
     }
-    if (m->V_prev == 0.0) { /* standing: nothing to brake; stay (already as close as it is) */
-        *V = 0.0;
-        *tg = m->tg_prev;
-        return 4;
-    }
-    const double be = isfinite(m->acc.b_emergency) ? m->acc.b_emergency : 1e12;
-    *V = nsb_speed_follow(m->V_prev, 0.0, INFINITY, be, m->lim.V_max, dt);
-    *tg = hf < m->held.n ? m->held.tg[hf] : m->tg_prev;
-    m->held_from = m->held.n; /* the held plan no longer holds */
-    s->i[I_emergency_count]++;
-    if (m->fs_mode != 5) {
-        nsb_log(inst, fmi2OK, "logEvents",
-                "t = %.3f s: emergency braking at %.3g m/s^2 from %.2f m/s: no fail-safe stop "
-                "verifies (it meets %s, slot %d, depth %.3f m)", t, be, m->V_prev,
-                WHAT[rb.kind], rb.obstacle >= 0 ? env.slot[rb.obstacle] : -1, rb.depth);
-    }
-    return 5;
+    return mode < 0 ? NSB_FS_EMERGENCY : mode;
 }
 
 static void sample(Instance *inst, ModelState *s)
@@ -926,19 +894,12 @@ static void sample(Instance *inst, ModelState *s)
     s->i[I_mode] = f == 0.0 ? 3 : (avoiding ? 1 : (f == 1.0 ? 0 : 2));
     /* the command within the acceleration limits, then only if a verified stop follows */
     const double dt = s->r[R_dt];
-    double V_cmd = nsb_speed_follow(m->V_prev, out.V, m->acc.a_max, m->acc.b_max,
+    double V_cmd = nsb_speed_follow(m->fs.V_prev, out.V, m->acc.a_max, m->acc.b_max,
                                     m->lim.V_max, dt);
     double tg = tan(out.gamma);
     if (m->fs_on && m->cur < m->n) {
         const nsb_nav fnav = {m->wp, m->n, m->gains, m->lim, m->cur};
         const int fm = failsafe(inst, s, &p, &fnav, &V_cmd, &tg);
-        if (fm == 4 && m->fs_mode == 0) {
-            nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking from %.2f m/s: the "
-                    "command's stop meets %s (slot %d, clearance %.3f m)",
-                    s->t_start + (double)s->steps * dt, m->V_prev, WHAT[s->i[I_failsafe_kind]],
-                    s->i[I_failsafe_obstacle], s->r[R_failsafe_clearance]);
-        }
-        m->fs_mode = fm;
         if (fm) {
             s->i[I_mode] = fm;
         }
@@ -947,8 +908,8 @@ static void sample(Instance *inst, ModelState *s)
     }
     out.V = V_cmd;
     out.gamma = atan(tg);
-    m->V_prev = V_cmd;
-    m->tg_prev = tg;
+    m->fs.V_prev = V_cmd; /* (nsb_fs_decide keeps them too: the same values) */
+    m->fs.tg_prev = tg;
     if (s->i[I_mode] != prev_mode && m->cur < m->n) {
         static const char *const MODE[6] = {"nominal", "avoid", "slow", "stop", "failsafe",
                                             "emergency"};

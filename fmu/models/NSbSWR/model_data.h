@@ -41,13 +41,10 @@ typedef struct {
     int avoid_cleared;      /* the monitor verified the nominal law clear of the obstacle */
     double cleared_x, cleared_y; /* standing at (cleared_x, cleared_y), until the next target */
     nsb_accel acc;      /* longitudinal limits (INFINITY: none) */
-    double V_prev, tg_prev; /* the last command sent: speed, tan(gamma) */
     int fs_on;          /* the verified fail-safe */
     int fs_resumed;     /* left fail-safe braking: the monitor runs again */
-    nsb_fs_plan held;   /* the last verified fail-safe plan, executed from held_from on */
-    int held_from;
-    int fs_mode;        /* what the fail-safe imposed last sample: 0, 4 or 5 */
     double fs_margin;
+    nsb_fs_state fs;    /* its held plan and the last command sent (fs.V_prev, fs.tg_prev) */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;
