@@ -2,7 +2,7 @@
 
 A product tuned to its own handful of scenarios proves little. This module writes scenario
 folders the project never saw: a network from SUMO's ``netgenerate`` (a grid, a spider web
-or a random network; 1-3 lanes; junction corners rounded at 10 m), a random connected
+or a random network; 1-3 lanes; junction corners rounded at 15 m), a random connected
 route of 150-400 m through it, waypoints generated along the route's lane chain (through
 the junctions), and traffic on and around it: cars parked on the ego's lane or beside it,
 a slow car ahead, oncoming cars, a flow across the network. The ego is inserted by the
@@ -57,7 +57,7 @@ def netgenerate(kind: str, lanes: int, seed: int, out: Path) -> Path:
 
     env = dict(os.environ, SUMO_HOME=str(sumo.SUMO_HOME))
     common = ["-L", str(lanes), "--default.lanewidth", "3.2", "--default.speed", "13.89",
-              "--default.junctions.radius", "10", "--junctions.corner-detail", "8",
+              "--default.junctions.radius", "15", "--junctions.corner-detail", "8",
               "--no-turnarounds", "true", "--seed", str(seed), "--no-warnings", "true",
               "-o", str(out)]
     by_kind = {
@@ -101,7 +101,7 @@ def turn_radius(net, a, b) -> float:  # noqa: ANN001
 
 
 def pick_route(net, rng: np.random.Generator, min_len: float = 150.0,  # noqa: ANN001
-               max_len: float = 400.0, tries: int = 200, min_radius: float = 8.0) -> list[str]:
+               max_len: float = 400.0, tries: int = 200, min_radius: float = 10.0) -> list[str]:
     """A random connected route the vehicle can drive: a walk from a random edge of at least
     40 m over outgoing connections with heading changes below 100 degrees and junction
     curves no tighter than min_radius (the vehicle turns at 6.9 m at the most), no edge
@@ -191,10 +191,11 @@ def write_routes(path: Path, net, route: list[str], spec: Spec,  # noqa: ANN001
         # at the far (left) kerb of the leftmost lane: beside the ego's way
         parked(e, pos, e.getLaneNumber() - 1, 0.5 * w - 0.9 - 0.05)
     if spec.slow_ahead:
-        ET.SubElement(root, "route", id="slow_r", edges=" ".join(route))
-        ET.SubElement(root, "vehicle", id="slow0", type="slow_t", route="slow_r", depart="0",
-                      departLane="0", departPos=f"{rng.uniform(35.0, 60.0):.2f}",
-                      departSpeed="0")
+        pos = float(rng.uniform(35.0, 60.0))
+        if edges[0].getLength() > pos + 5.0 and free(edges[0], pos):
+            ET.SubElement(root, "route", id="slow_r", edges=" ".join(route))
+            ET.SubElement(root, "vehicle", id="slow0", type="slow_t", route="slow_r",
+                          depart="0", departLane="0", departPos=f"{pos:.2f}", departSpeed="0")
     rev = [r for r in (_reverse(net, e) for e in reversed(edges)) if r is not None]
     for i in range(spec.oncoming if rev else 0):
         ET.SubElement(root, "route", id=f"onc_r{i}", edges=rev[i % len(rev)].getID())

@@ -172,3 +172,15 @@ def test_decision_sequence_brakes_in_time_and_reports_emergencies() -> None:
                             obstacles=[(9.0, 0.0, 0.0, 4.5, 1.8, 0.0)])
     assert mode == "emergency" and V == pytest.approx(8.0 - 9.0 * 0.02)
     assert fs2.last.last.kind == 3
+
+
+def test_inside_the_margin_it_may_move_no_closer() -> None:
+    """Standing 0.1 m from a border (inside the 0.2 m margin): driving on along it comes no
+    closer and is allowed (the ego is not stuck for ever); turning towards it is not."""
+    left = np.array([[-20.0, 1.0], [120.0, 1.0]])  # 0.1 m beside the footprint's left side
+    for target, allowed in (((60.0, 0.0), True), ((20.0, 4.0), False)):
+        fs = core.FailSafe(GAINS, LIM, waypoints(target), b=4.5, b_emergency=9.0)
+        mode, V, _ = fs.decide(0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 2.6 * 0.02, 0.0 if allowed
+                               else 0.1, left=left, right=RIGHT)
+        assert (mode == "nominal") == allowed, (target, mode)
+        assert mode != "emergency"

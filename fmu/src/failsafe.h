@@ -96,8 +96,12 @@ typedef struct {
 
 /* One sample's decision for the command (V, tg) from pose c with the true state in box x0
  * (nav: the law and its targets, for the plans' steering; b_emergency: INFINITY for none):
- *   A. the command, if followed by a verified path-holding stop at sp->b (held from now);
- *   B. else braking now along the law's path, if that verifies (held from now);
+ *   A. the command, if followed by a verified path-holding stop at sp->b (held from now),
+ *      or, when the vehicle stands inside the margin already, by a stop whose swept space
+ *      comes no closer to anything than where it stands (and keeps 2 cm from the things
+ *      themselves): it may move out of the margin instead of standing there for ever;
+ *   B. else braking now along the law's path, if that verifies (or comes no closer, as
+ *      in A) (held from now);
  *   C. else the held plan's next sample, if the rest of it still verifies from here;
  *   D. else standing still when already still, or braking at b_emergency (EMERGENCY).
  * Updates st (the held plan, the command sent). Returns the mode, or -1 for bad input

@@ -130,7 +130,10 @@ class SumoSession:
                 "--no-step-log", "true", "--duration-log.disable", "true",
                 # SUMO judges the remote-controlled ego's braking by its own model and calls
                 # every stop of it an "emergency braking": not a warning about the run
-                "--emergencydecel.warning-threshold", "1.1", "--aggregate-warnings", "5"]
+                "--emergencydecel.warning-threshold", "1.1", "--aggregate-warnings", "5",
+                # a routed vehicle that cannot depart does not hold back the others on its
+                # edge (the ego, added after the routes, would wait behind it)
+                "--eager-insert", "true"]
         if not self.seed_from_config:
             args += ["--seed", str(self.seed)]
         if self.log_file:
