@@ -166,6 +166,9 @@ def library() -> C.CDLL:
         C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double, C.c_double, C.c_double,
         C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.POINTER(CFsState),
         C.POINTER(CFsDecision)]
+    lib.nsb_policy_acts_api.argtypes = [C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p,
+                                        C.c_int, C.c_void_p, C.c_int, C.c_double,
+                                        C.POINTER(CRisk)]
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
@@ -554,6 +557,20 @@ def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0,
                                   None if ap is None else ap.ctypes.data, steps, dt,
                                   (C.c_double * 3)(*footprint), a_max, C.byref(out)))
     return out
+
+
+def policy_acts(hull, left=(), right=(), obstacles=(), LD: float = 1.0) -> tuple[bool, CRisk]:
+    """Whether a hull's prediction acts (fmu/src/policy.h): it enters an obstacle grown by LD
+    or crosses a border itself; one that only enters the road's LD margin is reported (the
+    risk, as reported, is the second value). Static obstacles (x, y, th, length, width,
+    speed)."""
+    out = CRisk()
+    rc = library().nsb_policy_acts_api(_arr(hull), len(hull), _arr(left), len(left),
+                                       _arr(right), len(right), _arr(obstacles), len(obstacles),
+                                       LD, C.byref(out))
+    if rc < 0:
+        _check(rc)
+    return bool(rc), out
 
 
 def gain_table(g: CGains, lim: CLimits, target: CWaypoint, start: Sequence[float],

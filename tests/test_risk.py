@@ -420,3 +420,24 @@ def test_polyline_side_at_sharp_joints(turn_deg: float) -> None:
         s = core.polyline_side(line, tuple(p))
         wrong += (s > 0) != left_side.contains(Point(p))
     assert wrong == 0
+
+
+def test_which_predictions_act() -> None:
+    """The rule of docs/method.md through the C API: a hull entering only the road's LD
+    margin is reported but does not act; crossing the border itself, or entering an
+    obstacle grown by LD, acts."""
+    left, right = [(-10.0, 3.5), (100.0, 3.5)], [(-10.0, -3.5), (100.0, -3.5)]
+
+    def box(y_hi: float) -> list[tuple[float, float]]:
+        return [(0.0, -1.0), (20.0, -1.0), (20.0, y_hi), (0.0, y_hi)]
+
+    acts, rk = core.policy_acts(box(3.0), left, right, LD=1.0)  # 0.5 m into the margin
+    assert rk.risk == 1 and rk.kind == 1 and not acts
+    acts, rk = core.policy_acts(box(3.7), left, right, LD=1.0)  # past the border itself
+    assert rk.risk == 1 and acts
+    car = (26.0, 0.0, 0.0, 4.5, 1.8, 0.0)  # its LD-grown rectangle starts at x = 22.75
+    acts, rk = core.policy_acts(box(2.0), left, right, [car], LD=1.0)
+    assert rk.risk == 0 and not acts
+    near = (23.0, 0.0, 0.0, 4.5, 1.8, 0.0)  # grown by LD it starts at x = 19.75
+    acts, rk = core.policy_acts(box(2.0), left, right, [near], LD=1.0)
+    assert rk.risk == 1 and rk.kind == 3 and acts

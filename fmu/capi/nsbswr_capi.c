@@ -732,3 +732,36 @@ API int nsb_failsafe_decide_api(const nsb_fs_spec *spec, const nsb_gains *g,
     free(scratch);
     return mode < 0 ? NSB_E_RANGE : NSB_OK;
 }
+
+API int nsb_policy_acts_api(const double *hull, int n, const double *left, int nl,
+                            const double *right, int nr, const double *obs, int no, double LD,
+                            nsb_risk *out)
+{
+    nsb_env *env = malloc(sizeof *env); /* (large for the stack of a caller's thread) */
+    if (!env) {
+        return NSB_E_RANGE;
+    }
+    if (!hull || n < 1 || n > NSB_MAX_HULL ||
+        !fs_inputs(left, nl, right, nr, obs, no, env->left, env->right, env->obs) ||
+        !isfinite(LD) || LD < 0.0) {
+        free(env);
+        return NSB_E_NULL;
+    }
+    env->nl = nl, env->nr = nr, env->no = no, env->LD = LD;
+    for (int j = 0; j < no; j++) {
+        env->slot[j] = j;
+    }
+    nsb_reach_result res;
+    memset(&res, 0, sizeof res);
+    res.hull_n = n;
+    memcpy(res.hull, hull, sizeof(nsb_pt) * (size_t)n);
+    const nsb_motion mv = {NULL, 0, 0.02, {4.0, 1.8, 0.7}, 0.0};
+    nsb_risk rk;
+    nsb_policy_check(env, &res, &mv, &rk);
+    const int a = nsb_policy_acts(env, &res, &mv, &rk);
+    if (out) {
+        *out = rk;
+    }
+    free(env);
+    return a;
+}

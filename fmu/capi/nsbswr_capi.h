@@ -8,6 +8,7 @@
 #include <stdint.h>
 
 #include "failsafe.h"
+#include "policy.h"
 #include "reach.h"
 #include "adapt.h"
 #include "risk.h"
@@ -124,6 +125,13 @@ int nsb_failsafe_decide_api(const nsb_fs_spec *spec, const nsb_gains *g,
                             const double *left, int nl, const double *right, int nr,
                             const double *obstacles, int no, nsb_fs_state *st,
                             nsb_fs_decision *d);
+
+/* Which predictions act (policy.h, nsb_policy_acts) for a hull (n points) checked against
+ * borders and static obstacles as in nsb_risk_api: returns 1 (acts), 0 (reported only), or a
+ * negative NSB_E_ code. The risk as reported goes to *out when not NULL. */
+int nsb_policy_acts_api(const double *hull, int n, const double *left, int nl,
+                        const double *right, int nr, const double *obs, int no, double LD,
+                        nsb_risk *out);
 
 /* Geometry kernels (for the shapely comparison tests and Python plots); points as
  * [x0, y0, x1, y1, ...]. */

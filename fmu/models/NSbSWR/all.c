@@ -19,5 +19,6 @@
 #include "adapt.c"
 #include "avoid.c"
 #include "failsafe.c"
+#include "policy.c"
 #include "model.c"
 #include "fmi2_wrapper.c"

@@ -19,6 +19,7 @@
 #include "controller.h"
 #include "reach.h"
 #include "adapt.h"
+#include "policy.h"
 #include "risk.h"
 
 static void read_parameters(ModelState *s)
@@ -105,14 +106,8 @@ static void read_monitor(ModelState *s)
     r->fp.rear = s->r[R_veh_rear];
 }
 
-/* The surroundings from the inputs: boundary polylines and the valid obstacle slots. */
-typedef struct {
-    nsb_pt left[NSB_MAX_BND], right[NSB_MAX_BND];
-    int nl, nr;
-    nsb_obstacle obs[NSB_MAX_OBS];
-    int slot[NSB_MAX_OBS], no;
-    double LD;
-} Env;
+/* The surroundings from the inputs (policy.h's nsb_env). */
+typedef nsb_env Env;
 
 static void gather(const ModelState *s, Env *e)
 {
@@ -137,150 +132,6 @@ static void gather(const ModelState *s, Env *e)
         e->obs[e->no++] = o;
     }
     e->LD = s->r[R_LD];
-}
-
-static void check(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
-                  nsb_risk *rk)
-{
-    nsb_motion m = *mv;
-    m.steps = res->steps < NSB_MAX_HORIZON ? res->steps : NSB_MAX_HORIZON;
-    if (res->hull_n < 1 || nsb_risk_check(res->hull, res->hull_n, e->left, e->nl, e->right,
-                                          e->nr, e->obs, e->no, e->LD, &m, rk) != 0) {
-        memset(rk, 0, sizeof *rk);
-        rk->obstacle = -1;
-        for (int k = 0; k < 3; k++) {
-            rk->clear[k] = NAN;
-        }
-    }
-}
-
-/* Which predictions act (docs/method.md): a reachable space that enters an obstacle grown
- * by LD, or crosses the road border itself, is a risk the ego must not drive into; one that
- * only enters the road's LD margin is reported (and adapts K_theta, Algorithm 3) but acts
- * no further. Whether rk's prediction acts: rk as reported, and the borders again with no
- * margin when rk entered one. */
-static int acts(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
-                const nsb_risk *rk)
-{
-    if (!rk->risk) {
-        return 0;
-    }
-    if (rk->kind == NSB_RISK_OBSTACLE) {
-        return 1; /* the deepest entry is an obstacle's: grown by LD, it acts */
-    }
-    Env road = *e; /* the borders themselves; the obstacles on their own */
-    road.LD = 0.0;
-    road.no = 0;
-    nsb_risk r0;
-    check(&road, res, mv, &r0);
-    if (r0.risk) {
-        return 1;
-    }
-    if (e->no == 0) {
-        return 0;
-    }
-    Env obs = *e;
-    obs.nl = obs.nr = 0;
-    check(&obs, res, mv, &r0);
-    return r0.risk;
-}
-
-/* The check while avoiding: the one hull of the segment would cover the obstacle it goes
- * around, so the road limits are checked on the hull and every obstacle step by step on the
- * footprints of the inter-sample boxes (a static one as it stands). Returns whether the
- * prediction acts (acts(): an obstacle grown by LD or a border itself). */
-static int check_avoid(const Env *e, const nsb_reach_result *res, const nsb_motion *mv,
-                       nsb_risk *rk)
-{
-    nsb_motion m = *mv;
-    m.steps = res->steps < NSB_MAX_HORIZON ? res->steps : NSB_MAX_HORIZON;
-    Env road = *e; /* the road alone: its obstacles are checked below */
-    road.no = 0;
-    check(&road, res, mv, rk);
-    const nsb_risk road_rk = *rk;
-    int obstacle_hit = 0;
-    rk->obstacle = -1;
-    for (int j = 0; j < e->no; j++) {
-        nsb_obstacle o = e->obs[j];
-        nsb_motion mj = m;
-        const int moving = fabs(o.speed) > 0.1;
-        if (!moving) {
-            o.speed = 0.0;
-            mj.a_max = 0.0;
-        }
-        int f, l;
-        double cl;
-        nsb_pt a, b;
-        if (nsb_risk_moving(&mj, &o, e->LD, &f, &l, &cl, &a, &b) > 0) {
-            if (!rk->risk || -cl > rk->depth) {
-                rk->kind = NSB_RISK_OBSTACLE;
-                rk->depth = -cl;
-                rk->first_step = moving ? f : -1;
-                rk->last_step = moving ? l : -1;
-            }
-            rk->risk = 1;
-        }
-        if (rk->obstacle < 0 || cl < rk->clear[2]) {
-            rk->obstacle = j;
-            rk->clear[2] = cl, rk->a[2] = a, rk->b[2] = b;
-        }
-        obstacle_hit |= cl <= 0.0;
-    }
-    if (obstacle_hit) {
-        return 1;
-    }
-    if (!road_rk.risk) {
-        return 0;
-    }
-    Env bare = road; /* the borders themselves */
-    bare.LD = 0.0;
-    nsb_risk r0;
-    check(&bare, res, mv, &r0);
-    return r0.risk;
-}
-
-/* theta_R of a prediction: the border the deepest entry crossed (LD-offset boundary, or the
- * grown obstacle rectangle), I2 its deepest hull vertex. */
-static double theta_R(const Env *e, const nsb_reach_result *res, const nsb_risk *rk,
-                      const nsb_pose *p)
-{
-    nsb_pt border[NSB_MAX_BND];
-    int nb = 0, closed = 0;
-    if (rk->kind == NSB_RISK_LEFT) {
-        geo_polyline_offset(e->left, e->nl, -e->LD, border);
-        nb = e->nl;
-    } else if (rk->kind == NSB_RISK_RIGHT) {
-        geo_polyline_offset(e->right, e->nr, e->LD, border);
-        nb = e->nr;
-    } else if (rk->kind == NSB_RISK_OBSTACLE && rk->obstacle >= 0) {
-        const nsb_obstacle *o = &e->obs[rk->obstacle];
-        geo_rect(o->x, o->y, o->th, o->length, o->width, e->LD, border);
-        nb = 4, closed = 1;
-    }
-    if (nb < 2) {
-        return 0.0;
-    }
-    const nsb_pt C0 = {p->x, p->y};
-    const nsb_pt Cf = {iv_mid(res->last_box[0]), iv_mid(res->last_box[1])};
-    /* I2: the hull vertex deepest beyond that border */
-    nsb_pt I2 = rk->a[rk->kind - 1];
-    if (rk->kind == NSB_RISK_OBSTACLE) {
-        double deepest = -INFINITY;
-        for (int i = 0; i < res->hull_n; i++) {
-            const nsb_pt q = res->hull[i];
-            double d = INFINITY; /* depth inside the rectangle: min over its edges */
-            for (int k = 0; k < 4; k++) {
-                const nsb_pt a = border[k], b = border[(k + 1) % 4];
-                const double v = ((b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)) /
-                                 hypot(b.x - a.x, b.y - a.y);
-                d = v < d ? v : d;
-            }
-            if (d > deepest) {
-                deepest = d, I2 = q;
-            }
-        }
-    }
-    return nsb_theta_R(res->hull, res->hull_n, C0, Cf, I2, border, nb, closed);
 }
 
 static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result *res,
@@ -360,14 +211,14 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     const nsb_waypoint *w = &m->wp[m->cur];
     m->last_analysis = s->steps;
     nsb_reach(sp, w, x0, &scr->acc, &res, NULL, scr->apriori);
-    check(env, &res, mv, &rk);
+    nsb_policy_check(env, &res, mv, &rk);
     m->analyses++;
     /* clear of it up to the current target says the way is clear only when the obstacle
      * lies before that target (else the law has yet to pass it, in a later segment) */
     const nsb_pose here = {iv_mid(x0[0]), iv_mid(x0[1]), iv_mid(x0[2])};
     const int passes = (m->orbit.cx - w->x) * (w->x - here.x) +
                        (m->orbit.cy - w->y) * (w->y - here.y) <= 0.0;
-    if (res.status == NSB_RS_VERIFIED && passes && !acts(env, &res, mv, &rk)) {
+    if (res.status == NSB_RS_VERIFIED && passes && !nsb_policy_acts(env, &res, mv, &rk)) {
         nsb_log(inst, fmi2OK, "logEvents",
                 "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
                 t, m->cur, res.message, m->avoid_new ? "no need to avoid" : "leaving the orbit of",
@@ -400,7 +251,7 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
             }
         }
         nsb_reach_avoid(sp, w, &o, fixed, x0, &scr->acc, &res, NULL, scr->apriori, scr->work);
-        const int act = check_avoid(env, &res, mv, &rk);
+        const int act = nsb_policy_check_avoid(env, &res, mv, &rk);
         m->analyses++;
         tried++;
         const int clear = !act && res.status == NSB_RS_VERIFIED;
@@ -450,47 +301,10 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     write_monitor(inst, s, &best_res, &best_rk, env, sp->dt);
 }
 
-/* The early stop of a re-verification (Algorithm 3's candidates): its analysis ends once
- * the reachable space so far enters a border or a static obstacle at least LESS_DEEP times
- * as deep as the best result so far (asked every STOP_EVERY steps; nsb_risk_entry_depth).
- * The final hull contains the partial one, so the candidate could then be neither clear nor
- * kept instead of the best (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based
- * depth could only understate a hull that already holds a vertex that deep). */
-#define STOP_EVERY 4 /* steps; every 16: the two_bends re-verifications take 20 % longer */
-
-/* A candidate that does not clear replaces the best result only if it is VERIFIED (an
- * UNVERIFIED hull covers part of the segment and understates its depth) and enters at most
- * this share as deep: a depth a few centimetres smaller is within the hull's own slack,
- * while the changed gain moves the nominal path (with a coarser guard cut, a candidate
- * 0.6 % shallower than the nominal took the ego on two_bends into the parked car it passes
- * at 0.73 m under the nominal gain). */
-#define LESS_DEEP 0.9
-
-typedef struct {
-    const Env *env;
-    double best;
-} StopCtx;
-
-static int stop_candidate(void *ctx, const nsb_pt *hull, int n, int steps, char *why,
-                          size_t nwhy)
-{
-    (void)steps;
-    const StopCtx *c = ctx;
-    const Env *e = c->env;
-    const double d = nsb_risk_entry_depth(hull, n, e->left, e->nl, e->right, e->nr, e->obs,
-                                          e->no, e->LD);
-    if (!(d > 0.0 && d >= c->best)) {
-        return 0;
-    }
-    snprintf(why, nwhy, "stopped: the reachable space so far enters %.3f m deep (best %.3f m)",
-             d, c->best);
-    return 1;
-}
-
 /* The monitor for the current target from pose p (Algorithm 3): analyse with the nominal
  * K_theta; on a predicted intersection (and adapt.mode online) estimate theta_R, build the
  * segment's K_theta -> rotation table, re-verify up to adapt.tries candidates and keep the
- * first that clears (else the least deep if it is clearly shallower, LESS_DEEP; reported
+ * first that clears (else the least deep if it is clearly shallower, NSB_LESS_DEEP; reported
  * unmitigated). Results become outputs. */
 static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
 {
@@ -515,7 +329,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         return;
     }
     nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
-    check(&env, &res, &mv, &rk);
+    nsb_policy_check(&env, &res, &mv, &rk);
     m->analyses++;
     m->last_analysis = s->steps;
     best_res = res, best_rk = rk;
@@ -523,7 +337,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     int tried = 0, mitigated = 0;
     if (rk.risk) {
         s->i[I_risk_count]++;
-        th_R = theta_R(&env, &res, &rk, p);
+        th_R = nsb_policy_theta_R(&env, &res, &rk, p);
         nsb_log(inst, fmi2OK, "logRisk",
                 "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), depth %.3f m, "
                 "theta_R %.2f deg%s", t, m->cur, WHAT[rk.kind],
@@ -560,8 +374,8 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                                            m->adapt_tries);
         for (int c = 0; c < nc && !mitigated; c++) {
             sp.gains.K_th = Ks[idx[c]];
-            StopCtx sc = {&env, LESS_DEEP * best_rk.depth};
-            const nsb_reach_stop stop = {stop_candidate, &sc, STOP_EVERY};
+            nsb_policy_stop_ctx sc = {&env, NSB_LESS_DEEP * best_rk.depth};
+            const nsb_reach_stop stop = {nsb_policy_stop, &sc, NSB_STOP_EVERY};
             nsb_reach_until(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori,
                             m->adapt_early_stop ? &stop : NULL);
             tried++;
@@ -572,7 +386,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                         res.message);
                 continue;
             }
-            check(&env, &res, &mv, &rk);
+            nsb_policy_check(&env, &res, &mv, &rk);
             nsb_log(inst, fmi2OK, "logRisk",
                     "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s", t, m->cur,
                     Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
@@ -582,7 +396,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
                 K = Ks[idx[c]];
                 best_res = res, best_rk = rk;
             } else if (rk.risk && res.status == NSB_RS_VERIFIED &&
-                       rk.depth < LESS_DEEP * best_rk.depth) {
+                       rk.depth < NSB_LESS_DEEP * best_rk.depth) {
                 K = Ks[idx[c]];
                 best_res = res, best_rk = rk;
             }
@@ -604,7 +418,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     m->speed_factor = 1.0;
     const int moving = best_rk.kind == NSB_RISK_OBSTACLE && best_rk.first_step >= 0;
     if (best_rk.risk && !mitigated && m->slow_on &&
-        (moving || (m->slow_static && acts(&env, &best_res, &mv, &best_rk)))) {
+        (moving || (m->slow_static && nsb_policy_acts(&env, &best_res, &mv, &best_rk)))) {
         /* speed as a lever (after K_theta): a moving obstacle's occupancy that still
          * overlaps, or a prediction that acts (an LD-grown obstacle, a border itself), is
          * re-verified at lower set-point speeds, the first clear one kept; a moving obstacle
@@ -617,10 +431,10 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
             ss.gains.K_th = K;
             ts.V_T *= F[c]; /* (V_max stays: the command may not drop faster than b_max) */
             nsb_reach(&ss, &ts, x0, &scr->acc, &res, NULL, scr->apriori);
-            check(&env, &res, &mv, &rk);
+            nsb_policy_check(&env, &res, &mv, &rk);
             m->analyses++;
             tried++;
-            const int still = moving ? rk.risk : acts(&env, &res, &mv, &rk);
+            const int still = moving ? rk.risk : nsb_policy_acts(&env, &res, &mv, &rk);
             nsb_log(inst, fmi2OK, "logRisk",
                     "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s", t, m->cur, F[c],
                     ts.V_T, res.message, still ? "still overlaps" : "clear");

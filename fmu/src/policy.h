@@ -1,0 +1,70 @@
+/* What acts on a prediction (docs/method.md): the risk checks of an analysis against the
+ * surroundings, which predictions act, theta_R, and the early stop of Algorithm 3's
+ * re-verifications. Plain structs in and out, no FMI: NSbSWR.fmu's monitor and the C API
+ * (tests) call the same functions. */
+#ifndef NSB_POLICY_H
+#define NSB_POLICY_H
+
+#include "geometry.h"
+#include "reach.h"
+#include "risk.h"
+#include "sizes.h"
+
+#define NSB_POLICY_HORIZON 3000 /* steps of inter-sample boxes a check reads at the most */
+
+/* The surroundings of one check: boundary polylines (fewer than 2 points: none), the valid
+ * obstacles with the input slot each came from, the safety distance. */
+typedef struct {
+    nsb_pt left[NSB_MAX_BND], right[NSB_MAX_BND];
+    int nl, nr;
+    nsb_obstacle obs[NSB_MAX_OBS];
+    int slot[NSB_MAX_OBS], no;
+    double LD;
+} nsb_env;
+
+/* An analysis' hull (and, for moving obstacles, its inter-sample boxes in mv) against the
+ * LD-offset borders and the LD-grown obstacles (risk.h); rk says no risk, NaN clearances,
+ * when the check cannot run. */
+void nsb_policy_check(const nsb_env *e, const nsb_reach_result *res, const nsb_motion *mv,
+                      nsb_risk *rk);
+
+/* Whether rk's prediction acts: it enters an obstacle grown by LD or crosses a border
+ * itself; one that only enters the road's LD margin does not. */
+int nsb_policy_acts(const nsb_env *e, const nsb_reach_result *res, const nsb_motion *mv,
+                    const nsb_risk *rk);
+
+/* The check while avoiding (every obstacle step by step on the inter-sample footprints, a
+ * static one as it stands); returns whether the prediction acts. */
+int nsb_policy_check_avoid(const nsb_env *e, const nsb_reach_result *res,
+                           const nsb_motion *mv, nsb_risk *rk);
+
+/* theta_R (Fig. 13) of a prediction from pose p. */
+double nsb_policy_theta_R(const nsb_env *e, const nsb_reach_result *res, const nsb_risk *rk,
+                          const nsb_pose *p);
+
+/* The early stop of a re-verification (Algorithm 3's candidates): its analysis ends once
+ * the reachable space so far enters a border or a static obstacle at least LESS_DEEP times
+ * as deep as the best result so far (asked every STOP_EVERY steps; nsb_risk_entry_depth).
+ * The final hull contains the partial one, so the candidate could then be neither clear nor
+ * kept instead of the best (an obstacle's depth cannot decrease as the hull grows; a border's vertex-based
+ * depth could only understate a hull that already holds a vertex that deep). */
+#define NSB_STOP_EVERY 4 /* steps; every 16: the two_bends re-verifications take 20 % longer */
+
+/* A candidate that does not clear replaces the best result only if it is VERIFIED (an
+ * UNVERIFIED hull covers part of the segment and understates its depth) and enters at most
+ * this share as deep: a depth a few centimetres smaller is within the hull's own slack,
+ * while the changed gain moves the nominal path (with a coarser guard cut, a candidate
+ * 0.6 % shallower than the nominal took the ego on two_bends into the parked car it passes
+ * at 0.73 m under the nominal gain). */
+#define NSB_LESS_DEEP 0.9
+
+/* The early stop of a re-verification (nsb_reach_stop's fn): ends it once the reachable
+ * space so far enters a border or a static obstacle at least `best` deep. */
+typedef struct {
+    const nsb_env *env;
+    double best;
+} nsb_policy_stop_ctx;
+
+int nsb_policy_stop(void *ctx, const nsb_pt *hull, int n, int steps, char *why, size_t nwhy);
+
+#endif
