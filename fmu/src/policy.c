@@ -2,10 +2,12 @@
 #include "policy.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "adapt.h"
+#include "nsb_math.h"
 
 void nsb_policy_check(const nsb_env *e, const nsb_reach_result *res, const nsb_motion *mv,
                       nsb_risk *rk)
@@ -167,4 +169,200 @@ int nsb_policy_stop(void *ctx, const nsb_pt *hull, int n, int steps, char *why, 
     snprintf(why, nwhy, "stopped: the reachable space so far enters %.3f m deep (best %.3f m)",
              d, c->best);
     return 1;
+}
+
+const char *nsb_policy_what(int kind)
+{
+    static const char *const what[] = {"nothing", "the left border", "the right border",
+                                       "an obstacle"};
+    return kind >= 0 && kind <= 3 ? what[kind] : "something";
+}
+
+static void say(nsb_msgs *log, const char *cat, const char *fmt, ...)
+{
+    if (!log || log->n >= NSB_MSGS) {
+        return;
+    }
+    snprintf(log->cat[log->n], sizeof log->cat[0], "%s", cat);
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(log->text[log->n], sizeof log->text[0], fmt, ap);
+    va_end(ap);
+    log->n++;
+}
+
+/* theta_R's candidates: the K_theta -> rotation table (online: this segment's own) and the
+ * candidates nsb_gain_candidates picks; returns their count (Ks, rot, nt filled). */
+static int candidates(const nsb_policy *pol, const nsb_waypoint *t, const nsb_pose *p,
+                      double dt, const nsb_reach_result *res, double th_R, double *Ks,
+                      double *rot, int *nt, int *idx)
+{
+    const double K_nom = pol->gains.K_th;
+    *nt = NSB_GAIN_TABLE;
+    if (pol->adapt_mode == 2) {
+        nsb_gain_grid(K_nom, Ks, NSB_GAIN_TABLE);
+        const int steps = res->t_f > 0 ? (res->t_f < 100 ? res->t_f : 100) : 100;
+        nsb_gain_table(&pol->gains, &pol->lim, t, p, dt, steps, Ks, NSB_GAIN_TABLE, K_nom, rot);
+    } else {
+        *nt = pol->table_n;
+        for (int j = 0; j < *nt; j++) {
+            Ks[j] = pol->table_K[j];
+            rot[j] = pol->table_rot[j];
+        }
+    }
+    return nsb_gain_candidates(Ks, rot, *nt, K_nom, th_R, pol->adapt_margin, idx,
+                               pol->adapt_tries);
+}
+
+int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *spec, const nsb_waypoint *t,
+                      const nsb_pose *p, const nsb_iv x0[3], const nsb_env *env,
+                      nsb_hull_acc *acc, double *apriori, double obs_a_max, double time,
+                      int cur, nsb_msgs *log, nsb_policy_out *out)
+{
+    if (!pol || !spec || !t || !p || !x0 || !env || !acc || !apriori || !out ||
+        pol->adapt_tries < 0 || pol->adapt_tries > 10 || pol->table_n < 0 ||
+        pol->table_n > NSB_GAIN_TABLE || (pol->table_n > 0 && !(pol->table_K && pol->table_rot))) {
+        return -1;
+    }
+    memset(out, 0, sizeof *out);
+    nsb_reach_spec sp = *spec;
+    const double K_nom = pol->gains.K_th;
+    sp.gains.K_th = K_nom;
+    const nsb_motion mv = {apriori, 0, sp.dt, sp.fp, obs_a_max};
+    nsb_reach_result res;
+    nsb_risk rk;
+    nsb_reach(&sp, t, x0, acc, &res, NULL, apriori);
+    nsb_policy_check(env, &res, &mv, &rk);
+    out->analyses = 1;
+    nsb_reach_result best_res = res;
+    nsb_risk best_rk = rk;
+    double K = K_nom, th_R = 0.0;
+    int tried = 0, mitigated = 0;
+    out->risk = rk.risk;
+    if (rk.risk) {
+        th_R = nsb_policy_theta_R(env, &res, &rk, p);
+        say(log, "logRisk", "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), "
+            "depth %.3f m, theta_R %.2f deg%s", time, cur, nsb_policy_what(rk.kind),
+            rk.kind == NSB_RISK_OBSTACLE ? env->slot[rk.obstacle] : -1, rk.depth,
+            th_R * 180.0 / NSB_PI, rk.first_step >= 0 ? " (moving obstacle)" : "");
+        if (rk.first_step >= 0) {
+            say(log, "logRisk", "t = %.3f s: wp[%d]: occupancies overlap in samples %d..%d "
+                "(t + %.2f .. %.2f s)", time, cur, rk.first_step, rk.last_step,
+                rk.first_step * sp.dt, (rk.last_step + 1) * sp.dt);
+        }
+    } else {
+        say(log, "logRisk", "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle "
+            "%.3f m)", time, cur, isnan(rk.clear[0]) ? 1e9 : rk.clear[0],
+            isnan(rk.clear[1]) ? 1e9 : rk.clear[1], isnan(rk.clear[2]) ? 1e9 : rk.clear[2]);
+    }
+    if (rk.risk && pol->adapt_mode != 0 && th_R != 0.0) {
+        double Ks[NSB_GAIN_TABLE], rot[NSB_GAIN_TABLE];
+        int idx[10], nt;
+        const int nc = candidates(pol, t, p, sp.dt, &res, th_R, Ks, rot, &nt, idx);
+        for (int c = 0; c < nc && !mitigated; c++) {
+            sp.gains.K_th = Ks[idx[c]];
+            nsb_policy_stop_ctx sc = {env, NSB_LESS_DEEP * best_rk.depth};
+            const nsb_reach_stop stop = {nsb_policy_stop, &sc, NSB_STOP_EVERY};
+            nsb_reach_until(&sp, t, x0, acc, &res, NULL, apriori,
+                            pol->early_stop ? &stop : NULL);
+            tried++;
+            out->analyses++;
+            if (res.reason == NSB_RR_STOPPED) { /* neither clear nor better than the best */
+                say(log, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s",
+                    time, cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message);
+                continue;
+            }
+            nsb_policy_check(env, &res, &mv, &rk);
+            say(log, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s",
+                time, cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
+                rk.risk ? "still enters " : "clear", rk.risk ? nsb_policy_what(rk.kind) : "");
+            if (!rk.risk && res.status == NSB_RS_VERIFIED) {
+                mitigated = 1;
+                K = Ks[idx[c]];
+                best_res = res, best_rk = rk;
+            } else if (rk.risk && res.status == NSB_RS_VERIFIED &&
+                       rk.depth < NSB_LESS_DEEP * best_rk.depth) {
+                K = Ks[idx[c]];
+                best_res = res, best_rk = rk;
+            }
+        }
+        if (nc == 0) {
+            say(log, "logRisk", "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] of "
+                "the %s table turns the reachable space by %.2f deg%s", time, cur, Ks[0],
+                Ks[nt - 1], pol->adapt_mode == 2 ? "segment's" : "offline",
+                th_R * 180.0 / NSB_PI, pol->adapt_mode == 2 ? " (saturated steering?)"
+                                       : " (the offline table ignores the start errors)");
+        } else if (!mitigated) {
+            say(log, "logRisk", "t = %.3f s: wp[%d]: unmitigated after %d re-verifications; "
+                "keeping K_theta %.4g (depth %.3f m)", time, cur, tried, K, best_rk.depth);
+        }
+    }
+    out->speed_factor = 1.0;
+    const int moving = best_rk.kind == NSB_RISK_OBSTACLE && best_rk.first_step >= 0;
+    if (best_rk.risk && !mitigated && pol->slow_on &&
+        (moving || (pol->slow_static && nsb_policy_acts(env, &best_res, &mv, &best_rk)))) {
+        /* speed as a lever (after K_theta): a moving obstacle's occupancy that still
+         * overlaps, or a prediction that acts (an LD-grown obstacle, a border itself), is
+         * re-verified at lower set-point speeds, the first clear one kept; a moving obstacle
+         * that none clears is waited for (stop), anything else is left to the fail-safe,
+         * which stops the ego before it if the risk is real */
+        static const double F[3] = {0.75, 0.5, 0.25};
+        for (int c = 0; c < 3 && !mitigated; c++) {
+            nsb_reach_spec ss = sp;
+            nsb_waypoint ts = *t;
+            ss.gains.K_th = K;
+            ts.V_T *= F[c]; /* (V_max stays: the command may not drop faster than b_max) */
+            nsb_reach(&ss, &ts, x0, acc, &res, NULL, apriori);
+            nsb_policy_check(env, &res, &mv, &rk);
+            out->analyses++;
+            tried++;
+            const int still = moving ? rk.risk : nsb_policy_acts(env, &res, &mv, &rk);
+            say(log, "logRisk", "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s", time,
+                cur, F[c], ts.V_T, res.message, still ? "still overlaps" : "clear");
+            if (!still && res.status == NSB_RS_VERIFIED) {
+                mitigated = 1;
+                out->speed_factor = F[c];
+                best_res = res, best_rk = rk;
+                out->speed_changed = 1;
+            }
+        }
+        if (!mitigated && !moving) {
+            say(log, "logRisk", "t = %.3f s: wp[%d]: unmitigated at every speed: driving on "
+                "under the verified fail-safe", time, cur);
+        }
+        if (!mitigated && moving) {
+            /* stop: the footprint of the current box against the occupancy over the recheck
+             * interval (and twice that, for margin) */
+            const int n = 2 * pol->slow_recheck < NSB_POLICY_HORIZON ? 2 * pol->slow_recheck
+                                                                      : NSB_POLICY_HORIZON;
+            for (int k = 0; k < n; k++) {
+                for (int j = 0; j < 3; j++) {
+                    apriori[6 * k + 2 * j] = x0[j].lo;
+                    apriori[6 * k + 2 * j + 1] = x0[j].hi;
+                }
+            }
+            nsb_motion stopped = mv;
+            stopped.steps = n;
+            int f = -1, l = -1;
+            double cl;
+            nsb_pt a, b;
+            const nsb_obstacle *o = &env->obs[best_rk.obstacle];
+            const int overl = nsb_risk_moving(&stopped, o, env->LD, &f, &l, &cl, &a, &b);
+            out->speed_factor = 0.0;
+            mitigated = overl == 0;
+            say(log, "logRisk", "t = %.3f s: wp[%d]: stop for obstacle slot %d: %s (clearance "
+                "%.3f m over the next %.2f s)", time, cur, env->slot[best_rk.obstacle],
+                overl ? "still overlaps, stopping is the least risk" : "clear", cl,
+                n * sp.dt);
+        }
+    }
+    out->K = K;
+    out->th_R = th_R;
+    out->mitigated = mitigated;
+    out->unmitigated = best_rk.risk && !mitigated;
+    out->tried = tried;
+    out->last_status = res.status;
+    out->res = best_res;
+    out->rk = best_rk;
+    return 0;
 }

@@ -67,4 +67,55 @@ typedef struct {
 
 int nsb_policy_stop(void *ctx, const nsb_pt *hull, int n, int steps, char *why, size_t nwhy);
 
+/* What a risk kind names in messages: "nothing", "the left border", ... */
+const char *nsb_policy_what(int kind);
+
+/* Messages of a policy call, for the caller to log (the kernel has no logger). */
+#define NSB_MSGS 24
+typedef struct {
+    int n;
+    char cat[NSB_MSGS][20];
+    char text[NSB_MSGS][320];
+} nsb_msgs;
+
+/* Algorithm 3 and the speed lever, as settings: the nominal gains (K_th the nominal
+ * K_theta), the limits, adaptation (0 off, 1 the offline table, 2 online), its margin
+ * [rad] and tries, the early stop; the speed fallback (slow_on), its lever for acting
+ * static and border predictions (slow_static) and re-check interval [samples]. */
+typedef struct {
+    nsb_gains gains;
+    nsb_limits lim;
+    int adapt_mode;
+    double adapt_margin;
+    int adapt_tries, early_stop;
+    int slow_on, slow_static, slow_recheck;
+    int table_n;
+    const double *table_K, *table_rot;
+} nsb_policy;
+
+typedef struct {
+    double K;            /* K_theta chosen for the segment */
+    double speed_factor; /* 1 nominal, < 1 a slower set-point speed, 0 stop (moving obstacle) */
+    double th_R;         /* theta_R the prediction asked for (0: none) */
+    int risk;            /* the nominal analysis predicted an intersection */
+    int mitigated, unmitigated, speed_changed;
+    int tried, analyses; /* re-verifications; analyses run in all */
+    int last_status;     /* status of the last analysis run */
+    nsb_reach_result res; /* the analysis kept, and its risk */
+    nsb_risk rk;
+} nsb_policy_out;
+
+/* The monitor for target t from pose p with the initial box x0 (Algorithm 3 and the speed
+ * lever): analyse with the nominal K_theta; on a predicted intersection estimate theta_R,
+ * build the K_theta -> rotation table (online: this segment's own), re-verify up to
+ * adapt_tries candidates and keep the first that clears (else the least deep if clearly
+ * shallower, NSB_LESS_DEEP); then, if still unmitigated and it is a moving obstacle's or it
+ * acts, re-verify at 0.75, 0.5, 0.25 V_T; a moving obstacle none clears is waited for.
+ * acc and apriori (NSB_POLICY_HORIZON * 6) are scratch; mv's inter-sample boxes are
+ * apriori. time [s] and cur only label the messages. Returns 0, or -1 for bad input. */
+int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *sp, const nsb_waypoint *t,
+                      const nsb_pose *p, const nsb_iv x0[3], const nsb_env *env,
+                      nsb_hull_acc *acc, double *apriori, double obs_a_max, double time,
+                      int cur, nsb_msgs *log, nsb_policy_out *out);
+
 #endif

@@ -175,8 +175,6 @@ static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result 
     }
 }
 
-static const char *const WHAT[] = {"nothing", "the left border", "the right border",
-                                   "an obstacle"};
 
 /* The analysis settings of the current period and the initial box about pose p (Table 3
  * overrides per waypoint). */
@@ -260,7 +258,7 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
                 m->cur, m->avoid_slot, o.dir > 0 ? "counter-clockwise" : "clockwise", o.V,
                 res.message, act ? "enters " : (clear ? (rk.risk ? "clear of the borders "
                 "themselves and of the LD-grown obstacles (within the road's LD margin)" :
-                "clear") : "not verified"), act ? WHAT[rk.kind] : "");
+                "clear") : "not verified"), act ? nsb_policy_what(rk.kind) : "");
         if (clear || c == 0) {
             best_res = res, best_rk = rk;
         }
@@ -301,11 +299,9 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     write_monitor(inst, s, &best_res, &best_rk, env, sp->dt);
 }
 
-/* The monitor for the current target from pose p (Algorithm 3): analyse with the nominal
- * K_theta; on a predicted intersection (and adapt.mode online) estimate theta_R, build the
- * segment's K_theta -> rotation table, re-verify up to adapt.tries candidates and keep the
- * first that clears (else the least deep if it is clearly shallower, NSB_LESS_DEEP; reported
- * unmitigated). Results become outputs. */
+/* The monitor for the current target from pose p: the policy kernel decides (Algorithm 3
+ * and the speed lever, nsb_policy_assess), its messages go to the log and its results to
+ * the outputs. While avoiding, monitor_avoid. */
 static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
 {
     ModelData *m = &s->m;
@@ -320,181 +316,45 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     const double t = s->t_start + (double)s->steps * s->r[R_dt];
     Env env;
     gather(s, &env);
-    nsb_reach_result res, best_res;
-    nsb_risk rk, best_rk;
     ModelScratch *scr = nsb_scratch(inst);
-    const nsb_motion mv = {scr->apriori, 0, sp.dt, sp.fp, s->r[R_obs_a_max]};
     if (m->avoid_dir != 0) {
+        const nsb_motion mv = {scr->apriori, 0, sp.dt, sp.fp, s->r[R_obs_a_max]};
         monitor_avoid(inst, s, &sp, x0, &env, &mv, t);
         return;
     }
-    nsb_reach(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori);
-    nsb_policy_check(&env, &res, &mv, &rk);
-    m->analyses++;
+    const nsb_policy pol = {m->gains, m->lim, m->adapt_mode, m->adapt_margin, m->adapt_tries,
+                            m->adapt_early_stop, m->slow_on, m->slow_static, m->slow_recheck,
+                            m->table_n, m->table_K, m->table_rot};
+    nsb_msgs log;
+    log.n = 0;
+    nsb_policy_out o;
+    nsb_policy_assess(&pol, &sp, &m->wp[m->cur], p, x0, &env, &scr->acc, scr->apriori,
+                      s->r[R_obs_a_max], t, m->cur, &log, &o);
+    for (int k = 0; k < log.n; k++) {
+        nsb_log(inst, fmi2OK, log.cat[k], "%s", log.text[k]);
+    }
+    m->analyses += o.analyses;
     m->last_analysis = s->steps;
-    best_res = res, best_rk = rk;
-    double K = m->K_nom, th_R = 0.0;
-    int tried = 0, mitigated = 0;
-    if (rk.risk) {
-        s->i[I_risk_count]++;
-        th_R = nsb_policy_theta_R(&env, &res, &rk, p);
-        nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), depth %.3f m, "
-                "theta_R %.2f deg%s", t, m->cur, WHAT[rk.kind],
-                rk.kind == NSB_RISK_OBSTACLE ? env.slot[rk.obstacle] : -1, rk.depth,
-                th_R * 180.0 / NSB_PI, rk.first_step >= 0 ? " (moving obstacle)" : "");
-        if (rk.first_step >= 0) {
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: occupancies overlap in samples %d..%d "
-                    "(t + %.2f .. %.2f s)", t, m->cur, rk.first_step, rk.last_step,
-                    rk.first_step * sp.dt, (rk.last_step + 1) * sp.dt);
-        }
-    } else {
-        nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle %.3f m)", t,
-                m->cur, isnan(rk.clear[0]) ? 1e9 : rk.clear[0], isnan(rk.clear[1]) ? 1e9 : rk.clear[1],
-                isnan(rk.clear[2]) ? 1e9 : rk.clear[2]);
-    }
-    if (rk.risk && m->adapt_mode != 0 && th_R != 0.0) {
-        double Ks[NSB_GAIN_TABLE], rot[NSB_GAIN_TABLE];
-        int idx[10], nt = NSB_GAIN_TABLE;
-        if (m->adapt_mode == 2) { /* online: this segment's own table */
-            nsb_gain_grid(m->K_nom, Ks, NSB_GAIN_TABLE);
-            const int steps = res.t_f > 0 ? (res.t_f < 100 ? res.t_f : 100) : 100;
-            nsb_gain_table(&m->gains, &m->lim, &m->wp[m->cur], p, sp.dt, steps, Ks,
-                           NSB_GAIN_TABLE, m->K_nom, rot);
-        } else { /* the offline table, the same for every segment (the paper's) */
-            nt = m->table_n;
-            for (int j = 0; j < nt; j++) {
-                Ks[j] = m->table_K[j];
-                rot[j] = m->table_rot[j];
-            }
-        }
-        const int nc = nsb_gain_candidates(Ks, rot, nt, m->K_nom, th_R, m->adapt_margin, idx,
-                                           m->adapt_tries);
-        for (int c = 0; c < nc && !mitigated; c++) {
-            sp.gains.K_th = Ks[idx[c]];
-            nsb_policy_stop_ctx sc = {&env, NSB_LESS_DEEP * best_rk.depth};
-            const nsb_reach_stop stop = {nsb_policy_stop, &sc, NSB_STOP_EVERY};
-            nsb_reach_until(&sp, &m->wp[m->cur], x0, &scr->acc, &res, NULL, scr->apriori,
-                            m->adapt_early_stop ? &stop : NULL);
-            tried++;
-            m->analyses++;
-            if (res.reason == NSB_RR_STOPPED) { /* neither clear nor better than the best */
-                nsb_log(inst, fmi2OK, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation "
-                        "%.2f deg): %s", t, m->cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI,
-                        res.message);
-                continue;
-            }
-            nsb_policy_check(&env, &res, &mv, &rk);
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s", t, m->cur,
-                    Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
-                    rk.risk ? "still enters " : "clear", rk.risk ? WHAT[rk.kind] : "");
-            if (!rk.risk && res.status == NSB_RS_VERIFIED) {
-                mitigated = 1;
-                K = Ks[idx[c]];
-                best_res = res, best_rk = rk;
-            } else if (rk.risk && res.status == NSB_RS_VERIFIED &&
-                       rk.depth < NSB_LESS_DEEP * best_rk.depth) {
-                K = Ks[idx[c]];
-                best_res = res, best_rk = rk;
-            }
-        }
-        if (nc == 0) {
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] of the %s "
-                    "table turns the reachable space by %.2f deg%s", t, m->cur, Ks[0],
-                    Ks[nt - 1], m->adapt_mode == 2 ? "segment's" : "offline",
-                    th_R * 180.0 / NSB_PI,
-                    m->adapt_mode == 2 ? " (saturated steering?)"
-                                       : " (the offline table ignores the start errors)");
-        } else if (!mitigated) {
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: unmitigated after %d re-verifications; keeping K_theta "
-                    "%.4g (depth %.3f m)", t, m->cur, tried, K, best_rk.depth);
-        }
-    }
-    m->speed_factor = 1.0;
-    const int moving = best_rk.kind == NSB_RISK_OBSTACLE && best_rk.first_step >= 0;
-    if (best_rk.risk && !mitigated && m->slow_on &&
-        (moving || (m->slow_static && nsb_policy_acts(&env, &best_res, &mv, &best_rk)))) {
-        /* speed as a lever (after K_theta): a moving obstacle's occupancy that still
-         * overlaps, or a prediction that acts (an LD-grown obstacle, a border itself), is
-         * re-verified at lower set-point speeds, the first clear one kept; a moving obstacle
-         * that none clears is waited for (stop), anything else is left to the fail-safe,
-         * which stops the ego before it if the risk is real */
-        static const double F[3] = {0.75, 0.5, 0.25};
-        for (int c = 0; c < 3 && !mitigated; c++) {
-            nsb_reach_spec ss = sp;
-            nsb_waypoint ts = m->wp[m->cur];
-            ss.gains.K_th = K;
-            ts.V_T *= F[c]; /* (V_max stays: the command may not drop faster than b_max) */
-            nsb_reach(&ss, &ts, x0, &scr->acc, &res, NULL, scr->apriori);
-            nsb_policy_check(&env, &res, &mv, &rk);
-            m->analyses++;
-            tried++;
-            const int still = moving ? rk.risk : nsb_policy_acts(&env, &res, &mv, &rk);
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s", t, m->cur, F[c],
-                    ts.V_T, res.message, still ? "still overlaps" : "clear");
-            if (!still && res.status == NSB_RS_VERIFIED) {
-                mitigated = 1;
-                m->speed_factor = F[c];
-                best_res = res, best_rk = rk;
-                s->i[I_speed_changes]++;
-            }
-        }
-        if (!mitigated && !moving) {
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: unmitigated at every speed: driving on under the "
-                    "verified fail-safe", t, m->cur);
-        }
-        if (!mitigated && moving) {
-            /* stop: the footprint of the current box against the occupancy over the recheck
-             * interval (and twice that, for margin) */
-            const int n = 2 * m->slow_recheck < NSB_MAX_HORIZON ? 2 * m->slow_recheck
-                                                                 : NSB_MAX_HORIZON;
-            for (int k = 0; k < n; k++) {
-                for (int j = 0; j < 3; j++) {
-                    scr->apriori[6 * k + 2 * j] = x0[j].lo;
-                    scr->apriori[6 * k + 2 * j + 1] = x0[j].hi;
-                }
-            }
-            nsb_motion stopped = mv;
-            stopped.steps = n;
-            int f = -1, l = -1;
-            double cl;
-            nsb_pt a, b;
-            const nsb_obstacle *o = &env.obs[best_rk.obstacle];
-            const int overl = nsb_risk_moving(&stopped, o, env.LD, &f, &l, &cl, &a, &b);
-            m->speed_factor = 0.0;
-            mitigated = overl == 0;
-            nsb_log(inst, fmi2OK, "logRisk",
-                    "t = %.3f s: wp[%d]: stop for obstacle slot %d: %s (clearance %.3f m over "
-                    "the next %.2f s)", t, m->cur, env.slot[best_rk.obstacle],
-                    overl ? "still overlaps, stopping is the least risk" : "clear", cl, n * sp.dt);
-        }
-    }
-    if (best_rk.risk && !mitigated) {
-        s->i[I_risk_unmitigated]++;
-    }
-    s->i[I_mode] = m->speed_factor == 1.0 ? 0 : (m->speed_factor > 0.0 ? 2 : 3);
-    m->gains.K_th = K;
-    s->r[R_K_theta_used] = K;
-    if (K != m->K_nom) {
+    m->speed_factor = o.speed_factor;
+    s->i[I_risk_count] += o.risk;
+    s->i[I_risk_unmitigated] += o.unmitigated;
+    s->i[I_speed_changes] += o.speed_changed;
+    s->i[I_mode] = o.speed_factor == 1.0 ? 0 : (o.speed_factor > 0.0 ? 2 : 3);
+    m->gains.K_th = o.K;
+    s->r[R_K_theta_used] = o.K;
+    if (o.K != m->K_nom) {
         s->i[I_gain_changes]++;
     }
-    s->r[R_risk_theta_R] = th_R;
-    s->i[I_risk_first] = best_rk.first_step;
-    s->i[I_risk_last] = best_rk.last_step;
-    s->b[B_risk_mitigated] = mitigated;
-    s->i[I_adapt_tried] = tried;
-    write_monitor(inst, s, &best_res, &best_rk, &env, sp.dt);
-    nsb_log(inst, res.status == NSB_RS_ERROR ? fmi2Warning : fmi2OK,
-            res.status == NSB_RS_ERROR ? "logStatusWarning" : "logEvents",
+    s->r[R_risk_theta_R] = o.th_R;
+    s->i[I_risk_first] = o.rk.first_step;
+    s->i[I_risk_last] = o.rk.last_step;
+    s->b[B_risk_mitigated] = o.mitigated;
+    s->i[I_adapt_tried] = o.tried;
+    write_monitor(inst, s, &o.res, &o.rk, &env, sp.dt);
+    nsb_log(inst, o.last_status == NSB_RS_ERROR ? fmi2Warning : fmi2OK,
+            o.last_status == NSB_RS_ERROR ? "logStatusWarning" : "logEvents",
             "t = %.3f s: reachability for wp[%d]: %s (%d samples, %.0f us), K_theta %.4g", t,
-            m->cur, best_res.message, best_res.steps, best_res.cpu_us, K);
+            m->cur, o.res.message, o.res.steps, o.res.cpu_us, o.K);
 }
 
 static void write_outputs(ModelState *s, const nsb_control_out *o)
@@ -644,7 +504,7 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     }
     if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL) {
         nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking: the command's stop "
-                "meets %s (slot %d, clearance %.3f m)", t, WHAT[d.first.kind],
+                "meets %s (slot %d, clearance %.3f m)", t, nsb_policy_what(d.first.kind),
                 s->i[I_failsafe_obstacle], d.first.clearance);
     }
     if (mode == NSB_FS_EMERGENCY) {
@@ -653,7 +513,7 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
             nsb_log(inst, fmi2OK, "logEvents",
                     "t = %.3f s: emergency braking at %.3g m/s^2: no fail-safe stop verifies "
                     "(it meets %s, slot %d, depth %.3f m)", t, m->acc.b_emergency,
-                    WHAT[d.last.kind], d.last.obstacle >= 0 ? env.slot[d.last.obstacle] : -1,
+                    nsb_policy_what(d.last.kind), d.last.obstacle >= 0 ? env.slot[d.last.obstacle] : -1,
                     d.last.depth);
         }
     }
