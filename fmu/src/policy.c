@@ -366,3 +366,62 @@ int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *spec, const n
     out->rk = best_rk;
     return 0;
 }
+
+int nsb_policy_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, nsb_orbit *orb, int fixed,
+                     int both, double V_full, const nsb_iv x0[3], const nsb_env *env,
+                     nsb_hull_acc *acc, double *apriori, double *work, double obs_a_max,
+                     double time, int cur, int slot, nsb_msgs *log, nsb_policy_avoid_out *out)
+{
+    if (!sp || !t || !orb || !x0 || !env || !acc || !apriori || !work || !out) {
+        return -1;
+    }
+    memset(out, 0, sizeof *out);
+    const nsb_motion mv = {apriori, 0, sp->dt, sp->fp, obs_a_max};
+    nsb_reach_result res;
+    nsb_risk rk;
+    nsb_reach(sp, t, x0, acc, &res, NULL, apriori);
+    nsb_policy_check(env, &res, &mv, &rk);
+    out->analyses = 1;
+    /* clear of it up to the current target says the way is clear only when the obstacle
+     * lies before that target (else the law has yet to pass it, in a later segment) */
+    const nsb_pose here = {iv_mid(x0[0]), iv_mid(x0[1]), iv_mid(x0[2])};
+    const int passes = (orb->cx - t->x) * (t->x - here.x) + (orb->cy - t->y) * (t->y - here.y)
+                       <= 0.0;
+    if (res.status == NSB_RS_VERIFIED && passes && !nsb_policy_acts(env, &res, &mv, &rk)) {
+        out->clear = 1;
+        out->res = res, out->rk = rk;
+        return 0;
+    }
+    out->res = res, out->rk = rk;
+    /* the orbit at its speed, then (a new or a stopped avoidance) slower: a narrow way
+     * round may verify at half or a quarter of it (never below 1 m/s) */
+    static const double SLOWER[3] = {1.0, 0.5, 0.25};
+    for (int c = 0; c < (both ? 6 : 1) && !out->ok; c++) {
+        nsb_orbit o = *orb;
+        o.dir = c % 2 == 0 ? orb->dir : -orb->dir;
+        if (both) {
+            o.V = V_full * SLOWER[c / 2];
+            if (o.V < 1.0 && c >= 2) {
+                break;
+            }
+        }
+        nsb_reach_avoid(sp, t, &o, fixed, x0, acc, &res, NULL, apriori, work);
+        const int act = nsb_policy_check_avoid(env, &res, &mv, &rk);
+        out->analyses++;
+        out->tried++;
+        const int clear = !act && res.status == NSB_RS_VERIFIED;
+        say(log, "logRisk", "t = %.3f s: wp[%d]: avoiding obstacle slot %d %s at %.2f m/s: %s, "
+            "%s%s", time, cur, slot, o.dir > 0 ? "counter-clockwise" : "clockwise", o.V,
+            res.message, act ? "enters " : (clear ? (rk.risk ? "clear of the borders "
+            "themselves and of the LD-grown obstacles (within the road's LD margin)" :
+            "clear") : "not verified"), act ? nsb_policy_what(rk.kind) : "");
+        if (clear || c == 0) {
+            out->res = res, out->rk = rk;
+        }
+        if (clear) {
+            out->ok = 1;
+            *orb = o;
+        }
+    }
+    return 0;
+}

@@ -118,4 +118,23 @@ int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *sp, const nsb
                       nsb_hull_acc *acc, double *apriori, double obs_a_max, double time,
                       int cur, nsb_msgs *log, nsb_policy_out *out);
 
+/* The monitor while avoiding an obstacle on orbit o (its slot labels the messages). First
+ * the nominal law from here: verified and not acting, with the obstacle before the target
+ * (the law passes it in this segment), avoidance is not needed (any more): *clear. Else
+ * the orbit over `fixed` steps: in its direction, and (`both`: avoidance new or not
+ * verified) the other one and at half and a quarter of V_full (never below 1 m/s), the
+ * first clear one kept in *o. Scratch as nsb_policy_assess, work as nsb_reach_avoid's. */
+typedef struct {
+    int clear;    /* the nominal law: no need to avoid */
+    int ok;       /* an orbit verified clear (now in *o) */
+    int tried, analyses;
+    nsb_reach_result res; /* the analysis kept, and its risk */
+    nsb_risk rk;
+} nsb_policy_avoid_out;
+
+int nsb_policy_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, nsb_orbit *o, int fixed,
+                     int both, double V_full, const nsb_iv x0[3], const nsb_env *env,
+                     nsb_hull_acc *acc, double *apriori, double *work, double obs_a_max,
+                     double time, int cur, int slot, nsb_msgs *log, nsb_policy_avoid_out *out);
+
 #endif

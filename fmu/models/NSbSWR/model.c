@@ -200,27 +200,28 @@ static void monitor_setup(const ModelData *m, const nsb_pose *p, nsb_reach_spec 
  * else in the other one, otherwise in the current one. When none is clear of the road
  * limits and the obstacles, stop (and re-check). */
 static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *sp,
-                          const nsb_iv x0[3], const Env *env, const nsb_motion *mv, double t)
+                          const nsb_iv x0[3], const Env *env, double t)
 {
     ModelData *m = &s->m;
     ModelScratch *scr = nsb_scratch(inst);
-    nsb_reach_result res, best_res;
-    nsb_risk rk, best_rk;
-    const nsb_waypoint *w = &m->wp[m->cur];
     m->last_analysis = s->steps;
-    nsb_reach(sp, w, x0, &scr->acc, &res, NULL, scr->apriori);
-    nsb_policy_check(env, &res, mv, &rk);
-    m->analyses++;
-    /* clear of it up to the current target says the way is clear only when the obstacle
-     * lies before that target (else the law has yet to pass it, in a later segment) */
-    const nsb_pose here = {iv_mid(x0[0]), iv_mid(x0[1]), iv_mid(x0[2])};
-    const int passes = (m->orbit.cx - w->x) * (w->x - here.x) +
-                       (m->orbit.cy - w->y) * (w->y - here.y) <= 0.0;
-    if (res.status == NSB_RS_VERIFIED && passes && !nsb_policy_acts(env, &res, mv, &rk)) {
+    const int fixed = 3 * m->slow_recheck < sp->horizon ? 3 * m->slow_recheck : sp->horizon;
+    const double V_full = m->wp[m->cur].V_T < m->lim.V_max ? m->wp[m->cur].V_T : m->lim.V_max;
+    nsb_msgs log;
+    log.n = 0;
+    nsb_policy_avoid_out o;
+    nsb_policy_avoid(sp, &m->wp[m->cur], &m->orbit, fixed, m->avoid_new || !m->avoid_ok,
+                     V_full, x0, env, &scr->acc, scr->apriori, scr->work, s->r[R_obs_a_max], t,
+                     m->cur, m->avoid_slot, &log, &o);
+    for (int k = 0; k < log.n; k++) {
+        nsb_log(inst, fmi2OK, log.cat[k], "%s", log.text[k]);
+    }
+    m->analyses += o.analyses;
+    if (o.clear) {
         nsb_log(inst, fmi2OK, "logEvents",
                 "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
-                t, m->cur, res.message, m->avoid_new ? "no need to avoid" : "leaving the orbit of",
-                m->avoid_slot);
+                t, m->cur, o.res.message,
+                m->avoid_new ? "no need to avoid" : "leaving the orbit of", m->avoid_slot);
         m->avoid_cleared = 1;
         m->cleared_x = m->orbit.cx;
         m->cleared_y = m->orbit.cy;
@@ -228,75 +229,41 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
         m->avoid_slot = -1;
         m->avoid_new = 0;
         m->speed_factor = 1.0;
-        write_monitor(inst, s, &res, &rk, env, sp->dt);
+        write_monitor(inst, s, &o.res, &o.rk, env, sp->dt);
         return;
     }
-    const int fixed = 3 * m->slow_recheck < sp->horizon ? 3 * m->slow_recheck : sp->horizon;
-    const int both = m->avoid_new || !m->avoid_ok;
-    int ok = 0, tried = 0;
-    best_res = res, best_rk = rk;
-    /* the orbit at its speed, then (a new or a stopped avoidance) slower: a narrow way
-     * round may verify at half or a quarter of it (never below 1 m/s) */
-    const double V_full = m->wp[m->cur].V_T < m->lim.V_max ? m->wp[m->cur].V_T : m->lim.V_max;
-    static const double SLOWER[3] = {1.0, 0.5, 0.25};
-    for (int c = 0; c < (both ? 6 : 1) && !ok; c++) {
-        nsb_orbit o = m->orbit;
-        o.dir = c % 2 == 0 ? m->orbit.dir : -m->orbit.dir;
-        if (both) {
-            o.V = V_full * SLOWER[c / 2];
-            if (o.V < 1.0 && c >= 2) {
-                break;
-            }
-        }
-        nsb_reach_avoid(sp, w, &o, fixed, x0, &scr->acc, &res, NULL, scr->apriori, scr->work);
-        const int act = nsb_policy_check_avoid(env, &res, mv, &rk);
-        m->analyses++;
-        tried++;
-        const int clear = !act && res.status == NSB_RS_VERIFIED;
-        nsb_log(inst, fmi2OK, "logRisk",
-                "t = %.3f s: wp[%d]: avoiding obstacle slot %d %s at %.2f m/s: %s, %s%s", t,
-                m->cur, m->avoid_slot, o.dir > 0 ? "counter-clockwise" : "clockwise", o.V,
-                res.message, act ? "enters " : (clear ? (rk.risk ? "clear of the borders "
-                "themselves and of the LD-grown obstacles (within the road's LD margin)" :
-                "clear") : "not verified"), act ? nsb_policy_what(rk.kind) : "");
-        if (clear || c == 0) {
-            best_res = res, best_rk = rk;
-        }
-        if (clear) {
-            ok = 1;
-            m->orbit = o;
-            m->avoid_dir = o.dir;
-        }
+    if (o.ok) {
+        m->avoid_dir = m->orbit.dir;
     }
-    if (ok && !m->avoid_ok && !m->avoid_new) {
+    if (o.ok && !m->avoid_ok && !m->avoid_new) {
         nsb_log(inst, fmi2OK, "logRisk",
                 "t = %.3f s: wp[%d]: a way around obstacle slot %d is verified: on the orbit "
                 "(%s)", t, m->cur, m->avoid_slot, m->avoid_dir > 0 ? "counter-clockwise"
                                                                     : "clockwise");
     }
     m->avoid_new = 0;
-    m->avoid_ok = ok;
+    m->avoid_ok = o.ok;
     /* no verified way round: with the fail-safe, the nominal law goes on (the fail-safe
      * stops the ego before the obstacle, not wherever this check happens to fail, e.g. in
      * a junction), and the orbit is tried again every slow.recheck samples; without it,
      * stop */
-    m->speed_factor = ok || m->fs_on ? 1.0 : 0.0;
-    if (!ok) {
+    m->speed_factor = o.ok || m->fs_on ? 1.0 : 0.0;
+    if (!o.ok) {
         s->i[I_risk_unmitigated]++;
         nsb_log(inst, fmi2OK, "logRisk",
                 "t = %.3f s: wp[%d]: no verified way around obstacle slot %d: %s (re-check "
                 "every %d samples)", t, m->cur, m->avoid_slot,
                 m->fs_on ? "the nominal law under the fail-safe" : "stop", m->slow_recheck);
     }
-    if (best_rk.risk) {
+    if (o.rk.risk) {
         s->i[I_risk_count]++;
     }
     s->r[R_risk_theta_R] = 0.0;
-    s->i[I_risk_first] = best_rk.first_step;
-    s->i[I_risk_last] = best_rk.last_step;
-    s->b[B_risk_mitigated] = ok && tried > 1; /* the other direction cleared it */
-    s->i[I_adapt_tried] = tried;
-    write_monitor(inst, s, &best_res, &best_rk, env, sp->dt);
+    s->i[I_risk_first] = o.rk.first_step;
+    s->i[I_risk_last] = o.rk.last_step;
+    s->b[B_risk_mitigated] = o.ok && o.tried > 1; /* the other direction cleared it */
+    s->i[I_adapt_tried] = o.tried;
+    write_monitor(inst, s, &o.res, &o.rk, env, sp->dt);
 }
 
 /* The monitor for the current target from pose p: the policy kernel decides (Algorithm 3
@@ -318,8 +285,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     gather(s, &env);
     ModelScratch *scr = nsb_scratch(inst);
     if (m->avoid_dir != 0) {
-        const nsb_motion mv = {scr->apriori, 0, sp.dt, sp.fp, s->r[R_obs_a_max]};
-        monitor_avoid(inst, s, &sp, x0, &env, &mv, t);
+        monitor_avoid(inst, s, &sp, x0, &env, t);
         return;
     }
     const nsb_policy pol = {m->gains, m->lim, m->adapt_mode, m->adapt_margin, m->adapt_tries,
