@@ -197,8 +197,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         scn = scenario.load(args.scenario, args.set)
         cases, what = sweep.scenario_segments(scn), f"{scn.id}'s segments"
     else:
-        cases, what = (sweep.stress_segments(args.segments, args.seed),
-                       f"{args.segments} stress segments (seed {args.seed})")
+        cases, what = (sweep.stress_segments(args.segments, args.seed)
+                       + sweep.rate_segments(args.rate, args.seed + 2),
+                       f"{args.segments} stress segments and {args.rate} with rate-limited "
+                       f"speed (seed {args.seed})")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -397,6 +399,8 @@ def build_parser() -> argparse.ArgumentParser:
                        "footprints) outside the step boxes, exit box and hull; writes "
                        "sweep.csv row by row. Exit code 1 if any point is outside.")
     s.add_argument("--segments", type=int, default=200, help="stress segments drawn")
+    s.add_argument("--rate", type=int, default=50, help="segments with a rate-limited speed "
+                   "command (a_max, b_max and the previous command drawn; Monte Carlo only)")
     s.add_argument("--avoid", type=int, default=50, help="limit-cycle detours around a "
                    "random parked car drawn (nsb_reach_avoid; not with --scenario)")
     s.add_argument("--scenario", help="check this scenario's segments instead (id under "

@@ -29,7 +29,7 @@ import gc
 import json
 import math
 import time
-from collections import Counter
+from collections import Counter, deque
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -168,6 +168,7 @@ class _LogFile:
 
 NSB_MAX_OBS = 16
 NSB_MAX_BND = 32
+BLOCKED_PROGRESS = 0.5  # m: less than this in [failsafe] blocked_after, held, is blocked
 BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reaches 60 m ahead)
 
 
@@ -301,8 +302,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         cmd_in = veh.channel(["V", "gamma"])
         veh_out = veh.channel(VEH_OUT)
         V_app, accel = veh_out.get()
-        still = 0  # consecutive samples standing still on the fail-safe
+        # the last blocked_after seconds: where the ego was, and whether it was held (stop,
+        # fail-safe or emergency braking) in that sample; no progress while held = blocked
         blocked_n = max(1, int(round(scn.failsafe.blocked_after / scn.dt)))
+        recent: deque[tuple[float, float, bool]] = deque(maxlen=blocked_n)
         r_real, r_int = ctrl.channel(REACH_OUT), ctrl.channel(REACH_INT)
         risk_real = ctrl.channel(RISK_REAL)
         hull_xy = ctrl.channel([f"hull[{m}].{a}" for a in ("x", "y")
@@ -395,16 +398,18 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             if done:
                 reason, finish = "done", t
                 break
-            still = still + 1 if mode in (3, 4, 5) and V_app < 0.01 and V < 0.01 else 0
-            if still >= blocked_n:
+            recent.append((pose[0], pose[1], mode in (3, 4, 5)))
+            if (len(recent) == blocked_n and 2 * sum(h for _, _, h in recent) >= blocked_n
+                    and math.hypot(pose[0] - recent[0][0], pose[1] - recent[0][1])
+                    < BLOCKED_PROGRESS):
                 near_obs = nearest_obstacles(obs, pose[0], pose[1])
                 slot = fs_slot if fs_slot >= 0 else a_slot  # met, or not verified around
                 who = (near_obs[slot].id if 0 <= slot < len(near_obs)
                        else f"the {RISK_KINDS[fs_kind]} border" if fs_kind else "the road")
                 reason = "blocked"
-                error = (f"standing still for {scn.failsafe.blocked_after:g} s at t = {t:.2f} s: "
-                         f"no verified way on past {who} (the fail-safe's last check met "
-                         f"{RISK_KINDS[fs_kind] or 'nothing'})")
+                error = (f"no progress for {scn.failsafe.blocked_after:g} s at t = {t:.2f} s "
+                         f"(held by the fail-safe or a stop): no verified way on past {who} (the "
+                         f"fail-safe's last check met {RISK_KINDS[fs_kind] or 'nothing'})")
                 events.append({"step": k, "t": t, "event": "blocked", "by": who})
                 break
             if k == n_steps:

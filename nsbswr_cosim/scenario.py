@@ -202,7 +202,8 @@ def _avoidance(t: _Table | None) -> Avoidance:
 class Failsafe:
     """The verified fail-safe of NSbSWR.fmu (fmu/src/failsafe.h): ``enabled``; the
     clearance ``margin`` [m] its braking manoeuvre keeps from obstacles and road borders; a
-    run whose ego stands still on the fail-safe for ``blocked_after`` [s] ends ``blocked``."""
+    run whose ego makes less than 0.5 m of progress in ``blocked_after`` [s], held by the fail-safe
+    or a stop, ends ``blocked``."""
 
     enabled: bool = True
     margin: float = 0.2
