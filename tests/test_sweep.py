@@ -63,13 +63,13 @@ def test_the_check_has_teeth() -> None:
 
 
 def test_sweep_command_writes_rows_and_exit_code(tmp_path, capsys) -> None:
-    rc = cli.main(["sweep", "--segments", "2", "--avoid", "1", "--runs", "10", "--out",
-                   str(tmp_path), "--no-progress"])
+    rc = cli.main(["sweep", "--segments", "2", "--rate", "1", "--avoid", "1", "--runs", "10",
+                   "--out", str(tmp_path), "--no-progress"])
     assert rc == 0
     lines = (tmp_path / "sweep.csv").read_text().splitlines()
-    assert lines[0].startswith("case,mode,pieces,status") and len(lines) == 1 + 2 * 2 + 1
+    assert lines[0].startswith("case,mode,pieces,status") and len(lines) == 1 + 3 * 2 + 1
     out = capsys.readouterr().out
-    assert "| enhanced | 2 |" in out and "| avoid | 1 |" in out
+    assert "| enhanced | 3 |" in out and "| avoid | 1 |" in out and "1 with rate-limited" in out
 
 
 def test_scenario_segments_start_where_the_nominal_run_is_assigned(two_bends) -> None:

@@ -57,6 +57,89 @@ int nsb_fs_make(const nsb_nav *nav, const nsb_pose *p, double V0, double tg0, do
     return n;
 }
 
+/* The stretch of a polyline (first point, count) whose segments come within NEAR of the box
+ * [x0, x1] x [y0, y1]: where the swept space can meet it, and far enough on either side for
+ * its nearest segments (further away it cannot be met; an empty stretch: not near at all). */
+#define NEAR 20.0 /* m */
+static void near_stretch(const nsb_pt *line, int n, double x0, double x1, double y0,
+                         double y1, int *first, int *count)
+{
+    int lo = -1, hi = -1;
+    for (int i = 0; i + 1 < n; i++) {
+        const nsb_pt a = line[i], b = line[i + 1];
+        if (fmax(a.x, b.x) >= x0 - NEAR && fmin(a.x, b.x) <= x1 + NEAR &&
+            fmax(a.y, b.y) >= y0 - NEAR && fmin(a.y, b.y) <= y1 + NEAR) {
+            lo = lo < 0 ? i : lo;
+            hi = i;
+        }
+    }
+    *first = lo < 0 ? 0 : lo;
+    *count = lo < 0 ? 0 : hi - lo + 2;
+}
+
+/* The check's fast way to "clear", run every sample (the full risk check, with its depths
+ * and clearances to every region, costs ~20 us with two 32-point borders): no segment of a
+ * border offset inward by the margin meets the swept hull and no hull vertex lies beyond it
+ * (the full check's own tests: a vertex beyond, a border vertex inside, a crossing), and no
+ * obstacle grown by the margin is met (a moving one block by block). 1: clear, with a lower
+ * bound of the clearance to the obstacles in *clearance (1e9: none); 0: the full check
+ * decides. */
+static int clear_fast(const nsb_fs_spec *sp, const nsb_pt *hull, int h, double bx0, double bx1,
+                      double by0, double by1, const nsb_pt *left, int nl, const nsb_pt *right,
+                      int nr, const nsb_obstacle *obs, int no, const nsb_motion *mv,
+                      double *clearance)
+{
+    const nsb_pt *lines[2] = {left, right};
+    const int ns[2] = {nl, nr};
+    for (int k = 0; k < 2; k++) {
+        const int n = ns[k];
+        if (n < 2) {
+            continue;
+        }
+        const double sign = k == 0 ? 1.0 : -1.0; /* left: forbidden on its left */
+        nsb_pt off[NSB_MAX_BND];
+        geo_polyline_offset(lines[k], n, -sign * sp->margin, off);
+        for (int i = 0; i + 1 < n; i++) {
+            const nsb_pt seg[2] = {off[i], off[i + 1]};
+            if (fmax(seg[0].x, seg[1].x) >= bx0 && fmin(seg[0].x, seg[1].x) <= bx1 &&
+                fmax(seg[0].y, seg[1].y) >= by0 && fmin(seg[0].y, seg[1].y) <= by1 &&
+                geo_convex_intersect(hull, h, seg, 2)) {
+                return 0;
+            }
+        }
+        for (int i = 0; i < h; i++) {
+            if (sign * geo_polyline_side(off, n, hull[i]) > 0.0) {
+                return 0;
+            }
+        }
+    }
+    double best = 1e9;
+    for (int j = 0; j < no; j++) {
+        const nsb_obstacle *o = &obs[j];
+        double cl;
+        if (fabs(o->speed) > 0.1) {
+            int f, l;
+            nsb_pt a, b;
+            if (nsb_risk_moving(mv, o, sp->margin, &f, &l, &cl, &a, &b) > 0) {
+                return 0;
+            }
+        } else {
+            nsb_pt rect[4];
+            geo_rect(o->x, o->y, o->th, o->length, o->width, sp->margin, rect);
+            if (geo_convex_intersect(hull, h, rect, 4)) {
+                return 0;
+            }
+            /* a lower bound of the gap: the hull's box to the rectangle's circumcircle */
+            const double dx = fmax(0.0, fmax(bx0 - o->x, o->x - bx1));
+            const double dy = fmax(0.0, fmax(by0 - o->y, o->y - by1));
+            cl = fmax(0.0, hypot(dx, dy) - 0.5 * hypot(o->length, o->width) - sp->margin);
+        }
+        best = cl < best ? cl : best;
+    }
+    *clearance = best;
+    return 1;
+}
+
 static void not_verified(nsb_fs_result *res)
 {
     memset(res, 0, sizeof *res);
@@ -168,9 +251,44 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
     memcpy(res->hull, pts, (size_t)h * sizeof *pts);
     res->hull_n = h;
     const nsb_motion mv = {apriori, blocks, per * dt, sp->fp, sp->obs_a_max};
+    /* only what can be near: the borders' stretch and the obstacles within NEAR of the swept
+     * space (a moving one: within NEAR plus how far it can come until the stop) */
+    double bx0 = pts[0].x, bx1 = pts[0].x, by0 = pts[0].y, by1 = pts[0].y;
+    for (int i = 1; i < h; i++) {
+        bx0 = fmin(bx0, pts[i].x), bx1 = fmax(bx1, pts[i].x);
+        by0 = fmin(by0, pts[i].y), by1 = fmax(by1, pts[i].y);
+    }
+    int l0, ln, r0, rn;
+    near_stretch(left, nl, bx0, bx1, by0, by1, &l0, &ln);
+    near_stretch(right, nr, bx0, bx1, by0, by1, &r0, &rn);
+    nsb_obstacle near[NSB_MAX_OBS];
+    int idx[NSB_MAX_OBS], nn = 0;
+    const double T = res->t_stop;
+    for (int j = 0; j < no && nn < NSB_MAX_OBS; j++) {
+        const nsb_obstacle *o = &obs[j];
+        const double reach = NEAR + 0.5 * hypot(o->length, o->width) + fabs(o->speed) * T +
+                             0.5 * sp->obs_a_max * T * T;
+        if (o->x >= bx0 - reach && o->x <= bx1 + reach && o->y >= by0 - reach &&
+            o->y <= by1 + reach) {
+            near[nn] = *o;
+            idx[nn++] = j;
+        }
+    }
+    if (clear_fast(sp, pts, h, bx0, bx1, by0, by1, left + l0, ln, right + r0, rn, near, nn,
+                   &mv, &res->clearance)) {
+        res->verified = 1;
+        res->kind = NSB_RISK_NONE;
+        res->obstacle = -1;
+        res->depth = 0.0;
+        return 0;
+    }
     nsb_risk rk;
-    if (nsb_risk_check(pts, h, left, nl, right, nr, obs, no, sp->margin, &mv, &rk) != 0) {
+    if (nsb_risk_check(pts, h, left + l0, ln, right + r0, rn, near, nn, sp->margin, &mv,
+                       &rk) != 0) {
         return -1;
+    }
+    if (rk.obstacle >= 0 && rk.obstacle < nn) {
+        rk.obstacle = idx[rk.obstacle];
     }
     res->verified = !rk.risk;
     res->kind = rk.kind;

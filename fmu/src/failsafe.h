@@ -30,7 +30,7 @@
 #include "types.h"
 
 #define NSB_FS_MAX 1024  /* samples of a plan at the most (V_max / (b dt) must stay below) */
-#define NSB_FS_BLOCKS 48 /* time blocks of one enclosure at the most */
+#define NSB_FS_BLOCKS 24 /* time blocks of one enclosure at the most */
 
 typedef struct {
     int n;                 /* samples; the vehicle stands still after them */
