@@ -694,7 +694,7 @@ API int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_
     const nsb_pose c = {p[0], p[1], p[2]};
     const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
     int rc = NSB_E_RANGE;
-    if (nsb_fs_make(&nav, &c, V, tg, spec->b, spec->dt, pl) >= 0 &&
+    if (nsb_fs_make(&nav, NULL, &c, V, tg, spec->b, spec->dt, pl) >= 0 &&
         nsb_fs_check(spec, b, &c, pl, 0, L, nl, R, nr, O, no, res) == 0) {
         rc = NSB_OK;
     }
@@ -727,7 +727,7 @@ API int nsb_failsafe_decide_api(const nsb_fs_spec *spec, const nsb_gains *g,
     const nsb_nav nav = {wp, n_wp, *g, spec->lim, cur};
     const nsb_pose c = {p[0], p[1], p[2]};
     const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
-    const int mode = nsb_fs_decide(spec, &nav, b, &c, V, tg, b_emergency, L, nl, R, nr, O, no,
+    const int mode = nsb_fs_decide(spec, &nav, NULL, b, &c, V, tg, b_emergency, L, nl, R, nr, O, no,
                                    scratch, st, d);
     free(scratch);
     return mode < 0 ? NSB_E_RANGE : NSB_OK;

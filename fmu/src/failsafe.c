@@ -24,8 +24,8 @@ static int spec_ok(const nsb_fs_spec *sp)
     return ok;
 }
 
-int nsb_fs_make(const nsb_nav *nav, const nsb_pose *p, double V0, double tg0, double b,
-                double dt, nsb_fs_plan *plan)
+int nsb_fs_make(const nsb_nav *nav, const nsb_orbit *orbit, const nsb_pose *p, double V0,
+                double tg0, double b, double dt, nsb_fs_plan *plan)
 {
     if (!nav || !p || !plan || !(b > 0.0) || !(dt > 0.0) || !(V0 >= 0.0) ||
         !(V0 <= nav->lim.V_max) || !isfinite(p->x + p->y + p->th)) {
@@ -41,7 +41,10 @@ int nsb_fs_make(const nsb_nav *nav, const nsb_pose *p, double V0, double tg0, do
             return -1;
         }
         double tg = tg0;
-        if (n > 0 || isnan(tg0)) {
+        if ((n > 0 || isnan(tg0)) && orbit) {
+            int sat;
+            tg = tan(nsb_avoid_steer(orbit, &nav->lim, &q, &sat));
+        } else if (n > 0 || isnan(tg0)) {
             nsb_control_out out;
             nsb_nav_sample(&nv, &q, &out); /* done: gamma 0, straight on */
             tg = tan(out.gamma);
@@ -333,7 +336,8 @@ static int no_closer(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *
            !here.verified && moved->clearance >= here.clearance - NO_CLOSER_TOL;
 }
 
-int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
+int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *orbit,
+                  const nsb_iv x0[3],
                   const nsb_pose *c, double V, double tg, double b_emergency,
                   const nsb_pt *left, int nl, const nsb_pt *right, int nr,
                   const nsb_obstacle *obs, int no, nsb_fs_plan *scratch, nsb_fs_state *st,
@@ -354,13 +358,13 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
     int hold = 0; /* the plan in scratch becomes the held one */
     const int hf = st->from;
     const double Vb = nsb_speed_follow(st->V_prev, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
-    const int made = nsb_fs_make(nav, c, V, tg, sp->b, dt, scratch) >= 0;
+    const int made = nsb_fs_make(nav, orbit, c, V, tg, sp->b, dt, scratch) >= 0;
     if (made && (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->first) ||
                  no_closer(sp, x0, c, scratch, left, nl, right, nr, obs, no, &d->first))) {
         /* A: the command, then a verified stop (or, already inside the margin, one that
          * comes no closer to anything than standing where it is) */
         d->mode = NSB_FS_NOMINAL, d->V = V, d->tg = tg, d->last = d->first, hold = 1;
-    } else if (nsb_fs_make(nav, c, Vb, NAN, sp->b, dt, scratch) >= 0 &&
+    } else if (nsb_fs_make(nav, orbit, c, Vb, NAN, sp->b, dt, scratch) >= 0 &&
                (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last) ||
                 no_closer(sp, x0, c, scratch, left, nl, right, nr, obs, no, &d->last))) {
         /* B: a stop from here along the law's path */
@@ -368,8 +372,10 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
         d->V = scratch->n > 0 ? scratch->V[0] : 0.0;
         d->tg = scratch->n > 0 ? scratch->tg[0] : st->tg_prev;
     } else if (hf < st->held.n && st->held.V[hf] == Vb &&
-               checked(sp, x0, c, &st->held, hf, left, nl, right, nr, obs, no, &d->last)) {
-        /* C: the held plan goes on */
+               (checked(sp, x0, c, &st->held, hf, left, nl, right, nr, obs, no, &d->last) ||
+                d->last.clearance > -sp->margin + NO_CLOSER_KEEP)) {
+        /* C: the held plan goes on while it keeps clear of the things themselves (its margin
+         * may be eaten into: braking harder for a millimetre of margin is the worse risk) */
         d->mode = NSB_FS_BRAKE, d->V = st->held.V[hf], d->tg = st->held.tg[hf];
         st->from++;
     } else if (st->V_prev == 0.0) {

@@ -24,6 +24,7 @@
 #define NSB_FAILSAFE_H
 
 #include "assign.h"
+#include "avoid.h"
 #include "geometry.h"
 #include "interval.h"
 #include "risk.h"
@@ -63,10 +64,10 @@ typedef struct {
 
 /* The plan from pose p for navigator nav (its current target and the ones after it): the
  * first command (V0, tg0) (tg0 NaN: the law's steering at p), then braking at b with the
- * law's steering. Returns the number of samples, or -1 when the stop takes more than
+ * law's steering, or, while avoiding (orbit not NULL), the avoidance law's on that orbit. Returns the number of samples, or -1 when the stop takes more than
  * NSB_FS_MAX samples or an argument is bad. */
-int nsb_fs_make(const nsb_nav *nav, const nsb_pose *p, double V0, double tg0, double b,
-                double dt, nsb_fs_plan *plan);
+int nsb_fs_make(const nsb_nav *nav, const nsb_orbit *orbit, const nsb_pose *p, double V0,
+                double tg0, double b, double dt, nsb_fs_plan *plan);
 
 /* Check samples from..n-1 of a plan, started at pose c (the box x0's nominal start) as if
  * sample `from` were the first. Borders as in nsb_risk_check (fewer than 2 points: not
@@ -95,18 +96,21 @@ typedef struct {
 } nsb_fs_decision;
 
 /* One sample's decision for the command (V, tg) from pose c with the true state in box x0
- * (nav: the law and its targets, for the plans' steering; b_emergency: INFINITY for none):
+ * (nav: the law and its targets, for the plans' steering, or the orbit while avoiding, not
+ * NULL; b_emergency: INFINITY for none):
  *   A. the command, if followed by a verified path-holding stop at sp->b (held from now),
  *      or, when the vehicle stands inside the margin already, by a stop whose swept space
  *      comes no closer to anything than where it stands (and keeps 2 cm from the things
  *      themselves): it may move out of the margin instead of standing there for ever;
  *   B. else braking now along the law's path, if that verifies (or comes no closer, as
  *      in A) (held from now);
- *   C. else the held plan's next sample, if the rest of it still verifies from here;
+ *   C. else the held plan's next sample, if the rest of it still keeps 2 cm from the
+ *      obstacles and borders themselves from here (its margin may be eaten into);
  *   D. else standing still when already still, or braking at b_emergency (EMERGENCY).
  * Updates st (the held plan, the command sent). Returns the mode, or -1 for bad input
  * (then nothing is changed and d says EMERGENCY with a zero command). */
-int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
+int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *orbit,
+                  const nsb_iv x0[3],
                   const nsb_pose *c, double V, double tg, double b_emergency,
                   const nsb_pt *left, int nl, const nsb_pt *right, int nr,
                   const nsb_obstacle *obs, int no, nsb_fs_plan *scratch, nsb_fs_state *st,

@@ -437,7 +437,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
  * the command with a verified stop after it, else a verified stop now, else the held one,
  * else emergency braking, reported). Returns the mode it imposes (4, 5) or 0. */
 static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_nav *nav,
-                    double *V, double *tg)
+                    const nsb_orbit *orbit, double *V, double *tg)
 {
     ModelData *m = &s->m;
     const double dt = s->r[R_dt], t = s->t_start + (double)s->steps * dt;
@@ -454,7 +454,7 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     gather(s, &env);
     const int was = m->fs.mode;
     nsb_fs_decision d;
-    const int mode = nsb_fs_decide(&fs, nav, x0, p, *V, *tg, m->acc.b_emergency, env.left,
+    const int mode = nsb_fs_decide(&fs, nav, orbit, x0, p, *V, *tg, m->acc.b_emergency, env.left,
                                    env.nl, env.right, env.nr, env.obs, env.no,
                                    &nsb_scratch(inst)->plan, &m->fs, &d);
     s->r[R_failsafe_clearance] = d.first.clearance;
@@ -539,7 +539,7 @@ static void sample(Instance *inst, ModelState *s)
     double tg = tan(out.gamma);
     if (m->fs_on && m->cur < m->n) {
         const nsb_nav fnav = {m->wp, m->n, m->gains, m->lim, m->cur};
-        const int fm = failsafe(inst, s, &p, &fnav, &V_cmd, &tg);
+        const int fm = failsafe(inst, s, &p, &fnav, avoiding ? &m->orbit : NULL, &V_cmd, &tg);
         if (fm) {
             s->i[I_mode] = fm;
         }
