@@ -42,7 +42,12 @@ def main() -> None:
         print(f"| {label} | {n} | {counts.get('done', 0)} | {counts.get('blocked', 0)} | "
               f"{counts.get('timeout', 0)} | {other} |")
     emerg = [r for r in rows if r.emergency_samples]
-    print(f"ego collisions in SUMO's collision output: {s['sumo_collisions']}")
+    print(f"ego collisions in SUMO's collision output: {s['sumo_collisions']} (of them with the "
+          f"exact rotated footprints overlapping: {s['exact_collisions']})")
+    for r in rows:
+        if r.sumo_collisions:
+            print(f"  {r.scenario} {r.label} seed {r.seed}: {r.failure} (exact overlap: "
+                  f"{bool(r.exact_collisions)})")
     hard = [r for r in rows if r.max_braking > 4.5 + 1e-9]
     print(f"hardest braking: {s['max_braking']:.3f} m/s^2 (b_max 4.5, b_emergency 9); above "
           f"b_max: {len(hard)} runs, each with reported emergency samples: "

@@ -65,6 +65,7 @@ class Outcome:
     out_dir: str
     label: str = ""
     sumo_collisions: int = 0  # <collision> elements of SUMO's own output naming the ego
+    exact_collisions: int = 0  # of those, where the exact rotated footprints overlap
     max_braking: float = 0.0  # m/s^2, the plant's hardest
     failsafe_samples: int = 0
     emergency_samples: int = 0
@@ -93,12 +94,15 @@ def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
 
 def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: Path,
              resumed: bool) -> Outcome:
-    from .stress import ego_collisions
+    from .stress import ego_collisions, exact_overlaps
 
     extra = summary.get("extra", {})
     failure = judge(scn, summary)
     nan = float("nan")
     sumo_coll = ego_collisions(out, scn.sumo.ego) if scn.sumo is not None else 0
+    v = scn.vehicle
+    exact = (exact_overlaps(out, v.length, v.width, v.rear_overhang, scn.sumo.ego)
+             if sumo_coll else 0)
     if sumo_coll and not extra.get("collisions", 0):
         failure = "; ".join(x for x in (failure, f"{sumo_coll} collision(s) in SUMO's "
                                         "collision output") if x)
@@ -115,6 +119,7 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         min_obstacle_clearance=float(extra.get("min_obstacle_clearance", nan)),
         unmitigated=int(extra.get("unmitigated", 0)), world=str(extra.get("world", "")),
         resumed=resumed, out_dir=str(out), label=task.label, sumo_collisions=sumo_coll,
+        exact_collisions=exact,
         max_braking=float(extra.get("max_braking", 0.0)),
         failsafe_samples=int(extra.get("failsafe_samples", 0)),
         emergency_samples=int(extra.get("emergency_samples", 0)))

@@ -64,7 +64,8 @@ def _cmd_stress(args: argparse.Namespace) -> int:
           "scenarios/)")
     for label, counts in summary["by_stop_reason"].items():
         print(f"  {label}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
-    print(f"  ego collisions (SUMO's collision output): {summary['sumo_collisions']}")
+    print(f"  ego collisions (SUMO's collision output): {summary['sumo_collisions']}, of them "
+          f"with the exact footprints overlapping: {summary['exact_collisions']}")
     print(f"  hardest braking: {summary['max_braking']:.3f} m/s^2; runs with emergency "
           f"braking: {summary['runs_with_emergency']}")
     errors = [r for r in rows if r.stop_reason in ("error", "fmu_error", "sumo_error")]

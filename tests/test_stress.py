@@ -71,3 +71,22 @@ def test_sumo_collision_output_is_read_as_the_judge(tmp_path) -> None:
         '  <collision time="5" collider="car3" victim="ego"')  # cut short by a kill
     assert stress.ego_collisions(tmp_path) == 2
     assert stress.ego_collisions(tmp_path / "nothing") == 0
+
+
+def test_exact_overlaps_tell_sumos_lane_model_from_contact(tmp_path) -> None:
+    """SUMO judges a vehicle on a lane by the lane's direction; the exact rotated footprints
+    say whether the ego really touched: a car 6 m ahead did not, one 3 m ahead did."""
+    import pandas as pd
+
+    for x, touched in ((10.0, 0), (5.0, 1)):
+        d = tmp_path / f"x{x:g}"
+        d.mkdir()
+        (d / "collisions.xml").write_text(
+            '<collisions><collision time="1.04" collider="ego" victim="car"/></collisions>')
+        pd.DataFrame({"t": [1.0], "x": [0.0], "y": [0.0], "theta": [0.0]}).to_parquet(
+            d / "steps.parquet")
+        pd.DataFrame({"step": [50], "t": [1.0], "id": ["car"], "x": [x], "y": [0.0],
+                      "theta": [0.0], "length": [4.5], "width": [1.8], "speed": [0.0]}
+                     ).to_csv(d / "obstacles.csv", index=False)
+        assert stress.ego_collisions(d) == 1
+        assert stress.exact_overlaps(d) == touched
