@@ -48,13 +48,22 @@ def _cmd_run(args: argparse.Namespace) -> int:
                                     "blocked") else 0
 
 
-def _cmd_stress(args: argparse.Namespace) -> int:
-    from . import batch, stress
+def _seeds(args: argparse.Namespace) -> list[int] | None:
+    """--seeds as a list, or None after a one-line message naming the command."""
+    from . import batch
 
     try:
-        seeds = batch.parse_seeds(args.seeds)
+        return batch.parse_seeds(args.seeds)
     except ValueError as exc:
-        print(f"nsbswr-cosim stress: --seeds: {exc}", file=sys.stderr)
+        print(f"nsbswr-cosim {args.command}: --seeds: {exc}", file=sys.stderr)
+        return None
+
+
+def _cmd_stress(args: argparse.Namespace) -> int:
+    from . import stress
+
+    seeds = _seeds(args)
+    if seeds is None:
         return 2
     modes = ("off", "on") if args.avoidance == "both" else (args.avoidance,)
     rows, summary = stress.run(Path(args.out), args.count, seeds, args.first, modes,
@@ -79,10 +88,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
     from . import batch
 
-    try:
-        seeds = batch.parse_seeds(args.seeds)
-    except ValueError as exc:
-        print(f"nsbswr-cosim batch: --seeds: {exc}", file=sys.stderr)
+    seeds = _seeds(args)
+    if seeds is None:
         return 2
     names = args.scenarios or batch.all_scenarios()
     if not names:

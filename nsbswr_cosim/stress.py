@@ -173,23 +173,16 @@ def write_routes(path: Path, net, route: list[str], spec: Spec,  # noqa: ANN001
         used.append((e.getID(), pos))
         n += 1
 
-    k = 0
-    for _ in range(spec.parked_on_lane):
-        while k < len(places) and not free(*places[k]):
-            k += 1
-        if k == len(places):
+    free_places = (p for p in places if free(*p))  # re-checked as cars are placed
+    for k in range(spec.parked_on_lane + spec.parked_beside):
+        e, pos = next(free_places, (None, 0.0))
+        if e is None:
             break
-        e, pos = places[k]
-        parked(e, pos, 0, float(rng.uniform(-0.4, 0.4)))  # on the ego's (right) lane
-    for _ in range(spec.parked_beside):
-        while k < len(places) and not free(*places[k]):
-            k += 1
-        if k == len(places):
-            break
-        e, pos = places[k]
-        w = e.getLane(e.getLaneNumber() - 1).getWidth()
-        # at the far (left) kerb of the leftmost lane: beside the ego's way
-        parked(e, pos, e.getLaneNumber() - 1, 0.5 * w - 0.9 - 0.05)
+        if k < spec.parked_on_lane:  # on the ego's (right) lane
+            parked(e, pos, 0, float(rng.uniform(-0.4, 0.4)))
+        else:  # at the far (left) kerb of the leftmost lane: beside the ego's way
+            w = e.getLane(e.getLaneNumber() - 1).getWidth()
+            parked(e, pos, e.getLaneNumber() - 1, 0.5 * w - 0.9 - 0.05)
     if spec.slow_ahead:
         pos = float(rng.uniform(35.0, 60.0))
         if edges[0].getLength() > pos + 5.0 and free(edges[0], pos):
