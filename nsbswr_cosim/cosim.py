@@ -448,6 +448,10 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
     result.extra = _clearances(scn, poses, obs_rows, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
     result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
+    session = getattr(world, "session", None)
+    if session is not None:  # SUMO's seed is the run's (the .sumocfg's is overridden)
+        result.extra["sumo_seed"] = session.seed
+        result.extra["ego_inserted"] = session.inserted  # by the tool, not the routes
     result.extra["speed_changes"] = speed_changes
     result.extra["failsafe_samples"] = modes.get("failsafe", 0)
     result.extra["emergency_samples"] = modes.get("emergency", 0)

@@ -101,11 +101,10 @@ class SumoSession:
     def __init__(self, config: Path, ego: str, seed: int = 1, step_length: float = 0.02,
                  lateral_resolution: float = 0.1, gui: bool = False,
                  log_file: Path | None = None, ego_spec: EgoSpec | None = None,
-                 collision_file: Path | None = None, seed_from_config: bool = False):
+                 collision_file: Path | None = None):
         self.config, self.ego = Path(config), ego
         self.log_file, self.collision_file = log_file, collision_file
         self.ego_spec = ego_spec
-        self.seed_from_config = seed_from_config
         self.inserted = False  # the ego was inserted by the tool (not in the routes)
         self._edge = ""
         self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
@@ -124,7 +123,7 @@ class SumoSession:
                             "runs one per process)")
         ls = _libsumo()
         args = ["sumo-gui" if self.gui else "sumo", "-c", str(self.config),
-                "--step-length", repr(self.dt),
+                "--step-length", repr(self.dt), "--seed", str(self.seed),
                 "--collision.action", "warn", "--collision.check-junctions", "true",
                 "--collision.mingap-factor", "0", "--lateral-resolution", repr(self.lat_res),
                 "--no-step-log", "true", "--duration-log.disable", "true",
@@ -134,8 +133,6 @@ class SumoSession:
                 # a routed vehicle that cannot depart does not hold back the others on its
                 # edge (the ego, added after the routes, would wait behind it)
                 "--eager-insert", "true"]
-        if not self.seed_from_config:
-            args += ["--seed", str(self.seed)]
         if self.log_file:
             # warnings and errors (SUMO's own collision warnings too) go to the run's log
             args += ["--log", str(self.log_file)]
