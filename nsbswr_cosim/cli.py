@@ -59,6 +59,44 @@ def _seeds(args: argparse.Namespace) -> list[int] | None:
         return None
 
 
+def _cmd_new(args: argparse.Namespace) -> int:
+    from .sumo.scaffold import ScaffoldError, scaffold
+
+    edges = ([args.from_edge, *args.via, args.to_edge] if args.from_edge and args.to_edge
+             else None)
+    if (args.from_edge is None) != (args.to_edge is None) or (args.via and not edges):
+        print("nsbswr-cosim new: --from and --to go together (--via between them)",
+              file=sys.stderr)
+        return 2
+    try:
+        toml = scaffold(Path(args.dir), net=args.net and Path(args.net),
+                        sumocfg=args.sumocfg and Path(args.sumocfg),
+                        opendrive=args.opendrive and Path(args.opendrive), edges=edges,
+                        route_id=args.route, V_T=args.V_T, seed=args.seed)
+    except ScaffoldError as exc:
+        print(f"nsbswr-cosim new: {exc}", file=sys.stderr)
+        return 2
+    try:
+        scn = scenario.load(str(toml))  # what `run` will read: fail here, not there
+    except scenario.ScenarioError as exc:
+        import shutil
+
+        shutil.rmtree(toml.parent, ignore_errors=True)  # nothing half-written
+        print(f"nsbswr-cosim new: {exc}", file=sys.stderr)
+        return 2
+    import math
+
+    from .sumo.scaffold import tight_turns
+
+    print(f"{toml}: {len(scn.waypoints)} waypoints along {len(scn.sumo.route)} edges "
+          f"({' '.join(scn.sumo.route)}); run it with: nsbswr-cosim run {args.dir}")
+    v = scn.vehicle
+    for w in tight_turns(scn.sumo.net, list(scn.sumo.route),
+                         v.wheelbase / math.tan(v.gamma_max) + 0.5 * v.width):
+        print(f"  warning: {w}", file=sys.stderr)
+    return 0
+
+
 def _cmd_stress(args: argparse.Namespace) -> int:
     from . import stress
 
@@ -320,6 +358,29 @@ def build_parser() -> argparse.ArgumentParser:
                    help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_cmd_run)
+
+    nw = sub.add_parser("new", help="a runnable scenario folder from your SUMO network",
+                        description="Write DIR: your net (or the net and routes of your "
+                        ".sumocfg, or your OpenDRIVE road converted by netconvert), a .sumocfg "
+                        "and a commented scenario.toml with waypoints generated along the "
+                        "route (--from/--via/--to joined by shortest paths, --route of the "
+                        "routes file, or a random connected one) and the ego inserted by the "
+                        "tool. `nsbswr-cosim run DIR` runs it as it is. Exit 2 on bad input.")
+    nw.add_argument("dir", help="the scenario folder to write (new or empty); its name is "
+                    "the scenario id")
+    src = nw.add_mutually_exclusive_group(required=True)
+    src.add_argument("--net", help="a SUMO .net.xml")
+    src.add_argument("--sumocfg", help="a .sumocfg (its net and routes are copied untouched)")
+    src.add_argument("--opendrive", help="an OpenDRIVE .xodr road (converted by netconvert)")
+    nw.add_argument("--from", dest="from_edge", help="the route's first edge")
+    nw.add_argument("--to", dest="to_edge", help="the route's last edge")
+    nw.add_argument("--via", action="append", default=[], metavar="EDGE",
+                    help="an edge the route passes, in order (repeatable)")
+    nw.add_argument("--route", help="the id of a route (or vehicle) of the routes file")
+    nw.add_argument("--V-T", dest="V_T", type=float, default=6.0,
+                    help="set-point speed [m/s] (default 6)")
+    nw.add_argument("--seed", type=int, default=1, help="seed of the random route (default 1)")
+    nw.set_defaults(func=_cmd_new)
 
     st = sub.add_parser("stress", help="generated SUMO scenarios judged by SUMO's collisions",
                         description="Generate --count scenarios the project never saw (SUMO "
