@@ -30,7 +30,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             from .sumo.network import route_geometry
 
             geom = route_geometry(scn.sumo.net, list(scn.sumo.route),
-                                  scn.road.LD if scn.road else 1.0)
+                                  scn.LD)
         obstacles = pd.read_csv(out / "obstacles.csv")
         plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,
                          geom=geom, obstacles=obstacles)

@@ -89,7 +89,7 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
             p.update({f"wp[{i}].unc.x": ux, f"wp[{i}].unc.y": uy, f"wp[{i}].unc.theta": ut})
     m = scn.monitor
     p.update({"reach.mode": MONITOR_MODES[m.mode], "adapt.mode": ADAPT_MODES[m.adapt],
-              "LD": scn.road.LD if scn.road is not None else 1.0, "reach.order": m.order,
+              "LD": scn.LD, "reach.order": m.order,
               "reach.generators": m.generators, "reach.pieces": m.pieces,
               "reach.horizon": m.horizon,
               "reach.rerun": m.rerun, "adapt.early_stop": m.early_stop,
@@ -544,8 +544,8 @@ def _clearances(scn: Scenario, poses: list[tuple[int, float, float, float]],
                 geom: road.RoadGeometry | None = None) -> dict[str, Any]:
     """Post-run figures of the driven trajectory (vectorised shapely over all logged
     footprints; poses are the logged (step, x, y, theta), obs_rows the obstacles.csv rows
-    (step, x, y, theta, length, width)): clearance to the road borders (the scenario's road,
-    else the world's, e.g. SUMO's lanes of the route; negative outside) and to the
+    (step, x, y, theta, length, width)): clearance to the world's road borders (SUMO's lanes
+    of the route, or the scenario's [road]; negative outside) and to the
     obstacles, each compared at the step it was logged at, so moving traffic counts where it
     was."""
     import shapely
@@ -560,10 +560,8 @@ def _clearances(scn: Scenario, poses: list[tuple[int, float, float, float]],
                                  v.length - v.rear_overhang, -v.rear_overhang]),
                        np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
     out: dict[str, Any] = {}
-    if scn.road is not None:
-        # straights by their end points: the same borders, and shapely's distance (brute
-        # force over segments) takes a third of the time on two_bends
-        geom = road.geometry(scn.road, sample_straights=False)
+    # the world's road: SUMO's lanes of the route against SUMO, the [road] table without it
+    # (a [road] table in a SUMO scenario no longer stands in for SUMO's borders)
     if geom is not None:
         out["min_road_clearance"] = _road_clearance(geom, corners)
     if obs_rows:

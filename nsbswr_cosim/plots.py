@@ -246,7 +246,7 @@ def avoidance_run(scn: Scenario, df: pd.DataFrame, obstacles: pd.DataFrame, path
     first = obstacles.groupby("id").first().reset_index()
     o = first.iloc[int(np.argmin(np.hypot(first.x - cx, first.y - cy)))]
     car = {"x": o.x, "y": o.y, "theta": o.theta, "length": o.length, "width": o.width}
-    LD = scn.road.LD if scn.road else 1.0
+    LD = scn.LD
     a = scn.avoidance
     orb = core.orbit((o.x, o.y, o.theta, o.length, o.width), LD + scn.vehicle.width / 2 + a.margin,
                      a.mu, a.K_h, 1.0, 1)

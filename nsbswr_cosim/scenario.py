@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import copy
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -264,6 +264,7 @@ class Scenario:
     raw: dict[str, Any] = field(repr=False, compare=False)
     avoidance: Avoidance = Avoidance()
     failsafe: Failsafe = Failsafe()
+    LD: float = 1.0  # m, the safety distance ([risk] LD, else [road] LD)
 
 
 class _Table:
@@ -505,6 +506,12 @@ def _sumo(t: _Table | None) -> SumoSetup | None:
     route = t.array("route")
     if not route or not all(isinstance(e, str) for e in route):
         raise t.fail("route", f"expected a non-empty array of edge ids, got {route!r}")
+    from .sumo.network import NetworkError, check_route
+
+    try:
+        check_route(net, list(route))  # edges in the net, each connected to the next
+    except NetworkError as exc:
+        raise t.fail("route", str(exc)) from None
     return SumoSetup(cfg, net, t.string("ego", "ego"), tuple(route),
                      t.num("radius", 60.0, lo=0.0, strict=True),
                      t.num("lateral_resolution", 0.1, lo=0.0, strict=True))
@@ -531,6 +538,10 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
                                                             "K_theta")),
                   g.num("eps", 0.05, lo=0.0, hi=1.0), g.boolean("literal_law", False))
     road_t = top.table("road", optional=True)
+    if road_t is not None and set(road_t.data) <= {"LD"}:
+        raise road_t.fail("LD", "the [road] table describes a road for runs without SUMO; "
+                          "the safety distance of any scenario is risk.LD")
+    LD = _risk_LD(top, road_t)
     obstacles = []
     for i, item in enumerate(top.array("obstacles", optional=True)):
         o = _Table(path, f"obstacles[{i}]", item)
@@ -561,11 +572,28 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         id=scenario_id, path=path, description=s.string("description", ""),
         duration=s.num("duration", lo=0.0, strict=True), dt=s.num("dt", 0.02, lo=0.0, strict=True),
         vehicle=vehicle, gains=gains, start=_start(top, sumo),
-        road=_road(road_t) if road_t else None, obstacles=tuple(obstacles),
+        road=replace(_road(road_t), LD=LD) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
         sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)),
-        failsafe=_failsafe(top.table("failsafe", optional=True)))
+        failsafe=_failsafe(top.table("failsafe", optional=True)), LD=LD)
+
+
+def _risk_LD(top: _Table, road_t: _Table | None) -> float:
+    """The safety distance LD [m] of every scenario: ``[risk] LD`` (also ``--set
+    risk.LD=...``), else a ``[road]`` table's ``LD`` (runs without SUMO), else 1.0. Both,
+    different, is an error naming both."""
+    risk = top.table("risk", optional=True)
+    road_LD = road_t.num("LD", 1.0, lo=0.0) if road_t is not None else None
+    if risk is None:
+        return road_LD if road_LD is not None else 1.0
+    for k in risk.data:
+        if k != "LD":
+            raise risk.fail(k, "unknown key (the [risk] table has LD)")
+    LD = risk.num("LD", 1.0, lo=0.0)
+    if road_LD is not None and "LD" in road_t.data and road_LD != LD:
+        raise risk.fail("LD", f"{LD} differs from road.LD = {road_LD}: give it in one place")
+    return LD
 
 
 def _start(top: _Table, sumo: SumoSetup | None) -> Pose:

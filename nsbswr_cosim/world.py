@@ -134,7 +134,7 @@ class SumoWorld:
                                    log_file=log_file, ego_spec=ego_spec(scn),
                                    collision_file=collision_file)
         self._road = route_geometry(self.cfg.net, list(self.cfg.route),
-                                    scn.road.LD if scn.road else 1.0)
+                                    scn.LD)
 
     def start(self, x: float, y: float, theta: float) -> None:
         self.session.start()

@@ -70,3 +70,43 @@ def test_new_rejects_bad_input_and_writes_nothing(grid, tmp_path, capsys, args, 
     assert cli.main(["new", str(folder), "--net", str(grid / "g.net.xml"), *args]) == 2
     assert message in capsys.readouterr().err
     assert not folder.exists()
+
+
+@pytest.mark.parametrize("override,message", [
+    ("road.LD=0.5", "road.LD: the [road] table describes a road for runs without SUMO"),
+    ("risk.LX=0.5", "risk.LX: unknown key"),
+    ("risk.LD=-1", "risk.LD: expected a value >= 0.0"),
+    ('sumo.route=["E9"]', "sumo.route"),
+])
+def test_risk_and_route_keys_fail_at_load(override, message) -> None:
+    """LD is risk.LD in any scenario (a SUMO one too); a [road] table holding only LD, an
+    unknown [risk] key, a bad value or a route edge the net lacks is a one-line error naming
+    the file and the key, before anything runs."""
+    from nsbswr_cosim import scenario
+
+    with pytest.raises(scenario.ScenarioError, match=r"curve_traffic/scenario\.toml") as e:
+        scenario.load("curve_traffic", [override])
+    assert message in str(e.value)
+    assert scenario.load("curve_traffic", ["risk.LD=0.5"]).LD == 0.5
+
+
+def test_twenty_random_networks_scaffold_and_run(tmp_path) -> None:
+    """20 netgenerate networks (grid, spider, random; 1-3 lanes): `new` with a random
+    connected route on each, then `run` without a hand edit: every run starts and ends with
+    a documented stop reason, and SUMO records no ego collision."""
+    from nsbswr_cosim import stress
+
+    reasons = []
+    for k in range(20):
+        kind, lanes = stress.KINDS[k % 3], 1 + k % 3
+        net = stress.netgenerate(kind, lanes, 100 + k, tmp_path / f"n{k}.net.xml")
+        folder = tmp_path / f"s{k}"
+        assert cli.main(["new", str(folder), "--net", str(net), "--seed", str(k),
+                         "--V-T", "5"]) == 0
+        out = tmp_path / f"r{k}"
+        cli.main(["run", str(folder), "--out", str(out), "--no-progress"])
+        s = json.loads((out / "summary.json").read_text())
+        reasons.append(s["stop_reason"])
+        assert stress.ego_collisions(out) == 0, (k, s["error"])
+    assert set(reasons) <= {"done", "blocked", "timeout"}, reasons
+    assert reasons.count("done") >= 10, reasons

@@ -67,6 +67,12 @@ def _edges(net, net_file: Path, edges: list[str]) -> list:  # noqa: ANN001
     return out
 
 
+def check_route(net_file: Path, edges: list[str]) -> None:
+    """A NetworkError naming what is wrong when an edge of the route is not in the net or
+    not connected to the next one (or the net cannot be read)."""
+    _edges(read_net(net_file), net_file, edges)
+
+
 def _lane_index(edge, lane: str | int) -> int:  # noqa: ANN001
     n = edge.getLaneNumber()
     if lane == "right":
