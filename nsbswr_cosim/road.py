@@ -10,12 +10,14 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from shapely.geometry import LineString, Polygon
 
-from .scenario import Obstacle, Road, Vehicle
+if TYPE_CHECKING:  # the scenario's types, for annotations only: no import cycle
+    from .scenario import Obstacle, Road, Vehicle
+
 
 
 @dataclass(frozen=True)

@@ -15,19 +15,7 @@ from typing import Protocol
 from . import road
 from .road import RoadGeometry
 from .scenario import Scenario
-
-
-@dataclass(frozen=True)
-class Obstacle:
-    """An obstacle footprint: centre [m], heading [rad], size [m], speed [m/s]."""
-
-    id: str
-    x: float
-    y: float
-    theta: float
-    length: float
-    width: float
-    speed: float
+from .traffic import Obstacle  # noqa: F401  (what a world reports; re-exported here)
 
 
 @dataclass

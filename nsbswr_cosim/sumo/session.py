@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import frames
-from ..world import Obstacle
+from ..traffic import Obstacle
 
 
 class SumoError(RuntimeError):

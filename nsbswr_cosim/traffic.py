@@ -1,0 +1,19 @@
+"""What a world reports of the traffic around the ego (its own module, so that the worlds
+and the SUMO session both use it without importing each other)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """An obstacle footprint: centre [m], heading [rad], size [m], speed [m/s]."""
+
+    id: str
+    x: float
+    y: float
+    theta: float
+    length: float
+    width: float
+    speed: float
