@@ -320,8 +320,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "left border, 2 right border, 3 obstacle"),
         integer("failsafe.obstacle", "output", "Obstacle slot the unverified manoeuvre met "
                 "(-1: none)"),
-        real("failsafe.clearance", "output", "Smallest clearance of the last checked "
-             "manoeuvre's swept space (1e9: nothing near)", unit="m"),
+        real("failsafe.clearance", "output", "Clearance of the command's braking manoeuvre: "
+             "verified, a lower bound of it to the obstacles (1e9: none); not verified, the "
+             "smallest to obstacles and borders (<= 0: into the margin)", unit="m"),
         real("failsafe.t_stop", "output", "Time to a stand-still of the last checked "
              "manoeuvre", unit="s"),
         integer("failsafe.count", "output", "Samples braking on the fail-safe so far"),

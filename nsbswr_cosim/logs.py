@@ -64,8 +64,9 @@ SCHEMA: tuple[Column, ...] = (
            "(< 0: braking)"),
     Column("failsafe_verified", "bool", "", "the command of sample k was sent with a "
            "verified braking manoeuvre after it (false: the fail-safe or emergency braked)"),
-    Column("failsafe_clearance", "float64", "m", "smallest clearance of the last checked "
-           "braking manoeuvre to obstacles and borders (1e9: nothing near)"),
+    Column("failsafe_clearance", "float64", "m", "clearance of the command's braking "
+           "manoeuvre: when verified, a lower bound of it to the obstacles (1e9: none); when "
+           "not, the smallest to obstacles and borders (<= 0: into the margin)"),
     Column("failsafe_kind", "str", "", "what the unverified manoeuvre met: left, right, "
            "obstacle (empty: nothing)"),
     Column("failsafe_obstacle", "int32", "", "obstacle slot it met (-1: none)"),
