@@ -322,8 +322,8 @@ static int checked(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
 #define NO_CLOSER_KEEP 0.02 /* m */
 #define NO_CLOSER_TOL 1e-5  /* m: the enclosure's own slack (1e-6 footprint margin, rounding) */
 static int no_closer(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
-                     const nsb_fs_plan *plan, const nsb_pt *left, int nl, const nsb_pt *right,
-                     int nr, const nsb_obstacle *obs, int no, const nsb_fs_result *moved)
+                     const nsb_pt *left, int nl, const nsb_pt *right, int nr,
+                     const nsb_obstacle *obs, int no, const nsb_fs_result *moved)
 {
     if (moved->verified || !(moved->clearance > -sp->margin + NO_CLOSER_KEEP)) {
         return 0;
@@ -331,7 +331,6 @@ static int no_closer(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *
     nsb_fs_plan standing;
     standing.n = 0;
     nsb_fs_result here;
-    (void)plan;
     return nsb_fs_check(sp, x0, c, &standing, 0, left, nl, right, nr, obs, no, &here) == 0 &&
            !here.verified && moved->clearance >= here.clearance - NO_CLOSER_TOL;
 }
@@ -360,13 +359,13 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *or
     const double Vb = nsb_speed_follow(st->V_prev, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
     const int made = nsb_fs_make(nav, orbit, c, V, tg, sp->b, dt, scratch) >= 0;
     if (made && (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->first) ||
-                 no_closer(sp, x0, c, scratch, left, nl, right, nr, obs, no, &d->first))) {
+                 no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->first))) {
         /* A: the command, then a verified stop (or, already inside the margin, one that
          * comes no closer to anything than standing where it is) */
         d->mode = NSB_FS_NOMINAL, d->V = V, d->tg = tg, d->last = d->first, hold = 1;
     } else if (nsb_fs_make(nav, orbit, c, Vb, NAN, sp->b, dt, scratch) >= 0 &&
                (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last) ||
-                no_closer(sp, x0, c, scratch, left, nl, right, nr, obs, no, &d->last))) {
+                no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->last))) {
         /* B: a stop from here along the law's path */
         d->mode = NSB_FS_BRAKE, hold = 1;
         d->V = scratch->n > 0 ? scratch->V[0] : 0.0;

@@ -393,17 +393,22 @@ void rl_relax(const nsb_iv *u, double e2, nsb_relax *rx)
     }
 }
 
+/* Fit clip relaxation k over u between the limits lo and hi, on a slightly wider domain
+ * so the AD's own evaluation of u stays inside. */
+static void fit_clip(nsb_relax *rx, int k, nsb_iv u, nsb_iv lo, nsb_iv hi)
+{
+    const double pad = 0.25 * (u.hi - u.lo) + 1e-9;
+    const fit_fn fn = {2, 0.0, lo, hi};
+    rx->f[k] = fit(&fn, iv(u.lo - pad, u.hi + pad), 0.5);
+}
+
 void rl_relax_clip(nsb_relax *rx, int k, nsb_iv u, double lo, double hi)
 {
     rx->f[k].on = 0;
     if (!iv_is_finite(u) || (u.lo >= lo && u.hi <= hi) || u.hi < lo || u.lo > hi) {
         return; /* no straddle: the exact clip is smooth over u */
     }
-    /* fit over a slightly wider domain, so the AD's own evaluation of u stays inside */
-    const double pad = 0.25 * (u.hi - u.lo) + 1e-9;
-    const nsb_iv dom = iv(u.lo - pad, u.hi + pad);
-    const fit_fn fn = {2, 0.0, iv_pt(lo), iv_pt(hi)};
-    rx->f[k] = fit(&fn, dom, 0.5);
+    fit_clip(rx, k, u, iv_pt(lo), iv_pt(hi));
 }
 
 void rl_relax_vclip(nsb_relax *rx, nsb_iv u)
@@ -413,10 +418,7 @@ void rl_relax_vclip(nsb_relax *rx, nsb_iv u)
     if (!iv_is_finite(u) || dc.lo == dc.hi) {
         return; /* the identity for every limit, or beyond them all: the exact clip */
     }
-    const double pad = 0.25 * (u.hi - u.lo) + 1e-9;
-    const nsb_iv dom = iv(u.lo - pad, u.hi + pad);
-    const fit_fn fn = {2, 0.0, rx->vL, rx->vH};
-    rx->f[2] = fit(&fn, dom, 0.5);
+    fit_clip(rx, 2, u, rx->vL, rx->vH);
 }
 
 void rl_arc_iv(const nsb_limits *lim, nsb_iv x[3], nsb_iv V, nsb_iv tg, const nsb_iv w[3],
