@@ -26,7 +26,7 @@ from pathlib import Path
 import pandas as pd
 from _timing import interleaved
 
-from nsbswr_cosim import cosim, scenario
+from nsbswr_cosim import cosim, loader, scenario
 from nsbswr_cosim.binaries import fmu_path
 from nsbswr_cosim.fmu import FMU
 from nsbswr_cosim.sumo.session import SumoSession
@@ -70,7 +70,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
+    scn = loader.load(str(REPO / "sumo_nets" / "two_bends"))
     off = replace(scn, monitor=replace(scn.monitor, mode="off"))
     car = replace(scn, vehicle=replace(scn.vehicle, a_max=2.6, b_max=4.5, b_emergency=9.0))
     with tempfile.TemporaryDirectory() as tmp:

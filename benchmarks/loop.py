@@ -17,7 +17,7 @@ from pathlib import Path
 
 from _timing import best
 
-from nsbswr_cosim import core, cosim, scenario
+from nsbswr_cosim import core, cosim, loader, scenario
 from nsbswr_cosim.binaries import fmu_path
 from nsbswr_cosim.fmu import FMU
 
@@ -50,7 +50,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     args = ap.parse_args()
-    scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
+    scn = loader.load(str(REPO / "sumo_nets" / "two_bends"))
     with tempfile.TemporaryDirectory() as tmp:
         res = cosim.run(scn, Path(tmp) / "warm", progress=False)
         steps = res.steps

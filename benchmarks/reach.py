@@ -23,7 +23,7 @@ from pathlib import Path
 
 from _timing import best_with_result
 
-from nsbswr_cosim import core, scenario
+from nsbswr_cosim import core, loader, scenario
 from nsbswr_cosim.sweep import random_segments, scenario_segments
 
 REPO = Path(__file__).resolve().parent.parent
@@ -191,7 +191,7 @@ def main() -> None:
         max(1, args.repeat // 2))
     rows.append(("Python paper (baseline)", n_py, t_py, "-"))
 
-    scn = scenario.load(str(REPO / "sumo_nets" / "two_bends"))
+    scn = loader.load(str(REPO / "sumo_nets" / "two_bends"))
     lim = core.limits_struct(scn.vehicle)
     segs = [(c.target, c.box, c.w) for c in scenario_segments(scn)]
     tb = {}

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree as ET
 
-from . import scenario
+from . import loader, scenario
 
 
 @dataclass(frozen=True)
@@ -94,7 +94,7 @@ def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
 
 def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: Path,
              resumed: bool) -> Outcome:
-    from .stress import ego_collisions, exact_overlaps
+    from .sumo.collisions import ego_collisions, exact_overlaps
 
     extra = summary.get("extra", {})
     failure = judge(scn, summary)
@@ -143,7 +143,7 @@ def run_task(task: Task, out_root: str) -> dict[str, Any]:
     t0 = time.perf_counter()
     out = run_dir(Path(out_root), task)
     try:
-        scn = scenario.load(task.scenario, list(task.overrides))
+        scn = loader.load(task.scenario, list(task.overrides))
         cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo)
         cosim.freeze_long_lived()  # once per worker: the libraries are loaded now
         summary = json.loads((out / "summary.json").read_text())
@@ -170,7 +170,7 @@ def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
         return None
     try:
         summary = json.loads(f.read_text())
-        scn = scenario.load(task.scenario, list(task.overrides))
+        scn = loader.load(task.scenario, list(task.overrides))
     except (OSError, ValueError, scenario.ScenarioError):
         return None  # unreadable: run it again
     return asdict(_outcome(task, scn, summary, out, resumed=True))

@@ -8,7 +8,7 @@ import shutil
 import sys
 from pathlib import Path
 
-from . import __version__, scenario
+from . import __version__, loader, scenario
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
@@ -16,7 +16,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     from . import cosim, plots
 
-    scn = scenario.load(args.scenario, args.set)
+    scn = loader.load(args.scenario, args.set)
     out = Path(args.out) if args.out else Path("runs") / scn.id / str(
         args.seed if args.seed is not None else scn.disturbance.seed)
     res = cosim.run(scn, out, seed=args.seed, progress=not args.no_progress,
@@ -77,7 +77,7 @@ def _cmd_new(args: argparse.Namespace) -> int:
         print(f"nsbswr-cosim new: {exc}", file=sys.stderr)
         return 2
     try:
-        scn = scenario.load(str(toml))  # what `run` will read: fail here, not there
+        scn = loader.load(str(toml))  # what `run` will read: fail here, not there
     except scenario.ScenarioError as exc:
         import shutil
 
@@ -135,7 +135,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 2
     for n in names:
-        scenario.load(n)  # fail before starting anything, naming the file and field
+        loader.load(n)  # fail before starting anything, naming the file and field
     tasks = [batch.Task(n, s, sumo=not args.no_sumo) for n in names for s in seeds]
     out = Path(args.out)
     bar = tqdm(total=len(tasks), desc="batch", unit="run", disable=args.no_progress)
@@ -175,7 +175,7 @@ def _scenario_case(args: argparse.Namespace):  # -> sweep.Case
     """Segment ``args.segment`` of scenario ``args.scenario`` (sweep.scenario_segments)."""
     from . import sweep
 
-    scn = scenario.load(args.scenario, args.set)
+    scn = loader.load(args.scenario, args.set)
     cases = sweep.scenario_segments(scn)
     if not 0 <= args.segment < len(cases):
         raise scenario.ScenarioError(f"{scn.path}: --segment: expected 0..{len(cases) - 1} "
@@ -240,7 +240,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     detours = [] if args.scenario else sweep_avoid.avoid_segments(args.avoid, args.seed + 1)
     if args.scenario:
-        scn = scenario.load(args.scenario, args.set)
+        scn = loader.load(args.scenario, args.set)
         cases, what = sweep.scenario_segments(scn), f"{scn.id}'s segments"
     else:
         cases, what = (sweep.stress_segments(args.segments, args.seed)
@@ -285,7 +285,7 @@ def _cmd_gain_table(args: argparse.Namespace) -> int:
 
     from . import core, plots
 
-    scn = scenario.load(args.scenario, args.set)
+    scn = loader.load(args.scenario, args.set)
     g, lim = core.gains_struct(scn.gains), core.limits_struct(scn.vehicle)
     wps = core.waypoint_array(scn.waypoints)
     th = core.headings(wps)

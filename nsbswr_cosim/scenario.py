@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 import tomllib
 
@@ -22,6 +22,33 @@ DEG = math.pi / 180.0
 
 class ScenarioError(ValueError):
     """A scenario file (or an override) is malformed: the message names file, key, reason."""
+
+
+class NetworkLookupError(ValueError):
+    """A road network cannot answer a query: an edge, lane or route it does not have."""
+
+
+class Network(Protocol):
+    """What the parser asks of a scenario's road network. The SUMO adapter answers it
+    (``nsbswr_cosim.sumo.network``, handed in by :mod:`nsbswr_cosim.loader`), so this
+    module, the bottom layer, imports nothing of SUMO. Every query raises a
+    :class:`NetworkLookupError` naming the net file and what it lacks."""
+
+    def check_route(self, net_file: Path, edges: list[str]) -> None:
+        """Every edge in the net, each connected to the next."""
+
+    def route_points(self, net_file: Path, edges: list[str], lane: str | int, start: float,
+                     end: float, spacing: float, offset: float
+                     ) -> tuple[list[tuple[float, float]], float]:
+        """Points along the route's lane chain, and the chain's length [m]."""
+
+    def route_start(self, net_file: Path, edges: list[str], lane: str | int, at: float
+                    ) -> tuple[float, float, float]:
+        """The pose (x, y, heading [rad]) ``at`` metres along the route's lane chain."""
+
+    def lane_points(self, net_file: Path, lane: str, start: float, end: float,
+                    spacing: float, offset: float) -> list[tuple[float, float]]:
+        """Points along one lane's centre line."""
 
 
 @dataclass(frozen=True)
@@ -383,27 +410,35 @@ def _route_lane(gen: _Table) -> str | int:
     raise gen.fail("lane", f"expected \"right\", \"left\" or a lane index >= 0, got {v!r}")
 
 
-def _generate(gen: _Table, sumo: SumoSetup | None) -> list[tuple[float, float]]:
+def _need(net: Network | None, t: _Table, k: str) -> Network:
+    """The network reader, or an error saying how to load a SUMO scenario."""
+    if net is None:
+        raise t.fail(k, "a SUMO scenario is loaded with its network reader "
+                     "(nsbswr_cosim.loader.load, not scenario.load alone)")
+    return net
+
+
+def _generate(gen: _Table, sumo: SumoSetup | None, net: Network | None
+              ) -> list[tuple[float, float]]:
     """Waypoint positions along a lane, or (``route = true``) along the [sumo] route's lane
     chain through its junctions, from ``start`` + ``spacing`` (``start``: the ego's place
     when [start] is not given) to ``end`` [m]; an ``end`` past the lane is an error."""
     if sumo is None:
         raise gen.fail("lane", "generating waypoints needs the [sumo] table (its network)")
-    from .sumo.network import NetworkError, lane_points, route_points
-
+    reader = _need(net, gen, "route" if gen.data.get("route") else "lane")
     start = gen.num("start", 0.0, lo=0.0)
     spacing = gen.num("spacing", lo=0.0, strict=True)
     offset = gen.num("offset", 0.0)
     end = gen.num("end", math.inf, lo=0.0, allow_inf=True)
     try:
         if gen.boolean("route", False):
-            xy, length = route_points(sumo.net, list(sumo.route), _route_lane(gen),
+            xy, length = reader.route_points(sumo.net, list(sumo.route), _route_lane(gen),
                                       start + spacing, end, spacing, offset)
         else:
-            xy = lane_points(sumo.net, gen.string("lane"), start, min(end, 1e9), spacing,
+            xy = reader.lane_points(sumo.net, gen.string("lane"), start, min(end, 1e9), spacing,
                              offset)
             length = math.inf
-    except NetworkError as exc:
+    except NetworkLookupError as exc:
         raise gen.fail("route" if gen.data.get("route") else
                        ("end" if "lies past" in str(exc) else "lane"), str(exc)) from None
     if math.isfinite(end) and math.isfinite(length) and end > length + 1e-6:
@@ -414,13 +449,14 @@ def _generate(gen: _Table, sumo: SumoSetup | None) -> list[tuple[float, float]]:
     return xy
 
 
-def _waypoints(t: _Table, sumo: SumoSetup | None) -> tuple[Waypoint, ...]:
+def _waypoints(t: _Table, sumo: SumoSetup | None, net: Network | None
+               ) -> tuple[Waypoint, ...]:
     V_T = t.num("V_T", lo=0.0, strict=True)
     E_d = t.num("E_d", 1.0, lo=0.0)
     E_a = t.num("E_angle_deg", 15.0, lo=0.0, hi=180.0)
     gen = t.table("generate", optional=True)
     if gen is not None:
-        xy = _generate(gen, sumo)
+        xy = _generate(gen, sumo, net)
         pts = [{"name": f"P{i + 1}", "x": x, "y": y} for i, (x, y) in enumerate(xy)]
         if "points" in t.data:
             raise t.fail("points", "give either points or generate, not both")
@@ -486,7 +522,7 @@ def _monitor(t: _Table | None) -> Monitor:
     return m
 
 
-def _sumo(t: _Table | None) -> SumoSetup | None:
+def _sumo(t: _Table | None, net: Network | None) -> SumoSetup | None:
     if t is None:
         return None
     cfg = t.path.parent / t.string("config")
@@ -500,25 +536,25 @@ def _sumo(t: _Table | None) -> SumoSetup | None:
         raise t.fail("config", f"{cfg} is not valid XML: {exc}") from None
     if net_el is None or not net_el.get("value"):
         raise t.fail("config", f"{cfg} names no net-file")
-    net = cfg.parent / net_el.get("value")
-    if not net.is_file():
-        raise t.fail("config", f"the net file {net} named by {cfg.name} is not found")
+    net_file = cfg.parent / net_el.get("value")
+    if not net_file.is_file():
+        raise t.fail("config", f"the net file {net_file} named by {cfg.name} is not found")
     route = t.array("route")
     if not route or not all(isinstance(e, str) for e in route):
         raise t.fail("route", f"expected a non-empty array of edge ids, got {route!r}")
-    from .sumo.network import NetworkError, check_route
-
-    try:
-        check_route(net, list(route))  # edges in the net, each connected to the next
-    except NetworkError as exc:
+    try:  # edges in the net, each connected to the next
+        _need(net, t, "route").check_route(net_file, list(route))
+    except NetworkLookupError as exc:
         raise t.fail("route", str(exc)) from None
-    return SumoSetup(cfg, net, t.string("ego", "ego"), tuple(route),
+    return SumoSetup(cfg, net_file, t.string("ego", "ego"), tuple(route),
                      t.num("radius", 60.0, lo=0.0, strict=True),
                      t.num("lateral_resolution", 0.1, lo=0.0, strict=True))
 
 
-def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
-    """Build a :class:`Scenario` from TOML data; raise ScenarioError on any problem."""
+def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network | None = None
+          ) -> Scenario:
+    """Build a :class:`Scenario` from TOML data; raise ScenarioError on any problem.
+    ``network`` answers the [sumo] table's queries (route checks, generated waypoints)."""
     top = _Table(path, "", data)
     s = top.table("scenario")
     v = top.table("vehicle")
@@ -548,8 +584,8 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
         obstacles.append(Obstacle(o.string("kind", "parked"), o.num("x"), o.num("y"),
                                   o.num("heading_deg") * DEG, o.num("length", lo=0.0, strict=True),
                                   o.num("width", lo=0.0, strict=True)))
-    sumo = _sumo(top.table("sumo", optional=True))
-    waypoints = _waypoints(top.table("waypoints"), sumo)
+    sumo = _sumo(top.table("sumo", optional=True), network)
+    waypoints = _waypoints(top.table("waypoints"), sumo, network)
     unc_t = top.table("uncertainty", optional=True)
     periods = []
     for i, item in enumerate(unc_t.array("periods", optional=True) if unc_t else []):
@@ -571,7 +607,7 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str) -> Scenario:
     return Scenario(
         id=scenario_id, path=path, description=s.string("description", ""),
         duration=s.num("duration", lo=0.0, strict=True), dt=s.num("dt", 0.02, lo=0.0, strict=True),
-        vehicle=vehicle, gains=gains, start=_start(top, sumo),
+        vehicle=vehicle, gains=gains, start=_start(top, sumo, network),
         road=replace(_road(road_t), LD=LD) if road_t else None, obstacles=tuple(obstacles),
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
@@ -596,7 +632,7 @@ def _risk_LD(top: _Table, road_t: _Table | None) -> float:
     return LD
 
 
-def _start(top: _Table, sumo: SumoSetup | None) -> Pose:
+def _start(top: _Table, sumo: SumoSetup | None, net: Network | None) -> Pose:
     """[start], or without it for waypoints generated along the route: the route's lane
     chain at generate.start (the rear axle there, heading along the lane)."""
     if "start" in top.data:
@@ -606,12 +642,10 @@ def _start(top: _Table, sumo: SumoSetup | None) -> Pose:
     if gen is None or not gen.boolean("route", False) or sumo is None:
         raise top.fail("start", "missing table (needed unless waypoints are generated along "
                        "the [sumo] route: generate = { route = true, ... })")
-    from .sumo.network import NetworkError, route_start
-
     try:
-        x, y, th = route_start(sumo.net, list(sumo.route), _route_lane(gen),
-                               gen.num("start", 0.0, lo=0.0))
-    except NetworkError as exc:
+        x, y, th = _need(net, gen, "route").route_start(
+            sumo.net, list(sumo.route), _route_lane(gen), gen.num("start", 0.0, lo=0.0))
+    except NetworkLookupError as exc:
         raise gen.fail("route", str(exc)) from None
     return Pose(x, y, th)
 
@@ -670,8 +704,10 @@ def merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
     return out
 
 
-def load(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
-    """Load a scenario by id or path on top of the defaults, apply overrides, validate."""
+def load(name_or_path: str, overrides: list[str] | None = None,
+         network: Network | None = None) -> Scenario:
+    """Load a scenario by id or path on top of the defaults, apply overrides, validate.
+    A SUMO scenario needs ``network`` (:func:`nsbswr_cosim.loader.load` hands it in)."""
     path = resolve(name_or_path)
     try:
         with open(path, "rb") as f:
@@ -682,4 +718,4 @@ def load(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
     if "sumo" not in data or "config" not in data.get("sumo", {}):
         base.pop("sumo")  # a scenario without SUMO has no [sumo] table at all
     data = apply_overrides(merge(base, data), overrides or [], path)
-    return parse(data, path, path.parent.name)
+    return parse(data, path, path.parent.name, network)

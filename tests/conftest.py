@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from nsbswr_cosim import scenario
+from nsbswr_cosim import loader, scenario
 from nsbswr_cosim.binaries import fmu_path
 
 REPO = Path(__file__).resolve().parent.parent
@@ -17,7 +17,7 @@ DEG = math.pi / 180.0
 
 @pytest.fixture(scope="session")
 def two_bends() -> scenario.Scenario:
-    return scenario.load(str(REPO / "sumo_nets" / "two_bends"))
+    return loader.load(str(REPO / "sumo_nets" / "two_bends"))
 
 
 @pytest.fixture(scope="session")

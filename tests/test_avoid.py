@@ -9,7 +9,7 @@ from __future__ import annotations
 import pytest
 from conftest import REPO, drive_past
 
-from nsbswr_cosim import road
+from nsbswr_cosim import loader, road
 
 CAR = {"x": 30.0, "y": 0.4, "theta": 0.0, "length": 4.5, "width": 1.8, "speed": 0.0}
 LD = 1.0
@@ -113,11 +113,11 @@ def test_scenario_avoidance_through_the_master(tmp_path, enabled: str) -> None:
     records the avoid mode and orbit direction."""
     import pandas as pd
 
-    from nsbswr_cosim import cosim, scenario
+    from nsbswr_cosim import cosim
 
     f = tmp_path / "scenario.toml"
     f.write_text(SCENARIO.replace("{enabled}", enabled))
-    scn = scenario.load(str(f))
+    scn = loader.load(str(f))
     assert scn.avoidance.enabled is (enabled == "true")
     res = cosim.run(scn, tmp_path / "out", progress=False)
     assert res.stop_reason == ("done" if enabled == "true" else "blocked")
@@ -143,7 +143,7 @@ def test_bad_avoidance_value_names_file_and_key(tmp_path) -> None:
     f = tmp_path / "scenario.toml"
     f.write_text(SCENARIO.replace("{enabled}", "true") + "mu = -1.0\n")
     with pytest.raises(scenario.ScenarioError, match=r"scenario\.toml.*avoidance\.mu"):
-        scenario.load(str(f))
+        loader.load(str(f))
 
 
 def drive_monitored(nsbswr_fmu, vehicle_fmu, car: dict, w: float = 0.05, **extra) -> dict:
@@ -226,9 +226,9 @@ def test_weaving_past_parked_cars_on_both_sides(tmp_path) -> None:
     reached without a stop."""
     import pandas as pd
 
-    from nsbswr_cosim import cosim, scenario
+    from nsbswr_cosim import cosim
 
-    scn = scenario.load(str(REPO / "sumo_nets" / "straight_parked"),
+    scn = loader.load(str(REPO / "sumo_nets" / "straight_parked"),
                         overrides=["avoidance.enabled=true"])
     res = cosim.run(scn, tmp_path, progress=False, sumo=False)
     assert res.stop_reason == "done" and res.switches == 18

@@ -12,7 +12,7 @@ import pytest
 import tomllib
 from conftest import REPO
 
-from nsbswr_cosim import cli, cosim, logs, scenario
+from nsbswr_cosim import cli, cosim, loader, logs, scenario
 from nsbswr_cosim.fmu import FMU, FMUError
 
 
@@ -90,7 +90,7 @@ def test_malformed_scenario_names_file_and_key(tmp_path: Path, old: str, new: st
     bad = tmp_path / "broken" / "scenario.toml"
     bad.write_text(text.replace(old, new, 1))
     with pytest.raises(scenario.ScenarioError) as e:
-        scenario.load(str(bad))
+        loader.load(str(bad))
     assert str(bad) in str(e.value) and message in str(e.value)
     assert cli.main(["run", "--no-sumo", str(bad)]) == 2
     assert message in capsys.readouterr().err
@@ -98,7 +98,7 @@ def test_malformed_scenario_names_file_and_key(tmp_path: Path, old: str, new: st
 
 def test_unknown_scenario() -> None:
     with pytest.raises(scenario.ScenarioError, match="no such scenario"):
-        scenario.load("does_not_exist")
+        loader.load("does_not_exist")
 
 
 def test_failure_half_way_keeps_the_rows(two_bends, tmp_path: Path, monkeypatch) -> None:

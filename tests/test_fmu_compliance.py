@@ -14,7 +14,7 @@ from fmpy import extract, read_model_description
 from fmpy.build import build_platform_binary
 from fmpy.validation import validate_fmu
 
-from nsbswr_cosim import core, cosim, scenario
+from nsbswr_cosim import core, cosim, loader, scenario
 from nsbswr_cosim.fmu import FMU
 
 MODELS = ["NSbSWR", "Vehicle"]
@@ -88,7 +88,7 @@ def test_default_generators_agree_between_fmu_defaults_and_python(nsbswr_fmu: Pa
     pieces = next(v for v in md.modelVariables if v.name == "reach.pieces")
     assert int(pieces.start) == scenario.DEFAULT_PIECES
     assert int(pieces.max) == scenario.MAX_PIECES
-    defaults = scenario.load("two_bends").monitor
+    defaults = loader.load("two_bends").monitor
     assert defaults.generators == scenario.DEFAULT_GENERATORS
     assert defaults.pieces == scenario.DEFAULT_PIECES
     spec = core.reach_spec(core.CGains(0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0),

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from nsbswr_cosim import cli
+from nsbswr_cosim import cli, loader
+from nsbswr_cosim.sumo import collisions
 
 
 def _sumo_tool(tool: str) -> str:
@@ -64,10 +65,23 @@ def test_new_scenario_runs_as_it_is(grid, tmp_path, capsys, source) -> None:
     (["--from", "A0A1", "--to", "nope"], "edge 'nope' is not in the network"),
     (["--from", "A0A1"], "--from and --to go together"),
     (["--route", "r9"], "no route (or vehicle) of that id"),
+    (["--from", "A0A1", "--via", "Q1", "--to", "A1A2"], "edge 'Q1' is not in the network"),
+    (["--net", "/nonexistent/x.net.xml"], "/nonexistent/x.net.xml: file not found"),
+    (["--sumocfg", "CFG"], "argument --sumocfg: not allowed with argument --net"),
+    (["--net", "CUT"], "cut.net.xml: not a readable SUMO network"),
 ])
 def test_new_rejects_bad_input_and_writes_nothing(grid, tmp_path, capsys, args, message):
     folder = tmp_path / "bad"
-    assert cli.main(["new", str(folder), "--net", str(grid / "g.net.xml"), *args]) == 2
+    net = grid / "g.net.xml"
+    (tmp_path / "cut.net.xml").write_text(net.read_text()[:3000])  # a download cut short
+    args = [{"CFG": str(grid / "g.sumocfg"), "CUT": str(tmp_path / "cut.net.xml")}.get(a, a)
+            for a in args]
+    base = [] if "--net" in args else ["--net", str(net)]
+    try:
+        rc = cli.main(["new", str(folder), *base, *args])
+    except SystemExit as exc:  # argparse's own usage errors
+        rc = exc.code
+    assert rc == 2
     assert message in capsys.readouterr().err
     assert not folder.exists()
 
@@ -85,9 +99,9 @@ def test_risk_and_route_keys_fail_at_load(override, message) -> None:
     from nsbswr_cosim import scenario
 
     with pytest.raises(scenario.ScenarioError, match=r"curve_traffic/scenario\.toml") as e:
-        scenario.load("curve_traffic", [override])
+        loader.load("curve_traffic", [override])
     assert message in str(e.value)
-    assert scenario.load("curve_traffic", ["risk.LD=0.5"]).LD == 0.5
+    assert loader.load("curve_traffic", ["risk.LD=0.5"]).LD == 0.5
 
 
 def test_twenty_random_networks_scaffold_and_run(tmp_path) -> None:
@@ -107,6 +121,59 @@ def test_twenty_random_networks_scaffold_and_run(tmp_path) -> None:
         cli.main(["run", str(folder), "--out", str(out), "--no-progress"])
         s = json.loads((out / "summary.json").read_text())
         reasons.append(s["stop_reason"])
-        assert stress.ego_collisions(out) == 0, (k, s["error"])
+        assert collisions.ego_collisions(out) == 0, (k, s["error"])
     assert set(reasons) <= {"done", "blocked", "timeout"}, reasons
     assert reasons.count("done") >= 10, reasons
+
+
+@pytest.fixture(scope="module")
+def scaffolded(grid, tmp_path_factory) -> Path:
+    """A scenario `new` wrote on the grid (route A0A1 -> A1A2 -> A2? : three edges)."""
+    folder = tmp_path_factory.mktemp("scaffolded") / "mine"
+    assert cli.main(["new", str(folder), "--net", str(grid / "g.net.xml"), "--from", "A0A1",
+                     "--to", "A1A2"]) == 0
+    return folder
+
+
+# Every bad input of a user's network (issue: bring your own network): the --set option or
+# the file edit, the key the one-line message names, and the reason it gives.
+BAD_NETWORK_INPUTS = [
+    ('waypoints.generate.lane=["A0A1_0", "A1A2_0"]', "waypoints.generate.lane",
+     "expected \"right\", \"left\" or a lane index >= 0"),
+    ("waypoints.generate.end=5000.0", "waypoints.generate.end",
+     "lies past the end of the route's lane chain"),
+    ("waypoints.generate.spacing=-1", "waypoints.generate.spacing", "expected a value > 0.0"),
+    ('sumo.route=["A0A1", "B1C1"]', "sumo.route", "'A0A1' and 'B1C1' are not connected"),
+    ('sumo.route=["A0A1", "Q9"]', "sumo.route", "the route edge 'Q9' is not in the network"),
+    ("road.LD=0.5", "road.LD", "the safety distance of any scenario is risk.LD"),
+    ("risk.LD=abc", "risk.LD", "expected a number, got 'abc'"),
+    ('sumo.config="nope.sumocfg"', "sumo.config", "not found"),
+    ("waypoints.generate.lane=7", "waypoints.generate.route", "lane 7"),
+]
+
+
+@pytest.mark.parametrize("override,key,reason", BAD_NETWORK_INPUTS)
+def test_bad_network_input_is_one_line_exit_2_nothing_written(scaffolded, tmp_path, capsys,
+                                                              override, key, reason) -> None:
+    out = tmp_path / "out"
+    rc = cli.main(["run", str(scaffolded), "--set", override, "--out", str(out),
+                   "--no-progress"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2, err
+    assert len(err.splitlines()) == 1, err
+    assert "scenario.toml" in err and f"{key}:" in err and reason in err, err
+    assert not out.exists()
+
+
+def test_truncated_net_is_one_line_exit_2(scaffolded, tmp_path, capsys) -> None:
+    import shutil
+
+    folder = tmp_path / "cut"
+    shutil.copytree(scaffolded, folder)
+    net = next(folder.glob("*.net.xml"))
+    net.write_text(net.read_text()[: len(net.read_text()) // 2])
+    rc = cli.main(["run", str(folder), "--out", str(tmp_path / "out"), "--no-progress"])
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and len(err.splitlines()) == 1, err
+    assert net.name in err and "sumo.route" in err, err
+    assert not (tmp_path / "out").exists()

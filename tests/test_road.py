@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from nsbswr_cosim import cosim, road, scenario
+from nsbswr_cosim import cosim, loader, road
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -18,7 +18,7 @@ REPO = Path(__file__).resolve().parent.parent
 def test_road_clearance_finds_a_minimum_between_the_measured_rows(closest: int) -> None:
     """Footprints drift towards the right border and away again, weaving in heading, with
     the closest one at any row (not only at the stride the exact figure starts from)."""
-    scn = scenario.load("lane_blocked")  # a straight road along x, borders at y = +-3.5 m
+    scn = loader.load("lane_blocked")  # a straight road along x, borders at y = +-3.5 m
     geom, v = road.geometry(scn.road), scn.vehicle
     i = np.arange(64)
     x = 10.0 + 0.3 * i
@@ -48,7 +48,7 @@ def test_boundary_window_keeps_the_border_on_its_forbidden_side(at: float) -> No
     """Along two_bends (bends of radius 10 m), the 32-point window of each border (10 m
     back, 60 m ahead), shifted inward by the chords' deviation, leaves every original border
     point it spans on the forbidden side: left of the left window, right of the right one."""
-    g = road.geometry(scenario.load("two_bends").road)
+    g = road.geometry(loader.load("two_bends").road)
     x, y = g.centre[int(at / 0.25)]  # the centre line is sampled every 0.25 m
     cut = []
     for line, inward, sign in ((g.left, -1.0, 1.0), (g.right, 1.0, -1.0)):
@@ -70,7 +70,7 @@ def test_two_bends_edge_shape_is_road_edge_shape_within_its_sagitta() -> None:
 
     from shapely.geometry import LineString, Point
 
-    scn = scenario.load("two_bends")
+    scn = loader.load("two_bends")
     edge = ET.parse(REPO / "sumo_nets" / "two_bends" / "two_bends.edg.xml").find("edge")
     shape = np.array([[float(c) for c in p.split(",")] for p in edge.get("shape").split()])
     want = road.edge_shape(scn.road)
@@ -91,7 +91,7 @@ def test_window_arc_lengths_match_geos() -> None:
     import shapely
     from shapely.geometry import LineString
 
-    geom = road.geometry(scenario.load("two_bends").road)
+    geom = road.geometry(loader.load("two_bends").road)
     rng = np.random.default_rng(5)
     for line in (geom.left, geom.right):
         ws = road.Windows(line, -1.0, 32)
@@ -125,7 +125,7 @@ def test_every_analysis_of_a_straight_sumo_road_is_covered_by_its_windows(tmp_pa
     window was anchored at the nearest vertex)."""
     import json
 
-    scn = scenario.load("straight_parked")
+    scn = loader.load("straight_parked")
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
     assert res.stop_reason == "done"
     analyses = json.loads((tmp_path / "reach.json").read_text())

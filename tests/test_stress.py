@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from nsbswr_cosim import scenario, stress
+from nsbswr_cosim import loader, stress
+from nsbswr_cosim.sumo import collisions
 from nsbswr_cosim.sumo.network import NetworkError, read_net, route_geometry
 from nsbswr_cosim.sumo.session import routes_define
 
@@ -26,7 +27,7 @@ def generated(tmp_path_factory) -> list[Path]:
 def test_generated_scenarios_load_and_insert_their_ego(generated) -> None:
     kinds = set()
     for folder in generated:
-        scn = scenario.load(str(folder))
+        scn = loader.load(str(folder))
         spec = stress.draw(folder.name, int(folder.name[1:]))
         kinds.add(spec.kind)
         assert not routes_define(scn.sumo.config, scn.sumo.ego), "the tool inserts the ego"
@@ -58,7 +59,7 @@ def test_generated_runs_never_collide(generated, tmp_path) -> None:
 
 
 def test_route_edges_must_be_connected(generated, tmp_path) -> None:
-    scn = scenario.load(str(generated[0]))
+    scn = loader.load(str(generated[0]))
     edges = list(scn.sumo.route)
     with pytest.raises(NetworkError, match=r"are not connected"):
         route_geometry(scn.sumo.net, [edges[0], edges[0]], 1.0)
@@ -69,8 +70,8 @@ def test_sumo_collision_output_is_read_as_the_judge(tmp_path) -> None:
         '<collisions>\n  <collision time="3.2" type="collision" lane="a_0" pos="1" '
         'collider="ego" victim="parked0"/>\n  <collision time="4" collider="x" victim="y"/>\n'
         '  <collision time="5" collider="car3" victim="ego"')  # cut short by a kill
-    assert stress.ego_collisions(tmp_path) == 2
-    assert stress.ego_collisions(tmp_path / "nothing") == 0
+    assert collisions.ego_collisions(tmp_path) == 2
+    assert collisions.ego_collisions(tmp_path / "nothing") == 0
 
 
 def test_exact_overlaps_tell_sumos_lane_model_from_contact(tmp_path) -> None:
@@ -88,5 +89,5 @@ def test_exact_overlaps_tell_sumos_lane_model_from_contact(tmp_path) -> None:
         pd.DataFrame({"step": [50], "t": [1.0], "id": ["car"], "x": [x], "y": [0.0],
                       "theta": [0.0], "length": [4.5], "width": [1.8], "speed": [0.0]}
                      ).to_csv(d / "obstacles.csv", index=False)
-        assert stress.ego_collisions(d) == 1
-        assert stress.exact_overlaps(d) == touched
+        assert collisions.ego_collisions(d) == 1
+        assert collisions.exact_overlaps(d) == touched

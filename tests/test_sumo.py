@@ -17,7 +17,7 @@ import pytest
 from conftest import REPO
 from shapely.geometry import LineString
 
-from nsbswr_cosim import cli, cosim, road, scenario
+from nsbswr_cosim import cli, cosim, loader, road, scenario
 from nsbswr_cosim.fmu import FMU
 from nsbswr_cosim.sumo.network import route_geometry
 from nsbswr_cosim.world import SumoWorld
@@ -36,7 +36,7 @@ def test_two_bends_boundaries_match_spec_geometry(two_bends) -> None:
 
 @pytest.mark.parametrize("sid", SCENARIOS)
 def test_every_scenario_runs_in_sumo_without_collision(sid: str, tmp_path: Path) -> None:
-    scn = scenario.load(str(REPO / "sumo_nets" / sid))
+    scn = loader.load(str(REPO / "sumo_nets" / sid))
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
     assert res.stop_reason == "done", res.error
     assert res.extra["collisions"] == 0 and res.extra["world"] == "sumo"
@@ -52,7 +52,7 @@ def test_sumo_reports_the_ego_driving_into_a_stopped_car(tmp_path: Path) -> None
     """With avoidance and the monitor off, the ego of lane_blocked drives into the car on its
     lane: SUMO's collision check (on the lane it matched the ego to) ends the run within a
     few steps of the first geometric overlap of the footprints."""
-    scn = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"),
+    scn = loader.load(str(REPO / "sumo_nets" / "lane_blocked"),
                         overrides=["avoidance.enabled=false", "monitor.mode=off",
                                        "failsafe.enabled=false"])
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
@@ -160,14 +160,14 @@ def test_missing_net_file_fails_at_load_naming_it(tmp_path: Path, capsys) -> Non
     folder = copy_scenario(tmp_path)
     (folder / "two_bends.net.xml").unlink()
     with pytest.raises(scenario.ScenarioError, match=r"two_bends\.net\.xml.*not found"):
-        scenario.load(str(folder))
+        loader.load(str(folder))
     assert cli.main(["run", str(folder)]) == 2
     assert "sumo.config" in capsys.readouterr().err
 
 
 def test_net_file_lost_after_loading_ends_with_sumo_error(tmp_path: Path) -> None:
     folder = copy_scenario(tmp_path)
-    scn = scenario.load(str(folder))
+    scn = loader.load(str(folder))
     (folder / "two_bends.net.xml").unlink()
     res = cosim.run(scn, tmp_path / "out", progress=False, sumo=True)
     assert res.stop_reason == "sumo_error" and "not found" in res.error
@@ -187,7 +187,7 @@ def test_build_net_regenerates_the_same_network(tmp_path: Path) -> None:
 def test_moving_vehicles_in_the_fmu_inputs(sid: str) -> None:
     """Over a few steps, every moving SUMO vehicle within the radius is in the obstacle
     slots at the position and heading SUMO reports (front bumper -> centre)."""
-    scn = scenario.load(str(REPO / "sumo_nets" / sid))
+    scn = loader.load(str(REPO / "sumo_nets" / sid))
     with sumo_and_controller(scn) as (world, ctrl, inputs):
         s = scn.start
         ls = world.session.ls
@@ -231,7 +231,7 @@ def test_lane_blocked_goes_around_the_car_on_the_waypoints_line(tmp_path: Path) 
     """A car stopped on the waypoints' line in SUMO: the ego orbits it through the left lane
     on stretches the monitor verified, never stops, and keeps the footprint outside the
     LD-grown car and inside the LD-offset road."""
-    scn = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"))
+    scn = loader.load(str(REPO / "sumo_nets" / "lane_blocked"))
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
     assert res.stop_reason == "done" and res.switches == 13, res.error
     df = pd.read_parquet(tmp_path / "steps.parquet")
@@ -265,7 +265,7 @@ def test_a_placement_left_at_close_does_not_leak_into_the_next_run(two_bends) ->
     world = SumoWorld(two_bends, seed=1)
     world.start(two_bends.start.x, two_bends.start.y, two_bends.start.theta)  # places the ego
     world.close()
-    other = scenario.load(str(REPO / "sumo_nets" / "lane_blocked"))
+    other = loader.load(str(REPO / "sumo_nets" / "lane_blocked"))
     nxt = SumoWorld(other, seed=1)
     try:
         nxt.start(other.start.x, other.start.y, other.start.theta)
@@ -278,7 +278,7 @@ def test_clearance_to_moving_traffic_is_taken_step_by_step(tmp_path: Path) -> No
     """curve_traffic: summary.json's clearances, for a SUMO-only road (the route's lanes),
     are the smallest footprint-to-border and ego-to-vehicle distances at equal steps
     (recomputed here row by row with shapely)."""
-    scn = scenario.load(str(REPO / "sumo_nets" / "curve_traffic"))
+    scn = loader.load(str(REPO / "sumo_nets" / "curve_traffic"))
     res = cosim.run(scn, tmp_path, progress=False, sumo=True)
     df = pd.read_parquet(tmp_path / "steps.parquet").set_index("step")
     obs = pd.read_csv(tmp_path / "obstacles.csv")

@@ -11,9 +11,10 @@ import numpy as np
 from shapely.geometry import LineString
 
 from ..road import RoadGeometry
+from ..scenario import NetworkLookupError
 
 
-class NetworkError(ValueError):
+class NetworkError(NetworkLookupError):
     """The network file or the route does not give a usable road."""
 
 
@@ -97,12 +98,17 @@ LANE_CHANGE = 30.0  # m over which the chain moves to the lane a connection leav
 def lane_chain(net_file: Path, edges: list[str], lane: str | int = "right"
                ) -> tuple[np.ndarray, list[float]]:
     """The centre line along the route in one lane (``right``, ``left`` or an index from
-    the right, clipped to each edge's lanes), through the junctions' internal lanes of the
+    the right, clipped to each edge's lanes; an index no edge has is an error), through the junctions' internal lanes of the
     connections between consecutive edges: an (N, 2) polyline and the lane widths met.
     Where a connection leaves from another lane of an edge (a left turn from the left lane),
     the chain changes lane along that edge over up to LANE_CHANGE metres before it."""
     net = read_net(net_file)
     es = _edges(net, net_file, edges)
+    most = max(e.getLaneNumber() for e in es)
+    if not isinstance(lane, str) and int(lane) >= most:
+        raise NetworkError(f"{net_file}: lane {lane} does not exist on the route (its edges "
+                           f"have at most {most} lane{'s' * (most > 1)}, indices from 0 on "
+                           "the right)")
     # per edge the lane to leave it by: the wanted one if it connects to the next edge,
     # else the connection's lane nearest the wanted one
     leave: list[int] = []

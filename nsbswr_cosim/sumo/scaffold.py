@@ -167,8 +167,10 @@ def _write(out: Path, src: Path, net: Path | None, sumocfg: Path | None,
         shutil.copy(src, net_file)
     try:
         sumo_net = read_net(net_file)
-    except NetworkError as exc:
-        raise ScaffoldError(str(exc)) from None
+    except NetworkError as exc:  # name the user's file, not the copy that goes again
+        origin = src if opendrive is None else net_file
+        raise ScaffoldError(str(exc).replace(str(net_file), str(
+            origin if sumocfg is None else _cfg_files(src)[0]))) from None
     if route_id is not None:
         route = _named_route(routes, route_id)
     elif edges:
