@@ -194,6 +194,10 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "and the borders; else brake (failsafe.h)", True),
         real("failsafe.margin", "parameter", "Clearance the fail-safe keeps from obstacles and "
              "road borders", 0.2, "m", 0.0, 100.0),
+        real("failsafe.hold", "parameter", "How long the stand-still after the command's stop "
+             "must stay clear of the moving obstacles' occupancy (those following the vehicle "
+             "aside): the vehicle does not drive on into a place where crossing or turning "
+             "traffic may come while it stands (0: not checked)", 0.0, "s", 0.0, 30.0),
         integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 1 the "
                 "offline table adapt.table (the paper's), 2 an online table per segment "
                 "(default)", 2, 0, 2),
@@ -240,6 +244,12 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         real("length", "input", "Obstacle length", 4.5, "m", 0.0, cname="R_OBS_L"),
         real("width", "input", "Obstacle width", 1.8, "m", 0.0, cname="R_OBS_W"),
         real("speed", "input", "Obstacle speed along its heading", 0.0, "m/s", cname="R_OBS_V"),
+        real("kappa_lo", "input", "A moving obstacle's least path curvature: its heading "
+             "turns by at least kappa_lo s after s metres (negative: to the right; 0 with "
+             "kappa_hi 0: it keeps its heading)", 0.0, "1/m", -1.0, 1.0, cname="R_OBS_KLO"),
+        real("kappa_hi", "input", "A moving obstacle's greatest path curvature (positive: to "
+             "the left); the occupancy covers every path between the two bounds and straight",
+             0.0, "1/m", -1.0, 1.0, cname="R_OBS_KHI"),
         boolean("valid", "input", "The slot holds an obstacle", False, cname="B_OBS_VALID"),
     ])
     for side in ("left", "right"):
@@ -392,6 +402,7 @@ UNITS = {
     "rad/s": '<BaseUnit rad="1" s="-1"/>',
     "m/s2": '<BaseUnit m="1" s="-2"/>',
     "1/s": '<BaseUnit s="-1"/>',
+    "1/m": '<BaseUnit m="-1"/>',  # path curvature
 }
 
 

@@ -98,14 +98,14 @@ class CFsSpec(C.Structure):
 
     _fields_ = [("lim", CLimits), ("fp", CFootprint), ("dt", C.c_double),
                 ("w_bound", C.c_double * 3), ("b", C.c_double), ("margin", C.c_double),
-                ("obs_a_max", C.c_double)]
+                ("obs_a_max", C.c_double), ("hold", C.c_double)]
 
 
 class CFsResult(C.Structure):
     _fields_ = [("verified", C.c_int), ("kind", C.c_int), ("obstacle", C.c_int),
                 ("depth", C.c_double), ("clearance", C.c_double), ("t_stop", C.c_double),
                 ("dist", C.c_double), ("samples", C.c_int), ("hull_n", C.c_int),
-                ("hull", CPt * 32)]
+                ("hull", CPt * 32), ("end", C.c_double * 6), ("held_up", C.c_int)]
 
 
 class CRisk(C.Structure):
@@ -193,6 +193,7 @@ def library() -> C.CDLL:
     lib.nsb_risk_api.argtypes = [P, C.c_int, P, C.c_int, P, C.c_int, P, C.c_int, C.c_double,
                                  C.c_void_p, C.c_int, C.c_double, P, C.c_double,
                                  C.POINTER(CRisk)]
+    lib.nsb_occupancy_api.argtypes = [P, C.c_double, C.c_double, C.c_double, C.c_double, P]
     lib.nsb_iv_eval.argtypes = [C.c_int, C.POINTER(C.c_double), C.POINTER(C.c_double),
                                 C.POINTER(C.c_double)]
     return lib
@@ -559,6 +560,16 @@ def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0,
     return out
 
 
+def occupancy(obstacle: Sequence[float], t0: float, t1: float, a_max: float = 3.0,
+              LD: float = 0.0) -> np.ndarray:
+    """A moving obstacle's occupancy over [t0, t1] s (the FMU's own rectangle, (4, 2)):
+    obstacle = (x, y, heading, length, width, speed, kappa_lo, kappa_hi)."""
+    o = (C.c_double * 8)(*obstacle)
+    r = (C.c_double * 8)()
+    _check(library().nsb_occupancy_api(o, t0, t1, a_max, LD, r))
+    return np.array(r[:], dtype=float).reshape(4, 2)
+
+
 def policy_acts(hull, left=(), right=(), obstacles=(), LD: float = 1.0) -> tuple[bool, CRisk]:
     """Whether a hull's prediction acts (fmu/src/policy.h): it enters an obstacle grown by LD
     or crosses a border itself; one that only enters the road's LD margin is reported (the
@@ -616,9 +627,9 @@ class FailSafe:
                  b_emergency: float = math.inf, dt: float = 0.02,
                  w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
                  obs_a_max: float = 3.0,
-                 footprint: tuple[float, float, float] = (4.0, 1.8, 0.7)):
+                 footprint: tuple[float, float, float] = (4.0, 1.8, 0.7), hold: float = 0.0):
         self.spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b,
-                            margin, obs_a_max)
+                            margin, obs_a_max, hold)
         self.g, self.wps, self.b_emergency = g, wps, b_emergency
         self.state = CFsState()
         self.last = CFsDecision()

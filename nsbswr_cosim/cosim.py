@@ -80,6 +80,7 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
         "wp.count": len(scn.waypoints), "a_max": _limit(v.a_max), "b_max": _limit(v.b_max),
         "b_emergency": _limit(v.b_emergency), "failsafe.mode": scn.failsafe.enabled,
         "failsafe.margin": scn.failsafe.margin,
+        "failsafe.hold": scn.failsafe.hold,
     }
     for i, w in enumerate(scn.waypoints):
         p.update({f"wp[{i}].x": w.x, f"wp[{i}].y": w.y, f"wp[{i}].V_T": w.V_T,
@@ -175,7 +176,7 @@ BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reach
 class _Inputs:
     """The obstacle and road-boundary inputs of NSbSWR.fmu, resolved once."""
 
-    OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed")
+    OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed", "kappa_lo", "kappa_hi")
 
     def __init__(self, ctrl: FMU):
         # one channel per slot count in use (only the used slots are written each step)
@@ -196,7 +197,8 @@ class _Inputs:
         """Write the used slots with the obstacles nearest (x, y) (nothing when they did not
         change: parked cars)."""
         obs = nearest_obstacles(obs, x, y)
-        rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed) for o in obs]
+        rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed, o.kappa_lo, o.kappa_hi)
+                for o in obs]
         if rows == self._last:
             return
         n = len(rows)

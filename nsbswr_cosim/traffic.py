@@ -8,7 +8,9 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Obstacle:
-    """An obstacle footprint: centre [m], heading [rad], size [m], speed [m/s]."""
+    """An obstacle footprint: centre [m], heading [rad], size [m], speed [m/s]; a moving
+    one's path curvature bounds [1/m] (its heading turns by between ``kappa_lo`` s and
+    ``kappa_hi`` s after s metres; 0, 0: it keeps its heading)."""
 
     id: str
     x: float
@@ -17,3 +19,5 @@ class Obstacle:
     length: float
     width: float
     speed: float
+    kappa_lo: float = 0.0
+    kappa_hi: float = 0.0

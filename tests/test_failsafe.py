@@ -184,3 +184,39 @@ def test_inside_the_margin_it_may_move_no_closer() -> None:
                                else 0.1, left=left, right=RIGHT)
         assert (mode == "nominal") == allowed, (target, mode)
         assert mode != "emergency"
+
+
+def test_hold_keeps_the_ego_out_of_a_crossing_cars_way() -> None:
+    """A parked car blocks the ego's lane at 33 m; a car crosses at x = 27 m, coming from
+    60 m to the right at 6 m/s. Every stop alone is clear of it while the ego brakes, so
+    without a hold the ego drives up to the parked car and stands across the crossing,
+    where the car then hits it (what a heading-only fail-safe did in SUMO). With hold = 3 s
+    the ego stands short of the crossing until the car has passed, then moves up to the
+    parked car. A car following the ego in its lane is not the ego's to wait for."""
+    wps = waypoints((80.0, 0.0))
+    parked = (33.0, 0.0, 0.0, 4.5, 1.8, 0.0)
+
+    def drive(hold: float, car) -> tuple[list[str], float, float]:
+        fs = core.FailSafe(GAINS, LIM, wps, b=4.5, b_emergency=9.0, hold=hold)
+        fs.state.V_prev = 6.0
+        p, modes, gap = (0.0, 0.0, 0.0), [], math.inf
+        x0, y0, h, v = car
+        for k in range(800):
+            t = k * 0.02
+            o = (x0 + v * t * math.cos(h), y0 + v * t * math.sin(h), h, 4.5, 1.8, v)
+            mode, V, tg = fs.decide(0, p, (0.0, 0.0, 0.0), 6.0, 0.0, obstacles=[o, parked])
+            modes.append(mode)
+            gap = min(gap, road.rectangle(p[0], p[1], p[2], 4.0, 1.8, 0.7)
+                      .distance(road.rectangle(o[0], o[1], o[2], 4.5, 1.8)))
+            p = core.plant_step(LIM, p, V, math.atan(tg))
+        return modes, p[0], gap
+
+    crossing = (27.0, -60.0, math.pi / 2, 6.0)
+    modes, x, gap = drive(0.0, crossing)
+    assert gap == 0.0 and "emergency" not in modes  # it stood in the car's way
+    modes, x_hold, gap = drive(3.0, crossing)
+    assert gap > 0.2 and "emergency" not in modes
+    assert modes.index("brake") < 194  # it braked earlier than without the hold
+    assert abs(x_hold - x) < 0.1  # and still got up to the parked car once the car had gone
+    follower = (-12.0, 0.0, 0.0, 6.0)
+    assert drive(3.0, follower)[0] == drive(0.0, follower)[0]

@@ -281,7 +281,8 @@ API int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h,
     if (!obstacle || !o) {
         return NSB_E_NULL;
     }
-    const nsb_obstacle ob = {obstacle[0], obstacle[1], obstacle[2], obstacle[3], obstacle[4], 0.0};
+    const nsb_obstacle ob = {obstacle[0], obstacle[1], obstacle[2], obstacle[3], obstacle[4],
+                             0.0,         0.0,         0.0};
     nsb_orbit_make(o, &ob, q, mu, K_h, V);
     o->dir = dir;
     return NSB_OK;
@@ -609,7 +610,7 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
     nsb_obstacle o[NSB_MAX_OBS];
     for (int j = 0; j < no && j < NSB_MAX_OBS; j++) {
         const double *r = obs + 6 * j;
-        const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5]};
+        const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5], 0.0, 0.0};
         o[j] = v;
     }
     nsb_motion mv = {apriori, steps, dt, {4.0, 1.8, 0.7}, a_max};
@@ -618,6 +619,27 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
     }
     return nsb_risk_check((const nsb_pt *)hull, n, (const nsb_pt *)left, nl, (const nsb_pt *)right,
                           nr, o, no, LD, apriori ? &mv : NULL, out) == 0 ? NSB_OK : NSB_E_RANGE;
+}
+
+API int nsb_occupancy_api(const double o[8], double t0, double t1, double a_max, double LD,
+                          double r[8])
+{
+    if (!o || !r) {
+        return NSB_E_NULL;
+    }
+    for (int k = 0; k < 8; k++) {
+        if (!isfinite(o[k])) {
+            return NSB_E_RANGE;
+        }
+    }
+    if (!(o[3] > 0.0) || !(o[4] > 0.0) || !(t0 >= 0.0) || !(t1 >= t0) || !isfinite(t1) ||
+        !(a_max >= 0.0) || !isfinite(a_max) || !(LD >= 0.0) || !isfinite(LD) ||
+        o[6] > o[7]) {
+        return NSB_E_RANGE;
+    }
+    const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7]};
+    nsb_occupancy(&ob, t0, t1, a_max, LD, (nsb_pt *)r);
+    return NSB_OK;
 }
 
 API int nsb_geo_polyline_offset(const double *line, int n, double d, double *out)
@@ -666,7 +688,7 @@ static int fs_inputs(const double *left, int nl, const double *right, int nr,
     }
     for (int k = 0; k < no; k++) {
         const double *o = obstacles + 6 * k;
-        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5]};
+        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], 0.0, 0.0};
         O[k] = ob;
     }
     return 1;

@@ -146,6 +146,10 @@ double nsb_geo_convex_dist(const double *P, int n, const double *Q, int m, doubl
 double nsb_geo_polyline_side(const double *line, int n, const double p[2]);
 /* The polyline offset by d to its left (mitred joints), n points into out. */
 int nsb_geo_polyline_offset(const double *line, int n, double d, double *out);
+/* A moving obstacle's occupancy over [t0, t1] (nsb_occupancy, risk.h): o = [x, y, th,
+ * length, width, speed, kappa_lo, kappa_hi], the rectangle's 4 corners into r. */
+int nsb_occupancy_api(const double o[8], double t0, double t1, double a_max, double LD,
+                      double r[8]);
 /* Risk check of a hull against boundaries and obstacles (see risk.h); obstacles as
  * [x, y, th, length, width, speed] rows; apriori (steps x 6, or NULL: every obstacle
  * static) with dt, fp = [length, width, rear] and a_max for moving obstacles. */

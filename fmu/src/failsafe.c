@@ -17,7 +17,8 @@ static int spec_ok(const nsb_fs_spec *sp)
              isfinite(sp->obs_a_max) && sp->lim.l_b > 0.0 && isfinite(sp->lim.l_b) &&
              sp->lim.V_max > 0.0 && isfinite(sp->lim.V_max) && sp->lim.gamma_max > 0.0 &&
              sp->lim.gamma_max < 1.5 && sp->fp.length > 0.0 && sp->fp.width > 0.0 &&
-             sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length;
+             sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length && sp->hold >= 0.0 &&
+             isfinite(sp->hold);
     for (int i = 0; i < 3 && ok; i++) {
         ok = sp->w_bound[i] >= 0.0 && isfinite(sp->w_bound[i]);
     }
@@ -222,6 +223,11 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                              e3};
         nsb_iv B[3];
         place(x0, cA, sA, Dx, Dy, TH, e, B);
+        if (k1 == n) { /* the last block ends at the stand-still: its end pose, alone */
+            nsb_iv E[3];
+            place(x0, cA, sA, iv_pt(q.x), iv_pt(q.y), iv_pt(q.th - c->th), e, E);
+            memcpy(res->end, E, sizeof E);
+        }
         const int m = geo_footprint_hull(&sp->fp, B[0], B[1], B[2], pts + np);
         if (m == 0) {
             return 0; /* a heading range too wide for the footprint: not verified */
@@ -233,6 +239,7 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
         }
     }
     if (n == 0) { /* standing: the box itself */
+        memcpy(res->end, x0, 3 * sizeof *x0);
         const int m = geo_footprint_hull(&sp->fp, x0[0], x0[1], x0[2], pts);
         if (m == 0) {
             return 0;
@@ -306,6 +313,53 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
     return 0;
 }
 
+/* Whether standing in box end from t0 on for sp->hold seconds is clear (sp->margin) of the
+ * occupancy of every moving obstacle that does not follow the vehicle (one driving its way,
+ * within 60 degrees of its heading, from behind it). When it is not, r says so: not
+ * verified, held_up, the obstacle met. */
+#define HOLD_BLOCKS 8
+static int hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs, int no,
+                      nsb_fs_result *r)
+{
+    if (!(sp->hold > 0.0)) {
+        return 1;
+    }
+    nsb_iv E[3]; /* standing, it may still drift with the disturbance */
+    for (int i = 0; i < 3; i++) {
+        const double w = iv_mul_up(sp->w_bound[i], sp->hold);
+        E[i] = iv_add(r->end[i], iv(-w, w));
+    }
+    nsb_pt hull[12];
+    const int h = geo_footprint_hull(&sp->fp, E[0], E[1], E[2], hull);
+    if (h == 0) {
+        return 0;
+    }
+    const double th = 0.5 * (E[2].lo + E[2].hi);
+    const double cx = 0.5 * (E[0].lo + E[0].hi), cy = 0.5 * (E[1].lo + E[1].hi);
+    for (int j = 0; j < no; j++) {
+        const nsb_obstacle *o = &obs[j];
+        if (!(fabs(o->speed) > 0.1)) {
+            continue;
+        }
+        if (cos(o->th - th) > 0.5 && (o->x - cx) * cos(th) + (o->y - cy) * sin(th) < 0.0) {
+            continue; /* a follower */
+        }
+        for (int k = 0; k < HOLD_BLOCKS; k++) {
+            nsb_pt rect[4];
+            const double ta = t0 + k * sp->hold / HOLD_BLOCKS;
+            nsb_occupancy(o, ta, ta + sp->hold / HOLD_BLOCKS, sp->obs_a_max, sp->margin, rect);
+            if (geo_convex_intersect(hull, h, rect, 4)) {
+                r->verified = 0;
+                r->held_up = 1;
+                r->kind = NSB_RISK_OBSTACLE;
+                r->obstacle = j;
+                return 0;
+            }
+        }
+    }
+    return 1;
+}
+
 static int checked(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                    const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
                    const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
@@ -358,8 +412,10 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *or
     const int hf = st->from;
     const double Vb = nsb_speed_follow(st->V_prev, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
     const int made = nsb_fs_make(nav, orbit, c, V, tg, sp->b, dt, scratch) >= 0;
-    if (made && (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->first) ||
-                 no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->first))) {
+    if (made &&
+        (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->first) ||
+         no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->first)) &&
+        hold_clear(sp, d->first.t_stop, obs, no, &d->first)) {
         /* A: the command, then a verified stop (or, already inside the margin, one that
          * comes no closer to anything than standing where it is) */
         d->mode = NSB_FS_NOMINAL, d->V = V, d->tg = tg, d->last = d->first, hold = 1;

@@ -47,6 +47,8 @@ typedef struct {
     double b;           /* braking [m/s^2], > 0 and finite */
     double margin;      /* clearance kept from the obstacles and the borders [m], >= 0 */
     double obs_a_max;   /* bound of a moving obstacle's acceleration and braking [m/s^2] */
+    double hold;        /* how long the stand-still after the command's stop must stay clear of
+                         * the moving obstacles that are not following the vehicle [s], >= 0 */
 } nsb_fs_spec;
 
 typedef struct {
@@ -60,6 +62,9 @@ typedef struct {
     int samples;      /* samples to a stand-still */
     int hull_n;
     nsb_pt hull[32];  /* the swept space */
+    nsb_iv end[3];    /* the box of the states at the stand-still */
+    int held_up;      /* 1: verified up to the stand-still, which a moving obstacle may reach
+                       * within sp->hold (A only) */
 } nsb_fs_result;
 
 /* The plan from pose p for navigator nav (its current target and the ones after it): the
@@ -101,7 +106,11 @@ typedef struct {
  *   A. the command, if followed by a verified path-holding stop at sp->b (held from now),
  *      or, when the vehicle stands inside the margin already, by a stop whose swept space
  *      comes no closer to anything than where it stands (and keeps 2 cm from the things
- *      themselves): it may move out of the margin instead of standing there for ever;
+ *      themselves): it may move out of the margin instead of standing there for ever; and
+ *      where that stop ends, standing for sp->hold more seconds is clear of every moving
+ *      obstacle but the ones following the vehicle (their part is to keep their distance):
+ *      the vehicle does not move on into a place where crossing or turning traffic may come
+ *      while it stands (a stand-still inside a junction);
  *   B. else braking now along the law's path, if that verifies (or comes no closer, as
  *      in A) (held from now);
  *   C. else the held plan's next sample, if the rest of it still keeps 2 cm from the

@@ -96,13 +96,77 @@ static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double L
     *clear = best;
 }
 
+/* The lowest x of a path of length s whose heading deviation stays within [-m s', m s']
+ * (m > 0): the integral of cos(m s') while m s' <= pi, then cos = -1. */
+static double path_x_min(double m, double s)
+{
+    const double pi = 3.14159265358979323846;
+    return m * s <= pi ? sin(m * s) / m : -(s - pi / m);
+}
+
+/* The furthest lateral offset to one side of a path of length s whose heading deviation
+ * stays within [-a s', b s'] (a, b >= 0; b towards that side): the integral of the largest
+ * sine, sin(b s') up to pi/2 and 1 beyond, while the other way has not turned past pi
+ * (a s' <= pi, where its sines are <= 0); after that, 1. */
+static double path_y_max(double b, double a, double s)
+{
+    const double pi = 3.14159265358979323846, half_pi = 0.5 * pi;
+    const double s_turn = a > 0.0 ? fmin(s, pi / a) : s; /* the other way turned past pi */
+    double y = s - s_turn;
+    if (b > 0.0) {
+        y += b * s_turn <= half_pi ? (1.0 - cos(b * s_turn)) / b
+                                   : 1.0 / b + (s_turn - half_pi / b);
+    }
+    return y;
+}
+
+void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
+                   nsb_pt r[4])
+{
+    const double c = cos(o->th), s = sin(o->th);
+    double s0 = o->speed * t0 - 0.5 * a_max * t0 * t0;
+    double s1 = o->speed * t1 + 0.5 * a_max * t1 * t1;
+    if (o->speed >= 0.0 && s0 < 0.0) {
+        s0 = 0.0; /* it does not reverse */
+    }
+    const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
+    if (lo == 0.0 && hi == 0.0) { /* its footprint swept along its heading */
+        const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
+        geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
+        return;
+    }
+    /* in the obstacle's frame: where its centre can be (x along its heading, y to its
+     * left), then its footprint turned by up to the largest heading deviation */
+    const double m = fmax(-lo, hi);
+    double x_lo, x_hi, S;
+    if (o->speed < 0.0 || s0 < 0.0) { /* reversing: either way */
+        S = fmax(fabs(s0), fabs(s1));
+        x_lo = -S, x_hi = S;
+    } else {
+        S = s1;
+        x_lo = fmin(path_x_min(m, s0), path_x_min(m, s1)), x_hi = s1;
+    }
+    const double y_hi = path_y_max(hi, -lo, S), y_lo = -path_y_max(-lo, hi, S);
+    const double L2 = 0.5 * o->length, W2 = 0.5 * o->width, R = hypot(L2, W2);
+    const double phi = m * S; /* the largest heading deviation */
+    double hx = R, hy = R;
+    if (phi < 0.5 * 3.14159265358979323846) {
+        hx = phi >= atan2(W2, L2) ? R : L2 * cos(phi) + W2 * sin(phi);
+        hy = phi >= atan2(L2, W2) ? R : L2 * sin(phi) + W2 * cos(phi);
+    }
+    const double mx = 0.5 * (x_lo + x_hi), my = 0.5 * (y_lo + y_hi);
+    /* a hair more than the exact extent covers the rounding of the terms above */
+    const double len = (x_hi - x_lo) + 2.0 * hx, wid = (y_hi - y_lo) + 2.0 * hy;
+    geo_rect(o->x + c * mx - s * my, o->y + s * mx + c * my, o->th, len * (1.0 + 1e-12) + 1e-9,
+             wid * (1.0 + 1e-12) + 1e-9, LD, r);
+}
+
 int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
                     int *last, double *clear, nsb_pt *pa, nsb_pt *pb)
 {
     int count = 0;
     *first = *last = -1;
     *clear = INFINITY;
-    const double c = cos(o->th), s = sin(o->th);
     for (int k = 0; k < mv->steps; k++) {
         const double *A = mv->apriori + 6 * k;
         nsb_pt pts[12];
@@ -112,15 +176,8 @@ int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int 
             continue;
         }
         /* the obstacle's occupancy over [t0, t1] with |acceleration| <= a_max */
-        const double t0 = k * mv->dt, t1 = (k + 1) * mv->dt;
-        double s0 = o->speed * t0 - 0.5 * mv->a_max * t0 * t0;
-        const double s1 = o->speed * t1 + 0.5 * mv->a_max * t1 * t1;
-        if (o->speed >= 0.0 && s0 < 0.0) {
-            s0 = 0.0; /* it does not reverse */
-        }
-        const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
         nsb_pt r[4], a, b;
-        geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
+        nsb_occupancy(o, k * mv->dt, (k + 1) * mv->dt, mv->a_max, LD, r);
         const double d = rect_clearance(pts, np, r, &a, &b);
         if (d <= 0.0) {
             count++;

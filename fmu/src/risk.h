@@ -10,8 +10,13 @@
 
 enum { NSB_RISK_NONE = 0, NSB_RISK_LEFT = 1, NSB_RISK_RIGHT = 2, NSB_RISK_OBSTACLE = 3 };
 
+/* An obstacle: footprint centre [m], heading [rad], size [m], speed along its heading
+ * [m/s]; a moving one's path curvature bounds [1/m] (kappa_lo <= kappa_hi; 0, 0: it keeps
+ * its heading): along its path its heading turns by between kappa_lo s and kappa_hi s after
+ * s metres (the interval is widened to hold 0). */
 typedef struct {
     double x, y, th, length, width, speed;
+    double kappa_lo, kappa_hi;
 } nsb_obstacle;
 
 typedef struct {
@@ -48,6 +53,14 @@ typedef struct {
 int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const nsb_pt *right,
                    int nr, const nsb_obstacle *obs, int no, double LD, const nsb_motion *mv,
                    nsb_risk *out);
+
+/* The occupancy of a moving obstacle over [t0, t1] s from now, grown by LD: a rectangle
+ * (counter-clockwise) holding its footprint at every speed profile with |acceleration| <=
+ * a_max that does not reverse (a reversing one: either way along the path) and every path
+ * whose heading stays within the curvature bounds. Straight (both bounds 0): its footprint
+ * swept along its heading. */
+void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
+                   nsb_pt r[4]);
 
 /* One moving obstacle against the per-step footprints: the number of overlapping steps,
  * the first and last of them (-1 if none), the smallest clearance (<= 0: minus the

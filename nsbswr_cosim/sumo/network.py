@@ -98,8 +98,9 @@ LANE_CHANGE = 30.0  # m over which the chain moves to the lane a connection leav
 def lane_chain(net_file: Path, edges: list[str], lane: str | int = "right"
                ) -> tuple[np.ndarray, list[float]]:
     """The centre line along the route in one lane (``right``, ``left`` or an index from
-    the right, clipped to each edge's lanes; an index no edge has is an error), through the junctions' internal lanes of the
-    connections between consecutive edges: an (N, 2) polyline and the lane widths met.
+    the right, clipped to each edge's lanes; an index no edge has is an error), through the
+    junctions' internal lanes of the connections between consecutive edges: an (N, 2)
+    polyline and the lane widths met.
     Where a connection leaves from another lane of an edge (a left turn from the left lane),
     the chain changes lane along that edge over up to LANE_CHANGE metres before it."""
     net = read_net(net_file)

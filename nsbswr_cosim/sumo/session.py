@@ -25,6 +25,10 @@ from pathlib import Path
 from .. import frames
 from ..traffic import Obstacle
 
+MOVING = 0.1  # m/s: slower is standing (the FMU's own rule: |speed| <= 0.1 is static)
+TURN_AHEAD = 80.0  # m of a moving vehicle's path ahead whose turns bound its curvature
+TURN_MIN = 2.0  # m: a turn closer than this counts as made over this distance
+
 
 class SumoError(RuntimeError):
     """SUMO could not start or went wrong: the run cannot go on."""
@@ -111,6 +115,7 @@ class SumoSession:
         self.ls = None
         self._placed = False  # a moveToXY waits for the next step
         self._dims: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
+        self._shapes: dict[str, tuple[list[float], list[float], float]] = {}  # lane polylines
         # the vehicle ids after the last step (they change only there): the step's presence
         # check and the obstacle reading share one getIDList; None: ask SUMO
         self._ids: tuple[str, ...] | None = None
@@ -238,10 +243,60 @@ class SumoSession:
                 dims = self._dims[vid] = (ls.vehicle.getLength(vid), ls.vehicle.getWidth(vid))
             cx, cy = frames.centre_from_front(fx, fy, th, dims[0])
             if math.hypot(cx - x, cy - y) <= radius:
-                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1],
-                                    ls.vehicle.getSpeed(vid)))
+                v = ls.vehicle.getSpeed(vid)
+                k_lo, k_hi = self._turning(vid, th) if v > MOVING else (0.0, 0.0)
+                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi))
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
+
+    def _lane_shape(self, lane: str) -> tuple[list[float], list[float], float]:
+        """A lane's polyline as each segment's heading and where it starts [m], and its
+        length (read once per lane)."""
+        got = self._shapes.get(lane)
+        if got is None:
+            pts = self.ls.lane.getShape(lane)
+            heads, starts, s = [], [], 0.0
+            for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
+                d = math.hypot(x1 - x0, y1 - y0)
+                if d > 1e-6:
+                    heads.append(math.atan2(y1 - y0, x1 - x0))
+                    starts.append(s)
+                    s += d
+            got = self._shapes[lane] = (heads, starts, s)
+        return got
+
+    def _turning(self, vid: str, theta: float) -> tuple[float, float]:
+        """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO (its lane from its
+        place on, then the junction's internal lane and the next lanes of its route, up to
+        TURN_AHEAD metres): the least and greatest heading change per metre driven, taken
+        at every segment of that path (from TURN_MIN metres on), both widened to hold 0. The
+        FMU's occupancy of the vehicle then covers the turn it will take through a junction,
+        where a heading-only prediction misses it."""
+        ls = self.ls
+        lane = ls.vehicle.getLaneID(vid)
+        if not lane:
+            return 0.0, 0.0
+        lanes = [lane]
+        for link in ls.vehicle.getNextLinks(vid)[:3]:
+            lanes += [ln for ln in (link[4], link[0]) if ln]  # via (internal), then next
+        lo = hi = 0.0
+        s_base = -ls.vehicle.getLanePosition(vid)  # distances from the vehicle
+        phi, prev = 0.0, None  # the heading turned so far, unwrapped
+        for ln in lanes:
+            heads, starts, length = self._lane_shape(ln)
+            ends = starts[1:] + [length]
+            for h, s0, s1 in zip(heads, starts, ends):
+                if s_base + s1 <= 0.0:
+                    continue  # behind the vehicle
+                if s_base + s0 > TURN_AHEAD:
+                    return max(lo, -1.0), min(hi, 1.0)
+                phi = (math.remainder(h - theta, math.tau) if prev is None
+                       else phi + math.remainder(h - prev, math.tau))
+                prev = h
+                ratio = phi / max(s_base + s0, TURN_MIN)
+                lo, hi = min(lo, ratio), max(hi, ratio)
+            s_base += length
+        return max(lo, -1.0), min(hi, 1.0)
 
     def draw_polygon(self, pid: str, points: list[tuple[float, float]], red: bool) -> None:
         """Show a reachable-space hull in SUMO (sumo-gui draws it; headless keeps it)."""

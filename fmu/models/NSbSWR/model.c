@@ -126,8 +126,9 @@ static void gather(const ModelState *s, Env *e)
         if (!s->b[B_OBS_VALID(j)]) {
             continue; /* a disabled slot is ignored */
         }
-        const nsb_obstacle o = {s->r[R_OBS_X(j)], s->r[R_OBS_Y(j)], s->r[R_OBS_TH(j)],
-                                s->r[R_OBS_L(j)], s->r[R_OBS_W(j)], s->r[R_OBS_V(j)]};
+        const nsb_obstacle o = {s->r[R_OBS_X(j)],   s->r[R_OBS_Y(j)],   s->r[R_OBS_TH(j)],
+                                s->r[R_OBS_L(j)],   s->r[R_OBS_W(j)],   s->r[R_OBS_V(j)],
+                                s->r[R_OBS_KLO(j)], s->r[R_OBS_KHI(j)]};
         e->slot[e->no] = j;
         e->obs[e->no++] = o;
     }
@@ -449,7 +450,7 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     }
     const nsb_fs_spec fs = {m->lim, sp.fp, dt, {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
                             isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
-                            s->r[R_obs_a_max]};
+                            s->r[R_obs_a_max], s->r[R_failsafe_hold]};
     Env env;
     gather(s, &env);
     const int was = m->fs.mode;
@@ -468,7 +469,11 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     if (mode != NSB_FS_NOMINAL) {
         s->i[I_failsafe_count]++;
     }
-    if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL) {
+    if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL && d.first.held_up) {
+        nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking: where the command's "
+                "stop ends, %s (slot %d) may come within %.3g s", t,
+                nsb_policy_what(d.first.kind), s->i[I_failsafe_obstacle], fs.hold);
+    } else if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL) {
         nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking: the command's stop "
                 "meets %s (slot %d, clearance %.3f m)", t, nsb_policy_what(d.first.kind),
                 s->i[I_failsafe_obstacle], d.first.clearance);
