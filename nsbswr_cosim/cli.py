@@ -10,15 +10,58 @@ from pathlib import Path
 
 from . import __version__, loader, scenario
 
+RUN_FILES = ("summary.json", "effective_config.toml", "steps.csv", "fmu.log")
+
+
+class UsageError(Exception):
+    """A command line that cannot run as given: one line, exit 2, before anything runs."""
+
+
+def run_folder(out: Path, default: bool, overwrite: bool) -> Path:
+    """Make ``out`` the run's own folder before anything runs: new or empty; a folder of an
+    earlier run is cleared when it is the default one (it holds the latest run of that
+    scenario and seed) or with --overwrite; anything else is refused (UsageError), and so
+    is a folder that cannot be written."""
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out}: exists and is not a folder")
+    if out.is_dir() and any(out.iterdir()):
+        earlier = any((out / f).exists() for f in RUN_FILES)
+        if not earlier:
+            raise UsageError(f"--out {out}: not empty and not a run folder (choose a new or "
+                             "empty folder)")
+        if not (default or overwrite):
+            raise UsageError(f"--out {out}: holds an earlier run (add --overwrite to replace "
+                             "it, or choose a new folder)")
+        shutil.rmtree(out)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        probe = out / ".write-test"
+        probe.write_text("")
+        probe.unlink()
+    except OSError as exc:
+        raise UsageError(f"--out {out}: cannot be written ({exc.strerror or exc})") from None
+    return out
+
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    import pandas as pd
-
-    from . import cosim, plots
+    import os
 
     scn = loader.load(args.scenario, args.set)
-    out = Path(args.out) if args.out else Path("runs") / scn.id / str(
-        args.seed if args.seed is not None else scn.disturbance.seed)
+    if args.gui and args.no_sumo:
+        raise UsageError("--gui shows SUMO: it does not go with --no-sumo")
+    if args.gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise UsageError("--gui needs a display (DISPLAY is not set): run without --gui, or "
+                         "from a desktop session")
+    if not args.no_sumo and scn.sumo is None:
+        raise UsageError(f"{scn.path}: has no [sumo] table: run it with --no-sumo")
+    seed = args.seed if args.seed is not None else scn.disturbance.seed
+    default = Path("runs") / scn.id / ("no-sumo" if args.no_sumo else "sumo") / str(seed)
+    out = run_folder(Path(args.out) if args.out else default, args.out is None, args.overwrite)
+
+    import pandas as pd
+
+    from . import batch, cosim, plots
+
     res = cosim.run(scn, out, seed=args.seed, progress=not args.no_progress,
                     sumo=not args.no_sumo, gui=args.gui)
     df = pd.read_parquet(out / "steps.parquet")
@@ -44,8 +87,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"  error: {res.error}", file=sys.stderr)
     print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, reach.json, "
           "events.json, fmu.log, plots/)")
-    return 1 if res.stop_reason in ("fmu_error", "sumo_error", "collision", "ego_removed",
-                                    "blocked") else 0
+    failure = batch.judge(scn, json.loads((out / "summary.json").read_text()))
+    if failure:  # judged as batch judges a run: its [expected], else every waypoint
+        print(f"nsbswr-cosim run: FAIL: {failure}", file=sys.stderr)
+    return 1 if failure else 0
 
 
 def _seeds(args: argparse.Namespace) -> list[int] | None:
@@ -142,8 +187,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
     def done(row: dict) -> None:
         bar.update(1)
-        if not row["passed"]:
-            bar.write(f"FAIL {row['scenario']} seed {row['seed']}: {row['failure']}")
+        if not row["passed"] and not args.no_progress:  # as it happens (listed again below)
+            bar.write(f"failed: {row['scenario']} seed {row['seed']}")
 
     try:
         outcomes = batch.run_batch(tasks, out, workers=args.workers, scheduler=args.scheduler,
@@ -352,7 +397,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--no-sumo", action="store_true",
                    help="road and obstacles from the scenario file, no SUMO")
     r.add_argument("--gui", action="store_true", help="run sumo-gui instead of sumo")
-    r.add_argument("--out", help="output folder (default: runs/<scenario>/<seed>)")
+    r.add_argument("--out", help="output folder, new or empty (default: runs/<scenario>/"
+                   "sumo|no-sumo/<seed>, replaced by each run)")
+    r.add_argument("--overwrite", action="store_true",
+                   help="replace the earlier run in --out")
     r.add_argument("--seed", type=int, help="disturbance seed (default: the scenario's)")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
@@ -521,6 +569,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args))
     except ScenarioError as exc:
         print(f"nsbswr-cosim: {exc}", file=sys.stderr)
+        return 2
+    except UsageError as exc:
+        print(f"nsbswr-cosim {args.command}: {exc}", file=sys.stderr)
         return 2
 
 

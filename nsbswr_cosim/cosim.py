@@ -17,10 +17,12 @@ Coupling order per sample k (t_k = k dt; Gauss-Seidel inside the FMU pair):
 6. one log row for sample k is streamed to disk.
 
 Stop reasons: ``done`` (last waypoint switched), ``timeout``, ``collision`` (SUMO reported
-one), ``ego_removed`` (SUMO removed the ego), ``sumo_error`` (SUMO failed or the net file
-is unusable), ``fmu_error`` (an FMI call failed; the message is kept). Whatever happens,
-the rows logged so far, ``summary.json``, ``reach.json``, ``events.json``, ``fmu.log``
-and ``effective_config.toml`` are written.
+one), ``blocked`` (no progress, held by the fail-safe or a stop), ``unverified`` (standing
+still because the current segment's reachability is not verified), ``ego_removed`` (SUMO
+removed the ego), ``sumo_error`` (SUMO failed or the net file is unusable), ``fmu_error``
+(an FMI call failed; the message is kept). Whatever happens, the rows logged so far,
+``summary.json``, ``reach.json``, ``events.json``, ``fmu.log`` and
+``effective_config.toml`` are written.
 """
 
 from __future__ import annotations
@@ -400,7 +402,18 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             if done:
                 reason, finish = "done", t
                 break
-            recent.append((pose[0], pose[1], mode in (3, 4, 5)))
+            unverified = V == 0.0 and r_status == 2 and mode == 0  # the FMU will not drive on
+            recent.append((pose[0], pose[1], mode in (3, 4, 5) or unverified))
+            if (len(recent) == blocked_n and 2 * sum(h for _, _, h in recent) >= blocked_n
+                    and math.hypot(pose[0] - recent[0][0], pose[1] - recent[0][1])
+                    < BLOCKED_PROGRESS and unverified):
+                reason = "unverified"
+                error = (f"standing still for {scn.failsafe.blocked_after:g} s at t = {t:.2f} s: "
+                         f"the segment to waypoint {target} ({scn.waypoints[target].name}) is "
+                         "not verified, and NSbSWR.fmu does not drive an unverified segment "
+                         "(fmu.log says why)")
+                events.append({"step": k, "t": t, "event": "unverified", "target": target})
+                break
             if (len(recent) == blocked_n and 2 * sum(h for _, _, h in recent) >= blocked_n
                     and math.hypot(pose[0] - recent[0][0], pose[1] - recent[0][1])
                     < BLOCKED_PROGRESS):
@@ -423,6 +436,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             max_brake, max_accel = max(max_brake, -accel), max(max_accel, accel)
             world.place_ego(*pose, V)  # seen by the world at its next step
             bar.update(1)
+        bar.set_postfix_str(reason, refresh=False)
+        bar.update(bar.total - bar.n)  # a run that stops early is finished, not at 34 %
         bar.close()
     except FMUError as exc:
         reason, error = "fmu_error", str(exc)

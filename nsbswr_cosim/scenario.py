@@ -25,7 +25,12 @@ class ScenarioError(ValueError):
 
 
 class NetworkLookupError(ValueError):
-    """A road network cannot answer a query: an edge, lane or route it does not have."""
+    """A road network cannot answer a query: an edge, lane or route it does not have.
+    ``key``: the [waypoints.generate] key at fault when it is not the route itself."""
+
+    def __init__(self, message: str, key: str | None = None):
+        super().__init__(message)
+        self.key = key
 
 
 class Network(Protocol):
@@ -298,29 +303,65 @@ class Scenario:
     LD: float = 1.0  # m, the safety distance ([risk] LD, else [road] LD)
 
 
-class _Table:
-    """Typed access to one TOML table; errors name the file and the dotted key."""
+@dataclass
+class _Reading:
+    """What one parse shares between its tables: the dotted keys read (so that any other key
+    is reported as unknown) and where an overridden key's value came from (``--set ...``,
+    so that an error names the option rather than the file)."""
 
-    def __init__(self, path: Path, key: str, data: Any):
-        if not isinstance(data, dict):
-            raise ScenarioError(f"{path}: [{key}]: expected a table, got {type(data).__name__}")
+    seen: set[str] = field(default_factory=set)
+    sources: dict[str, str] = field(default_factory=dict)
+
+
+class _Table:
+    """Typed access to one TOML table; errors name the file (or the ``--set`` option) and
+    the dotted key. Every key read is recorded, for the unknown-key check."""
+
+    def __init__(self, path: Path, key: str, data: Any, reading: _Reading | None = None):
         self.path, self.key, self.data = path, key, data
+        self.reading = reading if reading is not None else _Reading()
+        if key:
+            self.reading.seen.add(key)
+        if not isinstance(data, dict):
+            raise ScenarioError(f"{self._origin(key)}: [{key}]: expected a table, got "
+                                f"{type(data).__name__}")
 
     def _name(self, k: str) -> str:
         return f"{self.key}.{k}" if self.key else k
 
+    def _origin(self, name: str) -> str:
+        """The file, or the --set option that gave this key (or a table above it)."""
+        parts = name.replace("[", ".[").split(".")
+        for i in range(len(parts), 0, -1):
+            src = self.reading.sources.get(".".join(parts[:i]).replace(".[", "["))
+            if src:
+                return src
+        below = [v for k, v in self.reading.sources.items() if k.startswith(name + ".")]
+        return below[0] if below else str(self.path)  # a table an option made
+
     def fail(self, k: str, reason: str) -> ScenarioError:
-        return ScenarioError(f"{self.path}: {self._name(k)}: {reason}")
+        return ScenarioError(f"{self._origin(self._name(k))}: {self._name(k)}: {reason}")
+
+    def read(self, k: str) -> Any:
+        """The raw value of key k (None when absent), recorded as read."""
+        self.reading.seen.add(self._name(k))
+        return self.data.get(k)
+
+    def child(self, k: str, data: Any) -> _Table:
+        """A table inside this one (``k``: its key, or ``name[i]`` for an array item)."""
+        return _Table(self.path, self._name(k), data, self.reading)
 
     def table(self, k: str, optional: bool = False) -> _Table | None:
+        self.reading.seen.add(self._name(k))  # a table the parser knows, given or not
         if k not in self.data:
             if optional:
                 return None
             raise self.fail(k, "missing table")
-        return _Table(self.path, self._name(k), self.data[k])
+        return self.child(k, self.data[k])
 
     def num(self, k: str, default: float | None = None, lo: float | None = None,
             hi: float | None = None, strict: bool = False, allow_inf: bool = False) -> float:
+        self.read(k)
         if k not in self.data:
             if default is None:
                 raise self.fail(k, "missing number")
@@ -341,6 +382,7 @@ class _Table:
         return self.num(k) if k in self.data else None
 
     def integer(self, k: str, default: int | None = None, lo: int | None = None) -> int:
+        self.read(k)
         if k not in self.data:
             if default is None:
                 raise self.fail(k, "missing integer")
@@ -353,18 +395,21 @@ class _Table:
         return v
 
     def boolean(self, k: str, default: bool) -> bool:
+        self.read(k)
         v = self.data.get(k, default)
         if not isinstance(v, bool):
             raise self.fail(k, f"expected true or false, got {v!r}")
         return v
 
     def string(self, k: str, default: str | None = None) -> str:
+        self.read(k)
         v = self.data.get(k, default)
         if not isinstance(v, str):
             raise self.fail(k, f"expected a string, got {v!r}")
         return v
 
     def array(self, k: str, optional: bool = False) -> list[Any]:
+        self.read(k)
         if k not in self.data:
             if optional:
                 return []
@@ -380,10 +425,10 @@ def _pose(t: _Table, heading_key: str = "theta_deg") -> Pose:
 
 
 def _road(t: _Table) -> Road:
-    start = _Table(t.path, f"{t.key}.start", t.data.get("start"))
+    start = t.child("start", t.read("start"))
     pieces = []
     for i, item in enumerate(t.array("pieces")):
-        p = _Table(t.path, f"{t.key}.pieces[{i}]", item)
+        p = t.child(f"pieces[{i}]", item)
         kind = p.string("type")
         if kind == "straight":
             pieces.append(Piece("straight", length=p.num("length", lo=0.0, strict=True)))
@@ -408,7 +453,7 @@ def _road(t: _Table) -> Road:
 
 def _route_lane(gen: _Table) -> str | int:
     """``lane`` of a route-based generation: "right", "left" or an index from the right."""
-    v = gen.data.get("lane", "right")
+    v = gen.read("lane") if "lane" in gen.data else "right"
     if v in ("right", "left") or (isinstance(v, int) and not isinstance(v, bool) and v >= 0):
         return v
     raise gen.fail("lane", f"expected \"right\", \"left\" or a lane index >= 0, got {v!r}")
@@ -443,8 +488,9 @@ def _generate(gen: _Table, sumo: SumoSetup | None, net: Network | None
                              offset)
             length = math.inf
     except NetworkLookupError as exc:
-        raise gen.fail("route" if gen.data.get("route") else
-                       ("end" if "lies past" in str(exc) else "lane"), str(exc)) from None
+        raise gen.fail(exc.key or ("route" if gen.data.get("route") else
+                                   ("end" if "lies past" in str(exc) else "lane")),
+                       str(exc)) from None
     if math.isfinite(end) and math.isfinite(length) and end > length + 1e-6:
         raise gen.fail("end", f"{end:g} m lies past the end of the route's lane chain "
                        f"({length:.1f} m)")
@@ -470,7 +516,7 @@ def _waypoints(t: _Table, sumo: SumoSetup | None, net: Network | None
         raise t.fail("points", "expected at least one waypoint")
     out = []
     for i, item in enumerate(pts):
-        p = _Table(t.path, f"{t.key}.points[{i}]", item)
+        p = t.child(f"points[{i}]", item)
         out.append(Waypoint(p.string("name", f"P{i + 1}"), p.num("x"), p.num("y"),
                             p.num("V_T", V_T, lo=0.0, strict=True), p.num("E_d", E_d, lo=0.0),
                             p.num("E_angle_deg", E_a, lo=0.0, hi=180.0) * DEG))
@@ -555,11 +601,12 @@ def _sumo(t: _Table | None, net: Network | None) -> SumoSetup | None:
                      t.num("lateral_resolution", 0.1, lo=0.0, strict=True))
 
 
-def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network | None = None
-          ) -> Scenario:
+def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network | None = None,
+          reading: _Reading | None = None) -> Scenario:
     """Build a :class:`Scenario` from TOML data; raise ScenarioError on any problem.
-    ``network`` answers the [sumo] table's queries (route checks, generated waypoints)."""
-    top = _Table(path, "", data)
+    ``network`` answers the [sumo] table's queries (route checks, generated waypoints);
+    ``reading`` collects the keys read (and names the --set options behind keys)."""
+    top = _Table(path, "", data, reading)
     s = top.table("scenario")
     v = top.table("vehicle")
     vehicle = Vehicle(v.num("wheelbase", lo=0.0, strict=True), v.num("length", lo=0.0, strict=True),
@@ -584,7 +631,7 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network |
     LD = _risk_LD(top, road_t)
     obstacles = []
     for i, item in enumerate(top.array("obstacles", optional=True)):
-        o = _Table(path, f"obstacles[{i}]", item)
+        o = top.child(f"obstacles[{i}]", item)
         obstacles.append(Obstacle(o.string("kind", "parked"), o.num("x"), o.num("y"),
                                   o.num("heading_deg") * DEG, o.num("length", lo=0.0, strict=True),
                                   o.num("width", lo=0.0, strict=True)))
@@ -596,16 +643,16 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network |
         if (not isinstance(item, list) or len(item) != 3
                 or not all(isinstance(x, (int, float)) and not isinstance(x, bool)
                            and math.isfinite(x) and x >= 0 for x in item)):
-            raise ScenarioError(f"{path}: uncertainty.periods[{i}]: expected [x m, y m, "
-                                f"theta deg] of non-negative numbers, got {item!r}")
+            raise unc_t.fail(f"periods[{i}]", "expected [x m, y m, theta deg] of "
+                             f"non-negative numbers, got {item!r}")
         periods.append((float(item[0]), float(item[1]), float(item[2]) * DEG))
     if periods and len(periods) != len(waypoints):
-        raise ScenarioError(f"{path}: uncertainty.periods: expected one entry per period "
-                            f"({len(waypoints)}), got {len(periods)}")
-    d = top.table("disturbance", optional=True) or _Table(path, "disturbance", {})
+        raise unc_t.fail("periods", f"expected one entry per period ({len(waypoints)}), got "
+                         f"{len(periods)}")
+    d = top.table("disturbance", optional=True) or top.child("disturbance", {})
     dist = Disturbance(d.num("w_x", 0.0, lo=0.0), d.num("w_y", 0.0, lo=0.0),
                        d.num("w_theta_deg", 0.0, lo=0.0) * DEG, d.integer("seed", 1, lo=0))
-    e = top.table("expected", optional=True) or _Table(path, "expected", {})
+    e = top.table("expected", optional=True) or top.child("expected", {})
     expected = Expected(e.integer("waypoints_reached") if "waypoints_reached" in e.data else None,
                         e.opt_num("time_min"), e.opt_num("time_max"))
     return Scenario(
@@ -627,7 +674,8 @@ def _risk_LD(top: _Table, road_t: _Table | None) -> float:
     road_LD = road_t.num("LD", 1.0, lo=0.0) if road_t is not None else None
     if risk is None:
         return road_LD if road_LD is not None else 1.0
-    for k in risk.data:
+    for k in list(risk.data):
+        risk.read(k)
         if k != "LD":
             raise risk.fail(k, "unknown key (the [risk] table has LD)")
     LD = risk.num("LD", 1.0, lo=0.0)
@@ -650,16 +698,18 @@ def _start(top: _Table, sumo: SumoSetup | None, net: Network | None) -> Pose:
         x, y, th = _need(net, gen, "route").route_start(
             sumo.net, list(sumo.route), _route_lane(gen), gen.num("start", 0.0, lo=0.0))
     except NetworkLookupError as exc:
-        raise gen.fail("route", str(exc)) from None
+        raise gen.fail(exc.key or "route", str(exc)) from None
     return Pose(x, y, th)
 
 
-def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> dict[str, Any]:
-    """Return a copy of ``data`` with ``key.sub=value`` overrides (TOML values) applied."""
+def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path,
+                    sources: dict[str, str] | None = None) -> dict[str, Any]:
+    """Return a copy of ``data`` with ``key.sub=value`` overrides (TOML values) applied;
+    ``sources`` gets each overridden key's option (``--set key=value``)."""
     out = copy.deepcopy(data)
     for item in overrides:
         if "=" not in item:
-            raise ScenarioError(f"{path}: --set {item!r}: expected key=value")
+            raise ScenarioError(f"--set {item!r}: expected key=value")
         key, text = (x.strip() for x in item.split("=", 1))
         try:
             value = tomllib.loads(f"v = {text}")["v"]
@@ -670,9 +720,57 @@ def apply_overrides(data: dict[str, Any], overrides: list[str], path: Path) -> d
         for p in parts[:-1]:
             node = node.setdefault(p, {})
             if not isinstance(node, dict):
-                raise ScenarioError(f"{path}: --set {key}: {p} is not a table")
+                raise ScenarioError(f"--set {item}: {p} is not a table")
         node[parts[-1]] = value
+        if sources is not None:
+            sources[key] = f"--set {item}"
     return out
+
+
+def _keys(data: dict[str, Any], prefix: str = "") -> list[str]:
+    """Every dotted key of a TOML document, tables and array-of-table items included
+    (``obstacles[0].x``); arrays of values are one key."""
+    out = []
+    for k, v in data.items():
+        name = f"{prefix}.{k}" if prefix else k
+        out.append(name)
+        if isinstance(v, dict):
+            out += _keys(v, name)
+        elif isinstance(v, list) and v and all(isinstance(x, dict) for x in v):
+            for i, x in enumerate(v):
+                out += _keys(x, f"{name}[{i}]")
+    return out
+
+
+def _generic(name: str) -> str:
+    """A key with its array indices dropped: obstacles[3].x -> obstacles.x."""
+    import re
+
+    return re.sub(r"\[\d+\]", "", name)
+
+
+def check_unknown(data: dict[str, Any], reading: _Reading, path: Path) -> None:
+    """A ScenarioError for the first key of ``data`` that the parse did not read: a typo
+    or a key of no table (named with the file or its --set option, and the closest valid
+    keys), instead of a run with the default silently in its place."""
+    import difflib
+
+    known = {_generic(k) for k in reading.seen} | {_generic(k) for k in _keys(defaults())}
+    for name in _keys(data):
+        if name in reading.seen or _generic(name) in known:
+            continue
+        leaf = name.rsplit(".", 1)[-1]
+        parent = name.rsplit(".", 1)[0] if "." in name else ""
+        same_leaf = sorted(k for k in known if k.rsplit(".", 1)[-1] == leaf and k != name)
+        siblings = [k.rsplit(".", 1)[-1] for k in known
+                    if (k.rsplit(".", 1)[0] if "." in k else "") == _generic(parent)]
+        close = difflib.get_close_matches(leaf, siblings, n=3, cutoff=0.6)
+        hint = same_leaf[:3] or [f"{_generic(parent)}.{c}" if parent else c for c in close]
+        src = _Table(path, "", {}, reading)._origin(name)
+        raise ScenarioError(f"{src}: {name}: unknown key" +
+                            (f" (did you mean {' or '.join(hint)}?)" if hint else
+                             f" (the keys of {'[' + parent + ']' if parent else 'the file'} "
+                             f"are {', '.join(sorted(siblings)) or 'none'})"))
 
 
 def resolve(name_or_path: str) -> Path:
@@ -721,5 +819,8 @@ def load(name_or_path: str, overrides: list[str] | None = None,
     base = defaults()
     if "sumo" not in data or "config" not in data.get("sumo", {}):
         base.pop("sumo")  # a scenario without SUMO has no [sumo] table at all
-    data = apply_overrides(merge(base, data), overrides or [], path)
-    return parse(data, path, path.parent.name, network)
+    reading = _Reading()
+    data = apply_overrides(merge(base, data), overrides or [], path, reading.sources)
+    scn = parse(data, path, path.parent.name, network, reading)
+    check_unknown(data, reading, path)
+    return scn

@@ -45,12 +45,13 @@ def test_run_no_sumo_writes_every_output(tmp_path: Path) -> None:
     assert (out / "plots" / "trajectory.png").stat().st_size > 20_000
 
 
-def test_set_override_reaches_the_fmu(tmp_path: Path) -> None:
+def test_set_override_reaches_the_fmu(tmp_path: Path, capsys) -> None:
     out = tmp_path / "r"
     rc = cli.main(["run", "--no-sumo", "--no-progress", "--out", str(out), "--set",
                    "gains.K_theta=0.3", "--set", "scenario.duration=2.0",
                    str(REPO / "sumo_nets" / "two_bends")])
-    assert rc == 0
+    assert rc == 1  # 2 s is too short to reach the waypoints: run judges it as batch does
+    assert "FAIL: stopped by timeout; expected 12 waypoints, reached" in capsys.readouterr().err
     summary = json.loads((out / "summary.json").read_text())
     assert summary["stop_reason"] == "timeout" and summary["sim_time"] == pytest.approx(2.0)
     eff = tomllib.loads((out / "effective_config.toml").read_text())

@@ -98,8 +98,9 @@ def test_risk_and_route_keys_fail_at_load(override, message) -> None:
     the file and the key, before anything runs."""
     from nsbswr_cosim import scenario
 
-    with pytest.raises(scenario.ScenarioError, match=r"curve_traffic/scenario\.toml") as e:
+    with pytest.raises(scenario.ScenarioError) as e:
         loader.load("curve_traffic", [override])
+    assert str(e.value).startswith(f"--set {override}: ")  # the option, not the file
     assert message in str(e.value)
     assert loader.load("curve_traffic", ["risk.LD=0.5"]).LD == 0.5
 
@@ -148,7 +149,7 @@ BAD_NETWORK_INPUTS = [
     ("road.LD=0.5", "road.LD", "the safety distance of any scenario is risk.LD"),
     ("risk.LD=abc", "risk.LD", "expected a number, got 'abc'"),
     ('sumo.config="nope.sumocfg"', "sumo.config", "not found"),
-    ("waypoints.generate.lane=7", "waypoints.generate.route", "lane 7"),
+    ("waypoints.generate.lane=7", "waypoints.generate.lane", "lane 7 does not exist"),
 ]
 
 
@@ -161,7 +162,7 @@ def test_bad_network_input_is_one_line_exit_2_nothing_written(scaffolded, tmp_pa
     err = capsys.readouterr().err.strip()
     assert rc == 2, err
     assert len(err.splitlines()) == 1, err
-    assert "scenario.toml" in err and f"{key}:" in err and reason in err, err
+    assert f"--set {override}: " in err and f"{key}:" in err and reason in err, err
     assert not out.exists()
 
 

@@ -109,7 +109,7 @@ def lane_chain(net_file: Path, edges: list[str], lane: str | int = "right"
     if not isinstance(lane, str) and int(lane) >= most:
         raise NetworkError(f"{net_file}: lane {lane} does not exist on the route (its edges "
                            f"have at most {most} lane{'s' * (most > 1)}, indices from 0 on "
-                           "the right)")
+                           "the right)", key="lane")
     # per edge the lane to leave it by: the wanted one if it connects to the next edge,
     # else the connection's lane nearest the wanted one
     leave: list[int] = []

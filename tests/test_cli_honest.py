@@ -1,0 +1,122 @@
+"""The CLI never lies (issue: strict configuration, honest exit codes, whole outputs): every
+misleading case a user met, with its exact message and exit code. Bad input is one line on
+stderr and exit 2 before anything runs; a run that fails its judgement exits 1 with FAIL and
+the reason; a run owns its output folder."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from nsbswr_cosim import cli
+
+REPO = Path(__file__).resolve().parents[1]
+TWO_BENDS = REPO / "sumo_nets" / "two_bends"
+
+
+def run(args: list[str], capsys) -> tuple[int, str]:
+    rc = cli.main(["run", "--no-progress", *args])
+    return rc, capsys.readouterr().err.strip()
+
+
+@pytest.fixture()
+def copy(tmp_path) -> Path:
+    """A copy of two_bends to edit."""
+    d = tmp_path / "two_bends"
+    shutil.copytree(TWO_BENDS, d)
+    return d
+
+
+def _edit(folder: Path, old: str, new: str) -> None:
+    f = folder / "scenario.toml"
+    text = f.read_text()
+    assert old in text
+    f.write_text(text.replace(old, new, 1))
+
+
+# (edit of the file or None, --set options, the exact stderr line after "nsbswr-cosim: ")
+BAD_KEYS = [
+    (("K_theta = 0.19", "K_thta = 0.19"), [],
+     "{file}: gains.K_thta: unknown key (did you mean gains.K_theta?)"),
+    (("[gains]", "[gainz]\nK_d = 1.0\n\n[gains]"), [],
+     "{file}: gainz: unknown key (did you mean gains?)"),
+    (None, ["nosuch.key=1"], "--set nosuch.key=1: nosuch: unknown key (the keys of the file "
+     "are avoidance, disturbance, expected, failsafe, gains, monitor, obstacles, risk, road, "
+     "scenario, start, sumo, uncertainty, vehicle, waypoints)"),
+    (None, ["gains.K_thta=0.3"],
+     "--set gains.K_thta=0.3: gains.K_thta: unknown key (did you mean gains.K_theta?)"),
+    (None, ["duration=400"],
+     "--set duration=400: duration: unknown key (did you mean scenario.duration?)"),
+    (None, ["gains.K_theta=abc"],
+     "--set gains.K_theta=abc: gains.K_theta: expected a number, got 'abc'"),
+]
+
+
+@pytest.mark.parametrize("edit,sets,message", BAD_KEYS)
+def test_unknown_and_bad_keys_are_one_line_exit_2(copy, tmp_path, capsys, edit, sets,
+                                                  message) -> None:
+    if edit:
+        _edit(copy, *edit)
+    out = tmp_path / "out"
+    rc, err = run([str(copy), "--no-sumo", "--out", str(out),
+                   *[a for s in sets for a in ("--set", s)]], capsys)
+    assert rc == 2
+    assert err == "nsbswr-cosim: " + message.format(file=copy / "scenario.toml")
+    assert not out.exists()
+
+
+def test_a_failed_run_exits_1_with_its_own_reason(copy, tmp_path, capsys) -> None:
+    """P5 moved 190 m off the road: the ego stands still for want of a verified segment;
+    that is its own stop reason, and run fails it as batch does."""
+    _edit(copy, 'name = "P5", x = 29.59, y = 7.591', 'name = "P5", x = 29.59, y = 200.0')
+    rc, err = run([str(copy), "--no-sumo", "--out", str(tmp_path / "o")], capsys)
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert rc == 1 and s["stop_reason"] == "unverified"
+    assert "the segment to waypoint 3 (P4) is not verified" in s["error"]
+    assert err.splitlines()[-1].startswith(
+        "nsbswr-cosim run: FAIL: stopped by unverified (standing still for 10 s")
+    assert err.splitlines()[-1].endswith("expected 12 waypoints, reached 3")
+
+
+def test_a_run_owns_its_folder(tmp_path, capsys, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert run([str(TWO_BENDS)], capsys)[0] == 0
+    assert run([str(TWO_BENDS), "--no-sumo"], capsys)[0] == 0
+    sumo_dir, plain = tmp_path / "runs/two_bends/sumo/1", tmp_path / "runs/two_bends/no-sumo/1"
+    assert (sumo_dir / "sumo.log").exists() and not (plain / "sumo.log").exists()
+    (plain / "plots" / "stale.png").write_text("from an earlier run")
+    assert run([str(TWO_BENDS), "--no-sumo"], capsys)[0] == 0  # the default folder: replaced
+    assert not (plain / "plots" / "stale.png").exists()
+    rc, err = run([str(TWO_BENDS), "--no-sumo", "--out", str(plain)], capsys)
+    assert rc == 2 and err == (f"nsbswr-cosim run: --out {plain}: holds an earlier run (add "
+                               "--overwrite to replace it, or choose a new folder)")
+    (plain / "plots" / "stale.png").write_text("from an earlier run")
+    assert run([str(TWO_BENDS), "--no-sumo", "--out", str(plain), "--overwrite"], capsys)[0] == 0
+    assert not (plain / "plots" / "stale.png").exists()
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("not a run")
+    rc, err = run([str(TWO_BENDS), "--no-sumo", "--out", str(mine), "--overwrite"], capsys)
+    assert rc == 2 and err == (f"nsbswr-cosim run: --out {mine}: not empty and not a run "
+                               "folder (choose a new or empty folder)")
+    assert (mine / "notes.txt").exists()
+
+
+def test_unwritable_output_and_no_display_are_one_line_exit_2(tmp_path, capsys,
+                                                              monkeypatch) -> None:
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    rc, err = run([str(TWO_BENDS), "--no-sumo", "--out", str(afile / "run")], capsys)
+    assert rc == 2 and err.startswith(f"nsbswr-cosim run: --out {afile / 'run'}: cannot be "
+                                      "written") and len(err.splitlines()) == 1
+    rc, err = run([str(TWO_BENDS), "--no-sumo", "--out", str(afile)], capsys)
+    assert rc == 2 and err == f"nsbswr-cosim run: --out {afile}: exists and is not a folder"
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    rc, err = run([str(TWO_BENDS), "--gui", "--out", str(tmp_path / "g")], capsys)
+    assert rc == 2 and err == ("nsbswr-cosim run: --gui needs a display (DISPLAY is not set): "
+                               "run without --gui, or from a desktop session")
+    assert not (tmp_path / "g").exists()
