@@ -12,15 +12,17 @@ already in the output folder is judged from it instead of being run again.
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
+import signal
 import time
 import traceback
 from collections.abc import Callable, Iterable
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, fields
 from multiprocessing import get_context
+from multiprocessing.connection import Connection, wait
 from pathlib import Path
 from typing import Any
 from xml.etree import ElementTree as ET
@@ -171,9 +173,24 @@ def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
     try:
         summary = json.loads(f.read_text())
         scn = loader.load(task.scenario, list(task.overrides))
-    except (OSError, ValueError, scenario.ScenarioError):
+        if not complete(out, summary):
+            return None  # its logs are not the ones it describes: run it again
+    except (OSError, ValueError, KeyError, scenario.ScenarioError):
         return None  # unreadable: run it again
     return asdict(_outcome(task, scn, summary, out, resumed=True))
+
+
+def complete(run: Path, summary: dict[str, Any]) -> bool:
+    """Whether a run folder holds the finished run its summary describes: every log the
+    summary lists is there with the same rows and SHA-256 (a summary from before the
+    digests, or beside logs that were cut short or rewritten, is not)."""
+    from .logs import file_digest
+
+    logs = summary.get("logs")
+    if not isinstance(logs, dict) or "steps.csv" not in logs:
+        return False
+    return all((run / name).is_file() and file_digest(run / name) == want
+               for name, want in logs.items())
 
 
 COLUMNS = [f.name for f in fields(Outcome)]
@@ -195,16 +212,95 @@ class _Table:
         self.f.close()
 
 
-def _local(tasks: list[Task], out_root: Path, workers: int) -> Iterable[dict[str, Any]]:
-    # spawn: a worker starts clean (no inherited libsumo, FMU or BLAS state)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn")) as pool:
-        futures = {pool.submit(run_task, t, str(out_root)): t for t in tasks}
-        for f in as_completed(futures):
-            try:
-                yield f.result()
-            except Exception as exc:  # noqa: BLE001  (a worker that died: that run failed)
-                t = futures[f]
-                yield _error_row(t, run_dir(out_root, t), exc, 0.0)
+def _worker_main(conn: Connection, out_root: str) -> None:
+    """A local batch worker: runs the tasks it is sent, one at a time, until it gets None.
+    It lives across runs, so the FMUs and SUMO's libraries load once per worker."""
+    while True:
+        task = conn.recv()
+        if task is None:
+            return
+        conn.send(run_task(task, out_root))
+
+
+@dataclass
+class _Worker:
+    proc: Any  # a multiprocessing Process
+    conn: Connection
+    task: Task | None = None
+    started: float = 0.0
+
+
+def _died(task: Task, out_root: Path, cause: str, reason: str, wall: float) -> dict[str, Any]:
+    """The row of a run whose worker died (or was stopped over its time budget)."""
+    row = _error_row(task, run_dir(out_root, task), RuntimeError(cause), wall)
+    row["stop_reason"], row["failure"] = reason, cause
+    return row
+
+
+def _local(tasks: list[Task], out_root: Path, workers: int, timeout: float | None = None
+           ) -> Iterable[dict[str, Any]]:
+    """Run the tasks on ``workers`` local processes (spawned: each starts clean, with no
+    inherited libsumo, FMU or BLAS state). A worker that dies (killed, a segfault in a
+    native library, out of memory) fails only the run it had, with the signal or exit code
+    as its cause, and is replaced; a run over ``timeout`` seconds of wall time is stopped
+    (its worker killed and replaced) and recorded as ``wall_timeout``."""
+    ctx = get_context("spawn")
+    queue = list(tasks)
+
+    def start() -> _Worker:
+        parent, child = ctx.Pipe()
+        proc = ctx.Process(target=_worker_main, args=(child, str(out_root)), daemon=True)
+        proc.start()
+        child.close()
+        return _Worker(proc, parent)
+
+    pool = [start() for _ in range(min(workers, len(queue)))]
+    try:
+        while queue or any(w.task for w in pool):
+            for w in pool:
+                if w.task is None and queue:
+                    w.task, w.started = queue.pop(0), time.monotonic()
+                    w.conn.send(w.task)
+            busy = [w for w in pool if w.task is not None]
+            wait([x for w in busy for x in (w.conn, w.proc.sentinel)], timeout=1.0)
+            for i, w in enumerate(pool):
+                if w.task is None:
+                    continue
+                row = None
+                if w.conn.poll():
+                    try:
+                        row = w.conn.recv()
+                    except (EOFError, OSError):
+                        row = None
+                if row is not None:
+                    w.task = None
+                    yield row
+                    continue
+                wall = time.monotonic() - w.started
+                if not w.proc.is_alive():
+                    w.proc.join()
+                    code = w.proc.exitcode
+                    cause = (f"worker killed by {signal.Signals(-code).name}" if code and code < 0
+                             else f"worker exited with code {code}")
+                    yield _died(w.task, out_root, cause, "killed", wall)
+                elif timeout is not None and wall > timeout:
+                    w.proc.kill()
+                    w.proc.join()
+                    yield _died(w.task, out_root, f"over its time budget of {timeout:g} s "
+                                "(--timeout): stopped", "wall_timeout", wall)
+                else:
+                    continue
+                w.conn.close()
+                pool[i] = start()  # the remaining runs go on
+    finally:
+        for w in pool:
+            with contextlib.suppress(OSError, ValueError):
+                w.conn.send(None)
+        for w in pool:
+            w.proc.join(timeout=5)
+            if w.proc.is_alive():
+                w.proc.kill()
+                w.proc.join()
 
 
 def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
@@ -240,7 +336,8 @@ def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
 
 def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False,
-              on_result: Callable[[dict[str, Any]], None] | None = None) -> list[Outcome]:
+              on_result: Callable[[dict[str, Any]], None] | None = None,
+              timeout: float | None = None) -> list[Outcome]:
     """Run the tasks and write results.csv, results.parquet and junit.xml in out_root.
     Returns the outcomes in task order."""
     out_root = Path(out_root)
@@ -261,7 +358,7 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
                     on_result(row)
         by_dir = {str(run_dir(out_root, t)): t for t in pending}
         stream = (_dask(pending, out_root, workers, scheduler) if scheduler
-                  else _local(pending, out_root, workers)) if pending else iter(())
+                  else _local(pending, out_root, workers, timeout)) if pending else iter(())
         for row in stream:
             t = by_dir[row["out_dir"]]
             rows[t] = row

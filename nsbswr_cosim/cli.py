@@ -192,7 +192,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
 
     try:
         outcomes = batch.run_batch(tasks, out, workers=args.workers, scheduler=args.scheduler,
-                                   resume=args.resume, on_result=done)
+                                   resume=args.resume, on_result=done, timeout=args.timeout)
     except RuntimeError as exc:
         bar.close()
         print(f"nsbswr-cosim batch: {exc}", file=sys.stderr)
@@ -465,8 +465,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--scheduler", help="run on Dask: a scheduler address (tcp://host:8786), "
                    "or 'local' for a Dask LocalCluster here")
     b.add_argument("--resume", action="store_true",
-                   help="judge runs whose summary.json is already in --out instead of "
-                   "running them again")
+                   help="judge runs already finished in --out (a summary.json whose logs "
+                   "match its row counts and digests) instead of running them again")
+    b.add_argument("--timeout", type=float, metavar="SECONDS",
+                   help="stop a run after this much wall time and record it (local pool)")
     b.add_argument("--no-sumo", action="store_true", help="the scenario world, no SUMO")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
     b.set_defaults(func=_cmd_batch)

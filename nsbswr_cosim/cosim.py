@@ -27,11 +27,16 @@ removed the ego), ``sumo_error`` (SUMO failed or the net file is unusable), ``fm
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import json
 import math
+import os
+import signal
+import threading
 import time
 from collections import Counter, deque
+from collections.abc import Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -44,7 +49,7 @@ from . import road
 from .binaries import fmu_path
 from .core import NSB_MAX_HULL
 from .fmu import FMU, Channel, FMUError, LogRecord
-from .logs import ObstacleLog, StepLog
+from .logs import ObstacleLog, StepLog, file_digest
 from .road import RoadGeometry
 from .scenario import ADAPT_MODES, MONITOR_MODES, Scenario
 from .world import Obstacle, ScenarioWorld, SumoWorld, World
@@ -254,12 +259,59 @@ def nearest_obstacles(obs: list[Obstacle], x: float, y: float) -> list[Obstacle]
     return sorted(obs, key=lambda o: math.hypot(o.x - x, o.y - y))[:NSB_MAX_OBS]
 
 
+@contextlib.contextmanager
+def _stop_on_signals() -> Iterator[dict[str, str]]:
+    """SIGINT and SIGTERM, while a run goes on, only ask it to stop at the next whole step
+    (the dict gets the signal's name); the previous handlers come back afterwards. Outside
+    the main thread (a Dask worker's thread) nothing is installed."""
+    got: dict[str, str] = {}
+    if threading.current_thread() is not threading.main_thread():
+        yield got
+        return
+
+    def ask(signum: int, _frame: object) -> None:
+        got["signal"] = signal.Signals(signum).name
+
+    old = {sig: signal.signal(sig, ask) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield got
+    finally:
+        for sig, handler in old.items():
+            signal.signal(sig, handler)
+
+
+def write_summary(out_dir: Path, result: RunResult) -> None:
+    """summary.json, written last and atomically (a temporary file renamed), with the row
+    count and SHA-256 of each log it describes: a summary whose logs do not match is not a
+    finished run (batch --resume runs it again)."""
+    logs: dict[str, Any] = {}
+    for name in ("steps.csv", "obstacles.csv", "steps.parquet"):
+        f = out_dir / name
+        if f.is_file():
+            logs[name] = file_digest(f)
+    data = asdict(result) | {"logs": logs}
+    tmp = out_dir / "summary.json.tmp"
+    tmp.write_text(json.dumps(data, indent=1) + "\n")
+    os.replace(tmp, out_dir / "summary.json")
+
+
 def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = True,
         max_steps: int | None = None, sumo: bool = False, gui: bool = False,
         world: World | None = None) -> RunResult:
-    """Run a scenario (against SUMO when ``sumo``) and write its outputs to ``out_dir``."""
+    """Run a scenario (against SUMO when ``sumo``) and write its outputs to ``out_dir``.
+    SIGINT and SIGTERM end it at the next whole step (``interrupted``), an OS error (disk
+    full, folder removed) with ``io_error``; either way the FMUs and SUMO are closed and
+    what can still be written is."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "summary.json").unlink(missing_ok=True)  # not finished until written again
+    with _stop_on_signals() as stop:
+        return _run(scn, out_dir, seed, progress, max_steps, sumo, gui, world, stop)
+
+
+def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
+         max_steps: int | None, sumo: bool, gui: bool, world: World | None,
+         stop: dict[str, str]) -> RunResult:
     (out_dir / "effective_config.toml").write_text(tomli_w.dumps(scn.raw))
     t_wall = time.perf_counter()
     n_steps = int(round(scn.duration / scn.dt)) if max_steps is None else max_steps
@@ -318,6 +370,11 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt
+            if stop:  # a signal: end here, after the last whole step
+                reason = "interrupted"
+                error = f"{stop['signal']} at t = {t:.2f} s"
+                events.append({"step": k, "t": t, "event": "interrupted", **stop})
+                break
             ev = world.step()  # traffic to t; the ego is where it was placed
             if not ev.ego_present:
                 reason, error = "ego_removed", f"SUMO removed the ego at t = {t:.2f} s"
@@ -441,6 +498,8 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
         bar.close()
     except FMUError as exc:
         reason, error = "fmu_error", str(exc)
+    except OSError as exc:  # disk full, folder removed: keep what can be kept
+        reason, error = "io_error", f"{type(exc).__name__}: {exc}"
     except Exception as exc:  # SUMO or network failures: keep what was logged
         from .sumo.network import NetworkError
         from .sumo.session import SumoError
@@ -449,16 +508,33 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             raise
         reason, error = "sumo_error", str(exc)
     finally:
-        log.close()
-        obs_log.close()
-        for f in (ctrl, veh):
-            if f is not None:
-                f.close()
-        if world is not None:
-            world.close()
-        sink.close()
+        closing = [log.close, obs_log.close, *(f.close for f in (ctrl, veh) if f is not None),
+                   *([world.close] if world is not None else []), sink.close]
+        for close in closing:  # each one, whatever the others do
+            try:
+                close()
+            except OSError as exc:
+                if reason not in ("io_error",):
+                    reason, error = "io_error", f"{type(exc).__name__}: {exc}"
     result = RunResult(scn.id, str(out_dir), reason, k, t, len(scn.waypoints), switches, finish,
                        time.perf_counter() - t_wall, error)
+    try:
+        _finish(scn, out_dir, result, analyses, events, poses, obs_rows, geom, world, sumo,
+                modes, speed_changes, max_brake, max_accel)
+    except OSError as exc:  # the disk filled up at the end: say so in what can be written
+        result.stop_reason, result.error = "io_error", f"{type(exc).__name__}: {exc}"
+        with contextlib.suppress(OSError):
+            write_summary(out_dir, result)
+    return result
+
+
+def _finish(scn: Scenario, out_dir: Path, result: RunResult, analyses: list[dict[str, Any]],
+            events: list[dict[str, Any]], poses: list[tuple[int, float, float, float]],
+            obs_rows: list[tuple[int, float, float, float, float, float]],
+            geom: RoadGeometry | None, world: World | None, sumo: bool,
+            modes: Counter[str], speed_changes: int, max_brake: float, max_accel: float
+            ) -> None:
+    """The run's closing files: reach.json, events.json, then summary.json (last)."""
     # compact: the C encoder (indent makes json use its Python one, 3x slower)
     (out_dir / "reach.json").write_text(json.dumps(analyses) + "\n")
     (out_dir / "events.json").write_text(json.dumps(events, indent=1) + "\n")
@@ -488,8 +564,7 @@ def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = 
             "predicted_in_periods": [a["target"] for a in analyses if a["predicted"]]})
     if modes:
         result.extra["samples_by_mode"] = dict(modes.most_common())
-    (out_dir / "summary.json").write_text(json.dumps(asdict(result), indent=1) + "\n")
-    return result
+    write_summary(out_dir, result)
 
 
 _FROZEN = False

@@ -1,16 +1,23 @@
 """Per-step log: a schema (name, dtype, unit, meaning) and a streaming writer.
 
-Rows go to ``steps.csv`` (flushed every ``flush_every`` rows) and to ``steps.parquet``
-(one row group per flush) while the run goes on, so a run that fails half-way keeps every
-row written before the failure: :meth:`StepLog.close` runs from the master's ``finally``.
+Rows go to ``steps.csv`` (flushed every ``flush_every`` rows, whole rows at a time) and to
+``steps.parquet`` (one row group per flush, in ``steps.parquet.partial`` until the log is
+closed, then renamed: a Parquet file is only readable once its footer is written) while
+the run goes on, so a run that fails half-way keeps every row written before the failure
+(:meth:`StepLog.close` runs from the master's ``finally``), and a run killed outright keeps
+every row of its CSV up to the last flush: :func:`read_steps` opens either.
 The schema is written once beside them as ``schema.json``. ``obstacles.csv`` (every
 obstacle the world reports, per sample) streams the same way (:class:`ObstacleLog`).
 """
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import io
 import json
 import operator
+import os
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -92,25 +99,47 @@ class _Sink:
 
     def __init__(self, csv_path: Path, parquet_path: Path | None, schema: pa.Schema,
                  quoting: str):
-        self._csv_file = open(csv_path, "wb")
-        self._csv = pacsv.CSVWriter(self._csv_file, schema,
-                                    write_options=pacsv.WriteOptions(quoting_style=quoting))
-        self._csv_file.flush()
-        self._pq = pq.ParquetWriter(parquet_path, schema) if parquet_path else None
+        self._opts = pacsv.WriteOptions(quoting_style=quoting, include_header=False)
+        self._schema = schema
+        self._fd = os.open(csv_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        self._size = 0
+        self._put(",".join(f'"{n}"' if quoting != "none" else n for n in schema.names) + "\n")
+        self._parquet = parquet_path
+        self._partial = (parquet_path.with_name(parquet_path.name + ".partial")
+                         if parquet_path else None)
+        self._pq = pq.ParquetWriter(self._partial, schema) if self._partial else None
+
+    def _put(self, text: str | bytes) -> None:
+        """All of it in one write (whole rows: a kill never leaves half a row behind a
+        flush); a short or failed write (a full disk, a file size limit) is cut back to
+        the last whole flush and raised as an OSError."""
+        data = text.encode() if isinstance(text, str) else text
+        try:
+            n = os.write(self._fd, data)
+            if n != len(data):
+                raise OSError(28, f"No space left: {n} of {len(data)} bytes written")
+        except OSError:
+            with contextlib.suppress(OSError):
+                os.ftruncate(self._fd, self._size)
+                os.lseek(self._fd, self._size, os.SEEK_SET)
+            raise
+        self._size += n
 
     def write(self, table: pa.Table) -> None:
-        self._csv.write_table(table)
-        self._csv_file.flush()
+        buf = io.BytesIO()
+        pacsv.write_csv(table, buf, write_options=self._opts)
+        self._put(buf.getvalue())
         if self._pq is not None:
             self._pq.write_table(table)
 
     def close(self) -> None:
+        """Close both files; the Parquet one is renamed to its final name once whole."""
         try:
-            self._csv.close()
-            self._csv_file.close()
+            os.close(self._fd)
         finally:
             if self._pq is not None:
                 self._pq.close()
+                os.replace(self._partial, self._parquet)
 
 
 class _TableLog:
@@ -140,7 +169,8 @@ class _TableLog:
         self._buf = []
 
     def close(self) -> None:
-        """Flush what is buffered and close the files (idempotent)."""
+        """Flush what is buffered and close the files (idempotent); a flush that fails (a
+        full disk) still closes them, then raises."""
         if self._closed:
             return
         self._closed = True
@@ -148,6 +178,34 @@ class _TableLog:
             self.flush()
         finally:
             self._sink.close()
+
+
+def file_digest(path: Path) -> dict[str, Any]:
+    """A log file's data rows and SHA-256 (what summary.json records of each log): the
+    CSV's lines after its header, a Parquet file's rows."""
+    h = hashlib.sha256()
+    lines = 0
+    with open(path, "rb") as f:
+        for chunk in iter(lambda: f.read(1 << 20), b""):
+            h.update(chunk)
+            lines += chunk.count(b"\n")
+    rows = pq.ParquetFile(path).metadata.num_rows if path.suffix == ".parquet" else lines - 1
+    return {"rows": int(rows), "sha256": h.hexdigest()}
+
+
+def read_steps(run_dir: Path):  # noqa: ANN201  (a pandas DataFrame)
+    """The step log of a run folder as a DataFrame with the schema's dtypes: steps.parquet
+    when the run closed it, else (a run killed outright) every whole row of steps.csv."""
+    import pandas as pd
+
+    run_dir = Path(run_dir)
+    if (run_dir / "steps.parquet").is_file():
+        return pd.read_parquet(run_dir / "steps.parquet")
+    raw = (run_dir / "steps.csv").read_bytes()
+    whole = raw[: raw.rfind(b"\n") + 1]  # a row cut by a kill mid-write is dropped
+    table = pacsv.read_csv(io.BytesIO(whole), convert_options=pacsv.ConvertOptions(
+        column_types=arrow_schema()))
+    return table.to_pandas()
 
 
 class StepLog(_TableLog):
