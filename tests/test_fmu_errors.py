@@ -66,15 +66,72 @@ def test_do_step_before_initialization(ctrl: FMU) -> None:
         ctrl.do_step(0.0, 0.02)
 
 
-def test_step_size_must_be_a_multiple_of_dt(ctrl: FMU, two_bends) -> None:
+OUTS = ("V", "gamma", "e_d", "e_theta", "V_L", "K_theta_used", "reach.status")
+
+
+def _sampled(f: FMU, h: float, T: float, outs) -> dict[float, tuple]:
+    """The outputs after each communication step of h up to T, keyed by time (rounded)."""
+    got, t = {}, 0.0
+    for k in range(int(round(T / h))):
+        f.do_step(k * h, h)
+        t = round((k + 1) * h, 9)
+        got[t] = tuple(f.get(outs).values())
+    return got
+
+
+@pytest.mark.parametrize("h", [0.005, 0.01, 0.03, 0.05, 0.1])
+def test_any_communication_step_samples_at_dt(nsbswr_fmu, vehicle_fmu, two_bends, h) -> None:
+    """A step that is not a multiple of dt (or is shorter) is accepted: each FMU samples at
+    its own dt and holds its outputs between samples, so at the times both runs share the
+    outputs are the 0.02 run's, exactly (open loop: fixed inputs)."""
+    T = 0.6
+    with FMU(nsbswr_fmu, "a") as a, FMU(nsbswr_fmu, "b") as b:
+        ref = _sampled(started(a, two_bends), 0.02, T, OUTS)
+        got = _sampled(started(b, two_bends), h, T, OUTS)
+    shared = sorted(set(ref) & set(got))
+    assert len(shared) >= 6
+    assert all(got[t] == ref[t] for t in shared), [t for t in shared if got[t] != ref[t]]
+    par = cosim.vehicle_parameters(two_bends, 3)
+    pose = ("pose.x", "pose.y", "pose.theta", "V_applied")
+    with FMU(vehicle_fmu, "v1") as v1, FMU(vehicle_fmu, "v2") as v2:
+        runs = []
+        for v, step in ((v1, 0.02), (v2, h)):
+            v.initialize(0.0, par, {"V": 5.0, "gamma": 0.1})
+            runs.append(_sampled(v, step, T, pose))
+    shared = sorted(set(runs[0]) & set(runs[1]))
+    assert all(runs[0][t] == runs[1][t] for t in shared)
+    assert runs[0][shared[-1]] != runs[0][shared[0]]  # it did move
+
+
+def test_a_step_too_long_and_wrong_points_are_refused(ctrl: FMU, two_bends) -> None:
     started(ctrl, two_bends)
-    with pytest.raises(FMUError, match=r"expected communicationStepSize to be a multiple of "
-                                       r"dt = 0.02 s but was 0.03 s"):
-        ctrl.do_step(0.0, 0.03)
+    with pytest.raises(FMUError, match=r"is 1e\+09 samples of dt = 0.02 s; at most 100000 per "
+                                       r"call"):
+        ctrl.do_step(0.0, 1e9 * 0.02)
     with pytest.raises(FMUError, match=r"expected currentCommunicationPoint = 0 but was 0.5"):
         ctrl.do_step(0.5, 0.02)
-    ctrl.do_step(0.0, 0.1)  # a multiple works: 5 samples
+    ctrl.do_step(0.0, 0.1)  # 5 samples at once
     ctrl.do_step(0.1, 0.02)
+
+
+@pytest.mark.parametrize("x", [-1e308, 1e300])
+def test_a_non_finite_output_is_refused_naming_the_cause(nsbswr_fmu, two_bends, x) -> None:
+    """A finite but extreme pose makes the Lyapunov function overflow: the FMU refuses to
+    hand out inf, at initialization or in a step, naming the output and the cause."""
+    start = {"pose.x": two_bends.start.x, "pose.y": two_bends.start.y,
+             "pose.theta": two_bends.start.theta}
+    with FMU(nsbswr_fmu, "a") as a:
+        with pytest.raises(FMUError) as e:
+            a.initialize(0.0, cosim.nsbswr_parameters(two_bends), start | {"pose.x": x})
+        assert e.value.function == "fmi2ExitInitializationMode"
+        assert (f"the output 'V_L' would be inf at t = 0 (extreme values: pose.x = {x:g}); "
+                "refused") in str(e.value)
+    with FMU(nsbswr_fmu, "b") as b:
+        b.initialize(0.0, cosim.nsbswr_parameters(two_bends), start)
+        b.do_step(0.0, 0.02)
+        b.set({"pose.x": x})
+        with pytest.raises(FMUError, match=r"fmi2DoStep: the output '\w+' would be (inf|nan)"):
+            b.do_step(0.02, 0.02)
 
 
 def test_outputs_and_fixed_parameters_cannot_be_set(ctrl: FMU, two_bends) -> None:

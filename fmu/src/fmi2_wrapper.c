@@ -35,7 +35,9 @@ static const char *const CATEGORIES[] = {"logStatusError", "logStatusWarning", "
                                           "logRisk"};
 #define N_CATEGORIES ((int)(sizeof CATEGORIES / sizeof CATEGORIES[0]))
 
-#define STATE_MAGIC 0x4e53425357520002ULL /* "NSBSWR" + layout version */
+#define STATE_MAGIC 0x4e53425357520003ULL /* "NSBSWR" + layout version */
+#define MAX_SAMPLES_PER_STEP 100000 /* internal samples one fmi2DoStep may take */
+#define MAX_STATES 64 /* FMU states alive at once per instance (freed with it) */
 
 struct Instance {
     fmi2CallbackFunctions cb;
@@ -43,6 +45,7 @@ struct Instance {
     ModelScratch *scratch;
     int logging_on;
     int categories; /* bit i: CATEGORIES[i] enabled */
+    ModelState *states[MAX_STATES]; /* the FMU states handed out and not freed yet */
     ModelState s;
 };
 
@@ -112,7 +115,45 @@ static double sample_dt(const ModelState *s)
 
 static double current_time(const ModelState *s)
 {
-    return s->t_start + (double)s->steps * sample_dt(s);
+    return s->t_comm;
+}
+
+/* The first real output that is not finite (its index into NSB_VARS), or -1. */
+static int nonfinite_output(const ModelState *s)
+{
+    for (int vr = 0; vr < NSB_NVARS; vr++) {
+        const nsb_var_info *v = &NSB_VARS[vr];
+        if (v->type == NSB_REAL && v->causality == NSB_CAUS_OUTPUT && !isfinite(s->r[v->index])) {
+            return vr;
+        }
+    }
+    return -1;
+}
+
+/* Refuse to hand out a non-finite output: fmi2Error naming it and the extreme parameter or
+ * input values that are the likely cause. */
+static fmi2Status outputs_finite(Instance *inst, const char *fn)
+{
+    const int bad = nonfinite_output(&inst->s);
+    if (bad < 0) {
+        return fmi2OK;
+    }
+    char suspects[256] = "";
+    size_t used = 0;
+    for (int vr = 0; vr < NSB_NVARS && used + 48 < sizeof suspects; vr++) {
+        const nsb_var_info *v = &NSB_VARS[vr];
+        const double x = v->type == NSB_REAL ? inst->s.r[v->index] : 0.0;
+        if (v->type == NSB_REAL && v->causality != NSB_CAUS_OUTPUT &&
+            (fabs(x) >= 1e150 || (x != 0.0 && fabs(x) <= 1e-150))) {
+            const int w = snprintf(suspects + used, sizeof suspects - used, "%s%s = %g",
+                                   used ? ", " : "", v->name, x);
+            used += w > 0 ? (size_t)w : 0;
+        }
+    }
+    ERR(inst, "%s: the output '%s' would be %g at t = %.16g (extreme values: %s); refused", fn,
+        NSB_VARS[bad].name, inst->s.r[NSB_VARS[bad].index], current_time(&inst->s),
+        used ? suspects : "none: check the inputs");
+    return fmi2Error;
 }
 
 static void set_defaults(ModelState *s)
@@ -270,6 +311,9 @@ FMI_EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuTy
     }
     Instance *inst = functions->allocateMemory(1, sizeof *inst);
     if (!inst) {
+        functions->logger(functions->componentEnvironment, name, fmi2Error, "logStatusError",
+                          "fmi2Instantiate: allocateMemory failed for the instance (%zu bytes)",
+                          sizeof *inst);
         return NULL;
     }
     memset(inst, 0, sizeof *inst);
@@ -277,12 +321,17 @@ FMI_EXPORT fmi2Component fmi2Instantiate(fmi2String instanceName, fmi2Type fmuTy
     const size_t len = strlen(instanceName) + 1;
     inst->name = functions->allocateMemory(len, 1);
     if (!inst->name) {
+        functions->logger(functions->componentEnvironment, name, fmi2Error, "logStatusError",
+                          "fmi2Instantiate: allocateMemory failed for the instance name");
         functions->freeMemory(inst);
         return NULL;
     }
     memcpy(inst->name, instanceName, len);
     inst->scratch = functions->allocateMemory(1, sizeof(ModelScratch));
     if (!inst->scratch) {
+        functions->logger(functions->componentEnvironment, name, fmi2Error, "logStatusError",
+                          "fmi2Instantiate: allocateMemory failed for the model's scratch "
+                          "memory (%zu bytes)", sizeof(ModelScratch));
         functions->freeMemory(inst->name);
         functions->freeMemory(inst);
         return NULL;
@@ -300,6 +349,11 @@ FMI_EXPORT void fmi2FreeInstance(fmi2Component c)
         return;
     }
     fmi2CallbackFreeMemory free_fn = inst->cb.freeMemory;
+    for (int k = 0; k < MAX_STATES; k++) { /* states the importer did not free */
+        if (inst->states[k]) {
+            free_fn(inst->states[k]);
+        }
+    }
     free_fn(inst->scratch);
     free_fn(inst->name);
     free_fn(inst);
@@ -345,7 +399,12 @@ FMI_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
         return fmi2Error;
     }
     inst->s.steps = 0;
-    const fmi2Status st = model_start(inst, &inst->s);
+    inst->s.t_comm = inst->s.t_start;
+    fmi2Status st = model_start(inst, &inst->s);
+    if (st < fmi2Error) {
+        const fmi2Status fin = outputs_finite(inst, "fmi2ExitInitializationMode");
+        st = fin > st ? fin : st;
+    }
     if (st >= fmi2Error) {
         return st; /* stays in initialization mode: parameters can be corrected */
     }
@@ -519,6 +578,77 @@ FMI_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr
 
 /* ---------------------------------------------------------------- FMU state */
 
+/* The slot of a state this instance handed out (-1: not one of its states). */
+static int state_slot(const Instance *inst, const void *st)
+{
+    for (int k = 0; k < MAX_STATES; k++) {
+        if (st && inst->states[k] == st) {
+            return k;
+        }
+    }
+    return -1;
+}
+
+/* A new FMU state, registered so that fmi2FreeInstance frees what the importer does not. */
+static ModelState *new_state(Instance *inst, const char *fn)
+{
+    for (int j = 0; j < MAX_STATES; j++) {
+        if (!inst->states[j]) {
+            ModelState *st = inst->cb.allocateMemory(1, sizeof(ModelState));
+            if (!st) {
+                ERR(inst, "%s: out of memory (allocateMemory failed for %zu bytes)", fn,
+                    sizeof(ModelState));
+                return NULL;
+            }
+            inst->states[j] = st;
+            return st;
+        }
+    }
+    ERR(inst, "%s: %d FMU states are alive already; free some with fmi2FreeFMUstate", fn,
+        MAX_STATES);
+    return NULL;
+}
+
+/* Whether a state's bytes are a state this model can run from: every parameter and input
+ * as fmi2Set* would accept it, Booleans 0 or 1, a call-sequence state, finite times, and
+ * the model's own data consistent (model_state_check). Logs why not. */
+static int state_valid(Instance *inst, const ModelState *st)
+{
+    static const char FN[] = "fmi2DeSerializeFMUstate";
+    for (int vr = 0; vr < NSB_NVARS; vr++) {
+        const nsb_var_info *v = &NSB_VARS[vr];
+        if (v->type == NSB_BOOLEAN) {
+            if (st->b[v->index] != fmi2True && st->b[v->index] != fmi2False) {
+                ERR(inst, "%s: the stored '%s' is %d, not a Boolean", FN, v->name,
+                    (int)st->b[v->index]);
+                return 0;
+            }
+        } else if (v->causality != NSB_CAUS_OUTPUT &&
+                   !in_range(inst, FN, v, v->type == NSB_REAL ? st->r[v->index]
+                                                                : (double)st->i[v->index])) {
+            return 0;
+        }
+    }
+    const int known = ST_INSTANTIATED | ST_INIT | ST_STEP | ST_TERMINATED | ST_ERROR;
+    if (!(st->state & known) || (st->state & (st->state - 1)) != 0) {
+        ERR(inst, "%s: the stored call-sequence state %d is not one of the model's", FN,
+            st->state);
+        return 0;
+    }
+    if (!isfinite(st->t_start) || !isfinite(st->t_comm) || st->steps < 0 ||
+        st->t_comm < st->t_start) {
+        ERR(inst, "%s: the stored times are not consistent (start %g, now %g, %lld samples)",
+            FN, st->t_start, st->t_comm, st->steps);
+        return 0;
+    }
+    const char *why = model_state_check(st);
+    if (why) {
+        ERR(inst, "%s: the stored model data are not consistent: %s", FN, why);
+        return 0;
+    }
+    return 1;
+}
+
 FMI_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     Instance *inst = c;
@@ -529,10 +659,13 @@ FMI_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
         ERR(inst, "fmi2GetFMUstate: expected a non-NULL FMUstate pointer");
         return fmi2Error;
     }
+    if (*FMUstate && state_slot(inst, *FMUstate) < 0) {
+        ERR(inst, "fmi2GetFMUstate: *FMUstate is not NULL and not a state of this instance");
+        return fmi2Error;
+    }
     if (!*FMUstate) {
-        *FMUstate = inst->cb.allocateMemory(1, sizeof(ModelState));
+        *FMUstate = new_state(inst, "fmi2GetFMUstate");
         if (!*FMUstate) {
-            ERR(inst, "fmi2GetFMUstate: out of memory");
             return fmi2Error;
         }
     }
@@ -546,8 +679,9 @@ FMI_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
     if (!allowed(inst, "fmi2SetFMUstate", ST_ANY)) {
         return fmi2Error;
     }
-    if (!FMUstate) {
-        ERR(inst, "fmi2SetFMUstate: expected a state from fmi2GetFMUstate but got NULL");
+    if (!FMUstate || state_slot(inst, FMUstate) < 0) {
+        ERR(inst, "fmi2SetFMUstate: expected a state of this instance (from fmi2GetFMUstate or "
+            "fmi2DeSerializeFMUstate) but got %p", FMUstate);
         return fmi2Error;
     }
     memcpy(&inst->s, FMUstate, sizeof(ModelState));
@@ -561,7 +695,13 @@ FMI_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
         return fmi2Error;
     }
     if (FMUstate && *FMUstate) {
+        const int k = state_slot(inst, *FMUstate);
+        if (k < 0) {
+            ERR(inst, "fmi2FreeFMUstate: %p is not a state of this instance", *FMUstate);
+            return fmi2Error;
+        }
         inst->cb.freeMemory(*FMUstate);
+        inst->states[k] = NULL;
         *FMUstate = NULL;
     }
     return fmi2OK;
@@ -591,8 +731,9 @@ FMI_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUsta
         return fmi2Error;
     }
     const size_t need = sizeof(StateHeader) + sizeof(ModelState);
-    if (!FMUstate || !serializedState || size < need) {
-        ERR(inst, "fmi2SerializeFMUstate: expected a state and a buffer of %zu bytes (got %zu)",
+    if (!FMUstate || !serializedState || size < need || state_slot(inst, FMUstate) < 0) {
+        ERR(inst, "fmi2SerializeFMUstate: expected a state of this instance and a buffer of %zu "
+            "bytes (got %zu)",
             need, size);
         return fmi2Error;
     }
@@ -625,14 +766,30 @@ FMI_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte se
             " version");
         return fmi2Error;
     }
+    if (*FMUstate && state_slot(inst, *FMUstate) < 0) {
+        ERR(inst, "fmi2DeSerializeFMUstate: *FMUstate is not NULL and not a state of this "
+            "instance");
+        return fmi2Error;
+    }
+    ModelState *tmp = inst->cb.allocateMemory(1, sizeof(ModelState));
+    if (!tmp) {
+        ERR(inst, "fmi2DeSerializeFMUstate: out of memory");
+        return fmi2Error;
+    }
+    memcpy(tmp, serializedState + sizeof h, sizeof(ModelState));
+    if (!state_valid(inst, tmp)) { /* field by field, as fmi2Set* would check them */
+        inst->cb.freeMemory(tmp);
+        return fmi2Error;
+    }
     if (!*FMUstate) {
-        *FMUstate = inst->cb.allocateMemory(1, sizeof(ModelState));
+        *FMUstate = new_state(inst, "fmi2DeSerializeFMUstate");
         if (!*FMUstate) {
-            ERR(inst, "fmi2DeSerializeFMUstate: out of memory");
+            inst->cb.freeMemory(tmp);
             return fmi2Error;
         }
     }
-    memcpy(*FMUstate, serializedState + sizeof h, sizeof(ModelState));
+    memcpy(*FMUstate, tmp, sizeof(ModelState));
+    inst->cb.freeMemory(tmp);
     return fmi2OK;
 }
 
@@ -709,19 +866,31 @@ FMI_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationP
             communicationStepSize);
         return fmi2Error;
     }
-    const double ratio = communicationStepSize / dt;
-    const double n = floor(ratio + 0.5);
-    if (n < 1.0 || fabs(ratio - n) > 1e-6 || n > 1e9) {
-        ERR(inst, "fmi2DoStep: expected communicationStepSize to be a multiple of dt = %.16g s "
-            "but was %.16g s (%.6g samples)", dt, communicationStepSize, ratio);
+    /* the samples whose instants t_start + k dt fall in [now, now + H) (a step that is not
+     * a multiple of dt, or is shorter: the last sample's outputs are held until the next
+     * instant) */
+    const double t_end = now + communicationStepSize;
+    const double due = ceil((t_end - inst->s.t_start) / dt - 1e-6);
+    const double n = due - (double)inst->s.steps;
+    if (n > MAX_SAMPLES_PER_STEP) {
+        ERR(inst, "fmi2DoStep: a communication step of %.16g s is %.6g samples of dt = %.16g s; "
+            "at most %d per call", communicationStepSize, n, dt, MAX_SAMPLES_PER_STEP);
         return fmi2Error;
     }
-    const fmi2Status st = model_step(inst, &inst->s, (int)n);
-    if (st >= fmi2Error) {
-        inst->s.state = ST_ERROR;
-        return st;
+    fmi2Status st = fmi2OK;
+    if (n >= 1.0) {
+        st = model_step(inst, &inst->s, (int)n);
+        if (st < fmi2Error) {
+            const fmi2Status fin = outputs_finite(inst, "fmi2DoStep");
+            st = fin > st ? fin : st;
+        }
+        if (st >= fmi2Error) {
+            inst->s.state = ST_ERROR;
+            return st;
+        }
+        inst->s.steps += (long long)n;
     }
-    inst->s.steps += (long long)n;
+    inst->s.t_comm = currentCommunicationPoint + communicationStepSize; /* the importer's */
     return st;
 }
 

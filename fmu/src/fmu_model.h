@@ -17,6 +17,8 @@ typedef struct {
     fmi2Boolean b[NSB_NB];
     double t_start;
     long long steps; /* internal samples done since t_start */
+    double t_comm;   /* the communication point the importer is at (between samples: the
+                      * outputs of the last sample are held) */
     int state;       /* call-sequence state (wrapper) */
     ModelData m;
 } ModelState;
@@ -40,5 +42,10 @@ fmi2Status model_start(Instance *inst, ModelState *s);
 
 /* One communication step of n internal samples of length dt. */
 fmi2Status model_step(Instance *inst, ModelState *s, int n);
+
+/* A state from fmi2DeSerializeFMUstate, its variables already checked like fmi2Set*
+ * values: NULL when the model's own data are consistent, else what is wrong (a count or
+ * index out of its array, a non-finite value the model computes with). */
+const char *model_state_check(const ModelState *s);
 
 #endif

@@ -8,7 +8,8 @@
 #include <string.h>
 
 #include "fmi2Functions.h"
-#include "vars.h" /* the FMU's generated variable table */
+#include "fmu_model.h" /* ModelState: the layout behind the serialized bytes */
+#include "vars.h"      /* the FMU's generated variable table */
 
 #include "check.h"
 
@@ -90,11 +91,18 @@ int main(void)
     CHECK(fmi2EnterInitializationMode(a) == fmi2OK);
     CHECK(fmi2ExitInitializationMode(a) <= fmi2Warning);
     CHECK(fmi2SetReal(a, &dt_vr, 1, &dt) == fmi2Error); /* fixed parameter after init */
-    CHECK(fmi2DoStep(a, 0.0, 0.03, fmi2True) == fmi2Error); /* not a multiple of dt */
     CHECK(fmi2DoStep(a, 1.0, 0.02, fmi2True) == fmi2Error); /* wrong communication point */
     CHECK(fmi2DoStep(a, 0.0, -0.02, fmi2True) == fmi2Error);
+    CHECK(fmi2DoStep(a, 0.0, 1e9 * 0.02, fmi2True) == fmi2Error); /* over the per-call bound */
     fmi2FMUstate st = NULL;
     CHECK(fmi2GetFMUstate(a, &st) == fmi2OK);
+    fmi2FMUstate foreign = (fmi2FMUstate)&cb;
+    CHECK(fmi2SetFMUstate(a, foreign) == fmi2Error); /* not a state of this instance */
+    CHECK(fmi2DoStep(a, 0.0, 0.03, fmi2True) == fmi2OK);  /* not a multiple of dt: held */
+    CHECK(fmi2DoStep(a, 0.03, 0.005, fmi2True) == fmi2OK); /* shorter than dt */
+    CHECK(fmi2SetFMUstate(a, st) == fmi2OK);               /* back at t = 0 */
+    fmi2FMUstate leak = NULL; /* left for fmi2FreeInstance to free (LeakSanitizer checks) */
+    CHECK(fmi2GetFMUstate(a, &leak) == fmi2OK);
     for (int k = 0; k < 50; k++) {
         CHECK(fmi2DoStep(a, k * 0.02, 0.02, fmi2True) == fmi2OK);
     }
@@ -106,6 +114,43 @@ int main(void)
     fmi2FMUstate st2 = NULL;
     CHECK(fmi2DeSerializeFMUstate(a, bytes, size, &st2) == fmi2OK);
     CHECK(fmi2DeSerializeFMUstate(a, bytes, size - 1, &st2) == fmi2Error);
+    { /* tampered bytes: each refused, field by field, as fmi2Set* would refuse the value */
+        const size_t hdr = size - sizeof(ModelState);
+        fmi2Byte *bad = malloc(size);
+        ModelState *ms = malloc(sizeof *ms);
+#define TAMPER(stmt)                                                                       \
+    do {                                                                                   \
+        memcpy(ms, bytes + hdr, sizeof *ms);                                               \
+        stmt;                                                                              \
+        memcpy(bad, bytes, hdr);                                                           \
+        memcpy(bad + hdr, ms, sizeof *ms);                                                 \
+        fmi2FMUstate t = NULL;                                                             \
+        CHECK(fmi2DeSerializeFMUstate(a, bad, size, &t) == fmi2Error && t == NULL);        \
+    } while (0)
+        TAMPER(ms->r[R_dt] = NAN);
+        TAMPER(ms->r[R_dt] = -1.0);
+        TAMPER(ms->state = 12345);
+        TAMPER(ms->steps = -1);
+        TAMPER(ms->t_comm = INFINITY);
+#ifdef I_wp_count /* NSbSWR.fmu */
+        TAMPER(ms->i[I_wp_count] = 100000);
+        TAMPER(ms->b[B_literal_law] = 7);
+        TAMPER(ms->m.n = 100000);
+        TAMPER(ms->m.cur = -3);
+        TAMPER(ms->m.fs.held.n = NSB_FS_MAX + 1);
+        TAMPER(ms->m.avoid_slot = 99);
+#else /* Vehicle.fmu */
+        TAMPER(ms->m.V = -1.0);
+        TAMPER(ms->m.pose.x = NAN);
+#endif
+#undef TAMPER
+        memcpy(bad, bytes, size); /* and the untouched bytes still load */
+        fmi2FMUstate ok = NULL;
+        CHECK(fmi2DeSerializeFMUstate(a, bad, size, &ok) == fmi2OK);
+        CHECK(fmi2FreeFMUstate(a, &ok) == fmi2OK);
+        free(ms);
+        free(bad);
+    }
     CHECK(fmi2SetFMUstate(a, st2) == fmi2OK);
     CHECK(fmi2DoStep(a, 0.0, 0.02, fmi2True) == fmi2OK); /* back at t = 0 */
     CHECK(fmi2FreeFMUstate(a, &st) == fmi2OK && st == NULL);

@@ -638,3 +638,62 @@ fmi2Status model_step(Instance *inst, ModelState *s, int n)
     sample(inst, s);
     return fmi2OK;
 }
+
+static int all_finite(const double *x, int n)
+{
+    for (int k = 0; k < n; k++) {
+        if (!isfinite(x[k])) {
+            return 0;
+        }
+    }
+    return 1;
+}
+
+const char *model_state_check(const ModelState *s)
+{
+    const ModelData *m = &s->m;
+    if (m->n < 0 || m->n > NSB_MAX_WP || m->cur < 0 || m->cur > m->n) {
+        return "the waypoint count or the current target is outside the waypoint array";
+    }
+    if (m->switches < 0 || m->analyses < 0 || m->rerun < 0 || m->last_analysis < 0 ||
+        m->adapt_tries < 0 || m->slow_recheck < 0) {
+        return "a counter is negative";
+    }
+    if (m->table_n < 0 || m->table_n > 34 || !all_finite(m->table_K, m->table_n) ||
+        !all_finite(m->table_rot, m->table_n)) {
+        return "the offline gain table is outside its array or not finite";
+    }
+    if (m->fs.held.n < 0 || m->fs.held.n > NSB_FS_MAX || m->fs.from < 0 ||
+        m->fs.from > NSB_FS_MAX || !all_finite(m->fs.held.V, m->fs.held.n) ||
+        !all_finite(m->fs.held.tg, m->fs.held.n) || !isfinite(m->fs.V_prev) ||
+        !isfinite(m->fs.tg_prev)) {
+        return "the fail-safe's held plan is outside its array or not finite";
+    }
+    if (m->avoid_dir < -1 || m->avoid_dir > 1 || m->avoid_slot < -1 ||
+        m->avoid_slot >= NSB_MAX_OBS) {
+        return "the avoidance direction or obstacle slot is not one of its values";
+    }
+    if (!(m->speed_factor >= 0.0 && m->speed_factor <= 1.0)) {
+        return "the speed factor is outside [0, 1]";
+    }
+    for (int k = 0; k < m->n; k++) {
+        const nsb_waypoint *w = &m->wp[k];
+        if (!isfinite(w->x + w->y + w->th + w->V_T + w->E_d + w->E_angle)) {
+            return "a waypoint is not finite";
+        }
+    }
+    const double g[] = {m->gains.K_d, m->gains.K_l, m->gains.K_o, m->gains.K_x,
+                        m->gains.K_VT, m->gains.K_th, m->lim.l_b, m->lim.V_max,
+                        m->lim.gamma_max, m->K_nom};
+    if (!all_finite(g, (int)(sizeof g / sizeof g[0]))) {
+        return "a gain or a vehicle limit is not finite";
+    }
+    if (m->reach.mode != 0 && m->n > 0) {
+        char why[200];
+        if (!nsb_reach_check(&m->reach, &m->wp[m->cur < m->n ? m->cur : m->n - 1], why,
+                             sizeof why)) {
+            return "the monitor's settings are not usable";
+        }
+    }
+    return NULL;
+}

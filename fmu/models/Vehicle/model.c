@@ -66,3 +66,21 @@ fmi2Status model_step(Instance *inst, ModelState *s, int n)
     write_outputs(s, Va, ga, n > 0 ? (Va - V_start) / (n * dt) : 0.0);
     return fmi2OK;
 }
+
+const char *model_state_check(const ModelState *s)
+{
+    const ModelData *m = &s->m;
+    if (!isfinite(m->pose.x) || !isfinite(m->pose.y) || !isfinite(m->pose.th)) {
+        return "the pose is not finite";
+    }
+    if (!(m->V >= 0.0) || !isfinite(m->V)) {
+        return "the speed is not a finite value >= 0";
+    }
+    if (!(m->a_max > 0.0) || !(m->b_emergency > 0.0)) { /* INFINITY: none */
+        return "the longitudinal limits are not > 0";
+    }
+    if (!isfinite(m->lim.l_b) || !isfinite(m->lim.V_max) || !isfinite(m->lim.gamma_max)) {
+        return "the vehicle limits are not finite";
+    }
+    return NULL;
+}

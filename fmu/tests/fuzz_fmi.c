@@ -1,0 +1,310 @@
+/* A fuzzer of one FMU's FMI 2.0 entry points, compiled together with its sources/all.c
+ * under AddressSanitizer and UndefinedBehaviorSanitizer (tests/test_fuzz.py for a smoke,
+ * benchmarks/fuzz.py for a long run). Usage: fuzz_fmi SEED CASES.
+ *
+ * Each case: an instance (its allocator failing now and then), then random calls in random
+ * order: setters and getters with valid and invalid value references and values (NaN,
+ * infinities, denormals, huge, out of range, in range), the mode changes, steps of random
+ * length and at right and wrong communication points, reset, FMU states got, set, freed or
+ * left alive, serialized and deserialized with random bytes flipped, and the instance freed.
+ * The sanitizers catch memory errors and undefined behaviour; the fuzzer itself checks what
+ * the standard and the product promise:
+ *   - every fmi2Error (and every fmi2Instantiate that returns NULL) comes with a logger
+ *     message;
+ *   - after a successful step or initialization, no real output is NaN or infinite;
+ *   - a deserialized state with flipped bytes is refused or is a state the FMU runs from.
+ * It prints the cases, the calls and the errors seen. */
+#include <math.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi2Functions.h"
+#include "fmu_model.h"
+#include "vars.h"
+
+static uint64_t rng_state = 1;
+static long errors_logged = 0, calls = 0, error_returns = 0, findings = 0, steps_ok = 0;
+static int fail_alloc_per_mille = 0;
+
+static uint64_t next(void)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return rng_state;
+}
+
+static int pick(int n)
+{
+    return (int)(next() % (uint64_t)n);
+}
+
+static double unit(void)
+{
+    return (double)(next() >> 11) / 9007199254740992.0;
+}
+
+static void *alloc(size_t n, size_t size)
+{
+    if (pick(1000) < fail_alloc_per_mille) {
+        return NULL;
+    }
+    return calloc(n, size);
+}
+
+static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status,
+                   fmi2String category, fmi2String message, ...)
+{
+    (void)env, (void)name, (void)category;
+    char buf[1024];
+    va_list ap;
+    va_start(ap, message);
+    vsnprintf(buf, sizeof buf, message, ap);
+    va_end(ap);
+    if (status >= fmi2Error) {
+        errors_logged++;
+        if (strlen(buf) < 10) {
+            fprintf(stderr, "finding: an error message that says nothing: '%s'\n", buf);
+            findings++;
+        }
+    }
+}
+
+/* A call's status: an error must have been logged during the call. */
+static fmi2Status seen(fmi2Status st, long before, const char *what)
+{
+    calls++;
+    if (st >= fmi2Error) {
+        error_returns++;
+        if (errors_logged == before) {
+            fprintf(stderr, "finding: %s returned %d without a logger message\n", what, st);
+            findings++;
+        }
+    }
+    return st;
+}
+
+#define CALL(what, expr) seen((expr), errors_logged, what)
+
+static double value_for(const nsb_var_info *v)
+{
+    switch (pick(12)) {
+    case 0: return NAN;
+    case 1: return INFINITY;
+    case 2: return -INFINITY;
+    case 3: return 4.9e-324;
+    case 4: return pick(2) ? 1e308 : -1e308;
+    case 5: return 0.0;
+    case 6: return v->lo - 1.0;
+    case 7: return v->hi + 1.0;
+    case 8: return -1.0 - 10.0 * unit();
+    default: {
+        const double lo = isfinite(v->lo) ? v->lo : -100.0, hi = isfinite(v->hi) ? v->hi : 100.0;
+        return pick(3) ? v->start : lo + (hi - lo) * unit();
+    }
+    }
+}
+
+static fmi2ValueReference some_vr(void)
+{
+    return pick(20) ? (fmi2ValueReference)pick(NSB_NVARS)
+                    : (fmi2ValueReference)(NSB_NVARS + pick(1000));
+}
+
+static void outputs_finite(fmi2Component c, const char *after)
+{
+    for (int vr = 0; vr < NSB_NVARS; vr++) {
+        const nsb_var_info *v = &NSB_VARS[vr];
+        if (v->type != NSB_REAL || v->causality != NSB_CAUS_OUTPUT) {
+            continue;
+        }
+        const fmi2ValueReference r = (fmi2ValueReference)vr;
+        double x = 0.0;
+        if (fmi2GetReal(c, &r, 1, &x) == fmi2OK && !isfinite(x)) {
+            fprintf(stderr, "finding: output %s = %g after a successful %s\n", v->name, x,
+                    after);
+            findings++;
+        }
+    }
+}
+
+static void one_case(int id)
+{
+    const fmi2CallbackFunctions cb = {logger, alloc, free, NULL, NULL};
+    fail_alloc_per_mille = pick(4) == 0 ? 300 : 0;
+    const long before = errors_logged;
+    fmi2Component c = fmi2Instantiate("fuzz", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+    calls++;
+    if (!c) {
+        if (errors_logged == before) {
+            fprintf(stderr, "finding: case %d: fmi2Instantiate returned NULL silently\n", id);
+            findings++;
+        }
+        return;
+    }
+    fmi2FMUstate states[4] = {NULL, NULL, NULL, NULL};
+    double t = 0.0;
+    if (pick(3)) { /* most cases start from a running instance: the step paths get fuzzed */
+#ifdef I_wp_count /* NSbSWR.fmu: three waypoints ahead, so that the monitor has work */
+        for (int vr = 0; vr < NSB_NVARS; vr++) {
+            const nsb_var_info *v = &NSB_VARS[vr];
+            const fmi2ValueReference r = (fmi2ValueReference)vr;
+            if (strcmp(v->name, "wp.count") == 0) {
+                const fmi2Integer three = 3;
+                fmi2SetInteger(c, &r, 1, &three);
+            }
+            for (int w = 1; w < 3; w++) {
+                char nx[32], ny[32];
+                snprintf(nx, sizeof nx, "wp[%d].x", w);
+                snprintf(ny, sizeof ny, "wp[%d].y", w);
+                const double x = 10.0 * w, y = pick(3) - 1.0;
+                if (strcmp(v->name, nx) == 0) {
+                    fmi2SetReal(c, &r, 1, &x);
+                } else if (strcmp(v->name, ny) == 0) {
+                    fmi2SetReal(c, &r, 1, &y);
+                }
+            }
+        }
+#endif
+        fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0);
+        fmi2EnterInitializationMode(c);
+        fmi2ExitInitializationMode(c);
+    }
+    const int n = 20 + pick(60);
+    for (int k = 0; k < n; k++) {
+        const fmi2ValueReference vr = some_vr();
+        switch (pick(16)) {
+        case 0:
+        case 1:
+        case 2: {
+            const double x = vr < NSB_NVARS ? value_for(&NSB_VARS[vr]) : unit();
+            if (pick(2) && vr < NSB_NVARS && NSB_VARS[vr].causality == NSB_CAUS_PARAMETER) {
+                break; /* half the parameter changes are skipped: runs keep going */
+            }
+            CALL("fmi2SetReal", fmi2SetReal(c, &vr, 1, &x));
+            break;
+        }
+        case 3: {
+            const fmi2Integer x = pick(4) ? pick(70) - 3 : (fmi2Integer)next();
+            CALL("fmi2SetInteger", fmi2SetInteger(c, &vr, 1, &x));
+            break;
+        }
+        case 4: {
+            const fmi2Boolean x = pick(4) ? pick(2) : (fmi2Boolean)pick(100);
+            CALL("fmi2SetBoolean", fmi2SetBoolean(c, &vr, 1, &x));
+            break;
+        }
+        case 5: {
+            double x;
+            fmi2Integer i;
+            fmi2Boolean b;
+            CALL("fmi2GetReal", fmi2GetReal(c, &vr, 1, &x));
+            CALL("fmi2GetInteger", fmi2GetInteger(c, &vr, 1, &i));
+            CALL("fmi2GetBoolean", fmi2GetBoolean(c, &vr, 1, &b));
+            break;
+        }
+        case 6:
+            CALL("fmi2SetupExperiment", fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0));
+            CALL("fmi2EnterInitializationMode", fmi2EnterInitializationMode(c));
+            break;
+        case 7:
+            if (CALL("fmi2ExitInitializationMode", fmi2ExitInitializationMode(c)) <= fmi2Warning) {
+                outputs_finite(c, "fmi2ExitInitializationMode");
+                t = 0.0;
+            }
+            break;
+        case 8:
+        case 9:
+        case 10: {
+            const double h = pick(5) ? 0.005 * (1 + pick(20)) : (pick(2) ? -0.02 : 1e9);
+            const double at = pick(8) ? t : t + 1.0;
+            if (CALL("fmi2DoStep", fmi2DoStep(c, at, h, fmi2True)) <= fmi2Warning) {
+                outputs_finite(c, "fmi2DoStep");
+                t = at + h;
+                steps_ok++;
+            }
+            break;
+        }
+        case 11: {
+            fmi2FMUstate *s = &states[pick(4)];
+            CALL("fmi2GetFMUstate", fmi2GetFMUstate(c, s));
+            break;
+        }
+        case 12: {
+            fmi2FMUstate s = states[pick(4)];
+            if (s && CALL("fmi2SetFMUstate", fmi2SetFMUstate(c, s)) == fmi2OK) {
+                fmi2Real tt;
+                t = fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &tt) == fmi2OK ? tt : t;
+            }
+            break;
+        }
+        case 13: {
+            fmi2FMUstate *s = &states[pick(4)];
+            CALL("fmi2FreeFMUstate", fmi2FreeFMUstate(c, s));
+            break;
+        }
+        case 14: { /* serialize, flip bytes, deserialize */
+            fmi2FMUstate s = states[pick(4)];
+            size_t size = 0;
+            if (!s || fmi2SerializedFMUstateSize(c, s, &size) != fmi2OK || size == 0) {
+                break;
+            }
+            fmi2Byte *bytes = malloc(size);
+            if (CALL("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, s, bytes, size)) == fmi2OK) {
+                const int flips = pick(4);
+                for (int f = 0; f < flips; f++) {
+                    bytes[pick((int)size)] ^= (fmi2Byte)(1u << pick(8));
+                }
+                fmi2FMUstate d = NULL;
+                if (CALL("fmi2DeSerializeFMUstate",
+                         fmi2DeSerializeFMUstate(c, bytes, size, &d)) == fmi2OK) {
+                    /* accepted: it must be a state the FMU runs from */
+                    if (CALL("fmi2SetFMUstate", fmi2SetFMUstate(c, d)) == fmi2OK) {
+                        fmi2Real tt = 0.0;
+                        if (fmi2GetRealStatus(c, fmi2LastSuccessfulTime, &tt) == fmi2OK) {
+                            t = tt;
+                            if (CALL("fmi2DoStep", fmi2DoStep(c, t, 0.02, fmi2True)) <=
+                                fmi2Warning) {
+                                t += 0.02;
+                            }
+                        }
+                    }
+                    CALL("fmi2FreeFMUstate", fmi2FreeFMUstate(c, &d));
+                }
+            }
+            free(bytes);
+            break;
+        }
+        default:
+            if (pick(3) == 0) {
+                CALL("fmi2Reset", fmi2Reset(c));
+                t = 0.0;
+            } else {
+                CALL("fmi2Terminate", fmi2Terminate(c));
+            }
+            break;
+        }
+    }
+    if (pick(2)) { /* or leave them to fmi2FreeInstance */
+        for (int s = 0; s < 4; s++) {
+            CALL("fmi2FreeFMUstate", fmi2FreeFMUstate(c, &states[s]));
+        }
+    }
+    fmi2FreeInstance(c);
+}
+
+int main(int argc, char **argv)
+{
+    const unsigned long long seed = argc > 1 ? strtoull(argv[1], NULL, 10) : 1;
+    const int cases = argc > 2 ? atoi(argv[2]) : 100;
+    rng_state = seed * 2654435761ULL + 88172645463325252ULL;
+    for (int k = 0; k < cases; k++) {
+        one_case(k);
+    }
+    printf("fuzz_fmi(%s): %d cases, %ld FMI calls, %ld error returns, %ld steps done, "
+           "%ld findings\n", MODEL_IDENTIFIER, cases, calls, error_returns, steps_ok, findings);
+    return findings ? 1 : 0;
+}
