@@ -57,6 +57,7 @@ foreach(MODEL NSbSWR Vehicle)
   target_compile_options(${MODEL} PRIVATE ${NSB_WARNINGS} -fvisibility=hidden)
   target_link_options(${MODEL} PRIVATE -static-libgcc)
   target_link_libraries(${MODEL} PRIVATE m)
+  target_compile_definitions(${MODEL} PRIVATE NSB_PORTABLE_GLIBC) # glibc_compat.h
 
   file(GLOB MODEL_FILES ${MODEL_DIR}/*)
   set(FMI2_HEADER_PATHS)

@@ -13,6 +13,18 @@ import xml.etree.ElementTree as ET
 def main(argv: list[str]) -> int:
     model, xml_path, out = argv[1], argv[2], argv[3]
     root = ET.parse(xml_path).getroot()
+    DEFAULT_EXPERIMENT = {
+        "NSbSWR": "With the start values, the controller drives from the pose (0, 0, 0) "
+                  "towards four waypoints of a gentle S, (10, 0), (20, 3), (30, 3), (40, 0), "
+                  "at 5 m/s; its monitor verifies the first segment at initialization "
+                  "(<code>reach.status</code> 1). Its pose inputs are not moved by anything "
+                  "when it runs alone: connect <code>V</code>, <code>gamma</code> to "
+                  "Vehicle.fmu and its pose back (see the wiring in the project's "
+                  "docs/fmu-interface.md) to close the loop.",
+        "Vehicle": "With the start values, the tricycle drives a constant left turn: "
+                   "<code>V</code> = 5 m/s, <code>gamma</code> = 0.1 rad (a circle of "
+                   "about 25 m radius); connect its inputs to NSbSWR.fmu's outputs to "
+                   "follow waypoints."}
     rows = []
     for sv in root.iter("ScalarVariable"):
         name = sv.get("name", "")
@@ -25,6 +37,10 @@ def main(argv: list[str]) -> int:
     page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>{model}</title></head>
 <body><h1>{model}.fmu</h1><p>{html.escape(root.get("description", ""))}.
 FMI 2.0 Co-Simulation, part of nsbswr-cosim. Slot variables are listed for slot 0.</p>
+<h2>Simulated alone</h2><p>{DEFAULT_EXPERIMENT.get(model, "")}</p>
+<h2>Timing</h2><p>The FMU samples at its own <code>dt</code> (0.02 s) whatever the
+communication step: a step runs the samples whose instants fall in it and holds the outputs
+of the last one; a step shorter than <code>dt</code> or not a multiple of it is fine.</p>
 <table border="1"><tr><th>name</th><th>type</th><th>causality</th><th>unit</th>
 <th>start</th><th>description</th></tr>
 {chr(10).join(rows)}

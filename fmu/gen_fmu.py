@@ -107,9 +107,28 @@ def limits_and_gains(v_max: float) -> list[Var]:
         real("V_max", "parameter", "Speed limit", v_max, "m/s", 0.0, INF, True),
         real("gamma_max", "parameter", "Steering limit", 20 * DEG, "rad", 0.0, 89 * DEG, True,
              deg=True),
-        real("dt", "parameter", "Internal sample time; a communication step must be a multiple",
-             0.02, "s", 0.0, 1.0, True),
+        real("dt", "parameter", "Internal sample time (any communication step: the outputs are "
+             "held between samples)", 0.02, "s", 0.0, 1.0, True),
     ]
+
+
+# The default experiment simulated alone shows something: NSbSWR.fmu drives towards four
+# waypoints of a gentle S ahead of its start pose (the monitor verifies the first segment at
+# initialization); Vehicle.fmu, its inputs unconnected, drives a constant left turn.
+DEFAULT_WP = ((10.0, 0.0), (20.0, 3.0), (30.0, 3.0), (40.0, 0.0))
+DEFAULT_VEHICLE_INPUTS = {"V": 5.0, "gamma": 0.1}
+
+
+def with_default_waypoints(v: list[Var]) -> list[Var]:
+    for var in v:
+        for k, (x, y) in enumerate(DEFAULT_WP):
+            if var.name == f"wp[{k}].x":
+                var.start = x
+            elif var.name == f"wp[{k}].y":
+                var.start = y
+            elif var.name == f"wp[{k}].V_T":
+                var.start = 5.0
+    return v
 
 
 def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
@@ -127,7 +146,7 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
         boolean("literal_law", "parameter",
                 "Use the original 1/sin(e_theta) instead of the regularised term", False),
         *limits_and_gains(10.0),
-        integer("wp.count", "parameter", "Number of waypoints in use", 1, 1, n_wp),
+        integer("wp.count", "parameter", "Number of waypoints in use", len(DEFAULT_WP), 1, n_wp),
     ]
     v += slots("wp", n_wp, [
         real("x", "parameter", "Waypoint x", 0.0, "m", cname="R_WP_X"),
@@ -356,7 +375,7 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
              cname="R_HULL_X"),
         real("y", "output", "Reachable-space hull vertex y", unit="m", cname="R_HULL_Y"),
     ])
-    return v
+    return with_default_waypoints(v)
 
 
 def vehicle_vars(sz: dict[str, int]) -> list[Var]:
@@ -376,8 +395,9 @@ def vehicle_vars(sz: dict[str, int]) -> list[Var]:
         real("b_emergency", "parameter", "Hardest braking the vehicle can do (0: none)", 0.0,
              "m/s2", 0.0),
         real("V0", "parameter", "Initial speed", 0.0, "m/s", 0.0),
-        real("V", "input", "Speed command", 0.0, "m/s"),
-        real("gamma", "input", "Steering command", 0.0, "rad", deg=True),
+        real("V", "input", "Speed command", DEFAULT_VEHICLE_INPUTS["V"], "m/s"),
+        real("gamma", "input", "Steering command", DEFAULT_VEHICLE_INPUTS["gamma"], "rad",
+             deg=True),
         real("pose.x", "output", "True x (rear-axle midpoint)", unit="m"),
         real("pose.y", "output", "True y", unit="m"),
         real("pose.theta", "output", "True heading, wrapped to (-pi, pi]", unit="rad", deg=True),

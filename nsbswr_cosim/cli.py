@@ -373,9 +373,13 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from .binaries import bin_dir, fmu_path
     from .fmu import describe
 
+    fmus = {m: describe(fmu_path(m)) for m in ("NSbSWR", "Vehicle")}
+    slots = fmus["NSbSWR"]["slots"]
     info = {"version": __version__, "bin_dir": str(bin_dir()),
-            "waypoint_slots": core.max_waypoints(),
-            "fmus": {m: describe(fmu_path(m)) for m in ("NSbSWR", "Vehicle")}}
+            "waypoint_slots": core.max_waypoints(), "obstacle_slots": slots.get("obs", 0),
+            "boundary_slots": {"left": slots.get("bnd_left", 0),
+                               "right": slots.get("bnd_right", 0)},
+            "hull_points": slots.get("hull", 0), "fmus": fmus}
     print(json.dumps(info, indent=1))
     return 0
 
@@ -573,6 +577,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"nsbswr-cosim: {exc}", file=sys.stderr)
         return 2
     except UsageError as exc:
+        print(f"nsbswr-cosim {args.command}: {exc}", file=sys.stderr)
+        return 2
+    except ImportError as exc:  # the C core or an FMU does not match this package
+        from .core import CoreMismatch
+
+        if not isinstance(exc, CoreMismatch):
+            raise
         print(f"nsbswr-cosim {args.command}: {exc}", file=sys.stderr)
         return 2
 

@@ -122,16 +122,24 @@ _dp = np.ctypeslib.ndpointer(dtype=np.float64, flags="C_CONTIGUOUS")
 _ip = np.ctypeslib.ndpointer(dtype=np.int32, flags="C_CONTIGUOUS")
 
 
+class CoreMismatch(ImportError):
+    """The C core found is not the one this Python package was built with."""
+
+
 @functools.cache
 def library() -> C.CDLL:
     """Load the C API once and check the struct layouts."""
-    lib = C.CDLL(str(core_library()))
+    path = core_library()
+    lib = C.CDLL(str(path))
     lib.nsb_sizeof.argtypes = [C.c_char_p]
     lib.nsb_strerror.restype = C.c_char_p
     for name, cls in _STRUCTS.items():
         n = lib.nsb_sizeof(name.encode())
         if n != C.sizeof(cls):
-            raise ImportError(f"{name}: C has {n} bytes, the ctypes mirror {C.sizeof(cls)}")
+            raise CoreMismatch(f"the C core at {path} does not match this nsbswr_cosim "
+                               f"({name}: C has {n} bytes, the ctypes mirror "
+                               f"{C.sizeof(cls)}): reinstall the package, or point "
+                               "NSBSWR_BIN_DIR at a build of the same version")
     lib.nsb_control_step.argtypes = [C.POINTER(CGains), C.POINTER(CLimits),
                                      C.POINTER(CWaypoint), C.POINTER(CPose),
                                      C.POINTER(CControlOut)]

@@ -194,12 +194,18 @@ def _variables(path: str, mtime_ns: int) -> dict[str, _Var]:
 
 def describe(path: Path | str) -> dict[str, Any]:
     """Identity of an FMU file without instantiating it: model, GUID, variable counts."""
+    import re
+
     md = read_model_description(str(path))
     counts: dict[str, int] = {}
+    slots: dict[str, int] = {}  # numbered slot groups (wp, obs, bnd_left, hull...): how many
     for v in md.modelVariables:
         counts[v.causality] = counts.get(v.causality, 0) + 1
+        m = re.fullmatch(r"(\w+)\[(\d+)\]\.\w+", v.name)
+        if m:
+            slots[m.group(1)] = max(slots.get(m.group(1), 0), int(m.group(2)) + 1)
     return {"path": str(path), "model": md.modelName, "fmi": md.fmiVersion, "guid": md.guid,
-            "variables": len(md.modelVariables), "by_causality": counts}
+            "variables": len(md.modelVariables), "by_causality": counts, "slots": slots}
 
 
 class FMU:

@@ -6,7 +6,9 @@ closed, then renamed: a Parquet file is only readable once its footer is written
 the run goes on, so a run that fails half-way keeps every row written before the failure
 (:meth:`StepLog.close` runs from the master's ``finally``), and a run killed outright keeps
 every row of its CSV up to the last flush: :func:`read_steps` opens either.
-The schema is written once beside them as ``schema.json``. ``obstacles.csv`` (every
+The schema of every output (``steps.csv``/``.parquet``, ``obstacles.csv``,
+``reach.json``, ``events.json``, ``summary.json``: name, type, unit, meaning) is written
+once beside them as ``schema.json``. ``obstacles.csv`` (every
 obstacle the world reports, per sample) streams the same way (:class:`ObstacleLog`).
 """
 
@@ -83,6 +85,66 @@ SCHEMA: tuple[Column, ...] = (
     Column("collision", "bool", "", "the world (SUMO) reported a collision of the ego"),
     Column("world_time", "float64", "s", "time of the world (SUMO) after its step"),
 )
+
+C = Column
+# The other outputs of a run, described like the step log's columns (schema.json holds all).
+OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
+    "obstacles.csv": (
+        C("step", "int32", "", "sample index k"), C("t", "float64", "s", "time of sample k"),
+        C("id", "str", "", "the world's id of the obstacle (SUMO's vehicle id)"),
+        C("x", "float64", "m", "footprint centre x"), C("y", "float64", "m", "centre y"),
+        C("theta", "float64", "rad", "heading"), C("length", "float64", "m", "length"),
+        C("width", "float64", "m", "width"),
+        C("speed", "float64", "m/s", "speed along its heading (<= 0.1: standing)")),
+    "reach.json": (  # a list, one object per analysis
+        C("step", "int32", "", "sample at which the analysis ran"),
+        C("t", "float64", "s", "its time"), C("target", "int32", "", "waypoint index analysed"),
+        C("status", "str", "", "VERIFIED, UNVERIFIED or ERROR"),
+        C("reason", "int32", "", "why it ended (the FMU's reach.reason)"),
+        C("steps", "int32", "", "samples integrated"),
+        C("t_f", "float64", "s", "time by which the whole set switched (-1: not)"),
+        C("cpu_us", "float64", "us", "CPU time of the analysis"),
+        C("pieces", "int32", "", "most zonotopes the set was split into"),
+        C("hull", "list[[float64, float64]]", "m", "the reachable space's convex hull"),
+        C("window_covered", "bool", "", "the boundary windows fed reached past the hull"),
+        C("border_beyond", "int32", "", "bit 0 left, bit 1 right: the hull reaches past a "
+          "boundary input's end"),
+        C("risk", "bool", "", "a predicted intersection"),
+        C("risk_kind", "str", "", "left, right or obstacle (empty: none)"),
+        C("risk_obstacle", "str", "", "the obstacle's id (empty: none)"),
+        C("risk_depth", "float64", "m", "penetration of the deepest entry"),
+        C("theta_R", "float64", "rad", "the rotation that would clear it (Fig. 13)"),
+        C("regions", "object", "m", "per region (left, right, obstacle): clearance and the "
+          "closest points a (hull) and b (region)"),
+        C("tried", "int32", "", "K_theta candidates re-verified (Algorithm 3)"),
+        C("mitigated", "bool", "", "a candidate cleared the prediction"),
+        C("K_theta", "float64", "", "the gain used for the segment"),
+        C("predicted", "bool", "", "the prediction acts (an obstacle grown by LD, a border)")),
+    "events.json": (  # a list, one object per event
+        C("step", "int32", "", "sample of the event"), C("t", "float64", "s", "its time"),
+        C("event", "str", "", "collision (with), teleport (vehicle), ego_removed, "
+          "obstacles_truncated (seen, slots), hull_beyond_window (target), blocked (by), "
+          "unverified (target), interrupted (signal)")),
+    "summary.json": (
+        C("scenario", "str", "", "scenario id"), C("out_dir", "str", "", "this folder"),
+        C("stop_reason", "str", "", "done, timeout, collision, blocked, unverified, "
+          "interrupted, io_error, ego_removed, sumo_error, fmu_error"),
+        C("steps", "int32", "", "last sample index"),
+        C("sim_time", "float64", "s", "simulated time"),
+        C("waypoints", "int32", "", "waypoints of the scenario"),
+        C("switches", "int32", "", "waypoint switches made"),
+        C("finish_time", "float64", "s", "time of the last switch (null: not done)"),
+        C("wall_time", "float64", "s", "wall time of the run"),
+        C("error", "str", "", "what stopped it, when not done (null: nothing)"),
+        C("extra", "object", "", "clearances [m] (min_road_clearance, "
+          "min_obstacle_clearance), world, collisions, sumo_seed, ego_inserted, "
+          "speed_changes, failsafe_samples, emergency_samples, max_braking and "
+          "max_acceleration [m/s^2], the monitor's figures (reach_analyses, reach_verified, "
+          "reach_cpu_us_mean/max [us], predicted_intersections, gain_changes, mitigated, "
+          "unmitigated, predicted_in_periods), samples_by_mode"),
+        C("logs", "object", "", "per log file: rows and sha256 (a finished run's logs "
+          "match)")),
+}
 
 _PA = {"float64": pa.float64(), "int32": pa.int32(), "bool": pa.bool_(), "str": pa.string()}
 
@@ -215,8 +277,10 @@ class StepLog(_TableLog):
     def __init__(self, out_dir: Path, flush_every: int = 250):
         self.out_dir = Path(out_dir)
         self.out_dir.mkdir(parents=True, exist_ok=True)
-        (self.out_dir / "schema.json").write_text(
-            json.dumps([asdict(c) for c in SCHEMA], indent=1) + "\n")
+        (self.out_dir / "schema.json").write_text(json.dumps(
+            {"steps.csv": [asdict(c) for c in SCHEMA]}
+            | {f: [asdict(c) for c in cols] for f, cols in OUTPUT_SCHEMAS.items()},
+            indent=1) + "\n")
         schema = arrow_schema()
         super().__init__(_Sink(self.out_dir / "steps.csv", self.out_dir / "steps.parquet",
                                schema, "none"), schema, [c.name for c in SCHEMA], flush_every)

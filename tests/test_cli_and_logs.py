@@ -43,6 +43,14 @@ def test_run_no_sumo_writes_every_output(tmp_path: Path) -> None:
     eff = tomllib.loads((out / "effective_config.toml").read_text())
     assert eff["gains"]["K_theta"] == 0.19
     assert (out / "plots" / "trajectory.png").stat().st_size > 20_000
+    # schema.json describes every output, and exactly what is in it
+    schema = {f: [c["name"] for c in cols]
+              for f, cols in json.loads((out / "schema.json").read_text()).items()}
+    assert schema["steps.csv"] == list(df.columns) == list(csv.columns)
+    assert schema["obstacles.csv"] == list(pd.read_csv(out / "obstacles.csv").columns)
+    assert all(list(a) == schema["reach.json"]
+               for a in json.loads((out / "reach.json").read_text()))
+    assert list(summary) == schema["summary.json"]
 
 
 def test_set_override_reaches_the_fmu(tmp_path: Path, capsys) -> None:

@@ -1,4 +1,5 @@
 /* Single translation unit of NSbSWR.fmu (the <SourceFiles> entry of the FMU). */
+#include "glibc_compat.h" /* first: the portable symbol versions */
 #ifndef _POSIX_C_SOURCE
 #define _POSIX_C_SOURCE 199309L /* before any system header: reach.c's thread CPU clock */
 #endif
