@@ -305,12 +305,16 @@ def _local(tasks: list[Task], out_root: Path, workers: int, timeout: float | Non
 
 def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
           ) -> Iterable[dict[str, Any]]:
+    """The tasks on Dask: a LocalCluster here (``local``) or the scheduler at an address.
+    Scenarios travel to the workers and run folders come back (:mod:`.cluster`): the
+    workers need the package installed, nothing else."""
     try:
         from dask.distributed import Client, LocalCluster
-        from dask.distributed import as_completed as dask_completed
     except ImportError:
         raise RuntimeError("scheduler given but dask.distributed is not installed "
                            "(pip install 'nsbswr-cosim[dask]')") from None
+    from .cluster import run_on
+
     cluster = None
     if scheduler == "local":
         # one thread per worker process: a worker runs one simulation at a time
@@ -318,16 +322,13 @@ def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
                                dashboard_address=None)
         client = Client(cluster)
     else:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout=30)
+        except OSError as exc:
+            raise RuntimeError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
     try:
-        futures = client.map(run_task, tasks, out_root=str(out_root), pure=False)
-        owner = {f.key: t for f, t in zip(futures, tasks)}
-        for f in dask_completed(futures):
-            try:
-                yield f.result()
-            except Exception as exc:  # noqa: BLE001  (a lost worker: that run failed)
-                t = owner[f.key]
-                yield _error_row(t, run_dir(out_root, t), exc, 0.0)
+        yield from run_on(client, tasks, out_root, run_task, run_dir,
+                          lambda t, out, exc: _error_row(t, out, exc, 0.0))
     finally:
         client.close()
         if cluster is not None:
@@ -371,6 +372,13 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
     _write_parquet(outcomes, out_root / "results.parquet")
     write_junit(outcomes, out_root / "junit.xml")
     return outcomes
+
+
+def read_results(folder: Path) -> list[dict[str, Any]]:
+    """A batch's results table (results.parquet, typed), a dict per row in task order."""
+    import pandas as pd
+
+    return pd.read_parquet(Path(folder) / "results.parquet").to_dict("records")
 
 
 def _write_parquet(outcomes: list[Outcome], path: Path) -> None:

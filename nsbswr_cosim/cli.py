@@ -179,9 +179,18 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         print("nsbswr-cosim batch: no scenarios given and none under ./sumo_nets",
               file=sys.stderr)
         return 2
+    from .cluster import PackError, grid_cells
+
+    try:
+        cells = grid_cells(args.grid)
+    except ValueError as exc:
+        print(f"nsbswr-cosim batch: {exc}", file=sys.stderr)
+        return 2
     for n in names:
-        loader.load(n)  # fail before starting anything, naming the file and field
-    tasks = [batch.Task(n, s, sumo=not args.no_sumo) for n in names for s in seeds]
+        for cell in cells:  # fail before starting anything, naming the file and field
+            loader.load(n, [*args.set, *cell])
+    tasks = [batch.Task(n, s, sumo=not args.no_sumo, overrides=(*args.set, *cell),
+                        label=",".join(cell)) for n in names for cell in cells for s in seeds]
     out = Path(args.out)
     bar = tqdm(total=len(tasks), desc="batch", unit="run", disable=args.no_progress)
 
@@ -193,7 +202,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     try:
         outcomes = batch.run_batch(tasks, out, workers=args.workers, scheduler=args.scheduler,
                                    resume=args.resume, on_result=done, timeout=args.timeout)
-    except RuntimeError as exc:
+    except (RuntimeError, PackError) as exc:
         bar.close()
         print(f"nsbswr-cosim batch: {exc}", file=sys.stderr)
         return 2
@@ -471,6 +480,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--resume", action="store_true",
                    help="judge runs already finished in --out (a summary.json whose logs "
                    "match its row counts and digests) instead of running them again")
+    b.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario key in every run (repeatable)")
+    b.add_argument("--grid", action="append", default=[], metavar="KEY=V1,V2,...",
+                   help="a parameter axis: every run once per value, the cross product of "
+                   "all --grid options (repeatable); each cell's runs go to <out>/<scenario>/"
+                   "<cell>/<seed> and its overrides are in the results' label column")
     b.add_argument("--timeout", type=float, metavar="SECONDS",
                    help="stop a run after this much wall time and record it (local pool)")
     b.add_argument("--no-sumo", action="store_true", help="the scenario world, no SUMO")

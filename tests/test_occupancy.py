@@ -73,8 +73,9 @@ def _outside(o: tuple, a_max: float, T: float, rng: np.random.Generator, blocks:
 
 def test_occupancy_holds_every_sampled_drive() -> None:
     rng = np.random.default_rng(20261220)
-    for _ in range(150):
-        klo, khi = sorted(rng.choice([0.0, rng.uniform(-0.25, 0.25)], size=2))
+    for _ in range(300):
+        klo, khi = sorted(rng.choice([0.0, rng.uniform(-0.25, 0.25)], size=2)
+                          if rng.random() < 0.5 else rng.uniform(-0.25, 0.25, size=2))
         o = (rng.uniform(-50, 50), rng.uniform(-50, 50), rng.uniform(-math.pi, math.pi),
              rng.uniform(3.0, 12.0), rng.uniform(1.5, 2.6), rng.uniform(0.0, 15.0), klo, khi)
         a_max = rng.uniform(0.0, 4.0)
@@ -98,3 +99,22 @@ def test_straight_bounds_give_the_swept_footprint() -> None:
     r = Polygon(core.occupancy((0.0, 0.0, 0.0, 4.0, 2.0, 5.0, 0.0, 0.0), 1.0, 2.0, 1.0))
     s0, s1 = 5.0 - 0.5, 10.0 + 2.0
     assert math.isclose(r.area, (s1 - s0 + 4.0) * 2.0, rel_tol=1e-12)
+
+
+def test_one_way_turn_holds_its_drives_and_drops_the_straight_path() -> None:
+    """A car on a left curve (curvature within [0.015, 0.025], so it turns less than pi/2
+    in the time): its sampled drives stay inside, and the occupancy no longer holds the
+    straight-on path off the curve (it is smaller than the one widened to hold 0)."""
+    rng = np.random.default_rng(11)
+    for _ in range(60):
+        o = (rng.uniform(-20, 20), rng.uniform(-20, 20), rng.uniform(-math.pi, math.pi), 4.5,
+             1.8, rng.uniform(5.0, 15.0), 0.015, 0.025)
+        assert _outside(o, 2.0, 3.0, rng, blocks=6) <= 1e-9, o
+        mirrored = (*o[:6], -0.025, -0.015)
+        assert _outside(mirrored, 2.0, 3.0, rng, blocks=6) <= 1e-9, mirrored
+    o = (0.0, 0.0, 0.0, 4.5, 1.8, 14.0, 0.015, 0.025)
+    one_way = Polygon(core.occupancy(o, 2.0, 2.5, 2.0))
+    widened = Polygon(core.occupancy((*o[:6], 0.0, 0.025), 2.0, 2.5, 2.0))
+    assert one_way.area < 0.8 * widened.area
+    straight_on = road.rectangle(14.0 * 2.25, 0.0, 0.0, 4.5, 1.8)  # had it not turned
+    assert not one_way.contains(straight_on)

@@ -126,8 +126,37 @@ void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, do
     const double c = cos(o->th), s = sin(o->th);
     double s0 = o->speed * t0 - 0.5 * a_max * t0 * t0;
     double s1 = o->speed * t1 + 0.5 * a_max * t1 * t1;
+    if (o->speed >= 0.0 && a_max > 0.0 && t0 * a_max > o->speed) {
+        s0 = 0.5 * o->speed * o->speed / a_max; /* stopped by then: it does not reverse */
+    }
     if (o->speed >= 0.0 && s0 < 0.0) {
-        s0 = 0.0; /* it does not reverse */
+        s0 = 0.0;
+    }
+    const double half_pi = 0.5 * 3.14159265358979323846;
+    const double L2 = 0.5 * o->length, W2 = 0.5 * o->width, R = hypot(L2, W2);
+    if (o->speed >= 0.0 && s0 >= 0.0 && (o->kappa_lo > 0.0 || o->kappa_hi < 0.0) &&
+        fmax(fabs(o->kappa_lo), fabs(o->kappa_hi)) * s1 <= half_pi) {
+        /* a path that turns one way only (curvature within [a, b], 0 < a <= b, mirrored
+         * for a right turn), by less than pi/2: its heading deviation phi(s') lies in
+         * [a s', b s'] within [0, pi/2], where cos falls and sin rises with phi, so each
+         * coordinate of its centre lies between those of the two arcs of curvature a and b
+         * (both increase with s there) */
+        const double sg = o->kappa_lo > 0.0 ? 1.0 : -1.0;
+        const double a = sg > 0.0 ? o->kappa_lo : -o->kappa_hi;
+        const double b = sg > 0.0 ? o->kappa_hi : -o->kappa_lo;
+        const double x_lo = sin(b * s0) / b, x_hi = sin(a * s1) / a;
+        const double y_lo = (1.0 - cos(a * s0)) / a, y_hi = (1.0 - cos(b * s1)) / b;
+        const double p0 = a * s0, p1 = b * s1; /* the footprint's heading deviations */
+        const double tx = atan2(W2, L2), ty = atan2(L2, W2);
+        const double hx = (p0 <= tx && tx <= p1) ? R
+                          : fmax(L2 * cos(p0) + W2 * sin(p0), L2 * cos(p1) + W2 * sin(p1));
+        const double hy = (p0 <= ty && ty <= p1) ? R
+                          : fmax(L2 * sin(p0) + W2 * cos(p0), L2 * sin(p1) + W2 * cos(p1));
+        const double mx = 0.5 * (x_lo + x_hi), my = sg * 0.5 * (y_lo + y_hi);
+        const double len = (x_hi - x_lo) + 2.0 * hx, wid = (y_hi - y_lo) + 2.0 * hy;
+        geo_rect(o->x + c * mx - s * my, o->y + s * mx + c * my, o->th,
+                 len * (1.0 + 1e-12) + 1e-9, wid * (1.0 + 1e-12) + 1e-9, LD, r);
+        return;
     }
     const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
     if (lo == 0.0 && hi == 0.0) { /* its footprint swept along its heading */
@@ -147,10 +176,9 @@ void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, do
         x_lo = fmin(path_x_min(m, s0), path_x_min(m, s1)), x_hi = s1;
     }
     const double y_hi = path_y_max(hi, -lo, S), y_lo = -path_y_max(-lo, hi, S);
-    const double L2 = 0.5 * o->length, W2 = 0.5 * o->width, R = hypot(L2, W2);
     const double phi = m * S; /* the largest heading deviation */
     double hx = R, hy = R;
-    if (phi < 0.5 * 3.14159265358979323846) {
+    if (phi < half_pi) {
         hx = phi >= atan2(W2, L2) ? R : L2 * cos(phi) + W2 * sin(phi);
         hy = phi >= atan2(L2, W2) ? R : L2 * sin(phi) + W2 * cos(phi);
     }

@@ -13,7 +13,7 @@ enum { NSB_RISK_NONE = 0, NSB_RISK_LEFT = 1, NSB_RISK_RIGHT = 2, NSB_RISK_OBSTAC
 /* An obstacle: footprint centre [m], heading [rad], size [m], speed along its heading
  * [m/s]; a moving one's path curvature bounds [1/m] (kappa_lo <= kappa_hi; 0, 0: it keeps
  * its heading): along its path its heading turns by between kappa_lo s and kappa_hi s after
- * s metres (the interval is widened to hold 0). */
+ * s metres. */
 typedef struct {
     double x, y, th, length, width, speed;
     double kappa_lo, kappa_hi;

@@ -28,6 +28,7 @@ from ..traffic import Obstacle
 MOVING = 0.1  # m/s: slower is standing (the FMU's own rule: |speed| <= 0.1 is static)
 TURN_AHEAD = 80.0  # m of a moving vehicle's path ahead whose turns bound its curvature
 TURN_MIN = 2.0  # m: a turn closer than this counts as made over this distance
+TURN_OFFSET = 0.02  # rad: a vehicle this close to its lane's direction is along it
 
 
 class SumoError(RuntimeError):
@@ -266,12 +267,16 @@ class SumoSession:
         return got
 
     def _turning(self, vid: str, theta: float) -> tuple[float, float]:
-        """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO (its lane from its
+        """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO: its lane from its
         place on, then the junction's internal lane and the next lanes of its route, up to
-        TURN_AHEAD metres): the least and greatest heading change per metre driven, taken
-        at every segment of that path (from TURN_MIN metres on), both widened to hold 0. The
-        FMU's occupancy of the vehicle then covers the turn it will take through a junction,
-        where a heading-only prediction misses it."""
+        TURN_AHEAD metres. Each joint of that polyline turns the heading by its angle over
+        the mean of the two segments beside it (the local curvature of the arc the shape
+        samples); a vehicle more than TURN_OFFSET off its lane's direction turns by the
+        difference over TURN_MIN metres. The bounds are the least and greatest of these:
+        0, 0 on a straight road (its heading, as before), one sign on a curve (the straight
+        path off the curve is not predicted), both through a junction that may turn either
+        way. The FMU's
+        occupancy of the vehicle covers every path within them."""
         ls = self.ls
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
@@ -279,9 +284,9 @@ class SumoSession:
         lanes = [lane]
         for link in ls.vehicle.getNextLinks(vid)[:3]:
             lanes += [ln for ln in (link[4], link[0]) if ln]  # via (internal), then next
-        lo = hi = 0.0
         s_base = -ls.vehicle.getLanePosition(vid)  # distances from the vehicle
-        phi, prev = 0.0, None  # the heading turned so far, unwrapped
+        kappas: list[float] = []
+        prev: tuple[float, float] | None = None  # the last segment's heading and length
         for ln in lanes:
             heads, starts, length = self._lane_shape(ln)
             ends = starts[1:] + [length]
@@ -289,14 +294,20 @@ class SumoSession:
                 if s_base + s1 <= 0.0:
                     continue  # behind the vehicle
                 if s_base + s0 > TURN_AHEAD:
-                    return max(lo, -1.0), min(hi, 1.0)
-                phi = (math.remainder(h - theta, math.tau) if prev is None
-                       else phi + math.remainder(h - prev, math.tau))
-                prev = h
-                ratio = phi / max(s_base + s0, TURN_MIN)
-                lo, hi = min(lo, ratio), max(hi, ratio)
+                    break
+                seg = s1 - s0
+                if prev is None:  # the vehicle's own heading against its segment's
+                    off = math.remainder(h - theta, math.tau)
+                    if abs(off) > TURN_OFFSET:  # not along its lane: it turns onto it
+                        kappas.append(off / TURN_MIN)
+                else:
+                    kappas.append(math.remainder(h - prev[0], math.tau)
+                                  / max(0.5 * (prev[1] + seg), 0.5 * TURN_MIN))
+                prev = (h, seg)
             s_base += length
-        return max(lo, -1.0), min(hi, 1.0)
+        if not kappas:
+            return 0.0, 0.0
+        return max(min(kappas), -1.0), min(max(kappas), 1.0)
 
     def draw_polygon(self, pid: str, points: list[tuple[float, float]], red: bool) -> None:
         """Show a reachable-space hull in SUMO (sumo-gui draws it; headless keeps it)."""

@@ -167,7 +167,7 @@ static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result 
         {R_clear_right, R_clear_right_ax, R_clear_right_ay, R_clear_right_bx, R_clear_right_by},
         {R_clear_obs, R_clear_obs_ax, R_clear_obs_ay, R_clear_obs_bx, R_clear_obs_by}};
     for (int k = 0; k < 3; k++) {
-        const int given = !isnan(rk->clear[k]);
+        const int given = isfinite(rk->clear[k]); /* NaN: not given; inf: nothing met */
         const double v[5] = {given ? rk->clear[k] : 1e9, rk->a[k].x, rk->a[k].y, rk->b[k].x,
                              rk->b[k].y};
         for (int q = 0; q < 5; q++) {
