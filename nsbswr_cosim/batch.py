@@ -20,7 +20,7 @@ import signal
 import time
 import traceback
 from collections.abc import Callable, Iterable
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 from multiprocessing import get_context
 from multiprocessing.connection import Connection, wait
 from pathlib import Path
@@ -41,6 +41,7 @@ class Task:
     sumo: bool = True
     overrides: tuple[str, ...] = ()
     label: str = ""
+    timeout: float | None = None  # s of wall time: the run ends wall_timeout past it
 
 
 @dataclass
@@ -146,7 +147,8 @@ def run_task(task: Task, out_root: str) -> dict[str, Any]:
     out = run_dir(Path(out_root), task)
     try:
         scn = loader.load(task.scenario, list(task.overrides))
-        cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo)
+        cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo,
+                  wall_budget=task.timeout)
         cosim.freeze_long_lived()  # once per worker: the libraries are loaded now
         summary = json.loads((out / "summary.json").read_text())
         return asdict(_outcome(task, scn, summary, out, resumed=False))
@@ -237,13 +239,16 @@ def _died(task: Task, out_root: Path, cause: str, reason: str, wall: float) -> d
     return row
 
 
+KILL_GRACE = 1.5  # a run this far over its --timeout (plus 10 s) is killed with its worker
+
+
 def _local(tasks: list[Task], out_root: Path, workers: int, timeout: float | None = None
            ) -> Iterable[dict[str, Any]]:
     """Run the tasks on ``workers`` local processes (spawned: each starts clean, with no
     inherited libsumo, FMU or BLAS state). A worker that dies (killed, a segfault in a
     native library, out of memory) fails only the run it had, with the signal or exit code
-    as its cause, and is replaced; a run over ``timeout`` seconds of wall time is stopped
-    (its worker killed and replaced) and recorded as ``wall_timeout``."""
+    as its cause, and is replaced. A run ends itself at its ``timeout`` (``wall_timeout``);
+    one still going well past it (stuck in a native call) is killed with its worker."""
     ctx = get_context("spawn")
     queue = list(tasks)
 
@@ -283,11 +288,12 @@ def _local(tasks: list[Task], out_root: Path, workers: int, timeout: float | Non
                     cause = (f"worker killed by {signal.Signals(-code).name}" if code and code < 0
                              else f"worker exited with code {code}")
                     yield _died(w.task, out_root, cause, "killed", wall)
-                elif timeout is not None and wall > timeout:
+                elif timeout is not None and wall > KILL_GRACE * timeout + 10.0:
+                    # the run ends itself at its budget; one stuck in a native call is killed
                     w.proc.kill()
                     w.proc.join()
                     yield _died(w.task, out_root, f"over its time budget of {timeout:g} s "
-                                "(--timeout): stopped", "wall_timeout", wall)
+                                "(--timeout) and not ending: killed", "wall_timeout", wall)
                 else:
                     continue
                 w.conn.close()
@@ -344,6 +350,8 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
     out_root = Path(out_root)
     out_root.mkdir(parents=True, exist_ok=True)
     workers = workers or max(1, min(len(tasks), os.cpu_count() or 1))
+    if timeout is not None:  # every run ends itself at its budget, locally and on Dask
+        tasks = [replace(t, timeout=timeout) for t in tasks]
     rows: dict[Task, dict[str, Any]] = {}
     table = _Table(out_root / "results.csv")
     try:

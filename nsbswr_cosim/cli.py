@@ -487,7 +487,8 @@ def build_parser() -> argparse.ArgumentParser:
                    "all --grid options (repeatable); each cell's runs go to <out>/<scenario>/"
                    "<cell>/<seed> and its overrides are in the results' label column")
     b.add_argument("--timeout", type=float, metavar="SECONDS",
-                   help="stop a run after this much wall time and record it (local pool)")
+                   help="a run ends after this much wall time (wall_timeout), locally and on "
+                   "Dask; one stuck in a native call is killed with its local worker")
     b.add_argument("--no-sumo", action="store_true", help="the scenario world, no SUMO")
     b.add_argument("--no-progress", action="store_true", help="no progress bar")
     b.set_defaults(func=_cmd_batch)

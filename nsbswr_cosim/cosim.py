@@ -297,21 +297,23 @@ def write_summary(out_dir: Path, result: RunResult) -> None:
 
 def run(scn: Scenario, out_dir: Path, seed: int | None = None, progress: bool = True,
         max_steps: int | None = None, sumo: bool = False, gui: bool = False,
-        world: World | None = None) -> RunResult:
+        world: World | None = None, wall_budget: float | None = None) -> RunResult:
     """Run a scenario (against SUMO when ``sumo``) and write its outputs to ``out_dir``.
-    SIGINT and SIGTERM end it at the next whole step (``interrupted``), an OS error (disk
-    full, folder removed) with ``io_error``; either way the FMUs and SUMO are closed and
-    what can still be written is."""
+    A run over ``wall_budget`` seconds of wall time ends at the next whole step
+    (``wall_timeout``); SIGINT and SIGTERM end it there too (``interrupted``), an OS error
+    (disk full, folder removed) with ``io_error``; either way the FMUs and SUMO are closed
+    and what can still be written is."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     (out_dir / "summary.json").unlink(missing_ok=True)  # not finished until written again
     with _stop_on_signals() as stop:
-        return _run(scn, out_dir, seed, progress, max_steps, sumo, gui, world, stop)
+        return _run(scn, out_dir, seed, progress, max_steps, sumo, gui, world, stop,
+                    wall_budget)
 
 
 def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
          max_steps: int | None, sumo: bool, gui: bool, world: World | None,
-         stop: dict[str, str]) -> RunResult:
+         stop: dict[str, str], wall_budget: float | None) -> RunResult:
     (out_dir / "effective_config.toml").write_text(tomli_w.dumps(scn.raw))
     t_wall = time.perf_counter()
     n_steps = int(round(scn.duration / scn.dt)) if max_steps is None else max_steps
@@ -374,6 +376,11 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
                 reason = "interrupted"
                 error = f"{stop['signal']} at t = {t:.2f} s"
                 events.append({"step": k, "t": t, "event": "interrupted", **stop})
+                break
+            if wall_budget is not None and time.perf_counter() - t_wall > wall_budget:
+                reason = "wall_timeout"
+                error = f"over its time budget of {wall_budget:g} s wall at t = {t:.2f} s"
+                events.append({"step": k, "t": t, "event": "wall_timeout"})
                 break
             ev = world.step()  # traffic to t; the ego is where it was placed
             if not ev.ego_present:

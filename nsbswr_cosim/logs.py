@@ -124,11 +124,11 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("step", "int32", "", "sample of the event"), C("t", "float64", "s", "its time"),
         C("event", "str", "", "collision (with), teleport (vehicle), ego_removed, "
           "obstacles_truncated (seen, slots), hull_beyond_window (target), blocked (by), "
-          "unverified (target), interrupted (signal)")),
+          "unverified (target), interrupted (signal), wall_timeout")),
     "summary.json": (
         C("scenario", "str", "", "scenario id"), C("out_dir", "str", "", "this folder"),
         C("stop_reason", "str", "", "done, timeout, collision, blocked, unverified, "
-          "interrupted, io_error, ego_removed, sumo_error, fmu_error"),
+          "interrupted, wall_timeout, io_error, ego_removed, sumo_error, fmu_error"),
         C("steps", "int32", "", "last sample index"),
         C("sim_time", "float64", "s", "simulated time"),
         C("waypoints", "int32", "", "waypoints of the scenario"),

@@ -157,3 +157,17 @@ def test_resume_never_passes_a_run_whose_logs_changed(tmp_path) -> None:
     assert not again[0].resumed and again[0].passed  # run again, not taken on its word
     os.remove(run / "obstacles.csv")
     assert not batch.run_batch([task], out, resume=True)[0].resumed
+
+
+def test_a_run_over_its_time_budget_ends_itself_and_is_recorded(standing, tmp_path) -> None:
+    """--timeout: the long run ends at its budget with its logs whole (wall_timeout), the
+    others pass; the same budget holds on Dask, where nothing can kill a worker's run."""
+    tasks = [batch.Task(str(standing), 1, sumo=False,
+                        overrides=("scenario.duration=600", "monitor.rerun=1")),
+             batch.Task(str(REPO / "sumo_nets" / "two_bends"), 1, sumo=False)]
+    rows = batch.run_batch(tasks, tmp_path / "b", workers=2, timeout=3.0)
+    long, short = rows
+    assert long.stop_reason == "wall_timeout" and "over its time budget of 3 s" in long.failure
+    assert 3.0 <= long.wall_time < 10.0 and short.passed
+    s = json.loads((Path(long.out_dir) / "summary.json").read_text())
+    assert batch.complete(Path(long.out_dir), s)
