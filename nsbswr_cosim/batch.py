@@ -72,6 +72,8 @@ class Outcome:
     max_braking: float = 0.0  # m/s^2, the plant's hardest
     failsafe_samples: int = 0
     emergency_samples: int = 0
+    predicted_intersections: int = 0
+    gain_changes: int = 0
 
 
 def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
@@ -125,7 +127,9 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         exact_collisions=exact,
         max_braking=float(extra.get("max_braking", 0.0)),
         failsafe_samples=int(extra.get("failsafe_samples", 0)),
-        emergency_samples=int(extra.get("emergency_samples", 0)))
+        emergency_samples=int(extra.get("emergency_samples", 0)),
+        predicted_intersections=int(extra.get("predicted_intersections", 0)),
+        gain_changes=int(extra.get("gain_changes", 0)))
 
 
 def run_dir(out_root: Path, task: Task) -> Path:
@@ -344,7 +348,8 @@ def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
 def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False,
               on_result: Callable[[dict[str, Any]], None] | None = None,
-              timeout: float | None = None) -> list[Outcome]:
+              timeout: float | None = None,
+              baseline: list[dict[str, Any]] | None = None) -> list[Outcome]:
     """Run the tasks and write results.csv, results.parquet and junit.xml in out_root.
     Returns the outcomes in task order."""
     out_root = Path(out_root)
@@ -377,16 +382,103 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
     finally:
         table.close()
     outcomes = [Outcome(**rows[t]) for t in tasks if t in rows]
+    if baseline is not None:
+        outcomes, _ = compare_baseline(outcomes, baseline)
+        _rewrite_csv(outcomes, out_root / "results.csv")
     _write_parquet(outcomes, out_root / "results.parquet")
     write_junit(outcomes, out_root / "junit.xml")
     return outcomes
 
 
-def read_results(folder: Path) -> list[dict[str, Any]]:
-    """A batch's results table (results.parquet, typed), a dict per row in task order."""
+def read_results(path: Path) -> list[dict[str, Any]]:
+    """A batch's results table, a dict per row in task order: its folder (results.parquet),
+    or a results .parquet or .csv file."""
     import pandas as pd
 
-    return pd.read_parquet(Path(folder) / "results.parquet").to_dict("records")
+    path = Path(path)
+    if path.is_dir():
+        path = path / "results.parquet"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no results table (give a batch's --out folder or "
+                                "its results.parquet / results.csv)")
+    df = pd.read_parquet(path) if path.suffix == ".parquet" else pd.read_csv(
+        path, keep_default_na=False, na_values=["nan", "NaN", ""],
+        dtype={"label": str, "failure": str, "world": str})
+    return df.to_dict("records")
+
+
+# What a baseline comparison checks, with its tolerance (None: equal).
+BASELINE_FIELDS: tuple[tuple[str, float | None, str], ...] = (
+    ("stop_reason", None, ""), ("switches", None, ""), ("collisions", None, ""),
+    ("sumo_collisions", None, ""), ("finish_time", 0.05, "s"),
+    ("min_road_clearance", 0.01, "m"), ("min_obstacle_clearance", 0.01, "m"),
+    ("predicted_intersections", None, ""), ("unmitigated", None, ""),
+    ("gain_changes", None, ""))
+
+
+def _key(row: Any) -> tuple[str, str, int]:
+    get = row.get if isinstance(row, dict) else (lambda k: getattr(row, k))
+    label = get("label")
+    return str(get("scenario")), "" if label is None or label != label else str(label), \
+        int(get("seed"))
+
+
+def compare_baseline(outcomes: list[Outcome], baseline: list[dict[str, Any]]
+                     ) -> tuple[list[Outcome], int]:
+    """Each outcome against its baseline row (same scenario, label and seed): a changed
+    field beyond its tolerance (BASELINE_FIELDS) fails the run, and its failure says what
+    changed ("baseline: finish_time 12.6 -> 13.1 (tolerance 0.05 s)"). Returns the
+    outcomes and how many had no baseline row (not compared)."""
+    base = {_key(r): r for r in baseline}
+    out, missing = [], 0
+    for o in outcomes:
+        b = base.get(_key(o))
+        if b is None:
+            missing += 1
+            out.append(o)
+            continue
+        changed = []
+        for name, tol, unit in BASELINE_FIELDS:
+            if name not in b:
+                continue
+            new, old = getattr(o, name), b[name]
+            if tol is None:
+                same = str(new) == str(old) if name == "stop_reason" else int(new) == int(old)
+            else:
+                both_nan = new != new and old != old
+                same = both_nan or (new == new and old == old and abs(new - old) <= tol)
+            if not same:
+                changed.append(f"{name} {old} -> {new}"
+                               + (f" (tolerance {tol:g} {unit})" if tol is not None else ""))
+        if changed:
+            why = "baseline: " + "; ".join(changed)
+            o = replace(o, passed=False, failure="; ".join(x for x in (o.failure, why) if x))
+        out.append(o)
+    return out, missing
+
+
+def save_baseline(outcomes: list[Outcome], path: Path) -> Path:
+    """A baseline for later batches: the results table as Parquet (or CSV by suffix)."""
+    import pandas as pd
+
+    df = pd.DataFrame([asdict(o) for o in outcomes], columns=COLUMNS)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".csv":
+        df.to_csv(path, index=False)
+    else:
+        df.to_parquet(path, index=False)
+    return path
+
+
+def _rewrite_csv(outcomes: list[Outcome], path: Path) -> None:
+    """results.csv again, whole, once the baseline has judged the rows."""
+    table = _Table(path)
+    try:
+        for o in outcomes:
+            table.add(asdict(o))
+    finally:
+        table.close()
 
 
 def _write_parquet(outcomes: list[Outcome], path: Path) -> None:

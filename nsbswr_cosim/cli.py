@@ -199,9 +199,17 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         if not row["passed"] and not args.no_progress:  # as it happens (listed again below)
             bar.write(f"failed: {row['scenario']} seed {row['seed']}")
 
+    baseline = None
+    if args.baseline:
+        try:
+            baseline = batch.read_results(Path(args.baseline))
+        except (OSError, ValueError) as exc:
+            print(f"nsbswr-cosim batch: --baseline {args.baseline}: {exc}", file=sys.stderr)
+            return 2
     try:
         outcomes = batch.run_batch(tasks, out, workers=args.workers, scheduler=args.scheduler,
-                                   resume=args.resume, on_result=done, timeout=args.timeout)
+                                   resume=args.resume, on_result=done, timeout=args.timeout,
+                                   baseline=baseline)
     except (RuntimeError, PackError) as exc:
         bar.close()
         print(f"nsbswr-cosim batch: {exc}", file=sys.stderr)
@@ -213,7 +221,14 @@ def _cmd_batch(args: argparse.Namespace) -> int:
           + (f" ({resumed} resumed)" if resumed else "")
           + f"; results in {out}/ (results.csv, results.parquet, junit.xml)")
     for o in failed:
-        print(f"  FAIL {o.scenario} seed {o.seed}: {o.failure}")
+        print(f"  FAIL {o.scenario}{' ' + o.label if o.label else ''} seed {o.seed}: "
+              f"{o.failure}")
+    if baseline is not None:
+        _, missing = batch.compare_baseline(outcomes, baseline)
+        print(f"compared with the baseline {args.baseline}"
+              + (f" ({missing} run(s) without a baseline row, not compared)" if missing else ""))
+    if args.save_baseline:
+        print(f"baseline saved: {batch.save_baseline(outcomes, Path(args.save_baseline))}")
     return 1 if failed else 0
 
 
@@ -486,6 +501,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="a parameter axis: every run once per value, the cross product of "
                    "all --grid options (repeatable); each cell's runs go to <out>/<scenario>/"
                    "<cell>/<seed> and its overrides are in the results' label column")
+    b.add_argument("--baseline", metavar="RESULTS",
+                   help="compare every run with its row (same scenario, cell, seed) of an "
+                   "earlier batch: its --out folder, results.parquet/.csv or a saved baseline; "
+                   "a changed stop reason, waypoint count, collisions, predicted "
+                   "intersections or gain changes, or finish time (0.05 s) or clearances "
+                   "(0.01 m) beyond tolerance fails the run")
+    b.add_argument("--save-baseline", metavar="FILE",
+                   help="write this batch's results as a baseline (.parquet, or .csv)")
     b.add_argument("--timeout", type=float, metavar="SECONDS",
                    help="a run ends after this much wall time (wall_timeout), locally and on "
                    "Dask; one stuck in a native call is killed with its local worker")

@@ -90,6 +90,23 @@ def unpack_run(blob: bytes, out_root: Path) -> None:
         z.extractall(out_root)
 
 
+def warm_up() -> str:
+    """On every worker, before its first run: import the co-simulation, load libsumo and the
+    C core, and unpack both FMUs once, so that a worker's first run costs what the others
+    do (a worker keeps them between runs)."""
+    from . import core, cosim
+    from .binaries import fmu_path
+    from .fmu import FMU
+    from .sumo import session
+
+    core.library()
+    session.load_libsumo()
+    for name in ("NSbSWR", "Vehicle"):
+        with FMU(fmu_path(name), f"warm-{name}"):
+            pass
+    return cosim.__name__
+
+
 def run_on(client: Any, tasks: list[Any], out_root: Path, run_task: Callable[[Any, str], dict],
            run_dir: Callable[[Path, Any], Path],
            error_row: Callable[[Any, Path, BaseException], dict[str, Any]]
@@ -100,6 +117,7 @@ def run_on(client: Any, tasks: list[Any], out_root: Path, run_task: Callable[[An
     lost fails with the cause (``error_row``)."""
     from dask.distributed import as_completed
 
+    client.run(warm_up)  # every worker, at once: the libraries load before the clock runs
     packed: dict[str, tuple[str, Any]] = {}
     for t in tasks:
         if t.scenario not in packed:

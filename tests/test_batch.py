@@ -100,3 +100,22 @@ def test_dask_local_cluster_runs_the_batch(tmp_path: Path) -> None:
     res = batch.run_batch(tasks, tmp_path / "out", workers=2, scheduler="local")
     assert [o.passed for o in res] == [True, True]
     assert {o.world for o in res} == {"sumo"}
+
+
+def test_a_baseline_catches_a_changed_gain(tmp_path, capsys) -> None:
+    """--save-baseline, then the same batch against it passes; with K_theta changed on
+    purpose every run fails, and its JUnit case says what changed and by how much."""
+    two_bends = str(Path(__file__).resolve().parents[1] / "sumo_nets" / "two_bends")
+    base = tmp_path / "base.parquet"
+    common = ["batch", two_bends, "--seeds", "1-2", "--no-sumo", "--no-progress"]
+    assert cli.main([*common, "--out", str(tmp_path / "a"), "--save-baseline", str(base)]) == 0
+    assert cli.main([*common, "--out", str(tmp_path / "b"), "--baseline", str(base)]) == 0
+    rc = cli.main([*common, "--out", str(tmp_path / "c"), "--baseline", str(tmp_path / "a"),
+                   "--set", "gains.K_theta=0.17"])
+    assert rc == 1
+    msgs = [f.get("message") for f in ET.parse(tmp_path / "c" / "junit.xml").iter("failure")]
+    assert len(msgs) == 2 and all(m.startswith("baseline: finish_time 12.6 -> ") and
+                                  "(tolerance 0.05 s)" in m for m in msgs), msgs
+    assert not any(r["passed"] for r in batch.read_results(tmp_path / "c"))
+    out = capsys.readouterr().out
+    assert "compared with the baseline" in out and "without a baseline row" not in out

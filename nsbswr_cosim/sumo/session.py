@@ -46,7 +46,8 @@ class StepEvents:
     ego_present: bool = True
 
 
-def _libsumo():
+def load_libsumo():  # noqa: ANN201  (the libsumo module)
+    """libsumo, imported with SUMO_HOME set (also what a batch worker warms up with)."""
     os.environ.setdefault("SUMO_HOME", _sumo_home())
     import libsumo
 
@@ -127,7 +128,7 @@ class SumoSession:
         if SumoSession._active:
             raise SumoError("a SUMO simulation is already running in this process (libsumo "
                             "runs one per process)")
-        ls = _libsumo()
+        ls = load_libsumo()
         args = ["sumo-gui" if self.gui else "sumo", "-c", str(self.config),
                 "--step-length", repr(self.dt), "--seed", str(self.seed),
                 "--collision.action", "warn", "--collision.check-junctions", "true",
