@@ -381,14 +381,20 @@ def _cmd_gain_table(args: argparse.Namespace) -> int:
 
 
 def _cmd_build_fmu(args: argparse.Namespace) -> int:
+    from . import ssp
     from .binaries import fmu_path
 
+    scn = loader.load(args.ssp_scenario)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     for m in ("NSbSWR", "Vehicle"):
         dst = out / f"{m}.fmu"
         shutil.copyfile(fmu_path(m), dst)
         print(dst)
+    try:
+        print(ssp.export(scn, out / "NSbSWR-system.ssp"))
+    except ValueError as exc:
+        raise UsageError(f"--ssp-scenario: {exc}") from None
     return 0
 
 
@@ -595,10 +601,15 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--out", default="runs/gain_table")
     t.set_defaults(func=_cmd_gain_table)
 
-    b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder",
+    b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder, "
+                       "with an SSP system of the closed loop",
                        description="Copy the FMUs compiled at install time, for import into "
-                       "another FMI tool.")
+                       "another FMI tool, and write NSbSWR-system.ssp: both FMUs, their "
+                       "connections and a scenario's parameter set (SSP 1.0).")
     b.add_argument("--out", default=".", help="destination folder (default: .)")
+    b.add_argument("--ssp-scenario", default="two_bends",
+                   help="the scenario (with its own [road]) whose waypoints, borders and "
+                   "parked cars the SSP system NSbSWR-system.ssp carries (default: two_bends)")
     b.set_defaults(func=_cmd_build_fmu)
 
     i = sub.add_parser("info", help="show the installed FMUs and the C core")
