@@ -17,16 +17,18 @@ from . import core, road  # noqa: E402
 from .scenario import Scenario  # noqa: E402
 
 
-def _finish_plan(fig, ax, title: str, path: Path) -> Path:
+def _finish_plan(fig, ax, title: str, path: Path, legend: bool = True) -> Path:
     """Axes of a plan view (equal scale, metres), legend, grid; save and close."""
-    ax.set_aspect("equal")
+    ax.set_aspect("equal", adjustable="datalim" if legend else "box")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title)
-    ax.legend(loc="best", fontsize=8)
+    if legend:
+        ax.legend(loc="best", fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    if legend:
+        fig.tight_layout()
+    fig.savefig(path, dpi=120, bbox_inches=None if legend else "tight")
     plt.close(fig)
     return path
 
@@ -42,7 +44,8 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
     ``footprint_every`` seconds, and the reachable-space hull of each analysis (solid:
     VERIFIED, dashed: UNVERIFIED), with its clearance segments up to GAP_SHOWN long and
     its entries (red crosses)."""
-    fig, ax = plt.subplots(figsize=(9, 8))
+    fig, ax = plt.subplots(figsize=(12, 8))
+    fig.subplots_adjust(right=0.76)
     for a in analyses or []:
         if len(a["hull"]) >= 3:
             h = np.array(a["hull"] + a["hull"][:1])
@@ -89,7 +92,48 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
         ax.plot(xs, ys, color="tab:blue", lw=0.5, alpha=0.5)
     ax.plot(df.x, df.y, color="tab:blue", lw=1.5, label="ego (rear axle)")
     ax.plot([scn.start.x], [scn.start.y], "ko", ms=4, label="start")
-    return _finish_plan(fig, ax, f"{scn.id}: {scn.description}", path)
+    from matplotlib.lines import Line2D
+
+    keys = [Line2D([], [], color="tab:blue", lw=0.5,
+                   label=f"footprint every {footprint_every:g} s"),
+            Line2D([], [], color="tab:orange", marker="o", mfc="none", ls="none",
+                   label="waypoints, error circle E_d, Eq. 9 heading")]
+    if g is not None:
+        keys += [Line2D([], [], color="0.45", lw=2, label="road borders"),
+                 Line2D([], [], color="tab:green", lw=1, ls="--", label="LD lines")]
+    if analyses:
+        keys += [Line2D([], [], color="tab:purple", lw=0.8, label="reachable space, verified"),
+                 Line2D([], [], color="tab:purple", lw=0.8, ls="--",
+                        label="reachable space, not verified"),
+                 Line2D([], [], color="tab:red", lw=0.8, label="a hull with a prediction"),
+                 Line2D([], [], color="tab:green", lw=2.5,
+                        label=f"clearance (up to {GAP_SHOWN:g} m)"),
+                 Line2D([], [], color="tab:red", marker="x", ls="none", label="hull entry")]
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + keys, loc="upper left", bbox_to_anchor=(1.02, 1.0),
+              fontsize=7, borderaxespad=0.0)
+    # frame the ego's route (its path and waypoints) with a margin, not the whole network;
+    # a panel beside it shows the whole network with the frame when that is much larger
+    xs = np.concatenate([df.x.to_numpy(), [w.x for w in scn.waypoints]])
+    ys = np.concatenate([df.y.to_numpy(), [w.y for w in scn.waypoints]])
+    m = 12.0
+    box = (xs.min() - m, xs.max() + m, ys.min() - m, ys.max() + m)
+    full = ax.dataLim
+    ax.set_xlim(box[0], box[1])
+    ax.set_ylim(box[2], box[3])
+    w, h = box[1] - box[0], box[3] - box[2]
+    fig.set_size_inches(12.0, float(np.clip(8.0 * h / w + 1.5, 4.5, 10.0)))
+    if g is not None and (full.width > 2.0 * w or full.height > 2.0 * h):
+        inset = fig.add_axes([0.80, 0.06, 0.18, 0.25])
+        for line in (g.left, g.right):
+            inset.plot(line[:, 0], line[:, 1], color="0.45", lw=0.6)
+        inset.add_patch(plt.Rectangle((box[0], box[2]), box[1] - box[0], box[3] - box[2],
+                                      fill=False, color="tab:blue", lw=1))
+        inset.set_aspect("equal")
+        inset.set_xticks([])
+        inset.set_yticks([])
+        inset.set_title("whole road", fontsize=7)
+    return _finish_plan(fig, ax, f"{scn.id}: {scn.description}", path, legend=False)
 
 
 def errors(scn: Scenario, df: pd.DataFrame, path: Path) -> Path:
@@ -156,11 +200,13 @@ def validation(seg, res: dict, mc: np.ndarray, mc_ekf: np.ndarray | None, inner:
     colors = {"enhanced": "tab:blue", "paper": "tab:red"}
     for i, fname in enumerate(["fig8_x.png", "fig9_y.png", "fig10_theta.png"]):
         fig, ax = plt.subplots(figsize=(9, 4.5))
-        for tr in mc[:100]:
-            ax.plot(t, tr[:, i] * scale[i], color="0.7", lw=0.3)
+        for k, tr in enumerate(mc[:100]):
+            ax.plot(t, tr[:, i] * scale[i], color="0.7", lw=0.3,
+                    label="Monte Carlo runs (the band)" if k == 0 else None)
         if mc_ekf is not None:
-            for tr in mc_ekf[:30]:
-                ax.plot(t, tr[:, i] * scale[i], color="tab:green", lw=0.3, alpha=0.6)
+            for k, tr in enumerate(mc_ekf[:30]):
+                ax.plot(t, tr[:, i] * scale[i], color="tab:green", lw=0.3, alpha=0.6,
+                        label="Monte Carlo runs with the EKF" if k == 0 else None)
         for mode, r in res.items():
             n = r.steps + 1
             ax.plot(t[:n], r.boxes[:, i, 0] * scale[i], color=colors[mode], lw=1.2,
@@ -189,8 +235,10 @@ def gain_table(K: np.ndarray, curves: dict[str, np.ndarray], K_nom: float, path:
                title: str) -> Path:
     """Rotation of the reachable space vs K_theta, one curve per segment."""
     fig, ax = plt.subplots(figsize=(9, 5))
-    for name, rot in curves.items():
-        ax.plot(K, rot, lw=1.2, label=name)
+    colours = plt.get_cmap("tab20").colors
+    styles = ("-", "--", ":", "-.")
+    for j, (name, rot) in enumerate(curves.items()):  # 80 distinct colour and style pairs
+        ax.plot(K, rot, lw=1.2, label=name, color=colours[j % 20], ls=styles[j // 20 % 4])
     ax.axvline(K_nom, color="0.4", ls="--", lw=0.8, label="nominal K_theta")
     ax.axhline(0.0, color="0.6", lw=0.6)
     ax.set_xlabel("K_theta")
