@@ -1,0 +1,49 @@
+"""The docs' worked examples run as written: every ```python block of the FMU guide
+(docs/fmu-interface.md) is executed, and what it prints is checked."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import re
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def blocks(md: Path) -> list[str]:
+    return re.findall(r"```python\n(.*?)```", md.read_text(), re.S)
+
+
+def test_fmu_guide_fmpy_example_runs(tmp_path, monkeypatch) -> None:
+    code = [b for b in blocks(REPO / "docs" / "fmu-interface.md") if "FMU2Slave" in b]
+    assert len(code) == 1
+    monkeypatch.chdir(tmp_path)
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(code[0], "docs/fmu-interface.md", "exec"), {})  # noqa: S102
+    m = re.search(r"done True at t = ([\d.]+) s, x = ([\d.]+) m, last analysis verified True",
+                  out.getvalue())
+    assert m, out.getvalue()
+    assert float(m.group(1)) < 20.0 and 55.0 < float(m.group(2)) < 65.0
+
+
+def test_fmu_guide_ssp_example_runs(tmp_path, monkeypatch) -> None:
+    import zipfile
+
+    import numpy as np
+
+    from nsbswr_cosim import cli
+
+    code = [b for b in blocks(REPO / "docs" / "fmu-interface.md") if "simulate_ssp" in b]
+    assert len(code) == 1
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["build-fmu", "--out", ".", "--ssp-scenario",
+                     str(REPO / "sumo_nets" / "two_bends")]) == 0
+    with zipfile.ZipFile("NSbSWR-system.ssp") as z:  # "extracted from the archive"
+        z.extract("resources/two_bends.ssv")
+    env: dict = {}
+    exec(compile(code[0], "docs/fmu-interface.md", "exec"), env)  # noqa: S102
+    r = env["r"]
+    assert r["controller.done"].any() and r["controller.switches"].max() == 12
+    assert 12.4 < r["time"][int(np.argmax(r["controller.done"]))] < 12.9
