@@ -46,7 +46,7 @@ def run_folder(out: Path, default: bool, overwrite: bool) -> Path:
 def _cmd_run(args: argparse.Namespace) -> int:
     import os
 
-    scn = loader.load(args.scenario, args.set)
+    scn = loader.load(args.scenario, args.set, sumo=not args.no_sumo)
     if args.gui and args.no_sumo:
         raise UsageError("--gui shows SUMO: it does not go with --no-sumo")
     if args.gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):

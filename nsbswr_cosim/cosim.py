@@ -547,6 +547,7 @@ def _finish(scn: Scenario, out_dir: Path, result: RunResult, analyses: list[dict
     (out_dir / "events.json").write_text(json.dumps(events, indent=1) + "\n")
     result.extra = _clearances(scn, poses, obs_rows, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
+    result.extra["scenario_file"] = str(scn.path)  # which copy a name resolved to
     result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
     session = getattr(world, "session", None)
     if session is not None:  # SUMO's seed is the run's (the .sumocfg's is overridden)

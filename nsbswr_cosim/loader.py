@@ -9,8 +9,10 @@ from . import scenario
 from .scenario import Scenario
 
 
-def load(name_or_path: str, overrides: list[str] | None = None) -> Scenario:
-    """:func:`nsbswr_cosim.scenario.load` with the SUMO network reader behind it."""
+def load(name_or_path: str, overrides: list[str] | None = None, sumo: bool = True
+         ) -> Scenario:
+    """:func:`nsbswr_cosim.scenario.load` with the SUMO network reader behind it
+    (``sumo=False``: for a run without SUMO)."""
     from .sumo import network  # sumolib and shapely: only when a command loads a scenario
 
-    return scenario.load(name_or_path, overrides, network=network)
+    return scenario.load(name_or_path, overrides, network=network, sumo=sumo)

@@ -137,7 +137,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("wall_time", "float64", "s", "wall time of the run"),
         C("error", "str", "", "what stopped it, when not done (null: nothing)"),
         C("extra", "object", "", "clearances [m] (min_road_clearance, "
-          "min_obstacle_clearance), world, collisions, sumo_seed, ego_inserted, "
+          "min_obstacle_clearance), world, scenario_file (the scenario.toml a name resolved "
+          "to), collisions, sumo_seed, ego_inserted, "
           "speed_changes, failsafe_samples, emergency_samples, max_braking and "
           "max_acceleration [m/s^2], the monitor's figures (reach_analyses, reach_verified, "
           "reach_cpu_us_mean/max [us], predicted_intersections, gain_changes, mitigated, "

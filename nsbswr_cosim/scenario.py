@@ -807,9 +807,12 @@ def merge(base: dict[str, Any], over: dict[str, Any]) -> dict[str, Any]:
 
 
 def load(name_or_path: str, overrides: list[str] | None = None,
-         network: Network | None = None) -> Scenario:
+         network: Network | None = None, sumo: bool = True) -> Scenario:
     """Load a scenario by id or path on top of the defaults, apply overrides, validate.
-    A SUMO scenario needs ``network`` (:func:`nsbswr_cosim.loader.load` hands it in)."""
+    A SUMO scenario needs ``network`` (:func:`nsbswr_cosim.loader.load` hands it in).
+    ``sumo=False`` (a run without SUMO): a scenario with its own [road] and waypoints not
+    generated from the network is read without its [sumo] table, so its SUMO files need
+    not exist."""
     path = resolve(name_or_path)
     try:
         with open(path, "rb") as f:
@@ -817,6 +820,9 @@ def load(name_or_path: str, overrides: list[str] | None = None,
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"{path}: not valid TOML: {exc}") from None
     base = defaults()
+    wps = data.get("waypoints", {})
+    if not sumo and "road" in data and not (isinstance(wps, dict) and "generate" in wps):
+        data.pop("sumo", None)  # not needed by a run on the scenario's own road
     if "sumo" not in data or "config" not in data.get("sumo", {}):
         base.pop("sumo")  # a scenario without SUMO has no [sumo] table at all
     reading = _Reading()

@@ -120,3 +120,15 @@ def test_unwritable_output_and_no_display_are_one_line_exit_2(tmp_path, capsys,
     assert rc == 2 and err == ("nsbswr-cosim run: --gui needs a display (DISPLAY is not set): "
                                "run without --gui, or from a desktop session")
     assert not (tmp_path / "g").exists()
+
+
+def test_no_sumo_needs_no_sumo_files_and_the_summary_names_the_copy(copy, tmp_path,
+                                                                    capsys) -> None:
+    for f in list(copy.glob("*.sumocfg")) + list(copy.glob("*.net.xml")):
+        f.unlink()
+    rc, err = run([str(copy), "--no-sumo", "--out", str(tmp_path / "o")], capsys)
+    assert rc == 0, err
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["extra"]["scenario_file"] == str(copy / "scenario.toml")
+    rc, err = run([str(copy), "--out", str(tmp_path / "s")], capsys)  # with SUMO it needs them
+    assert rc == 2 and "sumo.config" in err and "not found" in err
