@@ -523,7 +523,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_cmd_batch)
 
     a = sub.add_parser("reach", help="analyse the Section 3.2 segment, plot boxes and hull",
-                       description="One segment's reachability (SPEC section 6): step boxes, "
+                       description="One segment's reachability (docs/method.md): step boxes, "
                        "the reachable-space hull and Monte Carlo runs in a PNG (Fig. 5).")
     a.add_argument("--mode", choices=["enhanced", "paper"], default="enhanced")
     a.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,

@@ -626,7 +626,8 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     if (m->gains.literal) {
         nsb_log(inst, fmi2Warning, "logStatusWarning",
                 "literal_law is on: the original 1/sin(e_theta) chatters and can pass a "
-                "waypoint to the side (SPEC section 3); use it for comparison only");
+                "waypoint to the side (the paper's Eq. 6 near e_theta = 0); use it for "
+                "comparison only");
     }
     sample(inst, s);
     return m->gains.literal ? fmi2Warning : fmi2OK;
