@@ -383,7 +383,7 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
         table.close()
     outcomes = [Outcome(**rows[t]) for t in tasks if t in rows]
     if baseline is not None:
-        outcomes, _ = compare_baseline(outcomes, baseline)
+        outcomes = compare_baseline(outcomes, baseline)
         _rewrite_csv(outcomes, out_root / "results.csv")
     _write_parquet(outcomes, out_root / "results.parquet")
     write_junit(outcomes, out_root / "junit.xml")
@@ -423,18 +423,23 @@ def _key(row: Any) -> tuple[str, str, int]:
         int(get("seed"))
 
 
+def without_baseline(outcomes: list[Outcome], baseline: list[dict[str, Any]]) -> int:
+    """How many outcomes have no baseline row (same scenario, label and seed)."""
+    keys = {_key(r) for r in baseline}
+    return sum(_key(o) not in keys for o in outcomes)
+
+
 def compare_baseline(outcomes: list[Outcome], baseline: list[dict[str, Any]]
-                     ) -> tuple[list[Outcome], int]:
+                     ) -> list[Outcome]:
     """Each outcome against its baseline row (same scenario, label and seed): a changed
     field beyond its tolerance (BASELINE_FIELDS) fails the run, and its failure says what
-    changed ("baseline: finish_time 12.6 -> 13.1 (tolerance 0.05 s)"). Returns the
-    outcomes and how many had no baseline row (not compared)."""
+    changed ("baseline: finish_time 12.6 -> 13.1 (tolerance 0.05 s)"). An outcome without
+    a row is not compared (:func:`without_baseline` counts them)."""
     base = {_key(r): r for r in baseline}
-    out, missing = [], 0
+    out = []
     for o in outcomes:
         b = base.get(_key(o))
         if b is None:
-            missing += 1
             out.append(o)
             continue
         changed = []
@@ -454,7 +459,7 @@ def compare_baseline(outcomes: list[Outcome], baseline: list[dict[str, Any]]
             why = "baseline: " + "; ".join(changed)
             o = replace(o, passed=False, failure="; ".join(x for x in (o.failure, why) if x))
         out.append(o)
-    return out, missing
+    return out
 
 
 def save_baseline(outcomes: list[Outcome], path: Path) -> Path:

@@ -224,7 +224,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         print(f"  FAIL {o.scenario}{' ' + o.label if o.label else ''} seed {o.seed}: "
               f"{o.failure}")
     if baseline is not None:
-        _, missing = batch.compare_baseline(outcomes, baseline)
+        missing = batch.without_baseline(outcomes, baseline)
         print(f"compared with the baseline {args.baseline}"
               + (f" ({missing} run(s) without a baseline row, not compared)" if missing else ""))
     if args.save_baseline:

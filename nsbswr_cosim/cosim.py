@@ -364,6 +364,7 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
         # fail-safe or emergency braking) in that sample; no progress while held = blocked
         blocked_n = max(1, int(round(scn.failsafe.blocked_after / scn.dt)))
         recent: deque[tuple[float, float, bool]] = deque(maxlen=blocked_n)
+        held_n = 0  # held samples in recent
         r_real, r_int = ctrl.channel(REACH_OUT), ctrl.channel(REACH_INT)
         risk_real = ctrl.channel(RISK_REAL)
         hull_xy = ctrl.channel([f"hull[{m}].{a}" for a in ("x", "y")
@@ -467,10 +468,15 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
                 reason, finish = "done", t
                 break
             unverified = V == 0.0 and r_status == 2 and mode == 0  # the FMU will not drive on
-            recent.append((pose[0], pose[1], mode in (3, 4, 5) or unverified))
-            if (len(recent) == blocked_n and 2 * sum(h for _, _, h in recent) >= blocked_n
-                    and math.hypot(pose[0] - recent[0][0], pose[1] - recent[0][1])
-                    < BLOCKED_PROGRESS and unverified):
+            held = mode in (3, 4, 5) or unverified
+            if len(recent) == blocked_n:
+                held_n -= recent[0][2]  # the sample leaving the window
+            recent.append((pose[0], pose[1], held))
+            held_n += held
+            stuck = (len(recent) == blocked_n and 2 * held_n >= blocked_n
+                     and math.hypot(pose[0] - recent[0][0], pose[1] - recent[0][1])
+                     < BLOCKED_PROGRESS)
+            if stuck and unverified:
                 reason = "unverified"
                 error = (f"standing still for {scn.failsafe.blocked_after:g} s at t = {t:.2f} s: "
                          f"the segment to waypoint {target} ({scn.waypoints[target].name}) is "
@@ -478,9 +484,7 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
                          "(fmu.log says why)")
                 events.append({"step": k, "t": t, "event": "unverified", "target": target})
                 break
-            if (len(recent) == blocked_n and 2 * sum(h for _, _, h in recent) >= blocked_n
-                    and math.hypot(pose[0] - recent[0][0], pose[1] - recent[0][1])
-                    < BLOCKED_PROGRESS):
+            if stuck:
                 near_obs = nearest_obstacles(obs, pose[0], pose[1])
                 slot = fs_slot if fs_slot >= 0 else a_slot  # met, or not verified around
                 who = (near_obs[slot].id if 0 <= slot < len(near_obs)

@@ -312,6 +312,17 @@ class _Reading:
     seen: set[str] = field(default_factory=set)
     sources: dict[str, str] = field(default_factory=dict)
 
+    def origin(self, name: str, path: Path) -> str:
+        """The --set option that gave this key (or a table above or below it), else the
+        file."""
+        parts = name.replace("[", ".[").split(".")
+        for i in range(len(parts), 0, -1):
+            src = self.sources.get(".".join(parts[:i]).replace(".[", "["))
+            if src:
+                return src
+        below = [v for k, v in self.sources.items() if k.startswith(name + ".")]
+        return below[0] if below else str(path)  # a table an option made
+
 
 class _Table:
     """Typed access to one TOML table; errors name the file (or the ``--set`` option) and
@@ -330,14 +341,7 @@ class _Table:
         return f"{self.key}.{k}" if self.key else k
 
     def _origin(self, name: str) -> str:
-        """The file, or the --set option that gave this key (or a table above it)."""
-        parts = name.replace("[", ".[").split(".")
-        for i in range(len(parts), 0, -1):
-            src = self.reading.sources.get(".".join(parts[:i]).replace(".[", "["))
-            if src:
-                return src
-        below = [v for k, v in self.reading.sources.items() if k.startswith(name + ".")]
-        return below[0] if below else str(self.path)  # a table an option made
+        return self.reading.origin(name, self.path)
 
     def fail(self, k: str, reason: str) -> ScenarioError:
         return ScenarioError(f"{self._origin(self._name(k))}: {self._name(k)}: {reason}")
@@ -766,7 +770,7 @@ def check_unknown(data: dict[str, Any], reading: _Reading, path: Path) -> None:
                     if (k.rsplit(".", 1)[0] if "." in k else "") == _generic(parent)]
         close = difflib.get_close_matches(leaf, siblings, n=3, cutoff=0.6)
         hint = same_leaf[:3] or [f"{_generic(parent)}.{c}" if parent else c for c in close]
-        src = _Table(path, "", {}, reading)._origin(name)
+        src = reading.origin(name, path)
         raise ScenarioError(f"{src}: {name}: unknown key" +
                             (f" (did you mean {' or '.join(hint)}?)" if hint else
                              f" (the keys of {'[' + parent + ']' if parent else 'the file'} "

@@ -71,10 +71,11 @@ def _border(line: Any, n: int) -> list[tuple[float, float]]:
     from shapely.geometry import LineString
 
     ls = LineString(line)
-    tol = 1e-4
-    while len(ls.simplify(tol).coords) > n:
+    tol, out = 1e-4, ls
+    while len(out.coords) > n:
+        out = ls.simplify(tol)
         tol *= 1.5
-    return list(ls.simplify(tol).coords)
+    return list(out.coords)
 
 
 def parameters(scn: Scenario, seed: int | None = None) -> dict[str, Any]:

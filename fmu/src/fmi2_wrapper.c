@@ -869,7 +869,7 @@ FMI_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationP
     /* the samples whose instants t_start + k dt fall in [now, now + H) (a step that is not
      * a multiple of dt, or is shorter: the last sample's outputs are held until the next
      * instant) */
-    const double t_end = now + communicationStepSize;
+    const double t_end = currentCommunicationPoint + communicationStepSize; /* the importer's */
     const double due = ceil((t_end - inst->s.t_start) / dt - 1e-6);
     const double n = due - (double)inst->s.steps;
     if (n > MAX_SAMPLES_PER_STEP) {
@@ -890,7 +890,7 @@ FMI_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationP
         }
         inst->s.steps += (long long)n;
     }
-    inst->s.t_comm = currentCommunicationPoint + communicationStepSize; /* the importer's */
+    inst->s.t_comm = t_end;
     return st;
 }
 

@@ -120,10 +120,11 @@ static double path_y_max(double b, double a, double s)
     return y;
 }
 
-void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
-                   nsb_pt r[4])
+/* nsb_occupancy with the heading's cosine c and sine s given (a caller checking many time
+ * blocks of one obstacle computes them once). */
+static void occupancy(const nsb_obstacle *o, double c, double s, double t0, double t1,
+                      double a_max, double LD, nsb_pt r[4])
 {
-    const double c = cos(o->th), s = sin(o->th);
     double s0 = o->speed * t0 - 0.5 * a_max * t0 * t0;
     double s1 = o->speed * t1 + 0.5 * a_max * t1 * t1;
     if (o->speed >= 0.0 && a_max > 0.0 && t0 * a_max > o->speed) {
@@ -131,6 +132,12 @@ void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, do
     }
     if (o->speed >= 0.0 && s0 < 0.0) {
         s0 = 0.0;
+    }
+    const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
+    if (lo == 0.0 && hi == 0.0) { /* its footprint swept along its heading */
+        const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
+        geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
+        return;
     }
     const double half_pi = 0.5 * 3.14159265358979323846;
     const double L2 = 0.5 * o->length, W2 = 0.5 * o->width, R = hypot(L2, W2);
@@ -158,12 +165,6 @@ void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, do
                  len * (1.0 + 1e-12) + 1e-9, wid * (1.0 + 1e-12) + 1e-9, LD, r);
         return;
     }
-    const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
-    if (lo == 0.0 && hi == 0.0) { /* its footprint swept along its heading */
-        const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
-        geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
-        return;
-    }
     /* in the obstacle's frame: where its centre can be (x along its heading, y to its
      * left), then its footprint turned by up to the largest heading deviation */
     const double m = fmax(-lo, hi);
@@ -189,12 +190,19 @@ void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, do
              wid * (1.0 + 1e-12) + 1e-9, LD, r);
 }
 
+void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
+                   nsb_pt r[4])
+{
+    occupancy(o, cos(o->th), sin(o->th), t0, t1, a_max, LD, r);
+}
+
 int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
                     int *last, double *clear, nsb_pt *pa, nsb_pt *pb)
 {
     int count = 0;
     *first = *last = -1;
     *clear = INFINITY;
+    const double c = cos(o->th), s = sin(o->th);
     for (int k = 0; k < mv->steps; k++) {
         const double *A = mv->apriori + 6 * k;
         nsb_pt pts[12];
@@ -205,7 +213,7 @@ int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int 
         }
         /* the obstacle's occupancy over [t0, t1] with |acceleration| <= a_max */
         nsb_pt r[4], a, b;
-        nsb_occupancy(o, k * mv->dt, (k + 1) * mv->dt, mv->a_max, LD, r);
+        occupancy(o, c, s, k * mv->dt, (k + 1) * mv->dt, mv->a_max, LD, r);
         const double d = rect_clearance(pts, np, r, &a, &b);
         if (d <= 0.0) {
             count++;

@@ -17,6 +17,7 @@ libsumo runs one simulation per process: parallel runs need processes, not threa
 
 from __future__ import annotations
 
+import bisect
 import math
 import os
 from dataclasses import dataclass, field
@@ -118,6 +119,8 @@ class SumoSession:
         self._placed = False  # a moveToXY waits for the next step
         self._dims: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
         self._shapes: dict[str, tuple[list[float], list[float], float]] = {}  # lane polylines
+        self._chains: dict[tuple[str, ...], tuple[list[float], list[float], list[float],
+                                                  list[float]]] = {}  # lane chains ahead
         # the vehicle ids after the last step (they change only there): the step's presence
         # check and the obstacle reading share one getIDList; None: ask SUMO
         self._ids: tuple[str, ...] | None = None
@@ -267,6 +270,35 @@ class SumoSession:
             got = self._shapes[lane] = (heads, starts, s)
         return got
 
+    def _chain(self, lanes: tuple[str, ...]
+               ) -> tuple[list[float], list[float], list[float], list[float]]:
+        """A lane chain's segments (heading, start and end [m from the chain's start]) and
+        the curvature of each joint (the heading turned over the mean of the two segments
+        beside it; the first segment has none, its entry is 0 and unused), read once per
+        chain: a vehicle's path ahead is a slice of it."""
+        got = self._chains.get(lanes)
+        if got is None:
+            heads: list[float] = []
+            starts: list[float] = []
+            ends: list[float] = []
+            joints: list[float] = []
+            base = 0.0
+            for ln in lanes:
+                hs, ss, length = self._lane_shape(ln)
+                for h, s0, s1 in zip(hs, ss, ss[1:] + [length]):
+                    if heads:
+                        joints.append(math.remainder(h - heads[-1], math.tau)
+                                      / max(0.5 * (ends[-1] - starts[-1] + s1 - s0),
+                                            0.5 * TURN_MIN))
+                    else:
+                        joints.append(0.0)
+                    heads.append(h)
+                    starts.append(base + s0)
+                    ends.append(base + s1)
+                base += length
+            got = self._chains[lanes] = (heads, starts, ends, joints)
+        return got
+
     def _turning(self, vid: str, theta: float) -> tuple[float, float]:
         """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO: its lane from its
         place on, then the junction's internal lane and the next lanes of its route, up to
@@ -276,8 +308,7 @@ class SumoSession:
         difference over TURN_MIN metres. The bounds are the least and greatest of these:
         0, 0 on a straight road (its heading, as before), one sign on a curve (the straight
         path off the curve is not predicted), both through a junction that may turn either
-        way. The FMU's
-        occupancy of the vehicle covers every path within them."""
+        way. The FMU's occupancy of the vehicle covers every path within them."""
         ls = self.ls
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
@@ -285,27 +316,16 @@ class SumoSession:
         lanes = [lane]
         for link in ls.vehicle.getNextLinks(vid)[:3]:
             lanes += [ln for ln in (link[4], link[0]) if ln]  # via (internal), then next
-        s_base = -ls.vehicle.getLanePosition(vid)  # distances from the vehicle
-        kappas: list[float] = []
-        prev: tuple[float, float] | None = None  # the last segment's heading and length
-        for ln in lanes:
-            heads, starts, length = self._lane_shape(ln)
-            ends = starts[1:] + [length]
-            for h, s0, s1 in zip(heads, starts, ends):
-                if s_base + s1 <= 0.0:
-                    continue  # behind the vehicle
-                if s_base + s0 > TURN_AHEAD:
-                    break
-                seg = s1 - s0
-                if prev is None:  # the vehicle's own heading against its segment's
-                    off = math.remainder(h - theta, math.tau)
-                    if abs(off) > TURN_OFFSET:  # not along its lane: it turns onto it
-                        kappas.append(off / TURN_MIN)
-                else:
-                    kappas.append(math.remainder(h - prev[0], math.tau)
-                                  / max(0.5 * (prev[1] + seg), 0.5 * TURN_MIN))
-                prev = (h, seg)
-            s_base += length
+        heads, starts, ends, joints = self._chain(tuple(lanes))
+        pos = ls.vehicle.getLanePosition(vid)
+        first = bisect.bisect_right(ends, pos)  # the segment the vehicle is on
+        stop = bisect.bisect_right(starts, pos + TURN_AHEAD)  # the last one within reach
+        if first >= stop:
+            return 0.0, 0.0
+        off = math.remainder(heads[first] - theta, math.tau)  # its heading against its lane's
+        kappas = joints[first + 1:stop]
+        if abs(off) > TURN_OFFSET:  # not along its lane: it turns onto it
+            kappas = [off / TURN_MIN, *kappas]
         if not kappas:
             return 0.0, 0.0
         return max(min(kappas), -1.0), min(max(kappas), 1.0)
