@@ -1,4 +1,5 @@
-# Builds the C core: NSbSWR.fmu, Vehicle.fmu (FMI 2.0 Co-Simulation, binaries + sources)
+# Builds the C core: NSbSWR.fmu, Vehicle.fmu (FMI 2.0 Co-Simulation, binaries + sources),
+# NSbSWR-fmi3.fmu, Vehicle-fmi3.fmu (the same as FMI 3.0)
 # and libnsbswr_core.so (the C API for Python). Driven by scikit-build-core from
 # pyproject.toml (cmake.source-dir = "fmu"); a plain `cmake -S fmu -B build` works too.
 cmake_minimum_required(VERSION 3.18)
@@ -14,7 +15,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 set(NSB_WARNINGS -Wall -Wextra -Wpedantic -Werror)
 
-# The FMI 2.0 headers come from the installed fmpy (its c-code/ folder, BSD-2), so no
+# The FMI 2.0 and 3.0 headers come from the installed fmpy (its c-code/ folder, BSD-2), so no
 # copy of them is kept in this repository; the FMUs carry them in sources/.
 if(NOT FMI2_INCLUDE_DIR)
   execute_process(
@@ -26,11 +27,10 @@ if(NOT FMI2_INCLUDE_DIR)
     message(FATAL_ERROR "FMI 2 headers not found: install fmpy or pass -DFMI2_INCLUDE_DIR=...")
   endif()
 endif()
-set(FMI2_HEADERS fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h)
 
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 file(GLOB KERNEL_SOURCES ${SRC}/*.c)
-list(REMOVE_ITEM KERNEL_SOURCES ${SRC}/fmi2_wrapper.c)
+list(REMOVE_ITEM KERNEL_SOURCES ${SRC}/fmi2_wrapper.c ${SRC}/fmi3_wrapper.c)
 file(GLOB KERNEL_HEADERS ${SRC}/*.h ${SRC}/*.inc)
 
 # ---------------------------------------------------------------- C API library
@@ -41,48 +41,72 @@ target_link_libraries(nsbswr_core PRIVATE m)
 install(TARGETS nsbswr_core LIBRARY DESTINATION nsbswr_cosim/_bin)
 
 # ---------------------------------------------------------------- FMUs
-foreach(MODEL NSbSWR Vehicle)
-  set(GEN ${CMAKE_CURRENT_BINARY_DIR}/gen/${MODEL})
-  set(STAGE ${CMAKE_CURRENT_BINARY_DIR}/stage/${MODEL})
-  set(MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models/${MODEL})
-  add_custom_command(
-    OUTPUT ${GEN}/modelDescription.xml ${GEN}/vars.h
-    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${MODEL} ${GEN}
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${SRC}/sizes.h
-    COMMENT "Generating the ${MODEL} variable table")
-
-  add_library(${MODEL} SHARED ${MODEL_DIR}/all.c ${GEN}/vars.h)
-  set_target_properties(${MODEL} PROPERTIES PREFIX "")
-  target_include_directories(${MODEL} PRIVATE ${MODEL_DIR} ${GEN} ${SRC} ${FMI2_INCLUDE_DIR})
-  target_compile_options(${MODEL} PRIVATE ${NSB_WARNINGS} -fvisibility=hidden)
-  target_link_options(${MODEL} PRIVATE -static-libgcc)
-  target_link_libraries(${MODEL} PRIVATE m)
-  target_compile_definitions(${MODEL} PRIVATE NSB_PORTABLE_GLIBC) # glibc_compat.h
-
-  file(GLOB MODEL_FILES ${MODEL_DIR}/*)
-  set(FMI2_HEADER_PATHS)
-  foreach(H ${FMI2_HEADERS})
-    list(APPEND FMI2_HEADER_PATHS ${FMI2_INCLUDE_DIR}/${H})
+# Each model twice from the same sources: <MODEL>.fmu (FMI 2.0) and <MODEL>-fmi3.fmu
+# (FMI 3.0: slot groups as arrays). gen_fmu.py writes each version's variable table; all.c
+# picks the wrapper by the NSB_FMI_VERSION it defines.
+foreach(FMI 2 3)
+  if(FMI EQUAL 2)
+    set(SUFFIX "")
+    set(PLATFORM linux64)
+    set(WRAPPER ${SRC}/fmi2_wrapper.c)
+    set(FMI_HEADERS fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h)
+  else()
+    set(SUFFIX "-fmi3")
+    set(PLATFORM x86_64-linux)
+    set(WRAPPER ${SRC}/fmi3_wrapper.c)
+    set(FMI_HEADERS fmi3Functions.h fmi3FunctionTypes.h fmi3PlatformTypes.h)
+  endif()
+  set(FMI_HEADER_PATHS)
+  foreach(H ${FMI_HEADERS})
+    list(APPEND FMI_HEADER_PATHS ${FMI2_INCLUDE_DIR}/${H})
   endforeach()
-  set(FMU ${CMAKE_CURRENT_BINARY_DIR}/${MODEL}.fmu)
-  add_custom_command(
-    OUTPUT ${FMU}
-    COMMAND ${CMAKE_COMMAND} -E rm -rf ${STAGE}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${STAGE}/binaries/linux64 ${STAGE}/sources
-            ${STAGE}/documentation
-    COMMAND ${CMAKE_COMMAND} -E copy ${GEN}/modelDescription.xml ${STAGE}/
-    COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${MODEL}> ${STAGE}/binaries/linux64/
-    COMMAND ${CMAKE_COMMAND} -E copy ${KERNEL_SOURCES} ${KERNEL_HEADERS} ${SRC}/fmi2_wrapper.c
-            ${MODEL_FILES} ${GEN}/vars.h ${FMI2_HEADER_PATHS} ${STAGE}/sources/
-    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_doc.py ${MODEL}
-            ${GEN}/modelDescription.xml ${STAGE}/documentation/index.html
-    COMMAND ${CMAKE_COMMAND} -E chdir ${STAGE} ${CMAKE_COMMAND} -E tar cf ${FMU} --format=zip
-            modelDescription.xml binaries sources documentation
-    DEPENDS ${MODEL} ${GEN}/modelDescription.xml ${MODEL_FILES} ${KERNEL_SOURCES}
-            ${KERNEL_HEADERS} ${SRC}/fmi2_wrapper.c ${CMAKE_CURRENT_SOURCE_DIR}/gen_doc.py
-    COMMENT "Packing ${MODEL}.fmu")
-  add_custom_target(${MODEL}_fmu ALL DEPENDS ${FMU})
-  install(FILES ${FMU} DESTINATION nsbswr_cosim/_bin)
+  foreach(MODEL NSbSWR Vehicle)
+    set(TARGET ${MODEL}${SUFFIX})
+    set(GEN ${CMAKE_CURRENT_BINARY_DIR}/gen${FMI}/${MODEL})
+    set(STAGE ${CMAKE_CURRENT_BINARY_DIR}/stage${FMI}/${MODEL})
+    set(MODEL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/models/${MODEL})
+    set(GEN_OUT ${GEN}/modelDescription.xml ${GEN}/vars.h)
+    set(EXTRA_SOURCES)
+    if(FMI EQUAL 3)
+      list(APPEND GEN_OUT ${GEN}/buildDescription.xml)
+      set(EXTRA_SOURCES ${GEN}/buildDescription.xml)
+    endif()
+    add_custom_command(
+      OUTPUT ${GEN_OUT}
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${MODEL} ${GEN} ${FMI}
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${SRC}/sizes.h
+      COMMENT "Generating the ${MODEL} variable table (FMI ${FMI})")
+
+    add_library(${TARGET} SHARED ${MODEL_DIR}/all.c ${GEN}/vars.h)
+    set_target_properties(${TARGET} PROPERTIES PREFIX "" OUTPUT_NAME ${MODEL}
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib${FMI})
+    target_include_directories(${TARGET} PRIVATE ${MODEL_DIR} ${GEN} ${SRC} ${FMI2_INCLUDE_DIR})
+    target_compile_options(${TARGET} PRIVATE ${NSB_WARNINGS} -fvisibility=hidden)
+    target_link_options(${TARGET} PRIVATE -static-libgcc)
+    target_link_libraries(${TARGET} PRIVATE m)
+    target_compile_definitions(${TARGET} PRIVATE NSB_PORTABLE_GLIBC) # glibc_compat.h
+
+    file(GLOB MODEL_FILES ${MODEL_DIR}/*)
+    set(FMU ${CMAKE_CURRENT_BINARY_DIR}/${TARGET}.fmu)
+    add_custom_command(
+      OUTPUT ${FMU}
+      COMMAND ${CMAKE_COMMAND} -E rm -rf ${STAGE}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${STAGE}/binaries/${PLATFORM} ${STAGE}/sources
+              ${STAGE}/documentation
+      COMMAND ${CMAKE_COMMAND} -E copy ${GEN}/modelDescription.xml ${STAGE}/
+      COMMAND ${CMAKE_COMMAND} -E copy $<TARGET_FILE:${TARGET}> ${STAGE}/binaries/${PLATFORM}/
+      COMMAND ${CMAKE_COMMAND} -E copy ${KERNEL_SOURCES} ${KERNEL_HEADERS} ${WRAPPER}
+              ${MODEL_FILES} ${GEN}/vars.h ${FMI_HEADER_PATHS} ${EXTRA_SOURCES} ${STAGE}/sources/
+      COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_doc.py ${MODEL}
+              ${GEN}/modelDescription.xml ${STAGE}/documentation/index.html
+      COMMAND ${CMAKE_COMMAND} -E chdir ${STAGE} ${CMAKE_COMMAND} -E tar cf ${FMU} --format=zip
+              modelDescription.xml binaries sources documentation
+      DEPENDS ${TARGET} ${GEN_OUT} ${MODEL_FILES} ${KERNEL_SOURCES} ${KERNEL_HEADERS} ${WRAPPER}
+              ${CMAKE_CURRENT_SOURCE_DIR}/gen_doc.py
+      COMMENT "Packing ${TARGET}.fmu")
+    add_custom_target(${TARGET}_fmu ALL DEPENDS ${FMU})
+    install(FILES ${FMU} DESTINATION nsbswr_cosim/_bin)
+  endforeach()
 endforeach()
 
 # Scenario folders travel with the package so `nsbswr-cosim run` works after pip install.

@@ -25,25 +25,40 @@ def main(argv: list[str]) -> int:
                    "<code>V</code> = 5 m/s, <code>gamma</code> = 0.1 rad (a circle of "
                    "about 25 m radius); connect its inputs to NSbSWR.fmu's outputs to "
                    "follow waypoints."}
+    fmi3 = root.get("fmiVersion", "").startswith("3")
     rows = []
-    for sv in root.iter("ScalarVariable"):
-        name = sv.get("name", "")
-        if "[" in name and not name.split("[", 1)[1].startswith("0]"):
-            continue  # one row per slot field: slot 0 stands for all
-        t = sv[0]
-        rows.append("<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in (
-            name, t.tag, sv.get("causality", ""), t.get("unit", ""), t.get("start", ""),
-            sv.get("description", ""))) + "</tr>")
+    if fmi3:  # FMI 3.0: the type is the element, arrays have a <Dimension>
+        for var in root.find("ModelVariables") or []:
+            dim = var.find("Dimension")
+            name = var.get("name", "") + (f"[{dim.get('start')}]" if dim is not None else "")
+            start = var.get("start", "").split()
+            shown = start[0] + (" ..." if len(set(start)) > 1 else "") if start else ""
+            rows.append((name, var.tag, var.get("causality", ""), var.get("unit", ""), shown,
+                         var.get("description", "")))
+    else:
+        for sv in root.iter("ScalarVariable"):
+            name = sv.get("name", "")
+            if "[" in name and not name.split("[", 1)[1].startswith("0]"):
+                continue  # one row per slot field: slot 0 stands for all
+            t = sv[0]
+            rows.append((name, t.tag, sv.get("causality", ""), t.get("unit", ""),
+                         t.get("start", ""), sv.get("description", "")))
+    cells = ["<tr>" + "".join(f"<td>{html.escape(x)}</td>" for x in row) + "</tr>"
+             for row in rows]
+    version = ("FMI 3.0 Co-Simulation, part of nsbswr-cosim. Each slot group is one array "
+               "variable per field (name[size]); the first start value is shown."
+               if fmi3 else "FMI 2.0 Co-Simulation, part of nsbswr-cosim. Slot variables are "
+               "listed for slot 0.")
     page = f"""<!DOCTYPE html><html><head><meta charset="utf-8"><title>{model}</title></head>
 <body><h1>{model}.fmu</h1><p>{html.escape(root.get("description", ""))}.
-FMI 2.0 Co-Simulation, part of nsbswr-cosim. Slot variables are listed for slot 0.</p>
+{version}</p>
 <h2>Simulated alone</h2><p>{DEFAULT_EXPERIMENT.get(model, "")}</p>
 <h2>Timing</h2><p>The FMU samples at its own <code>dt</code> (0.02 s) whatever the
 communication step: a step runs the samples whose instants fall in it and holds the outputs
 of the last one; a step shorter than <code>dt</code> or not a multiple of it is fine.</p>
 <table border="1"><tr><th>name</th><th>type</th><th>causality</th><th>unit</th>
 <th>start</th><th>description</th></tr>
-{chr(10).join(rows)}
+{chr(10).join(cells)}
 </table></body></html>
 """
     with open(out, "w", encoding="ascii", errors="xmlcharrefreplace") as f:

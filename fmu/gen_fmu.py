@@ -4,16 +4,21 @@
 One table per FMU (below) is the source of truth for every FMI variable: its name,
 type, causality, variability, start value, range and unit. From it this script writes
 
-* ``<out>/modelDescription.xml`` (FMI 2.0 Co-Simulation), and
+* ``<out>/modelDescription.xml`` (FMI 2.0 Co-Simulation, or FMI 3.0 with ``3``: each
+  slot group's field is then one array variable, ``obs.x`` for ``obs[0..15].x``), and
 * ``<out>/vars.h``: value-reference order, typed storage indices and the run-time
-  table (name, causality, range) that the FMI wrapper uses to check every call.
+  table (name, causality, range) that the FMI wrapper uses to check every call (FMI 3.0:
+  plus the array table that maps each value reference onto its elements), and
+* with ``3``, ``<out>/buildDescription.xml`` for the FMU's sources.
 
 Slot sizes (``NSB_MAX_WP`` ...) are read from ``src/sizes.h`` so that C, XML and Python
 agree by construction. The GUID is a hash of the variable list, so an FMU whose
 interface changes gets a new GUID. Only the standard library is used: this runs inside
 the CMake build.
 
-Usage: ``gen_fmu.py MODEL OUTDIR``.
+Both FMI versions describe the same storage, so one model, compiled unchanged, serves both.
+
+Usage: ``gen_fmu.py MODEL OUTDIR [2|3]`` (FMI version, default 2).
 """
 
 from __future__ import annotations
@@ -53,6 +58,7 @@ class Var:
     display_unit: str | None = None
     cname: str = ""
     group: str | None = None  # slot group: cname is then indexed by slot
+    field: str | None = None  # slot groups: the field name (FMI 3.0: array "group.field")
 
     @property
     def variability(self) -> str:
@@ -97,6 +103,7 @@ def slots(prefix: str, n: int, fields: list[Var]) -> list[Var]:
             v.description = f"{f.description} (slot {i})"
             v.cname = f"{f.cname}"
             v.group = prefix
+            v.field = f.name
             out.append(v)
     return out
 
@@ -435,7 +442,6 @@ def fmt(x: float | int | bool) -> str:
 
 
 def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
-    units = sorted({v.unit for v in vars_ if v.unit})
     lines = [
         '<?xml version="1.0" encoding="UTF-8"?>',
         '<fmiModelDescription fmiVersion="2.0"',
@@ -457,17 +463,8 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
         '  </CoSimulation>',
         '  <UnitDefinitions>',
     ]
-    for u in units:
-        base = UNITS[u]
-        if u.startswith("rad"):
-            factor = 180.0 / math.pi
-            du = "deg" if u == "rad" else "deg/s"
-            lines.append(f'    <Unit name="{u}">{base}<DisplayUnit name="{du}" '
-                         f'factor="{fmt(factor)}"/></Unit>')
-        else:
-            lines.append(f'    <Unit name="{u}">{base}</Unit>')
     lines += [
-        '  </UnitDefinitions>',
+        *unit_definitions(vars_)[1:],
         '  <LogCategories>',
         '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
         '    <Category name="logStatusWarning" description="Warnings"/>',
@@ -515,6 +512,108 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
     return "\n".join(lines) + "\n"
 
 
+FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
+
+
+def unit_definitions(vars_: list[Var]) -> list[str]:
+    """The <UnitDefinitions> block (the same in FMI 2.0 and 3.0)."""
+    lines = ['  <UnitDefinitions>']
+    for u in sorted({v.unit for v in vars_ if v.unit}):
+        base = UNITS[u]
+        if u.startswith("rad"):
+            du = "deg" if u == "rad" else "deg/s"
+            lines.append(f'    <Unit name="{u}">{base}<DisplayUnit name="{du}" '
+                         f'factor="{fmt(180.0 / math.pi)}"/></Unit>')
+        else:
+            lines.append(f'    <Unit name="{u}">{base}</Unit>')
+    lines.append('  </UnitDefinitions>')
+    return lines
+
+
+def build_xml3(model: str, desc: str, vars_: list[Var], token: str) -> str:
+    """modelDescription.xml for FMI 3.0 Co-Simulation: value reference 0 is time, then the
+    variables of :func:`fmi3_vars` in order (slot groups as one-dimensional arrays)."""
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        '<fmiModelDescription fmiVersion="3.0"',
+        f'  modelName="{model}"',
+        f'  instantiationToken="{token}"',
+        f'  description="{desc}"',
+        '  generationTool="nsbswr-cosim gen_fmu.py"',
+        '  variableNamingConvention="structured">',
+        f'  <CoSimulation modelIdentifier="{model}" needsExecutionTool="false"'
+        ' canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true"'
+        ' canSerializeFMUState="true" providesDirectionalDerivatives="false"'
+        ' providesAdjointDerivatives="false" providesPerElementDependencies="false"'
+        ' maxOutputDerivativeOrder="0" providesIntermediateUpdate="false"'
+        ' mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false"'
+        ' canHandleVariableCommunicationStepSize="true" hasEventMode="false"'
+        ' providesEvaluateDiscreteStates="false"/>',
+        *unit_definitions(vars_),
+        '  <LogCategories>',
+        '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
+        '    <Category name="logStatusWarning" description="Warnings"/>',
+        '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
+        '    <Category name="logRisk" description="Predicted intersections and gain changes"/>',
+        '  </LogCategories>',
+        '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
+        '  <ModelVariables>',
+        '    <Float64 name="time" valueReference="0" causality="independent"'
+        ' variability="continuous" description="Simulation time" unit="s"/>',
+    ]
+    outputs: list[int] = []
+    for vr, v3 in enumerate(fmi3_vars(vars_), start=1):
+        v = v3.elem
+        desc_ = re.sub(r" \(slot 0\)$", "", v.description)
+        attrs = [f'name={quoteattr(v3.name)}', f'valueReference="{vr}"',
+                 f'causality="{v.causality}"', f'variability="{v.variability}"']
+        if v.causality == "output":
+            attrs.append('initial="calculated"')
+            outputs.append(vr)
+        attrs.append(f'description={quoteattr(desc_)}')
+        if v.unit and v.type == "Real":
+            attrs.append(f'unit="{v.unit}"')
+            if v.display_unit:
+                attrs.append(f'displayUnit="{"deg" if v.unit == "rad" else "deg/s"}"')
+        if v.type in ("Real", "Integer"):
+            if math.isfinite(v.lo):
+                attrs.append(f'min="{fmt(int(v.lo) if v.type == "Integer" else v.lo)}"')
+            if math.isfinite(v.hi):
+                attrs.append(f'max="{fmt(int(v.hi) if v.type == "Integer" else v.hi)}"')
+        if v.start is not None:
+            starts = [vars_[v3.first + k].start for k in range(v3.count)]
+            attrs.append(f'start="{" ".join(fmt(s) for s in starts)}"')
+        tag = FMI3_TYPES[v.type]
+        if v.group is None:
+            lines.append(f'    <{tag} {" ".join(attrs)}/>')
+        else:
+            lines.append(f'    <{tag} {" ".join(attrs)}>')
+            lines.append(f'      <Dimension start="{v3.count}"/>')
+            lines.append(f'    </{tag}>')
+    lines.append('  </ModelVariables>')
+    lines.append('  <ModelStructure>')
+    lines += [f'    <Output valueReference="{vr}"/>' for vr in outputs]
+    lines += [f'    <InitialUnknown valueReference="{vr}"/>' for vr in outputs]
+    lines.append('  </ModelStructure>')
+    lines.append('</fmiModelDescription>')
+    return "\n".join(lines) + "\n"
+
+
+def build_description3(model: str) -> str:
+    """sources/buildDescription.xml of the FMI 3.0 FMU: one translation unit, C11."""
+    return "\n".join([
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        '<fmiBuildDescription fmiVersion="3.0">',
+        f'  <BuildConfiguration modelIdentifier="{model}">',
+        '    <SourceFileSet language="C11">',
+        '      <SourceFile name="all.c"/>',
+        '    </SourceFileSet>',
+        '    <Library name="m"/>',
+        '  </BuildConfiguration>',
+        '</fmiBuildDescription>',
+    ]) + "\n"
+
+
 def c_double(x: float) -> str:
     if x == INF:
         return "HUGE_VAL"
@@ -523,7 +622,33 @@ def c_double(x: float) -> str:
     return repr(float(x))
 
 
-def build_header(model: str, vars_: list[Var], guid: str) -> str:
+@dataclass
+class Var3:
+    """One FMI 3.0 variable: a scalar or a slot group's field as an array. ``first`` is
+    the index of its first element in the FMI 2.0 order (NSB_VARS), ``count`` how many."""
+
+    name: str
+    first: int
+    count: int
+    elem: Var
+
+
+def fmi3_vars(vars_: list[Var]) -> list[Var3]:
+    """The FMI 3.0 variables: each slot group's field (contiguous in the FMI 2.0 order) one
+    array, the others as they are."""
+    out: list[Var3] = []
+    for i, v in enumerate(vars_):
+        if v.group is not None and out and out[-1].elem.group == v.group \
+                and out[-1].elem.field == v.field and out[-1].count > 0 \
+                and out[-1].name == f"{v.group}.{v.field}":
+            out[-1].count += 1
+            continue
+        name = f"{v.group}.{v.field}" if v.group is not None else v.name
+        out.append(Var3(name, i, 1, v))
+    return out
+
+
+def build_header(model: str, vars_: list[Var], guid: str, fmi: int = 2) -> str:
     counts = {"Real": 0, "Integer": 0, "Boolean": 0}
     index: list[int] = []
     bases: dict[str, tuple[int, str]] = {}
@@ -545,6 +670,7 @@ def build_header(model: str, vars_: list[Var], guid: str) -> str:
         "",
         '#include "fmu_vars.h"',
         "",
+        f"#define NSB_FMI_VERSION {fmi}",
         f'#define MODEL_IDENTIFIER "{model}"',
         f'#define MODEL_GUID "{guid}"',
         f"#define NSB_NR {max(counts['Real'], 1)}",
@@ -565,25 +691,50 @@ def build_header(model: str, vars_: list[Var], guid: str) -> str:
         start = 0.0 if v.start is None else float(v.start)
         out.append(f'    {{"{v.name}", {typ[v.type]}, {caus[v.causality]}, {i}, '
                    f'{c_double(v.lo)}, {c_double(v.hi)}, {int(v.lo_open)}, {c_double(start)}}},')
-    out += ["};", "", "#endif", ""]
+    out += ["};", ""]
+    if fmi == 3:
+        v3 = fmi3_vars(vars_)
+        out += [
+            "/* FMI 3.0: value reference 0 is the independent variable time (first -1); value",
+            " * reference k > 0 is NSB_VARS3[k]: count elements from NSB_VARS[first] on (a",
+            " * slot group's field is one array). */",
+            "typedef struct {",
+            "    const char *name;",
+            "    int first;",
+            "    int count;",
+            "} nsb_var3_info;",
+            "",
+            f"#define NSB_NVARS3 {len(v3) + 1}",
+            "static const nsb_var3_info NSB_VARS3[NSB_NVARS3] = {",
+            '    {"time", -1, 1},',
+        ]
+        out += [f'    {{"{v.name}", {v.first}, {v.count}}},' for v in v3]
+        out += ["};", ""]
+    out += ["#endif", ""]
     return "\n".join(out)
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) != 3 or argv[1] not in MODELS:
-        print(f"usage: gen_fmu.py {{{'|'.join(MODELS)}}} OUTDIR", file=sys.stderr)
+    if len(argv) not in (3, 4) or argv[1] not in MODELS or argv[3:] not in ([], ["2"], ["3"]):
+        print(f"usage: gen_fmu.py {{{'|'.join(MODELS)}}} OUTDIR [2|3]", file=sys.stderr)
         return 2
     model, outdir = argv[1], Path(argv[2])
+    fmi = int(argv[3]) if len(argv) == 4 else 2
     fn, desc = MODELS[model]
     vars_ = fn(read_sizes())
     names = [v.name for v in vars_]
     if len(set(names)) != len(names):
         raise SystemExit(f"{model}: duplicate variable names")
     sig = "\n".join(f"{v.name}|{v.type}|{v.causality}|{v.start}|{v.lo}|{v.hi}" for v in vars_)
-    guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"nsbswr-cosim/{model}\n{sig}")) + "}"
+    tag = "" if fmi == 2 else "/fmi3"
+    guid = "{" + str(uuid.uuid5(uuid.NAMESPACE_URL, f"nsbswr-cosim/{model}{tag}\n{sig}")) + "}"
     outdir.mkdir(parents=True, exist_ok=True)
-    (outdir / "modelDescription.xml").write_text(build_xml(model, desc, vars_, guid))
-    (outdir / "vars.h").write_text(build_header(model, vars_, guid))
+    if fmi == 3:
+        (outdir / "modelDescription.xml").write_text(build_xml3(model, desc, vars_, guid))
+        (outdir / "buildDescription.xml").write_text(build_description3(model))
+    else:
+        (outdir / "modelDescription.xml").write_text(build_xml(model, desc, vars_, guid))
+    (outdir / "vars.h").write_text(build_header(model, vars_, guid, fmi))
     return 0
 
 

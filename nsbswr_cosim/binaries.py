@@ -1,4 +1,5 @@
-"""Where the built C products are: NSbSWR.fmu, Vehicle.fmu and libnsbswr_core.so.
+"""Where the built C products are: NSbSWR.fmu, Vehicle.fmu (FMI 2.0), NSbSWR-fmi3.fmu,
+Vehicle-fmi3.fmu (FMI 3.0) and libnsbswr_core.so.
 
 They are compiled by ``pip install .`` into the package's ``_bin/`` folder. The
 environment variable ``NSBSWR_BIN_DIR`` points elsewhere (a CMake build folder) for
@@ -45,9 +46,12 @@ def _find(name: str) -> Path:
     return p
 
 
-def fmu_path(model: str) -> Path:
-    """Path of ``<model>.fmu`` (``NSbSWR`` or ``Vehicle``)."""
-    return _find(f"{model}.fmu")
+def fmu_path(model: str, fmi: int = 2) -> Path:
+    """Path of ``<model>.fmu`` (``NSbSWR`` or ``Vehicle``; FMI 2.0) or, with ``fmi=3``,
+    of ``<model>-fmi3.fmu`` (the same model as FMI 3.0)."""
+    if fmi not in (2, 3):
+        raise ValueError(f"fmi must be 2 or 3, not {fmi!r}")
+    return _find(f"{model}.fmu" if fmi == 2 else f"{model}-fmi3.fmu")
 
 
 def core_library() -> Path:

@@ -12,6 +12,8 @@ from nsbswr_cosim import loader, scenario
 from nsbswr_cosim.binaries import fmu_path
 
 REPO = Path(__file__).resolve().parent.parent
+# The FMI wrappers in fmu/src/: not part of the kernels compiled with the C API
+WRAPPERS = ("fmi2_wrapper.c", "fmi3_wrapper.c")
 DEG = math.pi / 180.0
 
 
@@ -28,6 +30,16 @@ def nsbswr_fmu() -> Path:
 @pytest.fixture(scope="session")
 def vehicle_fmu() -> Path:
     return fmu_path("Vehicle")
+
+
+@pytest.fixture(scope="session")
+def nsbswr_fmu3() -> Path:
+    return fmu_path("NSbSWR", fmi=3)
+
+
+@pytest.fixture(scope="session")
+def vehicle_fmu3() -> Path:
+    return fmu_path("Vehicle", fmi=3)
 
 
 def obstacle_inputs(car: dict) -> dict:

@@ -12,7 +12,7 @@ import subprocess
 
 import mpmath as mp
 import pytest
-from conftest import REPO
+from conftest import REPO, WRAPPERS
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -185,7 +185,7 @@ def unrounded_library(tmp_path_factory: pytest.TempPathFactory) -> C.CDLL:
         pytest.skip("no C compiler")
     out = tmp_path_factory.mktemp("mutant") / "libmutant.so"
     src = REPO / "fmu" / "src"
-    sources = [str(p) for p in sorted(src.glob("*.c")) if p.name != "fmi2_wrapper.c"]
+    sources = [str(p) for p in sorted(src.glob("*.c")) if p.name not in WRAPPERS]
     subprocess.run([cc, "-std=c11", "-O2", "-shared", "-fPIC", "-DNSB_INTERVAL_NO_ROUNDING",
                     f"-I{src}", f"-I{REPO / 'fmu' / 'capi'}",
                     str(REPO / "fmu" / "capi" / "nsbswr_capi.c"), *sources, "-lm", "-o",

@@ -9,7 +9,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from conftest import REPO
+from conftest import REPO, WRAPPERS
 
 CC = shutil.which("cc") or shutil.which("gcc")
 FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g", "-O1",
@@ -31,7 +31,7 @@ def build_and_run(sources: list[Path], includes: list[Path], exe: Path) -> str:
 
 def test_kernels_and_c_api_are_clean(tmp_path: Path) -> None:
     src = REPO / "fmu" / "src"
-    kernels = [p for p in sorted(src.glob("*.c")) if p.name != "fmi2_wrapper.c"]
+    kernels = [p for p in sorted(src.glob("*.c")) if p.name not in WRAPPERS]
     out = build_and_run([REPO / "fmu" / "tests" / "selftest_kernels.c",
                          REPO / "fmu" / "capi" / "nsbswr_capi.c", *kernels],
                         [src, REPO / "fmu" / "capi"], tmp_path / "kernels")
@@ -48,3 +48,16 @@ def test_fmu_sources_and_wrapper_are_clean(model: str, tmp_path: Path, nsbswr_fm
     out = build_and_run([REPO / "fmu" / "tests" / "selftest_fmi.c", sources / "all.c"],
                         [sources], tmp_path / f"fmi_{model}")
     assert f"selftest_fmi({model}): all checks passed" in out
+
+
+@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
+def test_fmi3_sources_and_wrapper_are_clean(model: str, tmp_path: Path, nsbswr_fmu3: Path,
+                                            vehicle_fmu3: Path) -> None:
+    """The FMI 3.0 FMU's shipped sources: array access, event mode, states, refusals."""
+    fmu = nsbswr_fmu3 if model == "NSbSWR" else vehicle_fmu3
+    with zipfile.ZipFile(fmu) as z:
+        z.extractall(tmp_path / model)
+    sources = tmp_path / model / "sources"
+    out = build_and_run([REPO / "fmu" / "tests" / "selftest_fmi3.c", sources / "all.c"],
+                        [sources], tmp_path / f"fmi3_{model}")
+    assert f"selftest_fmi3({model}): all checks passed" in out

@@ -4,8 +4,8 @@
  * overrides per waypoint), with the period's disturbance and perception bounds, it
  * outputs the status, t_f and the reachable-space hull.
  *
- * Timing: a sampled-data controller. At fmi2ExitInitializationMode and at the start of
- * every fmi2DoStep(t, H) it samples the pose inputs (the pose at time t), applies
+ * Timing: a sampled-data controller. On leaving initialization mode and at the start of
+ * every doStep(t, H) it samples the pose inputs (the pose at time t), applies
  * Algorithm 1 and Eqs. 5-8, and holds V and gamma as its outputs for [t, t + H). With a
  * Gauss-Seidel master (controller first, then the vehicle) the loop has no delay and
  * matches the paper's sampled loop for H = dt; H = m dt samples the pose every H. */
@@ -155,7 +155,7 @@ static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result 
     s->i[I_risk_kind] = rk->kind;
     s->i[I_risk_beyond] = rk->beyond;
     if (rk->beyond) {
-        nsb_log(inst, fmi2Warning, "logStatusWarning",
+        nsb_log(inst, NSB_WARNING, "logStatusWarning",
                 "wp[%d]: the reachable-space hull reaches past the end of the %s boundary "
                 "input; the border is only extrapolated there", s->m.cur,
                 rk->beyond == 3 ? "left and right" : (rk->beyond == 1 ? "left" : "right"));
@@ -215,11 +215,11 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
                      V_full, x0, env, &scr->acc, scr->apriori, scr->work, s->r[R_obs_a_max], t,
                      m->cur, m->avoid_slot, &log, &o);
     for (int k = 0; k < log.n; k++) {
-        nsb_log(inst, fmi2OK, log.cat[k], "%s", log.text[k]);
+        nsb_log(inst, NSB_OK, log.cat[k], "%s", log.text[k]);
     }
     m->analyses += o.analyses;
     if (o.clear) {
-        nsb_log(inst, fmi2OK, "logEvents",
+        nsb_log(inst, NSB_OK, "logEvents",
                 "t = %.3f s: wp[%d]: the nominal law is verified clear (%s): %s obstacle slot %d",
                 t, m->cur, o.res.message,
                 m->avoid_new ? "no need to avoid" : "leaving the orbit of", m->avoid_slot);
@@ -237,7 +237,7 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
         m->avoid_dir = m->orbit.dir;
     }
     if (o.ok && !m->avoid_ok && !m->avoid_new) {
-        nsb_log(inst, fmi2OK, "logRisk",
+        nsb_log(inst, NSB_OK, "logRisk",
                 "t = %.3f s: wp[%d]: a way around obstacle slot %d is verified: on the orbit "
                 "(%s)", t, m->cur, m->avoid_slot, m->avoid_dir > 0 ? "counter-clockwise"
                                                                     : "clockwise");
@@ -251,7 +251,7 @@ static void monitor_avoid(Instance *inst, ModelState *s, const nsb_reach_spec *s
     m->speed_factor = o.ok || m->fs_on ? 1.0 : 0.0;
     if (!o.ok) {
         s->i[I_risk_unmitigated]++;
-        nsb_log(inst, fmi2OK, "logRisk",
+        nsb_log(inst, NSB_OK, "logRisk",
                 "t = %.3f s: wp[%d]: no verified way around obstacle slot %d: %s (re-check "
                 "every %d samples)", t, m->cur, m->avoid_slot,
                 m->fs_on ? "the nominal law under the fail-safe" : "stop", m->slow_recheck);
@@ -298,7 +298,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     nsb_policy_assess(&pol, &sp, &m->wp[m->cur], p, x0, &env, &scr->acc, scr->apriori,
                       s->r[R_obs_a_max], t, m->cur, &log, &o);
     for (int k = 0; k < log.n; k++) {
-        nsb_log(inst, fmi2OK, log.cat[k], "%s", log.text[k]);
+        nsb_log(inst, NSB_OK, log.cat[k], "%s", log.text[k]);
     }
     m->analyses += o.analyses;
     m->last_analysis = s->steps;
@@ -318,7 +318,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     s->b[B_risk_mitigated] = o.mitigated;
     s->i[I_adapt_tried] = o.tried;
     write_monitor(inst, s, &o.res, &o.rk, &env, sp.dt);
-    nsb_log(inst, o.last_status == NSB_RS_ERROR ? fmi2Warning : fmi2OK,
+    nsb_log(inst, o.last_status == NSB_RS_ERROR ? NSB_WARNING : NSB_OK,
             o.last_status == NSB_RS_ERROR ? "logStatusWarning" : "logEvents",
             "t = %.3f s: reachability for wp[%d]: %s (%d samples, %.0f us), K_theta %.4g", t,
             m->cur, o.res.message, o.res.steps, o.res.cpu_us, o.K);
@@ -389,7 +389,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
                 return 0;
             }
         }
-        nsb_log(inst, fmi2OK, "logEvents",
+        nsb_log(inst, NSB_OK, "logEvents",
                 "t = %.3f s: wp[%d] no longer obstructed by obstacle slot %d: back to the "
                 "nominal law", t, m->cur, m->avoid_slot);
         m->avoid_dir = 0;
@@ -427,7 +427,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     m->avoid_new = 1;
     m->avoid_ok = 0;
     m->avoid_slot = env.slot[found];
-    nsb_log(inst, fmi2OK, "logEvents",
+    nsb_log(inst, NSB_OK, "logEvents",
             "t = %.3f s: obstacle slot %d obstructs the way to wp[%d]: limit-cycle avoidance "
             "around an ellipse of semi-axes %.3f x %.3f m", t, m->avoid_slot, m->cur, m->orbit.a,
             m->orbit.b);
@@ -470,18 +470,18 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
         s->i[I_failsafe_count]++;
     }
     if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL && d.first.held_up) {
-        nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking: where the command's "
+        nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: fail-safe braking: where the command's "
                 "stop ends, %s (slot %d) may come within %.3g s", t,
                 nsb_policy_what(d.first.kind), s->i[I_failsafe_obstacle], fs.hold);
     } else if (mode == NSB_FS_BRAKE && was == NSB_FS_NOMINAL) {
-        nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: fail-safe braking: the command's stop "
+        nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: fail-safe braking: the command's stop "
                 "meets %s (slot %d, clearance %.3f m)", t, nsb_policy_what(d.first.kind),
                 s->i[I_failsafe_obstacle], d.first.clearance);
     }
     if (mode == NSB_FS_EMERGENCY) {
         s->i[I_emergency_count]++;
         if (was != NSB_FS_EMERGENCY) {
-            nsb_log(inst, fmi2OK, "logEvents",
+            nsb_log(inst, NSB_OK, "logEvents",
                     "t = %.3f s: emergency braking at %.3g m/s^2: no fail-safe stop verifies "
                     "(it meets %s, slot %d, depth %.3f m)", t, m->acc.b_emergency,
                     nsb_policy_what(d.last.kind), d.last.obstacle >= 0 ? env.slot[d.last.obstacle] : -1,
@@ -558,7 +558,7 @@ static void sample(Instance *inst, ModelState *s)
     if (s->i[I_mode] != prev_mode && m->cur < m->n) {
         static const char *const MODE[6] = {"nominal", "avoid", "slow", "stop", "failsafe",
                                             "emergency"};
-        nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: mode %s -> %s (speed set-point %.2f m/s)",
+        nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: mode %s -> %s (speed set-point %.2f m/s)",
                 s->t_start + (double)s->steps * s->r[R_dt], MODE[prev_mode % 6],
                 MODE[s->i[I_mode]], s->r[R_speed_setpoint]);
         if (prev_mode >= 4 && s->i[I_mode] < 4) {
@@ -573,17 +573,17 @@ static void sample(Instance *inst, ModelState *s)
         m->switches += m->cur - before;
         const double t = s->t_start + (double)s->steps * s->r[R_dt];
         if (m->cur >= m->n) {
-            nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: wp[%d] switched, mission complete",
+            nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: wp[%d] switched, mission complete",
                     t, m->n - 1);
         } else {
-            nsb_log(inst, fmi2OK, "logEvents", "t = %.3f s: switched from wp[%d] to wp[%d]", t,
+            nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: switched from wp[%d] to wp[%d]", t,
                     before, m->cur);
         }
     }
     write_outputs(s, &out);
 }
 
-fmi2Status model_start(Instance *inst, ModelState *s)
+nsb_status model_start(Instance *inst, ModelState *s)
 {
     ModelData *m = &s->m;
     memset(m, 0, sizeof *m);
@@ -595,26 +595,26 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     const int rc = nsb_wp_headings(m->wp, m->n, fixed);
     if (rc < 0) {
         const int k = -1 - rc;
-        nsb_log(inst, fmi2Error, "logStatusError",
-                "fmi2ExitInitializationMode: wp[%d] and wp[%d] coincide at (%g, %g), so the "
+        nsb_log(inst, NSB_ERROR, "logStatusError",
+                NSB_FN_EXIT_INIT ": wp[%d] and wp[%d] coincide at (%g, %g), so the "
                 "Eq. 9 heading is undefined; expected distinct waypoints or wp[%d].fixed_theta",
                 k, k + 1, m->wp[k].x, m->wp[k].y, k);
-        return fmi2Error;
+        return NSB_ERROR;
     }
     read_monitor(s);
     if (m->reach.mode != NSB_REACH_OFF) {
         char why[160];
         if (!nsb_reach_check(&m->reach, &m->wp[0], why, sizeof why)) {
-            nsb_log(inst, fmi2Error, "logStatusError", "fmi2ExitInitializationMode: monitor: %s",
+            nsb_log(inst, NSB_ERROR, "logStatusError", NSB_FN_EXIT_INIT ": monitor: %s",
                     why);
-            return fmi2Error;
+            return NSB_ERROR;
         }
     }
     if (m->adapt_mode == 1 && m->table_n < 1) {
-        nsb_log(inst, fmi2Error, "logStatusError",
-                "fmi2ExitInitializationMode: adapt.mode 1 (the offline K_theta table) expected "
+        nsb_log(inst, NSB_ERROR, "logStatusError",
+                NSB_FN_EXIT_INIT ": adapt.mode 1 (the offline K_theta table) expected "
                 "adapt.table.count >= 1 entries but was %d", m->table_n);
-        return fmi2Error;
+        return NSB_ERROR;
     }
     m->analyses = 0;
     m->speed_factor = 1.0;
@@ -624,20 +624,20 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     s->i[I_risk_count] = s->i[I_risk_unmitigated] = s->i[I_gain_changes] = 0;
     s->i[I_speed_changes] = 0;
     if (m->gains.literal) {
-        nsb_log(inst, fmi2Warning, "logStatusWarning",
+        nsb_log(inst, NSB_WARNING, "logStatusWarning",
                 "literal_law is on: the original 1/sin(e_theta) chatters and can pass a "
                 "waypoint to the side (the paper's Eq. 6 near e_theta = 0); use it for "
                 "comparison only");
     }
     sample(inst, s);
-    return m->gains.literal ? fmi2Warning : fmi2OK;
+    return m->gains.literal ? NSB_WARNING : NSB_OK;
 }
 
-fmi2Status model_step(Instance *inst, ModelState *s, int n)
+nsb_status model_step(Instance *inst, ModelState *s, int n)
 {
     (void)n; /* sample-and-hold over the whole communication step */
     sample(inst, s);
-    return fmi2OK;
+    return NSB_OK;
 }
 
 static int all_finite(const double *x, int n)

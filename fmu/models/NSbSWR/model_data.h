@@ -1,4 +1,4 @@
-/* NSbSWR.fmu model data: plain values only (copied by fmi2GetFMUstate). */
+/* NSbSWR.fmu model data: plain values only (copied by the FMU state functions). */
 #ifndef NSB_MODEL_DATA_H
 #define NSB_MODEL_DATA_H
 

@@ -23,7 +23,7 @@ static void write_outputs(ModelState *s, double V, double gamma, double accel)
     s->r[R_gamma_applied] = gamma;
 }
 
-fmi2Status model_start(Instance *inst, ModelState *s)
+nsb_status model_start(Instance *inst, ModelState *s)
 {
     (void)inst;
     ModelData *m = &s->m;
@@ -39,10 +39,10 @@ fmi2Status model_start(Instance *inst, ModelState *s)
     m->V = nsb_clip(s->r[R_V0], 0.0, m->lim.V_max);
     nsb_rng_seed(&m->rng, (uint64_t)s->i[I_seed]);
     write_outputs(s, m->V, 0.0, 0.0);
-    return fmi2OK;
+    return NSB_OK;
 }
 
-fmi2Status model_step(Instance *inst, ModelState *s, int n)
+nsb_status model_step(Instance *inst, ModelState *s, int n)
 {
     ModelData *m = &s->m;
     const double bound[3] = {s->r[R_w_x], s->r[R_w_y], s->r[R_w_theta]};
@@ -60,11 +60,11 @@ fmi2Status model_step(Instance *inst, ModelState *s, int n)
     }
     const double Va = m->V;
     if (!isfinite(m->pose.x) || !isfinite(m->pose.y) || !isfinite(m->pose.th)) {
-        nsb_log(inst, fmi2Error, "logStatusError", "fmi2DoStep: the pose became non-finite");
-        return fmi2Error;
+        nsb_log(inst, NSB_ERROR, "logStatusError", NSB_FN_DO_STEP ": the pose became non-finite");
+        return NSB_ERROR;
     }
     write_outputs(s, Va, ga, n > 0 ? (Va - V_start) / (n * dt) : 0.0);
-    return fmi2OK;
+    return NSB_OK;
 }
 
 const char *model_state_check(const ModelState *s)

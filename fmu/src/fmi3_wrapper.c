@@ -1,0 +1,873 @@
+/* The FMI 3.0 Co-Simulation wrapper of both FMUs: the fmi3 entry points mapped onto the
+ * shared wrapper core (fmu_common.inc), the same model and the same storage as the FMI 2.0
+ * FMU. What differs is the interface:
+ *
+ * - value reference 0 is the independent variable `time`; each slot group's field of the
+ *   FMI 2.0 FMU (obs[0..15].x ...) is one array variable (obs.x) of fixed size, its
+ *   elements checked one by one as the FMI 2.0 setters check the scalars (an error names
+ *   the element, e.g. 'obs[3].x');
+ * - Float64, Int32 and Boolean variables only; the other types' getters and setters accept
+ *   an empty call and refuse any value reference;
+ * - no event mode is needed (hasEventMode="false"), but an importer that instantiates with
+ *   eventModeUsed passes through an event mode in which nothing ever happens;
+ * - memory comes from the C library (FMI 3.0 has no allocation callbacks), messages go to
+ *   the importer's logMessage callback (none given: nothing is logged).
+ *
+ * Every function that is not provided (Model Exchange, Scheduled Execution, clocks,
+ * derivatives, configuration mode) exists, logs why and returns fmi3Error. No global
+ * mutable state: every instance is independent. */
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fmi3Functions.h"
+#include "fmu_common.h"
+
+struct Instance {
+    fmi3InstanceEnvironment env;
+    fmi3LogMessageCallback logger;
+    int event_mode_used;
+    char *name;
+    ModelScratch *scratch;
+    int logging_on;
+    int categories; /* bit i: CATEGORIES[i] enabled */
+    ModelState *states[MAX_STATES]; /* the FMU states handed out and not freed yet */
+    ModelState s;
+};
+
+static void inst_emit(Instance *inst, nsb_status status, const char *category, const char *msg)
+{
+    if (inst->logger) {
+        inst->logger(inst->env, (fmi3Status)status, category, msg);
+    }
+}
+
+static void *inst_alloc(Instance *inst, size_t bytes)
+{
+    (void)inst;
+    return calloc(1, bytes);
+}
+
+static void inst_free(Instance *inst, void *p)
+{
+    (void)inst;
+    free(p);
+}
+
+#include "fmu_common.inc"
+
+static const char *const TYPE_NAMES[] = {"Float64", "Int32", "Boolean"};
+
+/* The element table entry of the first element of FMI 3.0 variable vr (> 0). */
+static const nsb_var_info *elem0(fmi3ValueReference vr)
+{
+    return &NSB_VARS[NSB_VARS3[vr].first];
+}
+
+/* Check a getter's or setter's value references: known, of the type, writable (setters),
+ * and nValues equal to their elements in total. Logs what is wrong. */
+static int check_refs(Instance *inst, const char *fn, const fmi3ValueReference vr[], size_t nvr,
+                      const void *values, size_t nValues, int type, int for_set)
+{
+    if (nvr > 0 && (!vr || !values)) {
+        ERR(inst, "%s: expected non-NULL valueReferences and values arrays for "
+            "nValueReferences = %zu", fn, nvr);
+        return 0;
+    }
+    size_t total = 0;
+    for (size_t k = 0; k < nvr; k++) {
+        if (vr[k] >= NSB_NVARS3) {
+            ERR(inst, "%s: expected a value reference < %d but was %u", fn, NSB_NVARS3, vr[k]);
+            return 0;
+        }
+        const int vtype = vr[k] == 0 ? NSB_REAL : elem0(vr[k])->type;
+        if (vtype != type) {
+            ERR(inst, "%s: value reference %u ('%s') is a %s, not a %s", fn, vr[k],
+                NSB_VARS3[vr[k]].name, TYPE_NAMES[vtype], TYPE_NAMES[type]);
+            return 0;
+        }
+        if (for_set && vr[k] == 0) {
+            ERR(inst, "%s: 'time' is the independent variable and cannot be set", fn);
+            return 0;
+        }
+        if (for_set && !writable(inst, fn, elem0(vr[k]))) {
+            return 0;
+        }
+        total += (size_t)NSB_VARS3[vr[k]].count;
+    }
+    if (total != nValues) {
+        ERR(inst, "%s: expected nValues = %zu (the elements of the %zu value references) but "
+            "was %zu", fn, total, nvr, nValues);
+        return 0;
+    }
+    return 1;
+}
+
+/* ---------------------------------------------------------------- common functions */
+
+FMI_EXPORT const char *fmi3GetVersion(void)
+{
+    return fmi3Version;
+}
+
+FMI_EXPORT fmi3Status fmi3SetDebugLogging(fmi3Instance instance, fmi3Boolean loggingOn,
+                                          size_t nCategories, const fmi3String categories[])
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3SetDebugLogging", ST_ANY)) {
+        return fmi3Error;
+    }
+    const int mask = category_mask(inst, "fmi3SetDebugLogging", nCategories, categories);
+    if (mask < 0) {
+        return fmi3Error;
+    }
+    inst->logging_on = loggingOn;
+    inst->categories = mask;
+    return fmi3OK;
+}
+
+static void tell(fmi3InstanceEnvironment env, fmi3LogMessageCallback logger, const char *msg)
+{
+    if (logger) {
+        logger(env, fmi3Error, "logStatusError", msg);
+    }
+}
+
+FMI_EXPORT fmi3Instance fmi3InstantiateCoSimulation(
+    fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath,
+    fmi3Boolean visible, fmi3Boolean loggingOn, fmi3Boolean eventModeUsed,
+    fmi3Boolean earlyReturnAllowed, const fmi3ValueReference requiredIntermediateVariables[],
+    size_t nRequiredIntermediateVariables, fmi3InstanceEnvironment instanceEnvironment,
+    fmi3LogMessageCallback logMessage, fmi3IntermediateUpdateCallback intermediateUpdate)
+{
+    (void)resourcePath, (void)visible, (void)earlyReturnAllowed; /* never returns early */
+    (void)requiredIntermediateVariables, (void)intermediateUpdate;
+    char msg[256];
+    if (!instanceName || !*instanceName) {
+        tell(instanceEnvironment, logMessage,
+             "fmi3InstantiateCoSimulation: expected a non-empty instanceName");
+        return NULL;
+    }
+    if (!instantiationToken || strcmp(instantiationToken, MODEL_GUID) != 0) {
+        snprintf(msg, sizeof msg, "fmi3InstantiateCoSimulation: expected the instantiation "
+                 "token %s but was %s", MODEL_GUID,
+                 instantiationToken ? instantiationToken : "(null)");
+        tell(instanceEnvironment, logMessage, msg);
+        return NULL;
+    }
+    if (nRequiredIntermediateVariables > 0) {
+        tell(instanceEnvironment, logMessage,
+             "fmi3InstantiateCoSimulation: " MODEL_IDENTIFIER " provides no intermediate "
+             "update (providesIntermediateUpdate=false), so no intermediate variables");
+        return NULL;
+    }
+    Instance *inst = calloc(1, sizeof *inst);
+    if (!inst) {
+        snprintf(msg, sizeof msg, "fmi3InstantiateCoSimulation: out of memory for the "
+                 "instance (%zu bytes)", sizeof *inst);
+        tell(instanceEnvironment, logMessage, msg);
+        return NULL;
+    }
+    inst->env = instanceEnvironment;
+    inst->logger = logMessage;
+    inst->event_mode_used = eventModeUsed;
+    const char *failed = init_instance(inst, instanceName, loggingOn);
+    if (failed) {
+        snprintf(msg, sizeof msg, "fmi3InstantiateCoSimulation: out of memory for %s", failed);
+        tell(instanceEnvironment, logMessage, msg);
+        free(inst);
+        return NULL;
+    }
+    set_defaults(&inst->s);
+    return inst;
+}
+
+FMI_EXPORT fmi3Instance fmi3InstantiateModelExchange(fmi3String instanceName,
+                                                     fmi3String instantiationToken,
+                                                     fmi3String resourcePath,
+                                                     fmi3Boolean visible, fmi3Boolean loggingOn,
+                                                     fmi3InstanceEnvironment instanceEnvironment,
+                                                     fmi3LogMessageCallback logMessage)
+{
+    (void)instanceName, (void)instantiationToken, (void)resourcePath, (void)visible;
+    (void)loggingOn;
+    tell(instanceEnvironment, logMessage, "fmi3InstantiateModelExchange: " MODEL_IDENTIFIER
+         " is a Co-Simulation FMU only; use fmi3InstantiateCoSimulation");
+    return NULL;
+}
+
+FMI_EXPORT fmi3Instance fmi3InstantiateScheduledExecution(
+    fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath,
+    fmi3Boolean visible, fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
+    fmi3LogMessageCallback logMessage, fmi3ClockUpdateCallback clockUpdate,
+    fmi3LockPreemptionCallback lockPreemption, fmi3UnlockPreemptionCallback unlockPreemption)
+{
+    (void)instanceName, (void)instantiationToken, (void)resourcePath, (void)visible;
+    (void)loggingOn, (void)clockUpdate, (void)lockPreemption, (void)unlockPreemption;
+    tell(instanceEnvironment, logMessage, "fmi3InstantiateScheduledExecution: "
+         MODEL_IDENTIFIER " is a Co-Simulation FMU only; use fmi3InstantiateCoSimulation");
+    return NULL;
+}
+
+FMI_EXPORT void fmi3FreeInstance(fmi3Instance instance)
+{
+    Instance *inst = instance;
+    if (!inst) {
+        return;
+    }
+    free_instance_parts(inst);
+    free(inst);
+}
+
+FMI_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
+                                                  fmi3Boolean toleranceDefined,
+                                                  fmi3Float64 tolerance, fmi3Float64 startTime,
+                                                  fmi3Boolean stopTimeDefined,
+                                                  fmi3Float64 stopTime)
+{
+    Instance *inst = instance;
+    (void)toleranceDefined, (void)tolerance;
+    static const char FN[] = "fmi3EnterInitializationMode";
+    if (!allowed(inst, FN, ST_INSTANTIATED)) {
+        return fmi3Error;
+    }
+    if (setup_times(inst, FN, startTime, stopTimeDefined, stopTime) != NSB_OK) {
+        return fmi3Error;
+    }
+    inst->s.state = ST_INIT;
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3ExitInitializationMode", ST_INIT)) {
+        return fmi3Error;
+    }
+    return (fmi3Status)exit_initialization(inst, "fmi3ExitInitializationMode",
+                                           inst->event_mode_used ? ST_EVENT : ST_STEP);
+}
+
+FMI_EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance instance)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3EnterEventMode", ST_STEP)) {
+        return fmi3Error;
+    }
+    if (!inst->event_mode_used) {
+        ERR(inst, "fmi3EnterEventMode: the instance was created with eventModeUsed = false");
+        return fmi3Error;
+    }
+    inst->s.state = ST_EVENT;
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3EnterStepMode(fmi3Instance instance)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3EnterStepMode", ST_EVENT)) {
+        return fmi3Error;
+    }
+    inst->s.state = ST_STEP;
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3UpdateDiscreteStates(fmi3Instance instance,
+                                               fmi3Boolean *discreteStatesNeedUpdate,
+                                               fmi3Boolean *terminateSimulation,
+                                               fmi3Boolean *nominalsOfContinuousStatesChanged,
+                                               fmi3Boolean *valuesOfContinuousStatesChanged,
+                                               fmi3Boolean *nextEventTimeDefined,
+                                               fmi3Float64 *nextEventTime)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3UpdateDiscreteStates", ST_EVENT)) {
+        return fmi3Error;
+    }
+    fmi3Boolean *flags[] = {discreteStatesNeedUpdate, terminateSimulation,
+                            nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged,
+                            nextEventTimeDefined};
+    for (size_t k = 0; k < sizeof flags / sizeof flags[0]; k++) {
+        if (flags[k]) {
+            *flags[k] = fmi3False; /* no events: nothing to update, no next event */
+        }
+    }
+    if (nextEventTime) {
+        *nextEventTime = 0.0;
+    }
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3Terminate(fmi3Instance instance)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3Terminate", ST_STEP | ST_EVENT | ST_ERROR)) {
+        return fmi3Error;
+    }
+    inst->s.state = ST_TERMINATED;
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3Reset(fmi3Instance instance)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3Reset", ST_ANY)) {
+        return fmi3Error;
+    }
+    set_defaults(&inst->s);
+    return fmi3OK;
+}
+
+/* ---------------------------------------------------------------- getters and setters */
+
+FMI_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance instance,
+                                     const fmi3ValueReference valueReferences[],
+                                     size_t nValueReferences, fmi3Float64 values[],
+                                     size_t nValues)
+{
+    Instance *inst = instance;
+    static const char FN[] = "fmi3GetFloat64";
+    if (!allowed(inst, FN, MASK_GET) ||
+        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_REAL,
+                    0)) {
+        return fmi3Error;
+    }
+    size_t j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const fmi3ValueReference vr = valueReferences[k];
+        if (vr == 0) {
+            values[j++] = current_time(&inst->s);
+            continue;
+        }
+        for (int e = 0; e < NSB_VARS3[vr].count; e++) {
+            values[j++] = inst->s.r[NSB_VARS[NSB_VARS3[vr].first + e].index];
+        }
+    }
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3GetInt32(fmi3Instance instance,
+                                   const fmi3ValueReference valueReferences[],
+                                   size_t nValueReferences, fmi3Int32 values[], size_t nValues)
+{
+    Instance *inst = instance;
+    static const char FN[] = "fmi3GetInt32";
+    if (!allowed(inst, FN, MASK_GET) ||
+        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_INTEGER,
+                    0)) {
+        return fmi3Error;
+    }
+    size_t j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            values[j++] = inst->s.i[NSB_VARS[v->first + e].index];
+        }
+    }
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3GetBoolean(fmi3Instance instance,
+                                     const fmi3ValueReference valueReferences[],
+                                     size_t nValueReferences, fmi3Boolean values[],
+                                     size_t nValues)
+{
+    Instance *inst = instance;
+    static const char FN[] = "fmi3GetBoolean";
+    if (!allowed(inst, FN, MASK_GET) ||
+        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_BOOLEAN,
+                    0)) {
+        return fmi3Error;
+    }
+    size_t j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            values[j++] = inst->s.b[NSB_VARS[v->first + e].index] != 0;
+        }
+    }
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance,
+                                     const fmi3ValueReference valueReferences[],
+                                     size_t nValueReferences, const fmi3Float64 values[],
+                                     size_t nValues)
+{
+    Instance *inst = instance;
+    static const char FN[] = "fmi3SetFloat64";
+    if (!allowed(inst, FN, MASK_SET) ||
+        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_REAL,
+                    1)) {
+        return fmi3Error;
+    }
+    size_t j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) { /* validate all, then commit */
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            if (!in_range(inst, FN, &NSB_VARS[v->first + e], values[j++])) {
+                return fmi3Error;
+            }
+        }
+    }
+    j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            inst->s.r[NSB_VARS[v->first + e].index] = values[j++];
+        }
+    }
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3SetInt32(fmi3Instance instance,
+                                   const fmi3ValueReference valueReferences[],
+                                   size_t nValueReferences, const fmi3Int32 values[],
+                                   size_t nValues)
+{
+    Instance *inst = instance;
+    static const char FN[] = "fmi3SetInt32";
+    if (!allowed(inst, FN, MASK_SET) ||
+        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_INTEGER,
+                    1)) {
+        return fmi3Error;
+    }
+    size_t j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            if (!in_range(inst, FN, &NSB_VARS[v->first + e], (double)values[j++])) {
+                return fmi3Error;
+            }
+        }
+    }
+    j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            inst->s.i[NSB_VARS[v->first + e].index] = values[j++];
+        }
+    }
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3SetBoolean(fmi3Instance instance,
+                                     const fmi3ValueReference valueReferences[],
+                                     size_t nValueReferences, const fmi3Boolean values[],
+                                     size_t nValues)
+{
+    Instance *inst = instance;
+    static const char FN[] = "fmi3SetBoolean";
+    if (!allowed(inst, FN, MASK_SET) ||
+        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_BOOLEAN,
+                    1)) {
+        return fmi3Error;
+    }
+    size_t j = 0;
+    for (size_t k = 0; k < nValueReferences; k++) {
+        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
+        for (int e = 0; e < v->count; e++) {
+            inst->s.b[NSB_VARS[v->first + e].index] = values[j++] ? 1 : 0;
+        }
+    }
+    return fmi3OK;
+}
+
+/* A getter or setter of a type this FMU has no variable of: an empty call is fine. */
+static fmi3Status none_of_type(fmi3Instance instance, const char *fn, size_t nvr,
+                               const char *type)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, fn, ST_ANY)) {
+        return fmi3Error;
+    }
+    if (nvr > 0) {
+        ERR(inst, "%s: " MODEL_IDENTIFIER " has no %s variables (nValueReferences = %zu)", fn,
+            type, nvr);
+        return fmi3Error;
+    }
+    return fmi3OK;
+}
+
+/* Parameter names are part of the FMI prototypes; these functions use none of them but
+ * the count of value references. */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+
+#define NO_VARIABLES_OF(NAME, CTYPE)                                                          \
+    FMI_EXPORT fmi3Status fmi3Get##NAME(fmi3Instance instance,                                \
+                                        const fmi3ValueReference valueReferences[],           \
+                                        size_t nValueReferences, CTYPE values[],              \
+                                        size_t nValues)                                       \
+    {                                                                                         \
+        return none_of_type(instance, "fmi3Get" #NAME, nValueReferences, #NAME);              \
+    }                                                                                         \
+    FMI_EXPORT fmi3Status fmi3Set##NAME(fmi3Instance instance,                                \
+                                        const fmi3ValueReference valueReferences[],           \
+                                        size_t nValueReferences, const CTYPE values[],        \
+                                        size_t nValues)                                       \
+    {                                                                                         \
+        return none_of_type(instance, "fmi3Set" #NAME, nValueReferences, #NAME);              \
+    }
+
+NO_VARIABLES_OF(Float32, fmi3Float32)
+NO_VARIABLES_OF(Int8, fmi3Int8)
+NO_VARIABLES_OF(UInt8, fmi3UInt8)
+NO_VARIABLES_OF(Int16, fmi3Int16)
+NO_VARIABLES_OF(UInt16, fmi3UInt16)
+NO_VARIABLES_OF(UInt32, fmi3UInt32)
+NO_VARIABLES_OF(Int64, fmi3Int64)
+NO_VARIABLES_OF(UInt64, fmi3UInt64)
+NO_VARIABLES_OF(String, fmi3String)
+
+FMI_EXPORT fmi3Status fmi3GetBinary(fmi3Instance instance,
+                                    const fmi3ValueReference valueReferences[],
+                                    size_t nValueReferences, size_t valueSizes[],
+                                    fmi3Binary values[], size_t nValues)
+{
+    return none_of_type(instance, "fmi3GetBinary", nValueReferences, "Binary");
+}
+
+FMI_EXPORT fmi3Status fmi3SetBinary(fmi3Instance instance,
+                                    const fmi3ValueReference valueReferences[],
+                                    size_t nValueReferences, const size_t valueSizes[],
+                                    const fmi3Binary values[], size_t nValues)
+{
+    return none_of_type(instance, "fmi3SetBinary", nValueReferences, "Binary");
+}
+
+FMI_EXPORT fmi3Status fmi3GetClock(fmi3Instance instance,
+                                   const fmi3ValueReference valueReferences[],
+                                   size_t nValueReferences, fmi3Clock values[])
+{
+    return none_of_type(instance, "fmi3GetClock", nValueReferences, "Clock");
+}
+
+FMI_EXPORT fmi3Status fmi3SetClock(fmi3Instance instance,
+                                   const fmi3ValueReference valueReferences[],
+                                   size_t nValueReferences, const fmi3Clock values[])
+{
+    return none_of_type(instance, "fmi3SetClock", nValueReferences, "Clock");
+}
+
+/* A function this FMU does not provide: logs why, fmi3Error. */
+static fmi3Status refuse(fmi3Instance instance, const char *fn, const char *why)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, fn, ST_ANY)) {
+        return fmi3Error;
+    }
+    ERR(inst, "%s: not provided (%s)", fn, why);
+    return fmi3Error;
+}
+
+#define NO_DEPENDENCIES "the model structure lists no dependencies"
+#define NO_DERIVATIVES "providesDirectionalDerivatives=false, providesAdjointDerivatives=false"
+#define NO_CLOCKS MODEL_IDENTIFIER " has no clocks"
+#define CS_ONLY MODEL_IDENTIFIER " is a Co-Simulation FMU only"
+
+FMI_EXPORT fmi3Status fmi3GetNumberOfVariableDependencies(fmi3Instance instance,
+                                                          fmi3ValueReference valueReference,
+                                                          size_t *nDependencies)
+{
+    return refuse(instance, "fmi3GetNumberOfVariableDependencies", NO_DEPENDENCIES);
+}
+
+FMI_EXPORT fmi3Status fmi3GetVariableDependencies(fmi3Instance instance,
+                                                  fmi3ValueReference dependent,
+                                                  size_t elementIndicesOfDependent[],
+                                                  fmi3ValueReference independents[],
+                                                  size_t elementIndicesOfIndependents[],
+                                                  fmi3DependencyKind dependencyKinds[],
+                                                  size_t nDependencies)
+{
+    return refuse(instance, "fmi3GetVariableDependencies", NO_DEPENDENCIES);
+}
+
+FMI_EXPORT fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance,
+                                                   const fmi3ValueReference unknowns[],
+                                                   size_t nUnknowns,
+                                                   const fmi3ValueReference knowns[],
+                                                   size_t nKnowns, const fmi3Float64 seed[],
+                                                   size_t nSeed, fmi3Float64 sensitivity[],
+                                                   size_t nSensitivity)
+{
+    return refuse(instance, "fmi3GetDirectionalDerivative", NO_DERIVATIVES);
+}
+
+FMI_EXPORT fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance,
+                                               const fmi3ValueReference unknowns[],
+                                               size_t nUnknowns,
+                                               const fmi3ValueReference knowns[],
+                                               size_t nKnowns, const fmi3Float64 seed[],
+                                               size_t nSeed, fmi3Float64 sensitivity[],
+                                               size_t nSensitivity)
+{
+    return refuse(instance, "fmi3GetAdjointDerivative", NO_DERIVATIVES);
+}
+
+FMI_EXPORT fmi3Status fmi3EnterConfigurationMode(fmi3Instance instance)
+{
+    return refuse(instance, "fmi3EnterConfigurationMode",
+                  MODEL_IDENTIFIER " has no structural parameters");
+}
+
+FMI_EXPORT fmi3Status fmi3ExitConfigurationMode(fmi3Instance instance)
+{
+    return refuse(instance, "fmi3ExitConfigurationMode",
+                  MODEL_IDENTIFIER " has no structural parameters");
+}
+
+FMI_EXPORT fmi3Status fmi3GetIntervalDecimal(fmi3Instance instance,
+                                             const fmi3ValueReference valueReferences[],
+                                             size_t nValueReferences, fmi3Float64 intervals[],
+                                             fmi3IntervalQualifier qualifiers[])
+{
+    return refuse(instance, "fmi3GetIntervalDecimal", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3GetIntervalFraction(fmi3Instance instance,
+                                              const fmi3ValueReference valueReferences[],
+                                              size_t nValueReferences, fmi3UInt64 counters[],
+                                              fmi3UInt64 resolutions[],
+                                              fmi3IntervalQualifier qualifiers[])
+{
+    return refuse(instance, "fmi3GetIntervalFraction", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3GetShiftDecimal(fmi3Instance instance,
+                                          const fmi3ValueReference valueReferences[],
+                                          size_t nValueReferences, fmi3Float64 shifts[])
+{
+    return refuse(instance, "fmi3GetShiftDecimal", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3GetShiftFraction(fmi3Instance instance,
+                                           const fmi3ValueReference valueReferences[],
+                                           size_t nValueReferences, fmi3UInt64 counters[],
+                                           fmi3UInt64 resolutions[])
+{
+    return refuse(instance, "fmi3GetShiftFraction", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3SetIntervalDecimal(fmi3Instance instance,
+                                             const fmi3ValueReference valueReferences[],
+                                             size_t nValueReferences,
+                                             const fmi3Float64 intervals[])
+{
+    return refuse(instance, "fmi3SetIntervalDecimal", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3SetIntervalFraction(fmi3Instance instance,
+                                              const fmi3ValueReference valueReferences[],
+                                              size_t nValueReferences,
+                                              const fmi3UInt64 counters[],
+                                              const fmi3UInt64 resolutions[])
+{
+    return refuse(instance, "fmi3SetIntervalFraction", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3SetShiftDecimal(fmi3Instance instance,
+                                          const fmi3ValueReference valueReferences[],
+                                          size_t nValueReferences, const fmi3Float64 shifts[])
+{
+    return refuse(instance, "fmi3SetShiftDecimal", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3SetShiftFraction(fmi3Instance instance,
+                                           const fmi3ValueReference valueReferences[],
+                                           size_t nValueReferences,
+                                           const fmi3UInt64 counters[],
+                                           const fmi3UInt64 resolutions[])
+{
+    return refuse(instance, "fmi3SetShiftFraction", NO_CLOCKS);
+}
+
+FMI_EXPORT fmi3Status fmi3EvaluateDiscreteStates(fmi3Instance instance)
+{
+    return refuse(instance, "fmi3EvaluateDiscreteStates", "providesEvaluateDiscreteStates=false");
+}
+
+FMI_EXPORT fmi3Status fmi3EnterContinuousTimeMode(fmi3Instance instance)
+{
+    return refuse(instance, "fmi3EnterContinuousTimeMode", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3CompletedIntegratorStep(fmi3Instance instance,
+                                                  fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                                                  fmi3Boolean *enterEventMode,
+                                                  fmi3Boolean *terminateSimulation)
+{
+    return refuse(instance, "fmi3CompletedIntegratorStep", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3SetTime(fmi3Instance instance, fmi3Float64 time)
+{
+    return refuse(instance, "fmi3SetTime", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3SetContinuousStates(fmi3Instance instance,
+                                              const fmi3Float64 continuousStates[],
+                                              size_t nContinuousStates)
+{
+    return refuse(instance, "fmi3SetContinuousStates", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetContinuousStateDerivatives(fmi3Instance instance,
+                                                        fmi3Float64 derivatives[],
+                                                        size_t nContinuousStates)
+{
+    return refuse(instance, "fmi3GetContinuousStateDerivatives", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetEventIndicators(fmi3Instance instance,
+                                             fmi3Float64 eventIndicators[],
+                                             size_t nEventIndicators)
+{
+    return refuse(instance, "fmi3GetEventIndicators", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetContinuousStates(fmi3Instance instance,
+                                              fmi3Float64 continuousStates[],
+                                              size_t nContinuousStates)
+{
+    return refuse(instance, "fmi3GetContinuousStates", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetNominalsOfContinuousStates(fmi3Instance instance,
+                                                        fmi3Float64 nominals[],
+                                                        size_t nContinuousStates)
+{
+    return refuse(instance, "fmi3GetNominalsOfContinuousStates", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetNumberOfEventIndicators(fmi3Instance instance,
+                                                     size_t *nEventIndicators)
+{
+    return refuse(instance, "fmi3GetNumberOfEventIndicators", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetNumberOfContinuousStates(fmi3Instance instance,
+                                                      size_t *nContinuousStates)
+{
+    return refuse(instance, "fmi3GetNumberOfContinuousStates", CS_ONLY);
+}
+
+FMI_EXPORT fmi3Status fmi3GetOutputDerivatives(fmi3Instance instance,
+                                               const fmi3ValueReference valueReferences[],
+                                               size_t nValueReferences,
+                                               const fmi3Int32 orders[], fmi3Float64 values[],
+                                               size_t nValues)
+{
+    return refuse(instance, "fmi3GetOutputDerivatives", "maxOutputDerivativeOrder=0");
+}
+
+FMI_EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance instance,
+                                                 fmi3ValueReference clockReference,
+                                                 fmi3Float64 activationTime)
+{
+    return refuse(instance, "fmi3ActivateModelPartition", CS_ONLY);
+}
+
+#pragma GCC diagnostic pop
+
+/* ---------------------------------------------------------------- FMU state */
+
+FMI_EXPORT fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3GetFMUState", ST_ANY)) {
+        return fmi3Error;
+    }
+    return (fmi3Status)get_state(inst, "fmi3GetFMUState", "fmi3FreeFMUState", FMUState);
+}
+
+FMI_EXPORT fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3SetFMUState", ST_ANY)) {
+        return fmi3Error;
+    }
+    return (fmi3Status)set_state(inst, "fmi3SetFMUState", FMUState);
+}
+
+FMI_EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3FreeFMUState", ST_ANY)) {
+        return fmi3Error;
+    }
+    return (fmi3Status)free_state(inst, "fmi3FreeFMUState", FMUState);
+}
+
+FMI_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState,
+                                                 size_t *size)
+{
+    Instance *inst = instance;
+    (void)FMUState;
+    if (!allowed(inst, "fmi3SerializedFMUStateSize", ST_ANY)) {
+        return fmi3Error;
+    }
+    if (!size) {
+        ERR(inst, "fmi3SerializedFMUStateSize: expected a non-NULL size pointer");
+        return fmi3Error;
+    }
+    *size = NSB_STATE_BYTES;
+    return fmi3OK;
+}
+
+FMI_EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
+                                            fmi3Byte serializedState[], size_t size)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3SerializeFMUState", ST_ANY)) {
+        return fmi3Error;
+    }
+    return (fmi3Status)serialize_state(inst, "fmi3SerializeFMUState", FMUState,
+                                       serializedState, size);
+}
+
+FMI_EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
+                                              const fmi3Byte serializedState[], size_t size,
+                                              fmi3FMUState *FMUState)
+{
+    Instance *inst = instance;
+    if (!allowed(inst, "fmi3DeserializeFMUState", ST_ANY)) {
+        return fmi3Error;
+    }
+    return (fmi3Status)deserialize_state(inst, "fmi3DeserializeFMUState", "fmi3FreeFMUState",
+                                         serializedState, size, FMUState);
+}
+
+/* ---------------------------------------------------------------- co-simulation */
+
+FMI_EXPORT fmi3Status fmi3DoStep(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
+                                 fmi3Float64 communicationStepSize,
+                                 fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                                 fmi3Boolean *eventHandlingNeeded,
+                                 fmi3Boolean *terminateSimulation, fmi3Boolean *earlyReturn,
+                                 fmi3Float64 *lastSuccessfulTime)
+{
+    Instance *inst = instance;
+    (void)noSetFMUStatePriorToCurrentPoint;
+    if (!allowed(inst, "fmi3DoStep", ST_STEP)) {
+        return fmi3Error;
+    }
+    const nsb_status st =
+        do_step(inst, "fmi3DoStep", currentCommunicationPoint, communicationStepSize);
+    if (eventHandlingNeeded) {
+        *eventHandlingNeeded = fmi3False;
+    }
+    if (terminateSimulation) {
+        *terminateSimulation = fmi3False; /* the FMU never asks to terminate */
+    }
+    if (earlyReturn) {
+        *earlyReturn = fmi3False;
+    }
+    if (lastSuccessfulTime) {
+        *lastSuccessfulTime = current_time(&inst->s);
+    }
+    return (fmi3Status)st;
+}
