@@ -387,10 +387,12 @@ def _cmd_build_fmu(args: argparse.Namespace) -> int:
     scn = loader.load(args.ssp_scenario)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    for m in ("NSbSWR", "Vehicle"):
-        dst = out / f"{m}.fmu"
-        shutil.copyfile(fmu_path(m), dst)
-        print(dst)
+    for fmi in (2, 3):
+        for m in ("NSbSWR", "Vehicle"):
+            src = fmu_path(m, fmi)
+            dst = out / src.name
+            shutil.copyfile(src, dst)
+            print(dst)
     try:
         print(ssp.export(scn, out / "NSbSWR-system.ssp"))
     except ValueError as exc:
@@ -404,6 +406,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
     from .fmu import describe
 
     fmus = {m: describe(fmu_path(m)) for m in ("NSbSWR", "Vehicle")}
+    fmus |= {f"{m}-fmi3": describe(fmu_path(m, 3)) for m in ("NSbSWR", "Vehicle")}
     slots = fmus["NSbSWR"]["slots"]
     info = {"version": __version__, "bin_dir": str(bin_dir()),
             "waypoint_slots": core.max_waypoints(), "obstacle_slots": slots.get("obs", 0),
@@ -417,7 +420,8 @@ def _cmd_info(args: argparse.Namespace) -> int:
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="nsbswr-cosim",
-        description="NSbSWR waypoint navigation (FMI 2.0 FMUs) co-simulated from Python.")
+        description="NSbSWR waypoint navigation (FMI 2.0 and 3.0 FMUs) co-simulated from "
+        "Python.")
     p.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -601,11 +605,13 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--out", default="runs/gain_table")
     t.set_defaults(func=_cmd_gain_table)
 
-    b = sub.add_parser("build-fmu", help="copy the built NSbSWR.fmu and Vehicle.fmu to a folder, "
+    b = sub.add_parser("build-fmu", help="copy the built FMUs (FMI 2.0 and 3.0) to a folder, "
                        "with an SSP system of the closed loop",
                        description="Copy the FMUs compiled at install time, for import into "
-                       "another FMI tool, and write NSbSWR-system.ssp: both FMUs, their "
-                       "connections and a scenario's parameter set (SSP 1.0).")
+                       "another FMI tool: NSbSWR.fmu and Vehicle.fmu (FMI 2.0), "
+                       "NSbSWR-fmi3.fmu and Vehicle-fmi3.fmu (the same as FMI 3.0, slot "
+                       "groups as arrays); and write NSbSWR-system.ssp: both FMI 2.0 FMUs, "
+                       "their connections and a scenario's parameter set (SSP 1.0).")
     b.add_argument("--out", default=".", help="destination folder (default: .)")
     b.add_argument("--ssp-scenario", default="two_bends",
                    help="the scenario (with its own [road]) whose waypoints, borders and "

@@ -193,19 +193,25 @@ def _variables(path: str, mtime_ns: int) -> dict[str, _Var]:
 
 
 def describe(path: Path | str) -> dict[str, Any]:
-    """Identity of an FMU file without instantiating it: model, GUID, variable counts."""
+    """Identity of an FMU file without instantiating it: model, FMI version, GUID (the
+    instantiation token of FMI 3.0), variable counts, and the slot groups (FMI 2.0) or the
+    array sizes (FMI 3.0)."""
     import re
 
     md = read_model_description(str(path))
     counts: dict[str, int] = {}
     slots: dict[str, int] = {}  # numbered slot groups (wp, obs, bnd_left, hull...): how many
+    arrays: dict[str, int] = {}  # FMI 3.0: the same groups as one array per field
     for v in md.modelVariables:
         counts[v.causality] = counts.get(v.causality, 0) + 1
         m = re.fullmatch(r"(\w+)\[(\d+)\]\.\w+", v.name)
         if m:
             slots[m.group(1)] = max(slots.get(m.group(1), 0), int(m.group(2)) + 1)
-    return {"path": str(path), "model": md.modelName, "fmi": md.fmiVersion, "guid": md.guid,
-            "variables": len(md.modelVariables), "by_causality": counts, "slots": slots}
+        if getattr(v, "dimensions", None):
+            arrays[v.name] = int(v.dimensions[0].start)
+    out = {"path": str(path), "model": md.modelName, "fmi": md.fmiVersion, "guid": md.guid,
+           "variables": len(md.modelVariables), "by_causality": counts}
+    return out | ({"arrays": arrays} if arrays else {"slots": slots})
 
 
 class FMU:

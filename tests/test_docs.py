@@ -28,6 +28,19 @@ def test_fmu_guide_fmpy_example_runs(tmp_path, monkeypatch) -> None:
     assert float(m.group(1)) < 20.0 and 55.0 < float(m.group(2)) < 65.0
 
 
+def test_fmu_guide_fmi3_example_runs_like_the_fmi2_one(tmp_path, monkeypatch) -> None:
+    outs = []
+    for marker in ("FMU2Slave", "FMU3Slave"):
+        code = [b for b in blocks(REPO / "docs" / "fmu-interface.md") if marker in b]
+        assert len(code) == 1
+        monkeypatch.chdir(tmp_path)
+        out = io.StringIO()
+        with contextlib.redirect_stdout(out):
+            exec(compile(code[0], "docs/fmu-interface.md", "exec"), {})  # noqa: S102
+        outs.append(out.getvalue())
+    assert "done True" in outs[1] and outs[0] == outs[1]  # the same drive, the same print
+
+
 def test_fmu_guide_ssp_example_runs(tmp_path, monkeypatch) -> None:
     import zipfile
 

@@ -14,10 +14,16 @@ from elftools.elf.dynamic import DynamicSection
 from elftools.elf.elffile import ELFFile
 from elftools.elf.gnuversions import GNUVerNeedSection
 
+from nsbswr_cosim.binaries import fmu_path
+
 
 def _elf(fmu: Path, model: str) -> ELFFile:
+    """The FMU's Linux binary (FMI 2.0: binaries/linux64, FMI 3.0: binaries/x86_64-linux)."""
     with zipfile.ZipFile(fmu) as z:
-        return ELFFile(io.BytesIO(z.read(f"binaries/linux64/{model}.so")))
+        names = [n for n in z.namelist() if re.fullmatch(
+            rf"binaries/(linux64|x86_64-linux)/{model}\.so", n)]
+        assert len(names) == 1, z.namelist()
+        return ELFFile(io.BytesIO(z.read(names[0])))
 
 
 def glibc_needed(elf: ELFFile) -> set[tuple[int, ...]]:
@@ -38,9 +44,10 @@ def libraries_needed(elf: ELFFile) -> set[str]:
             for t in sec.iter_tags() if t.entry.d_tag == "DT_NEEDED"}
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
-def test_binaries_need_glibc_2_17_at_most(model, nsbswr_fmu, vehicle_fmu) -> None:
-    elf = _elf(nsbswr_fmu if model == "NSbSWR" else vehicle_fmu, model)
+def test_binaries_need_glibc_2_17_at_most(model, fmi) -> None:
+    elf = _elf(fmu_path(model, fmi), model)
     versions = glibc_needed(elf)
     assert versions, "no GLIBC version needs read: the check would pass on anything"
     assert max(versions) <= (2, 17), sorted(versions)

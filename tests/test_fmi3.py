@@ -1,0 +1,229 @@
+"""The FMI 3.0 FMUs (NSbSWR-fmi3.fmu, Vehicle-fmi3.fmu): valid for fmpy, the slot groups of
+the FMI 2.0 FMUs as arrays, and the same outputs as the FMI 2.0 FMUs, bit for bit, on the
+closed loop of two_bends (its road borders and parked car as array inputs) and on each
+FMU's default experiment."""
+
+from __future__ import annotations
+
+import ctypes
+import math
+import re
+import shutil
+import subprocess
+from pathlib import Path
+from typing import Any
+
+import pytest
+from fmpy import extract, read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
+
+from nsbswr_cosim import ssp
+
+SLOT = re.compile(r"(.+)\[(\d+)\]\.(.+)")
+GROUPS = ("adapt.table", "bnd_left", "bnd_right", "hull", "obs", "wp")  # the FMI 2.0 slots
+
+
+def element_names(name: str, n: int) -> list[str]:
+    """The FMI 2.0 names of the n elements of FMI 3.0 array ``name`` ('obs.x' ->
+    'obs[0].x' ...); the group is the longest slot group the name starts with."""
+    group = max((g for g in GROUPS if name.startswith(g + ".")), key=len)
+    return [f"{group}[{k}].{name[len(group) + 1:]}" for k in range(n)]
+
+
+class Instance:
+    """One FMU instance over fmpy's own FMI 2.0 or 3.0 classes (nothing of this package's
+    master), addressed by the FMI 2.0 names: element 'obs[3].x' of the FMI 3.0 FMU is
+    element 3 of its array 'obs.x'."""
+
+    def __init__(self, path: Path, name: str, messages: list[str] | None = None):
+        self.md = read_model_description(str(path), validate=True)
+        self.v3 = self.md.fmiVersion.startswith("3")
+        cls = FMU3Slave if self.v3 else FMU2Slave
+        self.slave = cls(guid=self.md.guid, unzipDirectory=extract(str(path)),
+                         modelIdentifier=self.md.coSimulation.modelIdentifier,
+                         instanceName=name)
+        if self.v3 and messages is not None:
+            self.slave.instantiate(logMessage=lambda env, status, cat, msg:
+                                   messages.append(msg.decode()))
+        else:
+            self.slave.instantiate()
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.outputs = [v for v in self.md.modelVariables if v.causality == "output"]
+
+    def size(self, var: Any) -> int:
+        return math.prod(d.start for d in var.dimensions) if self.v3 and var.dimensions else 1
+
+    def _ref(self, name: str) -> tuple[Any, int | None]:
+        m = SLOT.fullmatch(name) if self.v3 else None
+        return (self.vars[f"{m[1]}.{m[3]}"], int(m[2])) if m else (self.vars[name], None)
+
+    def _get(self, var_list: list[Any]) -> list[Any]:
+        """The values of variables of one type, arrays flattened, in one call."""
+        if not var_list:
+            return []
+        vrs = [v.valueReference for v in var_list]
+        typ = var_list[0].type
+        if self.v3:
+            return list(getattr(self.slave, f"get{typ}")(
+                vrs, nValues=sum(self.size(v) for v in var_list)))
+        return list(getattr(self.slave, f"get{typ}")(vrs))
+
+    def _set(self, var: Any, values: list[Any]) -> None:
+        getattr(self.slave, f"set{var.type}")([var.valueReference], values)
+
+    def set(self, values: dict[str, Any]) -> None:
+        arrays: dict[str, tuple[Any, dict[int, Any]]] = {}
+        for name, value in values.items():
+            var, k = self._ref(name)
+            if k is None:
+                self._set(var, [value])
+            else:
+                arrays.setdefault(var.name, (var, {}))[1][k] = value
+        for var, elems in arrays.values():
+            current = self._get([var])
+            for k, value in elems.items():
+                current[k] = value
+            self._set(var, current)
+
+    def start(self, values: dict[str, Any]) -> None:
+        if self.v3:
+            self.slave.enterInitializationMode(startTime=0.0)
+        else:
+            self.slave.setupExperiment(startTime=0.0)
+            self.slave.enterInitializationMode()
+        self.set(values)
+        self.slave.exitInitializationMode()
+
+    def step(self, t: float, h: float) -> None:
+        self.slave.doStep(t, h)
+
+    def get_outputs(self) -> dict[str, Any]:
+        """Every output by its FMI 2.0 name ('hull[3].x' for element 3 of 'hull.x')."""
+        out: dict[str, Any] = {}
+        for typ in {v.type for v in self.outputs}:
+            vs = [v for v in self.outputs if v.type == typ]
+            flat = iter(self._get(vs))
+            for v in vs:
+                n = self.size(v)
+                if self.v3 and v.dimensions:
+                    for elem in element_names(v.name, n):
+                        out[elem] = next(flat)
+                else:
+                    out[v.name] = next(flat)
+        return out
+
+    def close(self) -> None:
+        self.slave.terminate()
+        self.slave.freeInstance()
+
+
+@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
+def test_fmpy_validates_the_fmi3_fmus(model: str, nsbswr_fmu3: Path, vehicle_fmu3: Path) -> None:
+    path = nsbswr_fmu3 if model == "NSbSWR" else vehicle_fmu3
+    assert validate_fmu(str(path)) == []
+    md = read_model_description(str(path), validate=True)
+    assert md.fmiVersion == "3.0" and md.coSimulation is not None
+    assert md.modelVariables[0].name == "time" and md.modelVariables[0].causality == "independent"
+
+
+@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
+def test_fmutool_checks_the_fmi3_fmus(model: str, nsbswr_fmu3: Path, vehicle_fmu3: Path) -> None:
+    """fmu-manipulation-toolbox: the FMI 3.0 XSD and its semantic checks."""
+    path = nsbswr_fmu3 if model == "NSbSWR" else vehicle_fmu3
+    exe = shutil.which("fmutool")
+    assert exe, "fmutool (fmu-manipulation-toolbox) is a test dependency"
+    res = subprocess.run([exe, "-input", str(path), "-check"], capture_output=True, text=True)
+    text = res.stdout + res.stderr
+    assert res.returncode == 0, text
+    assert "compliant with FMI-3.0" in text and "No semantic error" in text, text
+
+
+def test_slot_groups_are_arrays_and_the_other_variables_the_same(nsbswr_fmu: Path,
+                                                                 nsbswr_fmu3: Path) -> None:
+    v2 = read_model_description(str(nsbswr_fmu)).modelVariables
+    v3 = {v.name: v for v in read_model_description(str(nsbswr_fmu3)).modelVariables}
+    assert set(GROUPS) == {m[1] for v in v2 if (m := SLOT.fullmatch(v.name))}
+    expanded = set()
+    for v in v3.values():
+        if v.dimensions:
+            expanded |= set(element_names(v.name, v.dimensions[0].start))
+        elif v.name != "time":
+            expanded.add(v.name)
+    assert expanded == {v.name for v in v2}
+    for name in ("obs.x", "obs.valid", "obs.kappa_hi", "bnd_left.x", "bnd_right.y", "wp.x",
+                 "hull.x"):
+        assert v3[name].dimensions, name
+    assert v3["obs.x"].dimensions[0].start == 16 and v3["bnd_left.x"].dimensions[0].start == 32
+    assert v3["obs.count"].type == "Int32" and not v3["obs.count"].dimensions
+
+
+def test_closed_loop_is_the_fmi2_loop_bit_for_bit(two_bends, nsbswr_fmu: Path,
+                                                  vehicle_fmu: Path, nsbswr_fmu3: Path,
+                                                  vehicle_fmu3: Path) -> None:
+    """two_bends without SUMO (the SSP parameter set: its waypoints, road borders and
+    parked car), Gauss-Seidel at 0.02 s: every output of both FMUs equal at every step."""
+    params = ssp.parameters(two_bends, seed=3)
+    ctrl_p = {k.split(".", 1)[1]: v for k, v in params.items() if k.startswith("controller.")}
+    veh_p = {k.split(".", 1)[1]: v for k, v in params.items() if k.startswith("vehicle.")}
+    loops = []
+    for tag, (c_path, v_path) in (("2", (nsbswr_fmu, vehicle_fmu)),
+                                  ("3", (nsbswr_fmu3, vehicle_fmu3))):
+        c, v = Instance(c_path, f"c{tag}"), Instance(v_path, f"v{tag}")
+        v.start(veh_p)
+        c.start(ctrl_p)
+        loops.append((c, v))
+    h, t, steps, done = 0.02, 0.0, 0, False
+    while t < 16.0 and not done:
+        rows = []
+        for c, v in loops:
+            pose = v.get_outputs()
+            c.set({k: pose[k] for k in ("pose.x", "pose.y", "pose.theta")})
+            c.step(t, h)
+            out = c.get_outputs()
+            v.set({"V": out["V"], "gamma": out["gamma"]})
+            v.step(t, h)
+            rows.append((out, v.get_outputs()))
+        for a, b in zip(*rows):
+            a.pop("reach.cpu_us", None), b.pop("reach.cpu_us", None)  # a clock reading
+            diff = {k for k in a if a[k] != b[k]}
+            assert not diff and a.keys() == b.keys(), f"FMI 2.0 and 3.0 differ at t = {t}: {diff}"
+        done = bool(rows[0][0]["done"])
+        t = (steps + 1) * h
+        steps += 1
+    assert done and rows[0][0]["switches"] == 12  # the whole route, as `run --no-sumo`
+    assert rows[0][0]["reach.count"] >= 12 and rows[0][0]["risk.count"] >= 1  # parked car
+    for c, v in loops:
+        c.close()
+        v.close()
+
+
+@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
+def test_default_experiment_matches_fmi2(model: str, nsbswr_fmu: Path, vehicle_fmu: Path,
+                                        nsbswr_fmu3: Path, vehicle_fmu3: Path) -> None:
+    paths = (nsbswr_fmu, nsbswr_fmu3) if model == "NSbSWR" else (vehicle_fmu, vehicle_fmu3)
+    names = (["V", "gamma", "target", "reach.status", "e_d"] if model == "NSbSWR"
+             else ["pose.x", "pose.y", "pose.theta", "V_applied"])
+    r2, r3 = (simulate_fmu(str(p), output=names) for p in paths)
+    assert len(r2) == len(r3) == 1001
+    for n in names:
+        assert (r2[n] == r3[n]).all(), n
+    if model == "NSbSWR":
+        assert (r3["reach.status"][1:] == 1).all() and r3["V"].max() > 1.0
+
+
+def test_bad_array_element_is_refused_with_its_name(nsbswr_fmu3: Path) -> None:
+    said: list[str] = []
+    c = Instance(nsbswr_fmu3, "bad", said)
+    c.slave.enterInitializationMode(startTime=0.0)
+    with pytest.raises(FMICallException):
+        c.set({"obs[3].x": float("nan")})
+    assert any("obs[3].x" in m and "finite" in m for m in said), said
+    obs_x = c.vars["obs.x"]
+    vr = (ctypes.c_uint32 * 1)(obs_x.valueReference)
+    with pytest.raises(FMICallException):  # nValues must cover the whole array
+        c.slave.fmi3SetFloat64(c.slave.component, vr, 1, (ctypes.c_double * 2)(), 2)
+    assert any("nValues" in m for m in said), said
+    c.slave.freeInstance()
