@@ -484,9 +484,8 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
         t = [v.type]
         if v.unit:
             t.append(f'unit="{v.unit}"')
-            if v.display_unit and v.type == "Real":
-                du = "deg" if v.unit == "rad" else "deg/s"
-                t.append(f'displayUnit="{du}"')
+            if display_unit(v) and v.type == "Real":
+                t.append(f'displayUnit="{display_unit(v)}"')
         if v.type in ("Real", "Integer"):
             if math.isfinite(v.lo):
                 t.append(f'min="{fmt(int(v.lo) if v.type == "Integer" else v.lo)}"')
@@ -513,6 +512,30 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
 
 
 FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
+# FMI 3.0: a variable's unit through a declared type (as the Reference FMUs do: some
+# importers read units only from type definitions)
+FMI3_UNIT_TYPES = {"m": "Length", "m/s": "Speed", "s": "Time", "rad": "Angle",
+                   "rad/s": "AngularVelocity", "m/s2": "Acceleration", "1/s": "Rate",
+                   "1/m": "Curvature"}
+
+
+def display_unit(v: Var) -> str | None:
+    return ("deg" if v.unit == "rad" else "deg/s") if v.display_unit and v.unit else None
+
+
+def type_definitions3(vars_: list[Var]) -> list[str]:
+    """<TypeDefinitions>: one Float64Type per unit in use, with its display unit."""
+    lines = ['  <TypeDefinitions>']
+    seen: dict[str, str | None] = {}
+    for v in vars_:
+        if v.unit and v.type == "Real":
+            seen.setdefault(v.unit, display_unit(v))
+    seen.setdefault("s", None)  # time
+    for unit, du in sorted(seen.items(), key=lambda kv: FMI3_UNIT_TYPES[kv[0]]):
+        extra = f' displayUnit="{du}"' if du else ""
+        lines.append(f'    <Float64Type name="{FMI3_UNIT_TYPES[unit]}" unit="{unit}"{extra}/>')
+    lines.append('  </TypeDefinitions>')
+    return lines
 
 
 def unit_definitions(vars_: list[Var]) -> list[str]:
@@ -550,6 +573,7 @@ def build_xml3(model: str, desc: str, vars_: list[Var], token: str) -> str:
         ' canHandleVariableCommunicationStepSize="true" hasEventMode="false"'
         ' providesEvaluateDiscreteStates="false"/>',
         *unit_definitions(vars_),
+        *type_definitions3(vars_),
         '  <LogCategories>',
         '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
         '    <Category name="logStatusWarning" description="Warnings"/>',
@@ -559,7 +583,7 @@ def build_xml3(model: str, desc: str, vars_: list[Var], token: str) -> str:
         '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
         '  <ModelVariables>',
         '    <Float64 name="time" valueReference="0" causality="independent"'
-        ' variability="continuous" description="Simulation time" unit="s"/>',
+        ' variability="continuous" description="Simulation time" declaredType="Time"/>',
     ]
     outputs: list[int] = []
     for vr, v3 in enumerate(fmi3_vars(vars_), start=1):
@@ -572,9 +596,7 @@ def build_xml3(model: str, desc: str, vars_: list[Var], token: str) -> str:
             outputs.append(vr)
         attrs.append(f'description={quoteattr(desc_)}')
         if v.unit and v.type == "Real":
-            attrs.append(f'unit="{v.unit}"')
-            if v.display_unit:
-                attrs.append(f'displayUnit="{"deg" if v.unit == "rad" else "deg/s"}"')
+            attrs.append(f'declaredType="{FMI3_UNIT_TYPES[v.unit]}"')
         if v.type in ("Real", "Integer"):
             if math.isfinite(v.lo):
                 attrs.append(f'min="{fmt(int(v.lo) if v.type == "Integer" else v.lo)}"')

@@ -227,3 +227,86 @@ def test_bad_array_element_is_refused_with_its_name(nsbswr_fmu3: Path) -> None:
         c.slave.fmi3SetFloat64(c.slave.component, vr, 1, (ctypes.c_double * 2)(), 2)
     assert any("nValues" in m for m in said), said
     c.slave.freeInstance()
+
+
+# ---------------------------------------------------------------- another FMI 3 importer
+
+def _container_spec(params: dict[str, Any], files: dict[str, Path], fmi: int) -> dict:
+    """An fmu-manipulation-toolbox container (its own C runtime imports the FMUs) of the
+    closed loop, controller then vehicle, with the SSP parameter set as start values: for
+    the FMI 3.0 FMUs each slot group's field as one whole array."""
+    import xml.etree.ElementTree as ET
+    import zipfile
+
+    ctrl, veh = files["controller"].name, files["vehicle"].name
+    start: list[list[str]] = []
+    inputs: list[list[str]] = []
+    for comp, path in files.items():
+        root = ET.fromstring(zipfile.ZipFile(path).read("modelDescription.xml"))
+        starts = {v.get("name"): v.get("start", "") for v in root.find("ModelVariables")}
+        arrays: dict[str, list[str]] = {}
+        for key, value in params.items():
+            c, name = key.split(".", 1)
+            if c != comp:
+                continue
+            text = ("true" if value else "false") if isinstance(value, bool) else repr(value)
+            m = SLOT.fullmatch(name) if fmi == 3 else None
+            if m:
+                arr = f"{m[1]}.{m[3]}"
+                arrays.setdefault(arr, starts[arr].split())[int(m[2])] = text
+            else:
+                start.append([path.name, name, text])
+        for arr, vals in arrays.items():
+            if arr == "obs.valid":  # the toolbox writes a Boolean array's start value as one
+                inputs.append(["obs_valid", path.name, arr])  # token: given as an input
+            else:
+                start.append([path.name, arr, " ".join(vals)])
+    pose = ("pose.x", "pose.y", "pose.theta")
+    return {
+        "name": f"loop{fmi}.fmu", "step_size": 0.02, "sequential": True, "auto_link": False,
+        "auto_input": False, "auto_output": False, "fmu": [ctrl, veh],
+        "link": [[veh, p, ctrl, p] for p in pose] + [[ctrl, p, veh, p] for p in ("V", "gamma")],
+        "output": [[ctrl, p, p.replace(".", "_")] for p in
+                   ("V", "gamma", "switches", "reach.count", "risk.count", "done")]
+        + [[veh, p, "vehicle_" + p.replace(".", "_")] for p in pose],
+        "input": inputs, "start": start}
+
+
+def test_toolbox_container_runs_the_fmi3_loop_as_the_fmi2_one(tmp_path: Path, two_bends,
+                                                              nsbswr_fmu: Path, vehicle_fmu: Path,
+                                                              nsbswr_fmu3: Path,
+                                                              vehicle_fmu3: Path) -> None:
+    """fmu-manipulation-toolbox's container runtime, an FMI 3 importer of its own (arrays,
+    start values, its own scheduling), runs the closed loop of two_bends with the FMI 3.0
+    FMUs to the outcome of the FMI 2.0 FMUs in the same container, output for output."""
+    import json
+
+    import numpy as np
+
+    exe = shutil.which("fmucontainer")
+    assert exe, "fmucontainer (fmu-manipulation-toolbox) is a test dependency"
+    params = ssp.parameters(two_bends, seed=3)
+    results = {}
+    for fmi, (c_path, v_path) in ((2, (nsbswr_fmu, vehicle_fmu)),
+                                  (3, (nsbswr_fmu3, vehicle_fmu3))):
+        folder = tmp_path / f"fmi{fmi}"
+        folder.mkdir()
+        files = {"controller": folder / "nsbswr.fmu", "vehicle": folder / "vehicle.fmu"}
+        shutil.copyfile(c_path, files["controller"])
+        shutil.copyfile(v_path, files["vehicle"])
+        (folder / "loop.json").write_text(json.dumps(_container_spec(params, files, fmi)))
+        res = subprocess.run([exe, "-container", "loop.json", "-fmi", str(fmi)], cwd=folder,
+                             capture_output=True, text=True, timeout=300)
+        assert res.returncode == 0 and (folder / f"loop{fmi}.fmu").is_file(), res.stdout + res.stderr
+        extra = {"start_values": {"obs_valid": np.array([True] + [False] * 15)}} if fmi == 3 else {}
+        # the toolbox writes a <Start> element for the Boolean array input, which the FMI 3.0
+        # schema does not allow: its own description is read unvalidated
+        results[fmi] = simulate_fmu(str(folder / f"loop{fmi}.fmu"), validate=False,
+                                    stop_time=16.0, step_size=0.02, **extra)
+    r2, r3 = results[2], results[3]
+    assert r2.dtype.names == r3.dtype.names and len(r2) == len(r3)
+    for name in r2.dtype.names:
+        assert np.array_equal(r2[name], r3[name]), name
+    assert r3["done"].any() and r3["switches"].max() == 12  # the whole route
+    i = int(np.argmax(r3["done"]))
+    assert 12.5 < r3["time"][i] < 12.8 and r3["reach_count"][i] >= 12 and r3["risk_count"][i] >= 1
