@@ -1,5 +1,6 @@
-"""The FMI fuzzer's long run (fmu/tests/fuzz_fmi.c under AddressSanitizer and
-UndefinedBehaviorSanitizer, over each FMU's shipped sources): cases, FMI calls, error
+"""The FMI fuzzers' long run (fmu/tests/fuzz_fmi.c and, for the FMI 3.0 FMUs, fuzz_fmi3.c,
+under AddressSanitizer and UndefinedBehaviorSanitizer, over each FMU's shipped sources):
+cases, FMI calls, error
 returns, steps done and findings per FMU, with the wall time. Target: 0 findings, 0
 sanitizer reports. Usage: ``python benchmarks/fuzz.py [--cases 2000] [--seed 1]``."""
 
@@ -25,14 +26,16 @@ def main() -> None:
     args = ap.parse_args()
     print("| FMU | cases | FMI calls | error returns | steps done | findings | wall s |")
     print("|---|---:|---:|---:|---:|---:|---:|")
-    for model, cases in (("NSbSWR", args.cases), ("Vehicle", 5 * args.cases)):
-        with tempfile.TemporaryDirectory() as work:
-            exe = build_fuzzer(fmu_path(model), Path(work))
-            t0 = time.perf_counter()
-            got = run_fuzzer(exe, args.seed, cases, timeout=24 * 3600)
-            wall = time.perf_counter() - t0
-        print(f"| {model} | {got['cases']} | {got['calls']} | {got['errors']} | "
-              f"{got['steps']} | {got['findings']} | {wall:.0f} |")
+    for fmi in (2, 3):
+        for model, cases in (("NSbSWR", args.cases), ("Vehicle", 5 * args.cases)):
+            path = fmu_path(model, fmi)
+            with tempfile.TemporaryDirectory() as work:
+                exe = build_fuzzer(path, Path(work), fmi)
+                t0 = time.perf_counter()
+                got = run_fuzzer(exe, args.seed, cases, timeout=24 * 3600)
+                wall = time.perf_counter() - t0
+            print(f"| {path.name} | {got['cases']} | {got['calls']} | {got['errors']} | "
+                  f"{got['steps']} | {got['findings']} | {wall:.0f} |")
 
 
 if __name__ == "__main__":

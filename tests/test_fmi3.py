@@ -297,11 +297,13 @@ def test_toolbox_container_runs_the_fmi3_loop_as_the_fmi2_one(tmp_path: Path, tw
         (folder / "loop.json").write_text(json.dumps(_container_spec(params, files, fmi)))
         res = subprocess.run([exe, "-container", "loop.json", "-fmi", str(fmi)], cwd=folder,
                              capture_output=True, text=True, timeout=300)
-        assert res.returncode == 0 and (folder / f"loop{fmi}.fmu").is_file(), res.stdout + res.stderr
-        extra = {"start_values": {"obs_valid": np.array([True] + [False] * 15)}} if fmi == 3 else {}
+        built = folder / f"loop{fmi}.fmu"
+        assert res.returncode == 0 and built.is_file(), res.stdout + res.stderr
+        valid = np.array([True] + [False] * 15)
+        extra = {"start_values": {"obs_valid": valid}} if fmi == 3 else {}
         # the toolbox writes a <Start> element for the Boolean array input, which the FMI 3.0
         # schema does not allow: its own description is read unvalidated
-        results[fmi] = simulate_fmu(str(folder / f"loop{fmi}.fmu"), validate=False,
+        results[fmi] = simulate_fmu(str(built), validate=False,
                                     stop_time=16.0, step_size=0.02, **extra)
     r2, r3 = results[2], results[3]
     assert r2.dtype.names == r3.dtype.names and len(r2) == len(r3)
@@ -310,3 +312,25 @@ def test_toolbox_container_runs_the_fmi3_loop_as_the_fmi2_one(tmp_path: Path, tw
     assert r3["done"].any() and r3["switches"].max() == 12  # the whole route
     i = int(np.argmax(r3["done"]))
     assert 12.5 < r3["time"][i] < 12.8 and r3["reach_count"][i] >= 12 and r3["risk_count"][i] >= 1
+
+
+@pytest.mark.parametrize("h", [0.005, 0.01, 0.03, 0.05, 0.1])
+def test_fmi3_any_communication_step_samples_at_dt(nsbswr_fmu3: Path, h: float) -> None:
+    """fmi3DoStep samples at dt whatever the step, as fmi2DoStep: at the instants both
+    runs share, the outputs of a step of h are the 0.02 run's (default experiment)."""
+    runs = []
+    for step in (0.02, h):
+        c = Instance(nsbswr_fmu3, f"step{step}")
+        c.start({})
+        got = {}
+        for k in range(int(round(0.6 / step))):
+            c.step(k * step, step)
+            out = c.get_outputs()
+            out.pop("reach.cpu_us")
+            got[round((k + 1) * step, 9)] = out
+        c.close()
+        runs.append(got)
+    shared = sorted(set(runs[0]) & set(runs[1]))
+    assert len(shared) >= 6
+    assert all(runs[0][t] == runs[1][t] for t in shared)
+    assert runs[0][shared[0]]["V"] > 0.0

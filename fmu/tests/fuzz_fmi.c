@@ -23,29 +23,10 @@
 
 #include "fmi2Functions.h"
 #include "fmu_model.h"
-#include "vars.h"
 
-static uint64_t rng_state = 1;
-static long errors_logged = 0, calls = 0, error_returns = 0, findings = 0, steps_ok = 0;
+#include "fuzz_common.h"
+
 static int fail_alloc_per_mille = 0;
-
-static uint64_t next(void)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return rng_state;
-}
-
-static int pick(int n)
-{
-    return (int)(next() % (uint64_t)n);
-}
-
-static double unit(void)
-{
-    return (double)(next() >> 11) / 9007199254740992.0;
-}
 
 static void *alloc(size_t n, size_t size)
 {
@@ -64,48 +45,7 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
     va_start(ap, message);
     vsnprintf(buf, sizeof buf, message, ap);
     va_end(ap);
-    if (status >= fmi2Error) {
-        errors_logged++;
-        if (strlen(buf) < 10) {
-            fprintf(stderr, "finding: an error message that says nothing: '%s'\n", buf);
-            findings++;
-        }
-    }
-}
-
-/* A call's status: an error must have been logged during the call. */
-static fmi2Status seen(fmi2Status st, long before, const char *what)
-{
-    calls++;
-    if (st >= fmi2Error) {
-        error_returns++;
-        if (errors_logged == before) {
-            fprintf(stderr, "finding: %s returned %d without a logger message\n", what, st);
-            findings++;
-        }
-    }
-    return st;
-}
-
-#define CALL(what, expr) seen((expr), errors_logged, what)
-
-static double value_for(const nsb_var_info *v)
-{
-    switch (pick(12)) {
-    case 0: return NAN;
-    case 1: return INFINITY;
-    case 2: return -INFINITY;
-    case 3: return 4.9e-324;
-    case 4: return pick(2) ? 1e308 : -1e308;
-    case 5: return 0.0;
-    case 6: return v->lo - 1.0;
-    case 7: return v->hi + 1.0;
-    case 8: return -1.0 - 10.0 * unit();
-    default: {
-        const double lo = isfinite(v->lo) ? v->lo : -100.0, hi = isfinite(v->hi) ? v->hi : 100.0;
-        return pick(3) ? v->start : lo + (hi - lo) * unit();
-    }
-    }
+    count_message(status >= fmi2Error, buf);
 }
 
 static fmi2ValueReference some_vr(void)
@@ -254,10 +194,7 @@ static void one_case(int id)
             }
             fmi2Byte *bytes = malloc(size);
             if (CALL("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, s, bytes, size)) == fmi2OK) {
-                const int flips = pick(4);
-                for (int f = 0; f < flips; f++) {
-                    bytes[pick((int)size)] ^= (fmi2Byte)(1u << pick(8));
-                }
+                flip_bits((unsigned char *)bytes, size);
                 fmi2FMUstate d = NULL;
                 if (CALL("fmi2DeSerializeFMUstate",
                          fmi2DeSerializeFMUstate(c, bytes, size, &d)) == fmi2OK) {
@@ -298,13 +235,5 @@ static void one_case(int id)
 
 int main(int argc, char **argv)
 {
-    const unsigned long long seed = argc > 1 ? strtoull(argv[1], NULL, 10) : 1;
-    const int cases = argc > 2 ? atoi(argv[2]) : 100;
-    rng_state = seed * 2654435761ULL + 88172645463325252ULL;
-    for (int k = 0; k < cases; k++) {
-        one_case(k);
-    }
-    printf("fuzz_fmi(%s): %d cases, %ld FMI calls, %ld error returns, %ld steps done, "
-           "%ld findings\n", MODEL_IDENTIFIER, cases, calls, error_returns, steps_ok, findings);
-    return findings ? 1 : 0;
+    return fuzz_main(argc, argv, "fuzz_fmi", one_case);
 }
