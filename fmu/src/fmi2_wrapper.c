@@ -37,6 +37,7 @@ static void inst_free(Instance *inst, void *p)
     inst->cb.freeMemory(p);
 }
 
+#define NSB_STATES_USED (ST_ANY & ~ST_EVENT) /* FMI 2.0 has no event mode in co-simulation */
 #include "fmu_common.inc"
 
 /* Check that vr may be set with a value of the given type now. */

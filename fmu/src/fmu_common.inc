@@ -12,6 +12,12 @@
 #include <stdio.h>
 #include <string.h>
 
+/* The call-sequence states the including wrapper's FMI version has (a stored state in
+ * another is refused). */
+#ifndef NSB_STATES_USED
+#define NSB_STATES_USED ST_ANY
+#endif
+
 static const char *const CATEGORIES[] = {"logStatusError", "logStatusWarning", "logEvents",
                                           "logRisk"};
 #define N_CATEGORIES ((int)(sizeof CATEGORIES / sizeof CATEGORIES[0]))
@@ -345,7 +351,7 @@ static int state_valid(Instance *inst, const char *fn, const ModelState *st)
             return 0;
         }
     }
-    if (!(st->state & ST_ANY) || (st->state & (st->state - 1)) != 0) {
+    if (!(st->state & NSB_STATES_USED) || (st->state & (st->state - 1)) != 0) {
         ERR(inst, "%s: the stored call-sequence state %d is not one of the model's", fn,
             st->state);
         return 0;
