@@ -114,7 +114,6 @@ class SumoSession:
         self.ego_spec = ego_spec
         self.inserted = False  # the ego was inserted by the tool (not in the routes)
         self._edge = ""
-        self._lane, self._lane_pos = "", 0.0  # where SUMO has the ego (its box's lane)
         self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
         self.ls = None
         self._placed = False  # a moveToXY waits for the next step
@@ -197,33 +196,11 @@ class SumoSession:
                             f"{list(spec.route)}: {exc}") from None
         self.inserted = True
 
-    def _lane_heading(self) -> float | None:
-        """The direction of the ego's lane where SUMO has the ego (None before the first
-        step): the axis of the box SUMO judges the ego by."""
-        if not self._lane:
-            return None
-        heads, starts, _ = self._lane_shape(self._lane)
-        if not heads:
-            return None
-        return heads[max(0, bisect.bisect_right(starts, self._lane_pos) - 1)]
-
     def place_ego(self, x: float, y: float, theta: float, length: float,
                   rear_overhang: float, speed: float | None = None) -> None:
         """Put the ego where the vehicle model says (rear-axle pose) and, when given, tell
-        SUMO its speed (other drivers react to it); applies at the next step.
-
-        SUMO judges collisions by a box along the lane, behind the front point it is given,
-        at that point's lateral offset. The point is placed so that this box is centred on
-        the ego's footprint: the footprint's centre plus half its length along the lane
-        (the front bumper itself when the ego drives along its lane). Given the front bumper
-        instead, an ego 10 degrees off its lane would have its box's rear up to L sin(10
-        deg) = 0.7 m beside its real rear; centred, the box is off by at most half that at
-        either end, so SUMO's judge sees a contact where the footprints are that close, not
-        twice as far."""
-        cx, cy = frames.centre_from_front(
-            *frames.front_from_rear(x, y, theta, length, rear_overhang), theta, length)
-        along = self._lane_heading()
-        fx, fy = frames.front_from_centre(cx, cy, theta if along is None else along, length)
+        SUMO its speed (other drivers react to it); applies at the next step."""
+        fx, fy = frames.front_from_rear(x, y, theta, length, rear_overhang)
         # the ego's current edge as a hint makes the search ~1.5x faster; mode 2 still
         # places it exactly (and anywhere) if another edge is closer
         self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2)
@@ -246,11 +223,6 @@ class SumoSession:
         self._ids = ids = ls.vehicle.getIDList()
         ev.ego_present = self.ego in ids
         self._edge = ls.vehicle.getRoadID(self.ego) if ev.ego_present else ""
-        if ev.ego_present:
-            self._lane = ls.vehicle.getLaneID(self.ego)
-            self._lane_pos = ls.vehicle.getLanePosition(self.ego)
-        else:
-            self._lane = ""
         for c in ls.simulation.getCollisions():
             if self.ego in (c.collider, c.victim):
                 ev.collisions.append(c.victim if c.collider == self.ego else c.collider)
