@@ -433,6 +433,18 @@ UNITS = {
 }
 
 
+# The <LogCategories> and <DefaultExperiment> of both FMI versions
+LOG_AND_EXPERIMENT = (
+    '  <LogCategories>',
+    '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
+    '    <Category name="logStatusWarning" description="Warnings"/>',
+    '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
+    '    <Category name="logRisk" description="Predicted intersections and gain changes"/>',
+    '  </LogCategories>',
+    '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
+)
+
+
 def fmt(x: float | int | bool) -> str:
     if isinstance(x, bool):
         return "true" if x else "false"
@@ -465,13 +477,7 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
     ]
     lines += [
         *unit_definitions(vars_)[1:],
-        '  <LogCategories>',
-        '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
-        '    <Category name="logStatusWarning" description="Warnings"/>',
-        '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
-        '    <Category name="logRisk" description="Predicted intersections and gain changes"/>',
-        '  </LogCategories>',
-        '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
+        *LOG_AND_EXPERIMENT,
         '  <ModelVariables>',
     ]
     for vr, v in enumerate(vars_):
@@ -574,13 +580,7 @@ def build_xml3(model: str, desc: str, vars_: list[Var], token: str) -> str:
         ' providesEvaluateDiscreteStates="false"/>',
         *unit_definitions(vars_),
         *type_definitions3(vars_),
-        '  <LogCategories>',
-        '    <Category name="logStatusError" description="Errors: what was expected, what came"/>',
-        '    <Category name="logStatusWarning" description="Warnings"/>',
-        '    <Category name="logEvents" description="Waypoint switches and mode changes"/>',
-        '    <Category name="logRisk" description="Predicted intersections and gain changes"/>',
-        '  </LogCategories>',
-        '  <DefaultExperiment startTime="0" stopTime="20" stepSize="0.02"/>',
+        *LOG_AND_EXPERIMENT,
         '  <ModelVariables>',
         '    <Float64 name="time" valueReference="0" causality="independent"'
         ' variability="continuous" description="Simulation time" declaredType="Time"/>',

@@ -10,6 +10,7 @@ import math
 import re
 import shutil
 import subprocess
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +22,7 @@ from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
 from nsbswr_cosim import ssp
+from nsbswr_cosim.binaries import fmu_path
 
 SLOT = re.compile(r"(.+)\[(\d+)\]\.(.+)")
 GROUPS = ("adapt.table", "bnd_left", "bnd_right", "hull", "obs", "wp")  # the FMI 2.0 slots
@@ -130,15 +132,49 @@ def test_fmpy_validates_the_fmi3_fmus(model: str, nsbswr_fmu3: Path, vehicle_fmu
 
 
 @pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
-def test_fmutool_checks_the_fmi3_fmus(model: str, nsbswr_fmu3: Path, vehicle_fmu3: Path) -> None:
-    """fmu-manipulation-toolbox: the FMI 3.0 XSD and its semantic checks."""
-    path = nsbswr_fmu3 if model == "NSbSWR" else vehicle_fmu3
-    exe = shutil.which("fmutool")
-    assert exe, "fmutool (fmu-manipulation-toolbox) is a test dependency"
-    res = subprocess.run([exe, "-input", str(path), "-check"], capture_output=True, text=True)
-    text = res.stdout + res.stderr
-    assert res.returncode == 0, text
-    assert "compliant with FMI-3.0" in text and "No semantic error" in text, text
+def test_fmi3_archive_layout_and_exports(model: str) -> None:
+    """binaries/x86_64-linux, the sources with their buildDescription.xml, and exactly the
+    FMI 3.0 API exported (every function of fmi3FunctionTypes.h, nothing else)."""
+    import fmpy
+
+    path = fmu_path(model, 3)
+    names = zipfile.ZipFile(path).namelist()
+    assert {"modelDescription.xml", f"binaries/x86_64-linux/{model}.so", "sources/all.c",
+            "sources/buildDescription.xml", "sources/fmi3Functions.h",
+            "documentation/index.html"} <= set(names)
+    assert not any(n.startswith("binaries/linux64") or "fmi2" in n for n in names), names
+    header = (Path(fmpy.__file__).parent / "c-code" / "fmi3FunctionTypes.h").read_text()
+    api = set(re.findall(r"typedef\s+[\w*\s]+?\b(fmi3\w+)TYPE\s*\(", header))
+    out = Path(extract(str(path)))
+    table = subprocess.run(["nm", "-D", "--defined-only",
+                            str(out / "binaries" / "x86_64-linux" / f"{model}.so")],
+                           capture_output=True, text=True, check=True).stdout
+    syms = {line.split()[-1] for line in table.splitlines() if len(line.split()) == 3}
+    assert len(api) == 75 and syms == api, (sorted(api - syms), sorted(syms - api))
+
+
+@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
+def test_fmi3_sources_rebuild_with_fmpy(model: str, tmp_path: Path) -> None:
+    """fmpy compiles the shipped sources from buildDescription.xml into a binary that
+    gives the shipped one's default experiment."""
+    from fmpy.build import build_platform_binary
+
+    path = fmu_path(model, 3)
+    unz = Path(extract(str(path)))
+    so = unz / "binaries" / "x86_64-linux" / f"{model}.so"
+    so.unlink()
+    (tmp_path / "build").mkdir()
+    build_platform_binary(str(unz), build_dir=str(tmp_path / "build"))
+    assert so.is_file()
+    rebuilt = tmp_path / path.name
+    with zipfile.ZipFile(rebuilt, "w", zipfile.ZIP_DEFLATED) as z:
+        for f in sorted(unz.rglob("*")):
+            if f.is_file():
+                z.write(f, f.relative_to(unz).as_posix())
+    out = ["V", "gamma"] if model == "NSbSWR" else ["pose.x", "pose.y"]
+    a, b = simulate_fmu(str(path), output=out), simulate_fmu(str(rebuilt), output=out)
+    for n in out:
+        assert abs(a[n] - b[n]).max() < 1e-9, n
 
 
 def test_slot_groups_are_arrays_and_the_other_variables_the_same(nsbswr_fmu: Path,
@@ -236,7 +272,6 @@ def _container_spec(params: dict[str, Any], files: dict[str, Path], fmi: int) ->
     closed loop, controller then vehicle, with the SSP parameter set as start values: for
     the FMI 3.0 FMUs each slot group's field as one whole array."""
     import xml.etree.ElementTree as ET
-    import zipfile
 
     ctrl, veh = files["controller"].name, files["vehicle"].name
     start: list[list[str]] = []

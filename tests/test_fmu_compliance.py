@@ -15,6 +15,7 @@ from fmpy.build import build_platform_binary
 from fmpy.validation import validate_fmu
 
 from nsbswr_cosim import core, cosim, loader, scenario
+from nsbswr_cosim.binaries import fmu_path
 from nsbswr_cosim.fmu import FMU
 
 MODELS = ["NSbSWR", "Vehicle"]
@@ -50,15 +51,17 @@ def test_archive_layout(model: str, nsbswr_fmu: Path, vehicle_fmu: Path) -> None
         shutil.rmtree(out)
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", MODELS)
-def test_fmutool_check(model: str, nsbswr_fmu: Path, vehicle_fmu: Path) -> None:
-    path = nsbswr_fmu if model == "NSbSWR" else vehicle_fmu
+def test_fmutool_check(model: str, fmi: int) -> None:
+    """fmu-manipulation-toolbox: the XSD of the FMU's FMI version and its semantic checks."""
     exe = shutil.which("fmutool")
     assert exe, "fmutool (fmu-manipulation-toolbox) is a test dependency"
-    res = subprocess.run([exe, "-input", str(path), "-check"], capture_output=True, text=True)
+    res = subprocess.run([exe, "-input", str(fmu_path(model, fmi)), "-check"],
+                         capture_output=True, text=True)
     text = res.stdout + res.stderr
     assert res.returncode == 0, text
-    assert "compliant with FMI-2.0" in text and "No semantic error" in text, text
+    assert f"compliant with FMI-{fmi}.0" in text and "No semantic error" in text, text
 
 
 def test_slot_sizes_agree_between_xml_c_and_python(nsbswr_fmu: Path) -> None:

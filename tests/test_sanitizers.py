@@ -11,6 +11,8 @@ from pathlib import Path
 import pytest
 from conftest import REPO, WRAPPERS
 
+from nsbswr_cosim.binaries import fmu_path
+
 CC = shutil.which("cc") or shutil.which("gcc")
 FLAGS = ["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g", "-O1",
          "-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-fno-omit-frame-pointer"]
@@ -38,26 +40,15 @@ def test_kernels_and_c_api_are_clean(tmp_path: Path) -> None:
     assert "all checks passed" in out
 
 
+@pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
-def test_fmu_sources_and_wrapper_are_clean(model: str, tmp_path: Path, nsbswr_fmu: Path,
-                                           vehicle_fmu: Path) -> None:
-    fmu = nsbswr_fmu if model == "NSbSWR" else vehicle_fmu
-    with zipfile.ZipFile(fmu) as z:
+def test_fmu_sources_and_wrapper_are_clean(model: str, fmi: int, tmp_path: Path) -> None:
+    """Each FMU's shipped sources with its FMI version's self-test (selftest_fmi.c,
+    selftest_fmi3.c: call sequence, bad input, arrays, event mode, FMU states)."""
+    with zipfile.ZipFile(fmu_path(model, fmi)) as z:
         z.extractall(tmp_path / model)
     sources = tmp_path / model / "sources"
-    out = build_and_run([REPO / "fmu" / "tests" / "selftest_fmi.c", sources / "all.c"],
-                        [sources], tmp_path / f"fmi_{model}")
-    assert f"selftest_fmi({model}): all checks passed" in out
-
-
-@pytest.mark.parametrize("model", ["NSbSWR", "Vehicle"])
-def test_fmi3_sources_and_wrapper_are_clean(model: str, tmp_path: Path, nsbswr_fmu3: Path,
-                                            vehicle_fmu3: Path) -> None:
-    """The FMI 3.0 FMU's shipped sources: array access, event mode, states, refusals."""
-    fmu = nsbswr_fmu3 if model == "NSbSWR" else vehicle_fmu3
-    with zipfile.ZipFile(fmu) as z:
-        z.extractall(tmp_path / model)
-    sources = tmp_path / model / "sources"
-    out = build_and_run([REPO / "fmu" / "tests" / "selftest_fmi3.c", sources / "all.c"],
-                        [sources], tmp_path / f"fmi3_{model}")
-    assert f"selftest_fmi3({model}): all checks passed" in out
+    name = "selftest_fmi" if fmi == 2 else "selftest_fmi3"
+    out = build_and_run([REPO / "fmu" / "tests" / f"{name}.c", sources / "all.c"],
+                        [sources], tmp_path / f"{name}_{model}")
+    assert f"{name}({model}): all checks passed" in out

@@ -179,9 +179,6 @@ FMI_EXPORT fmi2Status fmi2SetupExperiment(fmi2Component c, fmi2Boolean tolerance
     Instance *inst = c;
     (void)toleranceDefined;
     (void)tolerance;
-    if (!allowed(inst, "fmi2SetupExperiment", ST_INSTANTIATED)) {
-        return fmi2Error;
-    }
     return (fmi2Status)setup_times(inst, "fmi2SetupExperiment", startTime,
                                    stopTimeDefined != fmi2False, stopTime);
 }
@@ -199,9 +196,6 @@ FMI_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 FMI_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
     Instance *inst = c;
-    if (!allowed(inst, "fmi2ExitInitializationMode", ST_INIT)) {
-        return fmi2Error;
-    }
     return (fmi2Status)exit_initialization(inst, "fmi2ExitInitializationMode", ST_STEP);
 }
 
@@ -374,53 +368,32 @@ FMI_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr
 FMI_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     Instance *inst = c;
-    if (!allowed(inst, "fmi2GetFMUstate", ST_ANY)) {
-        return fmi2Error;
-    }
     return (fmi2Status)get_state(inst, "fmi2GetFMUstate", "fmi2FreeFMUstate", FMUstate);
 }
 
 FMI_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
     Instance *inst = c;
-    if (!allowed(inst, "fmi2SetFMUstate", ST_ANY)) {
-        return fmi2Error;
-    }
     return (fmi2Status)set_state(inst, "fmi2SetFMUstate", FMUstate);
 }
 
 FMI_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
     Instance *inst = c;
-    if (!allowed(inst, "fmi2FreeFMUstate", ST_ANY)) {
-        return fmi2Error;
-    }
     return (fmi2Status)free_state(inst, "fmi2FreeFMUstate", FMUstate);
 }
 
 FMI_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate,
                                                  size_t *size)
 {
-    Instance *inst = c;
     (void)FMUstate;
-    if (!allowed(inst, "fmi2SerializedFMUstateSize", ST_ANY)) {
-        return fmi2Error;
-    }
-    if (!size) {
-        ERR(inst, "fmi2SerializedFMUstateSize: expected a non-NULL size pointer");
-        return fmi2Error;
-    }
-    *size = NSB_STATE_BYTES;
-    return fmi2OK;
+    return (fmi2Status)serialized_size(c, "fmi2SerializedFMUstateSize", size);
 }
 
 FMI_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                             fmi2Byte serializedState[], size_t size)
 {
     Instance *inst = c;
-    if (!allowed(inst, "fmi2SerializeFMUstate", ST_ANY)) {
-        return fmi2Error;
-    }
     return (fmi2Status)serialize_state(inst, "fmi2SerializeFMUstate", FMUstate,
                                        (unsigned char *)serializedState, size);
 }
@@ -429,9 +402,6 @@ FMI_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte se
                                               size_t size, fmi2FMUstate *FMUstate)
 {
     Instance *inst = c;
-    if (!allowed(inst, "fmi2DeSerializeFMUstate", ST_ANY)) {
-        return fmi2Error;
-    }
     return (fmi2Status)deserialize_state(inst, "fmi2DeSerializeFMUstate", "fmi2FreeFMUstate",
                                          (const unsigned char *)serializedState, size,
                                          FMUstate);
@@ -494,9 +464,6 @@ FMI_EXPORT fmi2Status fmi2DoStep(fmi2Component c, fmi2Real currentCommunicationP
 {
     Instance *inst = c;
     (void)noSetFMUStatePriorToCurrentPoint;
-    if (!allowed(inst, "fmi2DoStep", ST_STEP)) {
-        return fmi2Error;
-    }
     return (fmi2Status)do_step(inst, "fmi2DoStep", currentCommunicationPoint,
                                communicationStepSize);
 }

@@ -229,11 +229,8 @@ FMI_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
 {
     Instance *inst = instance;
     (void)toleranceDefined, (void)tolerance;
-    static const char FN[] = "fmi3EnterInitializationMode";
-    if (!allowed(inst, FN, ST_INSTANTIATED)) {
-        return fmi3Error;
-    }
-    if (setup_times(inst, FN, startTime, stopTimeDefined, stopTime) != NSB_OK) {
+    if (setup_times(inst, "fmi3EnterInitializationMode", startTime, stopTimeDefined,
+                    stopTime) != NSB_OK) {
         return fmi3Error;
     }
     inst->s.state = ST_INIT;
@@ -243,9 +240,6 @@ FMI_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
 FMI_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 {
     Instance *inst = instance;
-    if (!allowed(inst, "fmi3ExitInitializationMode", ST_INIT)) {
-        return fmi3Error;
-    }
     return (fmi3Status)exit_initialization(inst, "fmi3ExitInitializationMode",
                                            inst->event_mode_used ? ST_EVENT : ST_STEP);
 }
@@ -322,28 +316,52 @@ FMI_EXPORT fmi3Status fmi3Reset(fmi3Instance instance)
 
 /* ---------------------------------------------------------------- getters and setters */
 
+/* The elements of a getter's or setter's value references in order, one at a time:
+ * NSB_VARS indices, TIME_ELEM for the independent variable. */
+typedef struct {
+    const fmi3ValueReference *vr;
+    size_t nvr, k;
+    int e;
+} elem_iter;
+
+#define TIME_ELEM (-1)
+#define NO_ELEM (-2)
+
+static int next_elem(elem_iter *it)
+{
+    while (it->k < it->nvr) {
+        const fmi3ValueReference vr = it->vr[it->k];
+        if (it->e < NSB_VARS3[vr].count) {
+            const int e = it->e++;
+            return vr == 0 ? TIME_ELEM : NSB_VARS3[vr].first + e;
+        }
+        it->k++;
+        it->e = 0;
+    }
+    return NO_ELEM;
+}
+
+/* The common entry of the array getters and setters: state, references, nValues. */
+static int access_ok(Instance *inst, const char *fn, const fmi3ValueReference vr[], size_t nvr,
+                     const void *values, size_t nValues, int type, int for_set)
+{
+    return allowed(inst, fn, for_set ? MASK_SET : MASK_GET) &&
+           check_refs(inst, fn, vr, nvr, values, nValues, type, for_set);
+}
+
 FMI_EXPORT fmi3Status fmi3GetFloat64(fmi3Instance instance,
                                      const fmi3ValueReference valueReferences[],
                                      size_t nValueReferences, fmi3Float64 values[],
                                      size_t nValues)
 {
     Instance *inst = instance;
-    static const char FN[] = "fmi3GetFloat64";
-    if (!allowed(inst, FN, MASK_GET) ||
-        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_REAL,
-                    0)) {
+    if (!access_ok(inst, "fmi3GetFloat64", valueReferences, nValueReferences, values, nValues,
+                   NSB_REAL, 0)) {
         return fmi3Error;
     }
-    size_t j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const fmi3ValueReference vr = valueReferences[k];
-        if (vr == 0) {
-            values[j++] = current_time(&inst->s);
-            continue;
-        }
-        for (int e = 0; e < NSB_VARS3[vr].count; e++) {
-            values[j++] = inst->s.r[NSB_VARS[NSB_VARS3[vr].first + e].index];
-        }
+    elem_iter it = {valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        values[j] = ix == TIME_ELEM ? current_time(&inst->s) : inst->s.r[NSB_VARS[ix].index];
     }
     return fmi3OK;
 }
@@ -353,18 +371,13 @@ FMI_EXPORT fmi3Status fmi3GetInt32(fmi3Instance instance,
                                    size_t nValueReferences, fmi3Int32 values[], size_t nValues)
 {
     Instance *inst = instance;
-    static const char FN[] = "fmi3GetInt32";
-    if (!allowed(inst, FN, MASK_GET) ||
-        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_INTEGER,
-                    0)) {
+    if (!access_ok(inst, "fmi3GetInt32", valueReferences, nValueReferences, values, nValues,
+                   NSB_INTEGER, 0)) {
         return fmi3Error;
     }
-    size_t j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            values[j++] = inst->s.i[NSB_VARS[v->first + e].index];
-        }
+    elem_iter it = {valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        values[j] = inst->s.i[NSB_VARS[ix].index];
     }
     return fmi3OK;
 }
@@ -375,22 +388,19 @@ FMI_EXPORT fmi3Status fmi3GetBoolean(fmi3Instance instance,
                                      size_t nValues)
 {
     Instance *inst = instance;
-    static const char FN[] = "fmi3GetBoolean";
-    if (!allowed(inst, FN, MASK_GET) ||
-        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_BOOLEAN,
-                    0)) {
+    if (!access_ok(inst, "fmi3GetBoolean", valueReferences, nValueReferences, values, nValues,
+                   NSB_BOOLEAN, 0)) {
         return fmi3Error;
     }
-    size_t j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            values[j++] = inst->s.b[NSB_VARS[v->first + e].index] != 0;
-        }
+    elem_iter it = {valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        values[j] = inst->s.b[NSB_VARS[ix].index] != 0;
     }
     return fmi3OK;
 }
 
+/* Setters validate every element (as the FMI 2.0 setters check each scalar), then commit:
+ * all or nothing. */
 FMI_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance,
                                      const fmi3ValueReference valueReferences[],
                                      size_t nValueReferences, const fmi3Float64 values[],
@@ -398,26 +408,18 @@ FMI_EXPORT fmi3Status fmi3SetFloat64(fmi3Instance instance,
 {
     Instance *inst = instance;
     static const char FN[] = "fmi3SetFloat64";
-    if (!allowed(inst, FN, MASK_SET) ||
-        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_REAL,
-                    1)) {
+    if (!access_ok(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_REAL, 1)) {
         return fmi3Error;
     }
-    size_t j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) { /* validate all, then commit */
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            if (!in_range(inst, FN, &NSB_VARS[v->first + e], values[j++])) {
-                return fmi3Error;
-            }
+    elem_iter it = {valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        if (!in_range(inst, FN, &NSB_VARS[ix], values[j])) {
+            return fmi3Error;
         }
     }
-    j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            inst->s.r[NSB_VARS[v->first + e].index] = values[j++];
-        }
+    it = (elem_iter){valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        inst->s.r[NSB_VARS[ix].index] = values[j];
     }
     return fmi3OK;
 }
@@ -429,26 +431,19 @@ FMI_EXPORT fmi3Status fmi3SetInt32(fmi3Instance instance,
 {
     Instance *inst = instance;
     static const char FN[] = "fmi3SetInt32";
-    if (!allowed(inst, FN, MASK_SET) ||
-        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_INTEGER,
-                    1)) {
+    if (!access_ok(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_INTEGER,
+                   1)) {
         return fmi3Error;
     }
-    size_t j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            if (!in_range(inst, FN, &NSB_VARS[v->first + e], (double)values[j++])) {
-                return fmi3Error;
-            }
+    elem_iter it = {valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        if (!in_range(inst, FN, &NSB_VARS[ix], (double)values[j])) {
+            return fmi3Error;
         }
     }
-    j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            inst->s.i[NSB_VARS[v->first + e].index] = values[j++];
-        }
+    it = (elem_iter){valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        inst->s.i[NSB_VARS[ix].index] = values[j];
     }
     return fmi3OK;
 }
@@ -459,18 +454,13 @@ FMI_EXPORT fmi3Status fmi3SetBoolean(fmi3Instance instance,
                                      size_t nValues)
 {
     Instance *inst = instance;
-    static const char FN[] = "fmi3SetBoolean";
-    if (!allowed(inst, FN, MASK_SET) ||
-        !check_refs(inst, FN, valueReferences, nValueReferences, values, nValues, NSB_BOOLEAN,
-                    1)) {
+    if (!access_ok(inst, "fmi3SetBoolean", valueReferences, nValueReferences, values, nValues,
+                   NSB_BOOLEAN, 1)) {
         return fmi3Error;
     }
-    size_t j = 0;
-    for (size_t k = 0; k < nValueReferences; k++) {
-        const nsb_var3_info *v = &NSB_VARS3[valueReferences[k]];
-        for (int e = 0; e < v->count; e++) {
-            inst->s.b[NSB_VARS[v->first + e].index] = values[j++] ? 1 : 0;
-        }
+    elem_iter it = {valueReferences, nValueReferences, 0, 0};
+    for (int ix, j = 0; (ix = next_elem(&it)) != NO_ELEM; j++) {
+        inst->s.b[NSB_VARS[ix].index] = values[j] ? 1 : 0;
     }
     return fmi3OK;
 }
@@ -778,53 +768,32 @@ FMI_EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance instance,
 FMI_EXPORT fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
     Instance *inst = instance;
-    if (!allowed(inst, "fmi3GetFMUState", ST_ANY)) {
-        return fmi3Error;
-    }
     return (fmi3Status)get_state(inst, "fmi3GetFMUState", "fmi3FreeFMUState", FMUState);
 }
 
 FMI_EXPORT fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 {
     Instance *inst = instance;
-    if (!allowed(inst, "fmi3SetFMUState", ST_ANY)) {
-        return fmi3Error;
-    }
     return (fmi3Status)set_state(inst, "fmi3SetFMUState", FMUState);
 }
 
 FMI_EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
     Instance *inst = instance;
-    if (!allowed(inst, "fmi3FreeFMUState", ST_ANY)) {
-        return fmi3Error;
-    }
     return (fmi3Status)free_state(inst, "fmi3FreeFMUState", FMUState);
 }
 
 FMI_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState,
                                                  size_t *size)
 {
-    Instance *inst = instance;
     (void)FMUState;
-    if (!allowed(inst, "fmi3SerializedFMUStateSize", ST_ANY)) {
-        return fmi3Error;
-    }
-    if (!size) {
-        ERR(inst, "fmi3SerializedFMUStateSize: expected a non-NULL size pointer");
-        return fmi3Error;
-    }
-    *size = NSB_STATE_BYTES;
-    return fmi3OK;
+    return (fmi3Status)serialized_size(instance, "fmi3SerializedFMUStateSize", size);
 }
 
 FMI_EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
                                             fmi3Byte serializedState[], size_t size)
 {
     Instance *inst = instance;
-    if (!allowed(inst, "fmi3SerializeFMUState", ST_ANY)) {
-        return fmi3Error;
-    }
     return (fmi3Status)serialize_state(inst, "fmi3SerializeFMUState", FMUState,
                                        serializedState, size);
 }
@@ -834,9 +803,6 @@ FMI_EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
                                               fmi3FMUState *FMUState)
 {
     Instance *inst = instance;
-    if (!allowed(inst, "fmi3DeserializeFMUState", ST_ANY)) {
-        return fmi3Error;
-    }
     return (fmi3Status)deserialize_state(inst, "fmi3DeserializeFMUState", "fmi3FreeFMUState",
                                          serializedState, size, FMUState);
 }

@@ -221,11 +221,16 @@ static int in_range(Instance *inst, const char *fn, const nsb_var_info *v, doubl
     return 1;
 }
 
-/* ---------------------------------------------------------------- life cycle */
+/* ---------------------------------------------------------------- life cycle
+ * These functions and the FMU-state ones below check the call state first (the wrappers'
+ * entry points are then one call each). */
 
 static nsb_status setup_times(Instance *inst, const char *fn, double startTime,
                               int stopTimeDefined, double stopTime)
 {
+    if (!allowed(inst, fn, ST_INSTANTIATED)) {
+        return NSB_ERROR;
+    }
     if (!isfinite(startTime)) {
         ERR(inst, "%s: expected a finite startTime but was %g", fn, startTime);
         return NSB_ERROR;
@@ -244,6 +249,9 @@ static nsb_status setup_times(Instance *inst, const char *fn, double startTime,
  * parameters can be corrected. */
 static nsb_status exit_initialization(Instance *inst, const char *fn, int next)
 {
+    if (!allowed(inst, fn, ST_INIT)) {
+        return NSB_ERROR;
+    }
     inst->s.steps = 0;
     inst->s.t_comm = inst->s.t_start;
     nsb_status st = model_start(inst, &inst->s);
@@ -263,6 +271,9 @@ static nsb_status exit_initialization(Instance *inst, const char *fn, int next)
  * until the next instant). A model failure moves the instance to the error state. */
 static nsb_status do_step(Instance *inst, const char *fn, double t, double H)
 {
+    if (!allowed(inst, fn, ST_STEP)) {
+        return NSB_ERROR;
+    }
     const double dt = inst->s.r[R_dt];
     const double now = current_time(&inst->s);
     if (!isfinite(t) || fabs(t - now) > 1e-9 * (1.0 + fabs(now))) {
@@ -373,6 +384,9 @@ static int state_valid(Instance *inst, const char *fn, const ModelState *st)
 /* Copy the instance's state into *state (a new one when *state is NULL). */
 static nsb_status get_state(Instance *inst, const char *fn, const char *free_fn, void **state)
 {
+    if (!allowed(inst, fn, ST_ANY)) {
+        return NSB_ERROR;
+    }
     if (!state) {
         ERR(inst, "%s: expected a non-NULL FMU state pointer", fn);
         return NSB_ERROR;
@@ -393,6 +407,9 @@ static nsb_status get_state(Instance *inst, const char *fn, const char *free_fn,
 
 static nsb_status set_state(Instance *inst, const char *fn, const void *state)
 {
+    if (!allowed(inst, fn, ST_ANY)) {
+        return NSB_ERROR;
+    }
     if (!state || state_slot(inst, state) < 0) {
         ERR(inst, "%s: expected a state of this instance (got or deserialized by it) but got "
             "%p", fn, state);
@@ -404,6 +421,9 @@ static nsb_status set_state(Instance *inst, const char *fn, const void *state)
 
 static nsb_status free_state(Instance *inst, const char *fn, void **state)
 {
+    if (!allowed(inst, fn, ST_ANY)) {
+        return NSB_ERROR;
+    }
     if (state && *state) {
         const int k = state_slot(inst, *state);
         if (k < 0) {
@@ -417,9 +437,25 @@ static nsb_status free_state(Instance *inst, const char *fn, void **state)
     return NSB_OK;
 }
 
+static nsb_status serialized_size(Instance *inst, const char *fn, size_t *size)
+{
+    if (!allowed(inst, fn, ST_ANY)) {
+        return NSB_ERROR;
+    }
+    if (!size) {
+        ERR(inst, "%s: expected a non-NULL size pointer", fn);
+        return NSB_ERROR;
+    }
+    *size = NSB_STATE_BYTES;
+    return NSB_OK;
+}
+
 static nsb_status serialize_state(Instance *inst, const char *fn, const void *state,
                                   unsigned char *bytes, size_t size)
 {
+    if (!allowed(inst, fn, ST_ANY)) {
+        return NSB_ERROR;
+    }
     if (!state || !bytes || size < NSB_STATE_BYTES || state_slot(inst, state) < 0) {
         ERR(inst, "%s: expected a state of this instance and a buffer of %zu bytes (got %zu)",
             fn, NSB_STATE_BYTES, size);
@@ -438,6 +474,9 @@ static nsb_status serialize_state(Instance *inst, const char *fn, const void *st
 static nsb_status deserialize_state(Instance *inst, const char *fn, const char *free_fn,
                                     const unsigned char *bytes, size_t size, void **state)
 {
+    if (!allowed(inst, fn, ST_ANY)) {
+        return NSB_ERROR;
+    }
     StateHeader h;
     if (!bytes || !state || size != NSB_STATE_BYTES) {
         ERR(inst, "%s: expected %zu bytes but got %zu", fn, NSB_STATE_BYTES, size);
