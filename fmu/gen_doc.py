@@ -27,13 +27,17 @@ def main(argv: list[str]) -> int:
                    "follow waypoints."}
     fmi3 = root.get("fmiVersion", "").startswith("3")
     rows = []
-    if fmi3:  # FMI 3.0: the type is the element, arrays have a <Dimension>
-        for var in root.find("ModelVariables") or []:
+    if fmi3:  # FMI 3.0: the type is the element, arrays have a <Dimension>, units by type
+        type_defs = root.find("TypeDefinitions")
+        types = {d.get("name"): d.get("unit", "") for d in
+                 (type_defs if type_defs is not None else [])}
+        for var in root.iterfind("ModelVariables/*"):
             dim = var.find("Dimension")
             name = var.get("name", "") + (f"[{dim.get('start')}]" if dim is not None else "")
             start = var.get("start", "").split()
             shown = start[0] + (" ..." if len(set(start)) > 1 else "") if start else ""
-            rows.append((name, var.tag, var.get("causality", ""), var.get("unit", ""), shown,
+            unit = var.get("unit") or types.get(var.get("declaredType", ""), "")
+            rows.append((name, var.tag, var.get("causality", ""), unit, shown,
                          var.get("description", "")))
     else:
         for sv in root.iter("ScalarVariable"):
