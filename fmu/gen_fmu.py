@@ -220,6 +220,9 @@ def nsbswr_vars(sz: dict[str, int]) -> list[Var]:
                 "and the borders; else brake (failsafe.h)", True),
         real("failsafe.margin", "parameter", "Clearance the fail-safe keeps from obstacles and "
              "road borders", 0.2, "m", 0.0, 100.0),
+        real("failsafe.static_margin", "parameter", "Clearance the fail-safe keeps from static "
+             "obstacles (|speed| <= 0.1 m/s: parked cars, whose doors may open); below "
+             "failsafe.margin that margin holds", 0.2, "m", 0.0, 100.0),
         real("failsafe.hold", "parameter", "How long the stand-still after the command's stop "
              "must stay clear of the moving obstacles' occupancy (those following the vehicle "
              "aside): the vehicle does not drive on into a place where crossing or turning "

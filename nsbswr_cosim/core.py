@@ -98,7 +98,8 @@ class CFsSpec(C.Structure):
 
     _fields_ = [("lim", CLimits), ("fp", CFootprint), ("dt", C.c_double),
                 ("w_bound", C.c_double * 3), ("b", C.c_double), ("margin", C.c_double),
-                ("obs_a_max", C.c_double), ("hold", C.c_double)]
+                ("obs_a_max", C.c_double), ("hold", C.c_double),
+                ("static_margin", C.c_double)]
 
 
 class CFsResult(C.Structure):
@@ -635,9 +636,10 @@ class FailSafe:
                  b_emergency: float = math.inf, dt: float = 0.02,
                  w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
                  obs_a_max: float = 3.0,
-                 footprint: tuple[float, float, float] = (4.0, 1.8, 0.7), hold: float = 0.0):
+                 footprint: tuple[float, float, float] = (4.0, 1.8, 0.7), hold: float = 0.0,
+                 static_margin: float = 0.0):
         self.spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b,
-                            margin, obs_a_max, hold)
+                            margin, obs_a_max, hold, static_margin)
         self.g, self.wps, self.b_emergency = g, wps, b_emergency
         self.state = CFsState()
         self.last = CFsDecision()
@@ -664,14 +666,16 @@ def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: S
              dt: float = 0.02, w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
              obs_a_max: float = 3.0, footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
              left: np.ndarray | None = None, right: np.ndarray | None = None,
-             obstacles: Sequence[Sequence[float]] = ()) -> tuple[CFsResult, np.ndarray]:
+             obstacles: Sequence[Sequence[float]] = (),
+             static_margin: float = 0.0) -> tuple[CFsResult, np.ndarray]:
     """The verified fail-safe (fmu/src/failsafe.h) from ``pose`` with the box of
     half-widths ``half`` about it: the first command V [m/s], tan(gamma) ``tg`` (NaN: the
     law's), then braking at ``b`` [m/s^2] along the law's path towards wps[cur:]; borders
     as (n, 2) arrays, obstacles as (x, y, heading, length, width, speed) rows. Returns the
-    result and the plan as an (n, 2) array of (V, tan gamma) per sample."""
+    result and the plan as an (n, 2) array of (V, tan gamma) per sample. A static obstacle
+    (speed <= 0.1 m/s) is kept ``static_margin`` away when that is more than ``margin``."""
     spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b, margin,
-                   obs_a_max)
+                   obs_a_max, 0.0, static_margin)
     lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
     rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
     ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))

@@ -87,6 +87,7 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
         "wp.count": len(scn.waypoints), "a_max": _limit(v.a_max), "b_max": _limit(v.b_max),
         "b_emergency": _limit(v.b_emergency), "failsafe.mode": scn.failsafe.enabled,
         "failsafe.margin": scn.failsafe.margin,
+        "failsafe.static_margin": scn.failsafe.static_margin,
         "failsafe.hold": scn.failsafe.hold,
     }
     for i, w in enumerate(scn.waypoints):

@@ -233,16 +233,18 @@ def _avoidance(t: _Table | None) -> Avoidance:
 @dataclass(frozen=True)
 class Failsafe:
     """The verified fail-safe of NSbSWR.fmu (fmu/src/failsafe.h): ``enabled``; the
-    clearance ``margin`` [m] its braking manoeuvre keeps from obstacles and road borders;
-    ``hold`` [s]: how long the stand-still after a command's stop must stay clear of the
-    moving vehicles' predicted occupancy (those following the ego aside); a run whose ego
-    makes less than 0.5 m of progress in ``blocked_after`` [s], held by the fail-safe or a
-    stop, ends ``blocked``."""
+    clearance ``margin`` [m] its braking manoeuvre keeps from obstacles and road borders,
+    and ``static_margin`` [m] from static obstacles (parked cars, whose doors may open; below
+    ``margin``, ``margin`` holds); ``hold`` [s]: how long the stand-still after a command's
+    stop must stay clear of the moving vehicles' predicted occupancy (those following the
+    ego aside); a run whose ego makes less than 0.5 m of progress in ``blocked_after`` [s],
+    held by the fail-safe or a stop, ends ``blocked``."""
 
     enabled: bool = True
     margin: float = 0.2
     blocked_after: float = 10.0
     hold: float = 3.0
+    static_margin: float = 0.2
 
 
 def _failsafe(t: _Table | None) -> Failsafe:
@@ -251,7 +253,8 @@ def _failsafe(t: _Table | None) -> Failsafe:
     d = Failsafe()
     return Failsafe(t.boolean("enabled", d.enabled), t.num("margin", d.margin, lo=0.0, hi=100.0),
                     t.num("blocked_after", d.blocked_after, lo=0.0, strict=True),
-                    t.num("hold", d.hold, lo=0.0, hi=30.0))
+                    t.num("hold", d.hold, lo=0.0, hi=30.0),
+                    t.num("static_margin", d.static_margin, lo=0.0, hi=100.0))
 
 
 @dataclass(frozen=True)

@@ -96,6 +96,27 @@ def test_failsafe_stops_where_physics_says() -> None:
         assert r.verified or r.kind == 3
 
 
+def test_static_margin_widens_the_berth_of_parked_cars_only() -> None:
+    """A parked car 0.3 m beyond the stop: clear with the 0.2 m margin, not with a 0.5 m
+    static_margin (parked cars get the wider berth), and a static_margin below the margin
+    changes nothing. A car 0.3 m beyond the stop but driving away is no static obstacle:
+    the berth does not apply to it."""
+    wps = waypoints((60.0, 0.0))
+    res, plan = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0,
+                              b=4.5, margin=0.2)
+    front = 0.02 * plan[:, 0].sum() + 3.3
+    parked = (front + 0.3 + 2.25, 0.0, 0.0, 4.5, 1.8, 0.0)
+    for static_margin, verified in ((0.0, 1), (0.1, 1), (0.25, 1), (0.35, 0), (0.5, 0)):
+        r, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0,
+                             b=4.5, margin=0.2, obstacles=[parked],
+                             static_margin=static_margin)
+        assert r.verified == verified, static_margin
+    leaving = (front + 0.3 + 2.25, 0.0, 0.0, 4.5, 1.8, 12.0)
+    r, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 8.0, b=4.5,
+                         margin=0.2, obstacles=[leaving], static_margin=0.5)
+    assert r.verified == 1
+
+
 def test_failsafe_sees_borders_and_moving_cars() -> None:
     """A border cutting across the way is met; a car ahead driving away faster than the ego
     is clear, the same car coming towards it is not (its occupancy over time)."""

@@ -18,7 +18,7 @@ static int spec_ok(const nsb_fs_spec *sp)
              sp->lim.V_max > 0.0 && isfinite(sp->lim.V_max) && sp->lim.gamma_max > 0.0 &&
              sp->lim.gamma_max < 1.5 && sp->fp.length > 0.0 && sp->fp.width > 0.0 &&
              sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length && sp->hold >= 0.0 &&
-             isfinite(sp->hold);
+             isfinite(sp->hold) && sp->static_margin >= 0.0 && isfinite(sp->static_margin);
     for (int i = 0; i < 3 && ok; i++) {
         ok = sp->w_bound[i] >= 0.0 && isfinite(sp->w_bound[i]);
     }
@@ -165,10 +165,29 @@ static void place(const nsb_iv x0[3], nsb_iv cA, nsb_iv sA, nsb_iv Dx, nsb_iv Dy
     B[2] = iv_add(iv_add(x0[2], TH), iv(-e[2], e[2]));
 }
 
-int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
-                 const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
-                 const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
-                 nsb_fs_result *res)
+/* The obstacles as the fail-safe checks them: a static one wider and longer by twice what
+ * static_margin asks beyond margin (the rectangle grown by margin then holds the obstacle
+ * grown by static_margin, its rounded corners included). 0: more than NSB_MAX_OBS. */
+static int widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no, nsb_obstacle *out)
+{
+    if (no < 0 || no > NSB_MAX_OBS || (no > 0 && !obs)) {
+        return 0;
+    }
+    const double e = sp->static_margin > sp->margin ? sp->static_margin - sp->margin : 0.0;
+    for (int j = 0; j < no; j++) {
+        out[j] = obs[j];
+        if (e > 0.0 && fabs(obs[j].speed) <= 0.1) {
+            out[j].length += 2.0 * e;
+            out[j].width += 2.0 * e;
+        }
+    }
+    return 1;
+}
+
+static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                      const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                      const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                      nsb_fs_result *res)
 {
     if (!res) {
         return -1;
@@ -313,6 +332,21 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
     return 0;
 }
 
+int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                  const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                  const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                  nsb_fs_result *res)
+{
+    nsb_obstacle wide[NSB_MAX_OBS];
+    if (!sp || !widened(sp, obs, no, wide)) {
+        if (res) {
+            not_verified(res);
+        }
+        return -1;
+    }
+    return check_plan(sp, x0, c, plan, from, left, nl, right, nr, wide, no, res);
+}
+
 /* Whether standing in box end from t0 on for sp->hold seconds is clear (sp->margin) of the
  * occupancy of every moving obstacle that does not follow the vehicle (one driving its way,
  * within 60 degrees of its heading, from behind it). When it is not, r says so: not
@@ -365,7 +399,7 @@ static int checked(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                    const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                    nsb_fs_result *r)
 {
-    return nsb_fs_check(sp, x0, c, plan, from, left, nl, right, nr, obs, no, r) == 0 &&
+    return check_plan(sp, x0, c, plan, from, left, nl, right, nr, obs, no, r) == 0 &&
            r->verified;
 }
 
@@ -385,7 +419,7 @@ static int no_closer(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *
     nsb_fs_plan standing;
     standing.n = 0;
     nsb_fs_result here;
-    return nsb_fs_check(sp, x0, c, &standing, 0, left, nl, right, nr, obs, no, &here) == 0 &&
+    return check_plan(sp, x0, c, &standing, 0, left, nl, right, nr, obs, no, &here) == 0 &&
            !here.verified && moved->clearance >= here.clearance - NO_CLOSER_TOL;
 }
 
@@ -407,6 +441,11 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *or
         !(b_emergency > 0.0) || st->from < 0 || st->held.n < 0 || st->held.n > NSB_FS_MAX) {
         return -1;
     }
+    nsb_obstacle wide[NSB_MAX_OBS]; /* static ones with their wider berth */
+    if (!widened(sp, obs, no, wide)) {
+        return -1;
+    }
+    obs = wide;
     const double dt = sp->dt;
     int hold = 0; /* the plan in scratch becomes the held one */
     const int hf = st->from;

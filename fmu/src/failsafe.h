@@ -49,6 +49,9 @@ typedef struct {
     double obs_a_max;   /* bound of a moving obstacle's acceleration and braking [m/s^2] */
     double hold;        /* how long the stand-still after the command's stop must stay clear of
                          * the moving obstacles that are not following the vehicle [s], >= 0 */
+    double static_margin; /* clearance kept from the static obstacles (|speed| <= 0.1 m/s:
+                           * parked cars, whose doors may open) [m], >= 0; below margin,
+                           * margin holds (0: the same as every other obstacle) */
 } nsb_fs_spec;
 
 typedef struct {
@@ -76,7 +79,8 @@ int nsb_fs_make(const nsb_nav *nav, const nsb_orbit *orbit, const nsb_pose *p, d
 
 /* Check samples from..n-1 of a plan, started at pose c (the box x0's nominal start) as if
  * sample `from` were the first. Borders as in nsb_risk_check (fewer than 2 points: not
- * given). Returns 0, or -1 for bad arguments (then res says not verified). */
+ * given); static obstacles with the berth static_margin, the others with margin. Returns 0,
+ * or -1 for bad arguments (then res says not verified). */
 int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                  const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
                  const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,

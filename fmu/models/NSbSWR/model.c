@@ -450,7 +450,8 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     }
     const nsb_fs_spec fs = {m->lim, sp.fp, dt, {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
                             isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
-                            s->r[R_obs_a_max], s->r[R_failsafe_hold]};
+                            s->r[R_obs_a_max], s->r[R_failsafe_hold],
+                            s->r[R_failsafe_static_margin]};
     Env env;
     gather(s, &env);
     const int was = m->fs.mode;
