@@ -663,9 +663,8 @@ def fmi3_vars(vars_: list[Var]) -> list[Var3]:
     array, the others as they are."""
     out: list[Var3] = []
     for i, v in enumerate(vars_):
-        if v.group is not None and out and out[-1].elem.group == v.group \
-                and out[-1].elem.field == v.field and out[-1].count > 0 \
-                and out[-1].name == f"{v.group}.{v.field}":
+        if v.group is not None and out and (out[-1].elem.group, out[-1].elem.field) == (
+                v.group, v.field):
             out[-1].count += 1
             continue
         name = f"{v.group}.{v.field}" if v.group is not None else v.name

@@ -121,7 +121,7 @@ static int clear_fast(const nsb_fs_spec *sp, const nsb_pt *hull, int h, double b
     for (int j = 0; j < no; j++) {
         const nsb_obstacle *o = &obs[j];
         double cl;
-        if (fabs(o->speed) > 0.1) {
+        if (NSB_MOVING(o)) {
             int f, l;
             nsb_pt a, b;
             if (nsb_risk_moving(mv, o, sp->margin, &f, &l, &cl, &a, &b) > 0) {
@@ -165,23 +165,28 @@ static void place(const nsb_iv x0[3], nsb_iv cA, nsb_iv sA, nsb_iv Dx, nsb_iv Dy
     B[2] = iv_add(iv_add(x0[2], TH), iv(-e[2], e[2]));
 }
 
-/* The obstacles as the fail-safe checks them: a static one wider and longer by twice what
- * static_margin asks beyond margin (the rectangle grown by margin then holds the obstacle
- * grown by static_margin, its rounded corners included). 0: more than NSB_MAX_OBS. */
-static int widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no, nsb_obstacle *out)
+/* The obstacles as the fail-safe checks them: obs itself, or, when static_margin asks more
+ * than margin, a copy in buf whose static ones are wider and longer by twice the difference
+ * (the rectangle grown by margin then holds the obstacle grown by static_margin, its
+ * rounded corners included). NULL: more than NSB_MAX_OBS, or none given for no > 0. */
+static const nsb_obstacle *widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no,
+                                   nsb_obstacle *buf)
 {
     if (no < 0 || no > NSB_MAX_OBS || (no > 0 && !obs)) {
-        return 0;
+        return NULL;
     }
     const double e = sp->static_margin > sp->margin ? sp->static_margin - sp->margin : 0.0;
+    if (!(e > 0.0)) {
+        return obs; /* the default: nothing to copy each sample */
+    }
     for (int j = 0; j < no; j++) {
-        out[j] = obs[j];
-        if (e > 0.0 && fabs(obs[j].speed) <= 0.1) {
-            out[j].length += 2.0 * e;
-            out[j].width += 2.0 * e;
+        buf[j] = obs[j];
+        if (!NSB_MOVING(&obs[j])) {
+            buf[j].length += 2.0 * e;
+            buf[j].width += 2.0 * e;
         }
     }
-    return 1;
+    return buf;
 }
 
 static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
@@ -337,14 +342,15 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                   const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                   nsb_fs_result *res)
 {
-    nsb_obstacle wide[NSB_MAX_OBS];
-    if (!sp || !widened(sp, obs, no, wide)) {
+    nsb_obstacle buf[NSB_MAX_OBS];
+    const nsb_obstacle *checked_obs = sp ? widened(sp, obs, no, buf) : NULL;
+    if (!checked_obs && no != 0) {
         if (res) {
             not_verified(res);
         }
         return -1;
     }
-    return check_plan(sp, x0, c, plan, from, left, nl, right, nr, wide, no, res);
+    return check_plan(sp, x0, c, plan, from, left, nl, right, nr, checked_obs, no, res);
 }
 
 /* Whether standing in box end from t0 on for sp->hold seconds is clear (sp->margin) of the
@@ -372,7 +378,7 @@ static int hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs,
     const double cx = 0.5 * (E[0].lo + E[0].hi), cy = 0.5 * (E[1].lo + E[1].hi);
     for (int j = 0; j < no; j++) {
         const nsb_obstacle *o = &obs[j];
-        if (!(fabs(o->speed) > 0.1)) {
+        if (!NSB_MOVING(o)) {
             continue;
         }
         if (cos(o->th - th) > 0.5 && (o->x - cx) * cos(th) + (o->y - cy) * sin(th) < 0.0) {
@@ -441,11 +447,11 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *or
         !(b_emergency > 0.0) || st->from < 0 || st->held.n < 0 || st->held.n > NSB_FS_MAX) {
         return -1;
     }
-    nsb_obstacle wide[NSB_MAX_OBS]; /* static ones with their wider berth */
-    if (!widened(sp, obs, no, wide)) {
+    nsb_obstacle buf[NSB_MAX_OBS]; /* static ones with their wider berth, if asked */
+    obs = widened(sp, obs, no, buf);
+    if (!obs && no != 0) {
         return -1;
     }
-    obs = wide;
     const double dt = sp->dt;
     int hold = 0; /* the plan in scratch becomes the held one */
     const int hf = st->from;

@@ -195,8 +195,7 @@ FMI_EXPORT fmi2Status fmi2EnterInitializationMode(fmi2Component c)
 
 FMI_EXPORT fmi2Status fmi2ExitInitializationMode(fmi2Component c)
 {
-    Instance *inst = c;
-    return (fmi2Status)exit_initialization(inst, "fmi2ExitInitializationMode", ST_STEP);
+    return (fmi2Status)exit_initialization(c, "fmi2ExitInitializationMode", ST_STEP);
 }
 
 FMI_EXPORT fmi2Status fmi2Terminate(fmi2Component c)
@@ -367,20 +366,17 @@ FMI_EXPORT fmi2Status fmi2SetString(fmi2Component c, const fmi2ValueReference vr
 
 FMI_EXPORT fmi2Status fmi2GetFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    Instance *inst = c;
-    return (fmi2Status)get_state(inst, "fmi2GetFMUstate", "fmi2FreeFMUstate", FMUstate);
+    return (fmi2Status)get_state(c, "fmi2GetFMUstate", "fmi2FreeFMUstate", FMUstate);
 }
 
 FMI_EXPORT fmi2Status fmi2SetFMUstate(fmi2Component c, fmi2FMUstate FMUstate)
 {
-    Instance *inst = c;
-    return (fmi2Status)set_state(inst, "fmi2SetFMUstate", FMUstate);
+    return (fmi2Status)set_state(c, "fmi2SetFMUstate", FMUstate);
 }
 
 FMI_EXPORT fmi2Status fmi2FreeFMUstate(fmi2Component c, fmi2FMUstate *FMUstate)
 {
-    Instance *inst = c;
-    return (fmi2Status)free_state(inst, "fmi2FreeFMUstate", FMUstate);
+    return (fmi2Status)free_state(c, "fmi2FreeFMUstate", FMUstate);
 }
 
 FMI_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate FMUstate,
@@ -393,16 +389,14 @@ FMI_EXPORT fmi2Status fmi2SerializedFMUstateSize(fmi2Component c, fmi2FMUstate F
 FMI_EXPORT fmi2Status fmi2SerializeFMUstate(fmi2Component c, fmi2FMUstate FMUstate,
                                             fmi2Byte serializedState[], size_t size)
 {
-    Instance *inst = c;
-    return (fmi2Status)serialize_state(inst, "fmi2SerializeFMUstate", FMUstate,
+    return (fmi2Status)serialize_state(c, "fmi2SerializeFMUstate", FMUstate,
                                        (unsigned char *)serializedState, size);
 }
 
 FMI_EXPORT fmi2Status fmi2DeSerializeFMUstate(fmi2Component c, const fmi2Byte serializedState[],
                                               size_t size, fmi2FMUstate *FMUstate)
 {
-    Instance *inst = c;
-    return (fmi2Status)deserialize_state(inst, "fmi2DeSerializeFMUstate", "fmi2FreeFMUstate",
+    return (fmi2Status)deserialize_state(c, "fmi2DeSerializeFMUstate", "fmi2FreeFMUstate",
                                          (const unsigned char *)serializedState, size,
                                          FMUstate);
 }

@@ -239,9 +239,9 @@ FMI_EXPORT fmi3Status fmi3EnterInitializationMode(fmi3Instance instance,
 
 FMI_EXPORT fmi3Status fmi3ExitInitializationMode(fmi3Instance instance)
 {
-    Instance *inst = instance;
-    return (fmi3Status)exit_initialization(inst, "fmi3ExitInitializationMode",
-                                           inst->event_mode_used ? ST_EVENT : ST_STEP);
+    const Instance *inst = instance; /* NULL: exit_initialization refuses it */
+    return (fmi3Status)exit_initialization(instance, "fmi3ExitInitializationMode",
+                                           inst && inst->event_mode_used ? ST_EVENT : ST_STEP);
 }
 
 FMI_EXPORT fmi3Status fmi3EnterEventMode(fmi3Instance instance)
@@ -767,20 +767,17 @@ FMI_EXPORT fmi3Status fmi3ActivateModelPartition(fmi3Instance instance,
 
 FMI_EXPORT fmi3Status fmi3GetFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
-    Instance *inst = instance;
-    return (fmi3Status)get_state(inst, "fmi3GetFMUState", "fmi3FreeFMUState", FMUState);
+    return (fmi3Status)get_state(instance, "fmi3GetFMUState", "fmi3FreeFMUState", FMUState);
 }
 
 FMI_EXPORT fmi3Status fmi3SetFMUState(fmi3Instance instance, fmi3FMUState FMUState)
 {
-    Instance *inst = instance;
-    return (fmi3Status)set_state(inst, "fmi3SetFMUState", FMUState);
+    return (fmi3Status)set_state(instance, "fmi3SetFMUState", FMUState);
 }
 
 FMI_EXPORT fmi3Status fmi3FreeFMUState(fmi3Instance instance, fmi3FMUState *FMUState)
 {
-    Instance *inst = instance;
-    return (fmi3Status)free_state(inst, "fmi3FreeFMUState", FMUState);
+    return (fmi3Status)free_state(instance, "fmi3FreeFMUState", FMUState);
 }
 
 FMI_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUState FMUState,
@@ -793,8 +790,7 @@ FMI_EXPORT fmi3Status fmi3SerializedFMUStateSize(fmi3Instance instance, fmi3FMUS
 FMI_EXPORT fmi3Status fmi3SerializeFMUState(fmi3Instance instance, fmi3FMUState FMUState,
                                             fmi3Byte serializedState[], size_t size)
 {
-    Instance *inst = instance;
-    return (fmi3Status)serialize_state(inst, "fmi3SerializeFMUState", FMUState,
+    return (fmi3Status)serialize_state(instance, "fmi3SerializeFMUState", FMUState,
                                        serializedState, size);
 }
 
@@ -802,8 +798,7 @@ FMI_EXPORT fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
                                               const fmi3Byte serializedState[], size_t size,
                                               fmi3FMUState *FMUState)
 {
-    Instance *inst = instance;
-    return (fmi3Status)deserialize_state(inst, "fmi3DeserializeFMUState", "fmi3FreeFMUState",
+    return (fmi3Status)deserialize_state(instance, "fmi3DeserializeFMUState", "fmi3FreeFMUState",
                                          serializedState, size, FMUState);
 }
 

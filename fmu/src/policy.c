@@ -73,7 +73,7 @@ int nsb_policy_check_avoid(const nsb_env *e, const nsb_reach_result *res,
     for (int j = 0; j < e->no; j++) {
         nsb_obstacle o = e->obs[j];
         nsb_motion mj = m;
-        const int moving = fabs(o.speed) > 0.1;
+        const int moving = NSB_MOVING(&o);
         if (!moving) {
             o.speed = 0.0;
             mj.a_max = 0.0;

@@ -262,7 +262,7 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
         nsb_pt r[4], a, b;
         double d;
         int f = -1, l = -1;
-        if (mv && mv->apriori && fabs(o->speed) > 0.1) {
+        if (mv && mv->apriori && NSB_MOVING(o)) {
             nsb_risk_moving(mv, o, LD, &f, &l, &d, &a, &b);
         } else {
             geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
@@ -309,7 +309,7 @@ double nsb_risk_entry_depth(const nsb_pt *hull, int n, const nsb_pt *left, int n
     }
     for (int j = 0; j < no; j++) {
         const nsb_obstacle *o = &obs[j];
-        if (!obstacle_valid(o) || fabs(o->speed) > 0.1) {
+        if (!obstacle_valid(o) || NSB_MOVING(o)) {
             continue;
         }
         nsb_pt r[4], a, b;

@@ -5,6 +5,8 @@
 #ifndef NSB_RISK_H
 #define NSB_RISK_H
 
+#include <math.h>
+
 #include "geometry.h"
 #include "sizes.h"
 
@@ -18,6 +20,11 @@ typedef struct {
     double x, y, th, length, width, speed;
     double kappa_lo, kappa_hi;
 } nsb_obstacle;
+
+/* The one rule for what moves: an obstacle faster than 0.1 m/s either way; a slower one
+ * stands (static: compared as it stands, with the static obstacles' berth). */
+#define NSB_STATIC_SPEED 0.1 /* m/s */
+#define NSB_MOVING(o) (fabs((o)->speed) > NSB_STATIC_SPEED)
 
 typedef struct {
     int risk;     /* 1 when any forbidden region is entered */

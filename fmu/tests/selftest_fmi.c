@@ -67,6 +67,15 @@ int main(void)
     CHECK(fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", "", &cb, 0, 0) == NULL);
     CHECK(fmi2Instantiate("x", fmi2ModelExchange, MODEL_GUID, "", &cb, 0, 0) == NULL);
     CHECK(fmi2Instantiate("", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 0) == NULL);
+    { /* a NULL instance is refused by every entry point, without a crash */
+        fmi2FMUstate s = NULL;
+        size_t n = 0;
+        CHECK(fmi2SetupExperiment(NULL, 0, 0.0, 0.0, 0, 0.0) == fmi2Error);
+        CHECK(fmi2ExitInitializationMode(NULL) == fmi2Error);
+        CHECK(fmi2DoStep(NULL, 0.0, 0.02, fmi2True) == fmi2Error);
+        CHECK(fmi2GetFMUstate(NULL, &s) == fmi2Error && fmi2SetFMUstate(NULL, s) == fmi2Error);
+        CHECK(fmi2SerializedFMUstateSize(NULL, s, &n) == fmi2Error);
+    }
     fmi2Component a = fmi2Instantiate("a", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
     fmi2Component b = fmi2Instantiate("b", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
     CHECK(a && b && a != b);

@@ -86,6 +86,18 @@ int main(void)
         fmi3FreeInstance(q);
     }
 
+    { /* a NULL instance is refused by every entry point, without a crash */
+        fmi3Boolean f = 0;
+        double x = 0.0;
+        fmi3FMUState s = NULL;
+        size_t n = 0;
+        CHECK(fmi3EnterInitializationMode(NULL, 0, 0.0, 0.0, 0, 0.0) == fmi3Error);
+        CHECK(fmi3ExitInitializationMode(NULL) == fmi3Error);
+        CHECK(fmi3DoStep(NULL, 0.0, 0.02, 1, &f, &f, &f, &x) == fmi3Error);
+        CHECK(fmi3GetFMUState(NULL, &s) == fmi3Error && fmi3SetFMUState(NULL, s) == fmi3Error);
+        CHECK(fmi3SerializedFMUStateSize(NULL, s, &n) == fmi3Error);
+        CHECK(fmi3GetFloat64(NULL, &one, 1, &x, 1) == fmi3Error);
+    }
     fmi3Instance a = make("a", 0), b = make("b", 0);
     CHECK(a && b && a != b);
     const fmi3ValueReference dt_vr = vr_of("dt"), t_vr = 0;

@@ -359,7 +359,7 @@ static const nsb_waypoint *lookahead(const ModelData *m, const nsb_pose *p)
  * parked car is known by where it stands. */
 static int same_obstacle(const nsb_obstacle *o, double cx, double cy)
 {
-    return fabs(o->speed) <= 0.1 && hypot(o->x - cx, o->y - cy) < 0.5;
+    return !NSB_MOVING(o) && hypot(o->x - cx, o->y - cy) < 0.5;
 }
 
 /* Limit-cycle avoidance (avoid.h), decided before the monitor: it starts when a static
@@ -403,7 +403,7 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     int found = -1;
     nsb_orbit ob;
     for (int j = 0; j < env.no; j++) {
-        if (fabs(env.obs[j].speed) > 0.1 ||
+        if (NSB_MOVING(&env.obs[j]) ||
             (m->avoid_cleared && same_obstacle(&env.obs[j], m->cleared_x, m->cleared_y))) {
             continue; /* moving obstacles are left to the monitor and the speed fallback; one
                        * the monitor verified the nominal law clear of stays so until the
