@@ -294,3 +294,33 @@ def test_clearance_to_moving_traffic_is_taken_step_by_step(tmp_path: Path) -> No
         for r in obs.itertuples())
     assert abs(res.extra["min_obstacle_clearance"] - best) < 1e-3
     assert best < 5.0, "the slower car ahead comes close: the figure is about moving traffic"
+
+
+def test_a_yawed_egos_sumo_box_is_centred_on_its_footprint() -> None:
+    """SUMO judges a vehicle on a normal lane by a box along the lane behind the point it
+    is given: for an ego 10 degrees off its lane that box's centre is the footprint's
+    centre (not 0.35 m beside it, as with the front bumper given), and an ego along its
+    lane is given its front bumper."""
+    scn = loader.load(str(REPO / "sumo_nets" / "straight_parked"))
+    v = scn.vehicle
+    world = SumoWorld(scn, seed=1)
+    try:
+        world.start(20.0, 0.0, 0.0)
+        world.step()
+        ls = world.session.ls
+        (x0, y0), (x1, y1) = ls.lane.getShape(ls.vehicle.getLaneID("ego"))[:2]
+        lane_th = math.atan2(y1 - y0, x1 - x0)
+        for th in (lane_th, lane_th + math.radians(10.0)):
+            x, y = 20.0, 0.3
+            world.place_ego(x, y, th, 0.0)
+            world.step()
+            fx, fy = ls.vehicle.getPosition("ego")
+            # the footprint's centre, and the centre of SUMO's box (half a length behind
+            # the front point along the lane)
+            a = v.length / 2 - v.rear_overhang
+            cx, cy = x + a * math.cos(th), y + a * math.sin(th)
+            bx = fx - v.length / 2 * math.cos(lane_th)
+            by = fy - v.length / 2 * math.sin(lane_th)
+            assert math.hypot(bx - cx, by - cy) < 0.01, math.degrees(th - lane_th)
+    finally:
+        world.close()

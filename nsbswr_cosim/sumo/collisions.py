@@ -29,8 +29,9 @@ def exact_overlaps(run_dir: Path, length: float = 4.0, width: float = 1.8, rear:
     """Of the ego's collisions in SUMO's output, those where the exact footprints overlap
     (the ego's rotated rectangle from steps.parquet against the other vehicle's from
     obstacles.csv, within ``window`` s of the collision): SUMO judges a vehicle on a lane by
-    the lane's direction, so an ego turning 10 degrees off it has a box up to 0.7 m off at
-    its rear in SUMO's check. 0 without the files."""
+    a box along the lane's direction, so the box of an ego 10 degrees off its lane is up to
+    0.35 m off at its ends (the session centres it on the footprint). 0 without the
+    files."""
     import re
 
     import pandas as pd

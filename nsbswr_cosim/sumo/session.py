@@ -114,6 +114,7 @@ class SumoSession:
         self.ego_spec = ego_spec
         self.inserted = False  # the ego was inserted by the tool (not in the routes)
         self._edge = ""
+        self._lane, self._lane_pos = "", 0.0  # where SUMO has the ego (its box's lane)
         self.seed, self.dt, self.lat_res, self.gui = seed, step_length, lateral_resolution, gui
         self.ls = None
         self._placed = False  # a moveToXY waits for the next step
@@ -196,11 +197,34 @@ class SumoSession:
                             f"{list(spec.route)}: {exc}") from None
         self.inserted = True
 
+    def _lane_heading(self) -> float | None:
+        """The direction of the ego's lane where SUMO has the ego, on a normal lane (the
+        axis of the box SUMO judges it by); None before the first step and in a junction."""
+        if not self._lane or self._lane.startswith(":"):
+            return None
+        heads, starts, _ = self._lane_shape(self._lane)
+        if not heads:
+            return None
+        return heads[max(0, bisect.bisect_right(starts, self._lane_pos) - 1)]
+
     def place_ego(self, x: float, y: float, theta: float, length: float,
                   rear_overhang: float, speed: float | None = None) -> None:
         """Put the ego where the vehicle model says (rear-axle pose) and, when given, tell
-        SUMO its speed (other drivers react to it); applies at the next step."""
+        SUMO its speed (other drivers react to it); applies at the next step.
+
+        On a normal lane SUMO judges a vehicle (collisions, and what other drivers see) by a
+        box along the lane in lane coordinates, behind the front point it is given and at
+        that point's lateral offset. Given the front bumper, an ego 10 degrees off its lane
+        would have that box's rear L sin(10 deg) = 0.7 m beside its real rear; so the point
+        given is the footprint's centre plus half a length along the lane, which centres
+        the box on the footprint and halves the worst error. In a junction SUMO bends the
+        box along the internal lane, which the ego's own turn follows: there the front
+        bumper itself is given."""
         fx, fy = frames.front_from_rear(x, y, theta, length, rear_overhang)
+        along = self._lane_heading()
+        if along is not None:
+            cx, cy = frames.centre_from_front(fx, fy, theta, length)
+            fx, fy = frames.front_from_centre(cx, cy, along, length)
         # the ego's current edge as a hint makes the search ~1.5x faster; mode 2 still
         # places it exactly (and anywhere) if another edge is closer
         self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2)
@@ -222,7 +246,13 @@ class SumoSession:
         ev = StepEvents(ls.simulation.getTime())
         self._ids = ids = ls.vehicle.getIDList()
         ev.ego_present = self.ego in ids
-        self._edge = ls.vehicle.getRoadID(self.ego) if ev.ego_present else ""
+        if ev.ego_present:
+            self._lane = ls.vehicle.getLaneID(self.ego)
+            self._edge = self._lane.rsplit("_", 1)[0]  # a lane's id is its edge's + _index
+            self._lane_pos = 0.0 if self._lane.startswith(":") else \
+                ls.vehicle.getLanePosition(self.ego)
+        else:
+            self._lane, self._edge = "", ""
         for c in ls.simulation.getCollisions():
             if self.ego in (c.collider, c.victim):
                 ev.collisions.append(c.victim if c.collider == self.ego else c.collider)
