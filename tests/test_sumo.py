@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 import pytest
+import shapely
 from conftest import REPO
 from shapely.geometry import LineString
 
@@ -296,31 +297,39 @@ def test_clearance_to_moving_traffic_is_taken_step_by_step(tmp_path: Path) -> No
     assert best < 5.0, "the slower car ahead comes close: the figure is about moving traffic"
 
 
-def test_a_yawed_egos_sumo_box_is_centred_on_its_footprint() -> None:
-    """SUMO judges a vehicle on a normal lane by a box along the lane behind the point it
-    is given: for an ego 10 degrees off its lane that box's centre is the footprint's
-    centre (not 0.35 m beside it, as with the front bumper given), and an ego along its
-    lane is given its front bumper."""
-    scn = loader.load(str(REPO / "sumo_nets" / "straight_parked"))
+@pytest.mark.parametrize("sid, s_along, yaw_deg", [("straight_parked", 20.0, 0.0),
+                                                     ("straight_parked", 20.0, 10.0),
+                                                     ("two_bends", 30.0, -15.0),
+                                                     ("two_bends", 55.0, 25.0)])
+def test_a_yawed_egos_sumo_box_is_centred_on_its_footprint(sid: str, s_along: float,
+                                                           yaw_deg: float) -> None:
+    """SUMO judges a vehicle by a strip along its lane, from the point it is given back one
+    length along the lane's curve at that point's lateral offset: for an ego yawed off its
+    lane, on a straight lane or in a bend, that strip's middle is the footprint's centre
+    (SUMO's lane position and lateral offset against shapely's projection of the centre),
+    not 0.35 m or more beside it as with the front bumper given."""
+    scn = loader.load(str(REPO / "sumo_nets" / sid))
     v = scn.vehicle
     world = SumoWorld(scn, seed=1)
     try:
-        world.start(20.0, 0.0, 0.0)
+        world.start(scn.start.x, scn.start.y, scn.start.theta)
         world.step()
         ls = world.session.ls
-        (x0, y0), (x1, y1) = ls.lane.getShape(ls.vehicle.getLaneID("ego"))[:2]
-        lane_th = math.atan2(y1 - y0, x1 - x0)
-        for th in (lane_th, lane_th + math.radians(10.0)):
-            x, y = 20.0, 0.3
+        lane = ls.vehicle.getLaneID("ego")
+        line = LineString(ls.lane.getShape(lane))
+        p, q = line.interpolate(s_along), line.interpolate(s_along + 0.01)
+        lane_th = math.atan2(q.y - p.y, q.x - p.x)
+        th = lane_th + math.radians(yaw_deg)
+        # a rear axle that puts the footprint's centre 0.3 m left of the lane at s_along
+        a = v.length / 2 - v.rear_overhang
+        cx, cy = p.x - 0.3 * math.sin(lane_th), p.y + 0.3 * math.cos(lane_th)
+        x, y = cx - a * math.cos(th), cy - a * math.sin(th)
+        for _ in range(2):  # the second placement knows where SUMO has the box
             world.place_ego(x, y, th, 0.0)
             world.step()
-            fx, fy = ls.vehicle.getPosition("ego")
-            # the footprint's centre, and the centre of SUMO's box (half a length behind
-            # the front point along the lane)
-            a = v.length / 2 - v.rear_overhang
-            cx, cy = x + a * math.cos(th), y + a * math.sin(th)
-            bx = fx - v.length / 2 * math.cos(lane_th)
-            by = fy - v.length / 2 * math.sin(lane_th)
-            assert math.hypot(bx - cx, by - cy) < 0.01, math.degrees(th - lane_th)
+        assert ls.vehicle.getLaneID("ego") == lane
+        mid = ls.vehicle.getLanePosition("ego") - v.length / 2
+        assert mid == pytest.approx(line.project(shapely.Point(cx, cy)), abs=0.02)
+        assert ls.vehicle.getLateralLanePosition("ego") == pytest.approx(0.3, abs=0.02)
     finally:
         world.close()

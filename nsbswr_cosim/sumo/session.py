@@ -29,7 +29,12 @@ from ..traffic import Obstacle
 MOVING = 0.1  # m/s: slower is standing (the FMU's own rule: |speed| <= 0.1 is static)
 TURN_AHEAD = 80.0  # m of a moving vehicle's path ahead whose turns bound its curvature
 TURN_MIN = 2.0  # m: a turn closer than this counts as made over this distance
+JUMP = 2.0  # m: a footprint centre this far from its lane near the last box moved away
 TURN_OFFSET = 0.02  # rad: a vehicle this close to its lane's direction is along it
+
+
+# a lane's segments: headings [rad], starts [m], the lane's length [m], first points
+LaneShape = tuple[list[float], list[float], float, list[tuple[float, float]]]
 
 
 class SumoError(RuntimeError):
@@ -119,7 +124,7 @@ class SumoSession:
         self.ls = None
         self._placed = False  # a moveToXY waits for the next step
         self._dims: dict[str, tuple[float, float]] = {}  # vehicle id -> (length, width)
-        self._shapes: dict[str, tuple[list[float], list[float], float]] = {}  # lane polylines
+        self._shapes: dict[str, LaneShape] = {}  # lane polylines
         self._chains: dict[tuple[str, ...], tuple[list[float], list[float], list[float],
                                                   list[float]]] = {}  # lane chains ahead
         # the vehicle ids after the last step (they change only there): the step's presence
@@ -197,34 +202,65 @@ class SumoSession:
                             f"{list(spec.route)}: {exc}") from None
         self.inserted = True
 
-    def _lane_heading(self) -> float | None:
-        """The direction of the ego's lane where SUMO has the ego, on a normal lane (the
-        axis of the box SUMO judges it by); None before the first step and in a junction."""
-        if not self._lane or self._lane.startswith(":"):
-            return None
-        heads, starts, _ = self._lane_shape(self._lane)
-        if not heads:
-            return None
-        return heads[max(0, bisect.bisect_right(starts, self._lane_pos) - 1)]
+    def _box_front(self, fx: float, fy: float, theta: float, length: float
+                   ) -> tuple[float, float]:
+        """The point to give SUMO for an ego whose front bumper is (fx, fy): the one whose
+        box along the ego's lane is centred on its footprint. The footprint's centre is
+        projected onto the lane (near the middle of the box SUMO had last step) and the
+        point given is half a length further along the lane's curve at the same lateral
+        offset. The front bumper itself before the first step."""
+        if not self._lane:
+            return fx, fy
+        cx, cy = frames.centre_from_front(fx, fy, theta, length)
+        lane, mid = self._lane, self._lane_pos - 0.5 * length
+        if lane.startswith(":"):
+            # a junction's internal lanes cross: the lane SUMO chose for the last point
+            # given would choose the next point (and the next lane), so there the lane is
+            # the one nearest the footprint's centre, which does not depend on it
+            try:
+                edge, mid, index = self.ls.simulation.convertRoad(cx, cy)
+                lane = f"{edge}_{index}"
+            except Exception:  # noqa: BLE001  (no lane near: SUMO's own mapping)
+                return fx, fy
+        heads, starts, total, origins = self._lane_shape(lane)
+        n = len(heads)
+        if n == 0:
+            return fx, fy
+        lo = max(0, bisect.bisect_right(starts, mid - length) - 1)
+        hi = min(n, bisect.bisect_right(starts, mid + length) + 1)
+        best, s_c, lat = math.inf, 0.0, 0.0
+        for seg_range in (range(lo, hi), range(n)):
+            for i in seg_range:
+                (ox, oy), c, sn = origins[i], math.cos(heads[i]), math.sin(heads[i])
+                seg = (starts[i + 1] if i + 1 < n else total) - starts[i]
+                u = (cx - ox) * c + (cy - oy) * sn
+                if not ((i == 0 and u < 0.0) or (i == n - 1 and u > seg)):
+                    u = min(max(u, 0.0), seg)
+                d2 = (cx - ox - u * c) ** 2 + (cy - oy - u * sn) ** 2
+                if d2 < best:
+                    best, s_c, lat = d2, starts[i] + u, -(cx - ox) * sn + (cy - oy) * c
+            if best <= JUMP * JUMP:
+                break  # else the ego jumped since the last step: the whole lane
+        target = s_c + 0.5 * length
+        j = min(max(bisect.bisect_right(starts, target) - 1, 0), n - 1)
+        (ox, oy), c, sn, u = origins[j], math.cos(heads[j]), math.sin(heads[j]), target - starts[j]
+        return ox + u * c - lat * sn, oy + u * sn + lat * c
 
     def place_ego(self, x: float, y: float, theta: float, length: float,
                   rear_overhang: float, speed: float | None = None) -> None:
         """Put the ego where the vehicle model says (rear-axle pose) and, when given, tell
         SUMO its speed (other drivers react to it); applies at the next step.
 
-        On a normal lane SUMO judges a vehicle (collisions, and what other drivers see) by a
-        box along the lane in lane coordinates, behind the front point it is given and at
-        that point's lateral offset. Given the front bumper, an ego 10 degrees off its lane
-        would have that box's rear L sin(10 deg) = 0.7 m beside its real rear; so the point
-        given is the footprint's centre plus half a length along the lane, which centres
-        the box on the footprint and halves the worst error. In a junction SUMO bends the
-        box along the internal lane, which the ego's own turn follows: there the front
-        bumper itself is given."""
-        fx, fy = frames.front_from_rear(x, y, theta, length, rear_overhang)
-        along = self._lane_heading()
-        if along is not None:
-            cx, cy = frames.centre_from_front(fx, fy, theta, length)
-            fx, fy = frames.front_from_centre(cx, cy, along, length)
+        SUMO judges a vehicle (collisions, and what other drivers see) by a strip along its
+        lane in lane coordinates: from the point it is given back one length along the
+        lane's curve, at that point's lateral offset, whatever the angle given. Given the
+        front bumper, an ego 10 degrees off its lane would have that strip's rear
+        L sin(10 deg) = 0.7 m beside its real rear, and an ego standing across a junction's
+        internal lane a strip pointing another way; so the point given is the one whose
+        strip is centred on the footprint (``_box_front``), which halves the worst error
+        on a straight lane."""
+        fx, fy = self._box_front(*frames.front_from_rear(x, y, theta, length, rear_overhang),
+                                 theta, length)
         # the ego's current edge as a hint makes the search ~1.5x faster; mode 2 still
         # places it exactly (and anywhere) if another edge is closer
         self.ls.vehicle.moveToXY(self.ego, self._edge, -1, fx, fy, frames.sumo_angle(theta), 2)
@@ -249,8 +285,7 @@ class SumoSession:
         if ev.ego_present:
             self._lane = ls.vehicle.getLaneID(self.ego)
             self._edge = self._lane.rsplit("_", 1)[0]  # a lane's id is its edge's + _index
-            self._lane_pos = 0.0 if self._lane.startswith(":") else \
-                ls.vehicle.getLanePosition(self.ego)
+            self._lane_pos = ls.vehicle.getLanePosition(self.ego)
         else:
             self._lane, self._edge = "", ""
         for c in ls.simulation.getCollisions():
@@ -284,20 +319,21 @@ class SumoSession:
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
 
-    def _lane_shape(self, lane: str) -> tuple[list[float], list[float], float]:
-        """A lane's polyline as each segment's heading and where it starts [m], and its
-        length (read once per lane)."""
+    def _lane_shape(self, lane: str) -> LaneShape:
+        """A lane's polyline as each segment's heading, where it starts [m] and its first
+        point, and the lane's length (read once per lane)."""
         got = self._shapes.get(lane)
         if got is None:
             pts = self.ls.lane.getShape(lane)
-            heads, starts, s = [], [], 0.0
+            heads, starts, origins, s = [], [], [], 0.0
             for (x0, y0), (x1, y1) in zip(pts, pts[1:]):
                 d = math.hypot(x1 - x0, y1 - y0)
                 if d > 1e-6:
                     heads.append(math.atan2(y1 - y0, x1 - x0))
                     starts.append(s)
+                    origins.append((x0, y0))
                     s += d
-            got = self._shapes[lane] = (heads, starts, s)
+            got = self._shapes[lane] = (heads, starts, s, origins)
         return got
 
     def _chain(self, lanes: tuple[str, ...]
@@ -314,7 +350,7 @@ class SumoSession:
             joints: list[float] = []
             base = 0.0
             for ln in lanes:
-                hs, ss, length = self._lane_shape(ln)
+                hs, ss, length, _ = self._lane_shape(ln)
                 for h, s0, s1 in zip(hs, ss, ss[1:] + [length]):
                     if heads:
                         joints.append(math.remainder(h - heads[-1], math.tau)
