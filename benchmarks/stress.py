@@ -54,6 +54,32 @@ def main() -> None:
           f"{all(r.emergency_samples for r in hard)}")
     print(f"runs with emergency braking: {len(emerg)} ({s['emergency_samples']} samples)")
     print(f"wall per run: mean {sum(r.wall_time for r in rows) / max(1, len(rows)):.2f} s")
+    entries, flips = smoothness(rows)
+    if entries:
+        print(f"per run, mean / max: fail-safe entries {sum(entries) / len(entries):.1f} / "
+              f"{max(entries)}, sign changes of the acceleration {sum(flips) / len(flips):.1f} "
+              f"/ {max(flips)}")
+
+
+def smoothness(rows: list) -> tuple[list[int], list[int]]:
+    """Per run, how often the fail-safe took over (entries into mode failsafe) and how
+    often the applied acceleration changed sign: a speed sawn between speeding up and
+    braking shows as many of both."""
+    import numpy as np
+    import pandas as pd
+
+    entries, flips = [], []
+    for r in rows:
+        try:
+            d = pd.read_parquet(Path(r.out_dir) / "steps.parquet", columns=["mode", "accel"])
+        except (OSError, ValueError):
+            continue
+        fs = d["mode"].to_numpy() == "failsafe"
+        a = np.sign(np.round(d["accel"].to_numpy(), 6))
+        a = a[a != 0]
+        entries.append(int(np.sum(fs[1:] & ~fs[:-1])))
+        flips.append(int(np.sum(a[1:] != a[:-1])))
+    return entries, flips
 
 
 if __name__ == "__main__":

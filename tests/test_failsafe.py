@@ -241,3 +241,36 @@ def test_hold_keeps_the_ego_out_of_a_crossing_cars_way() -> None:
     assert abs(x_hold - x) < 0.1  # and still got up to the parked car once the car had gone
     follower = (-12.0, 0.0, 0.0, 6.0)
     assert drive(3.0, follower)[0] == drive(0.0, follower)[0]
+
+
+def test_a_speed_that_does_not_verify_is_held_not_sawn() -> None:
+    """At 5 m/s with a parked car placed where a stop after one more sample at 5 m/s is
+    clear but one after speeding up to 5.052 m/s is not, the law's wish to speed up is
+    answered with the speed already reached (nominal, 5 m/s), not with braking; a command
+    that slows down goes as it is; a car too close for holding the speed means braking."""
+    wps = waypoints((80.0, 0.0))
+    up, V0 = 5.0 + 2.6 * 0.02, 5.0
+
+    def clear(x: float, V: float) -> bool:
+        res, _ = core.failsafe(GAINS, LIM, wps, 0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), V, 0.0,
+                               b=4.5, obstacles=[(x, 0.0, 0.0, 4.5, 1.8, 0.0)])
+        return bool(res.verified)
+
+    lo, hi = 5.0, 30.0  # the car's nearest clear position for the held speed
+    for _ in range(50):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if clear(mid, V0) else (mid, hi)
+    x = hi + 1e-4
+    assert clear(x, V0) and not clear(x, up)
+
+    def decide(V: float, at: float = x) -> tuple[str, float]:
+        fs = core.FailSafe(GAINS, LIM, wps, b=4.5, b_emergency=9.0)
+        fs.state.V_prev = V0
+        mode, Vs, _ = fs.decide(0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), V, 0.0,
+                                obstacles=[(at, 0.0, 0.0, 4.5, 1.8, 0.0)])
+        return mode, Vs
+
+    assert decide(up) == ("nominal", V0)
+    assert decide(4.95) == ("nominal", 4.95)
+    mode, Vs = decide(up, x - 0.05)
+    assert mode == "brake" and Vs == pytest.approx(V0 - 4.5 * 0.02)

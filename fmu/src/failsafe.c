@@ -464,6 +464,15 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *or
         /* A: the command, then a verified stop (or, already inside the margin, one that
          * comes no closer to anything than standing where it is) */
         d->mode = NSB_FS_NOMINAL, d->V = V, d->tg = tg, d->last = d->first, hold = 1;
+    } else if (V > st->V_prev && st->V_prev > 0.0 &&
+               nsb_fs_make(nav, orbit, c, st->V_prev, tg, sp->b, dt, scratch) >= 0 &&
+               (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last) ||
+                no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->last)) &&
+               hold_clear(sp, d->last.t_stop, obs, no, &d->last)) {
+        /* A': the law asks for more speed than verifies; its steering at the speed already
+         * reached, then a verified stop (the speed is held, not sawn between accelerating
+         * and braking) */
+        d->mode = NSB_FS_NOMINAL, d->V = st->V_prev, d->tg = tg, d->first = d->last, hold = 1;
     } else if (nsb_fs_make(nav, orbit, c, Vb, NAN, sp->b, dt, scratch) >= 0 &&
                (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last) ||
                 no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->last))) {

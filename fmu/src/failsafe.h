@@ -100,7 +100,7 @@ enum { NSB_FS_NOMINAL = 0, NSB_FS_BRAKE = 4, NSB_FS_EMERGENCY = 5 };
 typedef struct {
     int mode;           /* NSB_FS_NOMINAL: the command goes; BRAKE: a verified stop; EMERGENCY */
     double V, tg;       /* what to send */
-    nsb_fs_result first; /* the command's own check (A) */
+    nsb_fs_result first; /* the check of the command sent (A or A'), else A's */
     nsb_fs_result last;  /* the last check made (what an emergency failed on) */
 } nsb_fs_decision;
 
@@ -115,6 +115,9 @@ typedef struct {
  *      obstacle but the ones following the vehicle (their part is to keep their distance):
  *      the vehicle does not move on into a place where crossing or turning traffic may come
  *      while it stands (a stand-still inside a junction);
+ *   A'. else, when the command speeds up from a moving start, the command's steering at
+ *      the speed already reached, checked as in A: the speed is held where it verifies
+ *      instead of sawing between accelerating (A) and braking (B) each sample;
  *   B. else braking now along the law's path, if that verifies (or comes no closer, as
  *      in A) (held from now);
  *   C. else the held plan's next sample, if the rest of it still keeps 2 cm from the
