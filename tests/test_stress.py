@@ -91,3 +91,17 @@ def test_exact_overlaps_tell_sumos_lane_model_from_contact(tmp_path) -> None:
                      ).to_csv(d / "obstacles.csv", index=False)
         assert collisions.ego_collisions(d) == 1
         assert collisions.exact_overlaps(d) == touched
+
+
+@pytest.mark.parametrize("k, seed", [(199, 1), (358, 2)])
+def test_sumo_judges_the_ego_where_its_footprint_is(k: int, seed: int, tmp_path) -> None:
+    """Two generated scenarios where SUMO once judged a contact the exact footprints did not
+    have (the session gave SUMO the front bumper, and SUMO draws a strip along the lane
+    behind it): 199, the ego turning back into its lane 10 degrees off it beside a parked
+    car, and 358, the ego standing across a junction's internal lane as a car crosses. With
+    the strip centred on the footprint SUMO's collision output holds no ego collision."""
+    name = f"stress_{k:04d}"
+    folder = stress.generate(tmp_path / name, stress.draw(name, k))
+    rows, summary = stress.run_folders([folder], [seed], tmp_path / "out", ("on",), workers=1)
+    assert len(rows) == 1 and summary["sumo_collisions"] == 0, rows[0].failure
+    assert rows[0].stop_reason in ("done", "blocked"), rows[0].failure
