@@ -495,11 +495,7 @@ def build_xml(model: str, desc: str, vars_: list[Var], guid: str) -> str:
             t.append(f'unit="{v.unit}"')
             if display_unit(v) and v.type == "Real":
                 t.append(f'displayUnit="{display_unit(v)}"')
-        if v.type in ("Real", "Integer"):
-            if math.isfinite(v.lo):
-                t.append(f'min="{fmt(int(v.lo) if v.type == "Integer" else v.lo)}"')
-            if math.isfinite(v.hi):
-                t.append(f'max="{fmt(int(v.hi) if v.type == "Integer" else v.hi)}"')
+        t += bounds(v)
         if v.start is not None:
             t.append(f'start="{fmt(v.start)}"')
         lines.append(f'      <{" ".join(t)}/>')
@@ -526,6 +522,15 @@ FMI3_TYPES = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean"}
 FMI3_UNIT_TYPES = {"m": "Length", "m/s": "Speed", "s": "Time", "rad": "Angle",
                    "rad/s": "AngularVelocity", "m/s2": "Acceleration", "1/s": "Rate",
                    "1/m": "Curvature"}
+
+
+def bounds(v: Var) -> list[str]:
+    """A numeric variable's finite min and max as XML attributes (the same in FMI 2.0 and
+    3.0)."""
+    if v.type not in ("Real", "Integer"):
+        return []
+    return [f'{name}="{fmt(int(x) if v.type == "Integer" else x)}"'
+            for name, x in (("min", v.lo), ("max", v.hi)) if math.isfinite(x)]
 
 
 def display_unit(v: Var) -> str | None:
@@ -600,11 +605,7 @@ def build_xml3(model: str, desc: str, vars_: list[Var], token: str) -> str:
         attrs.append(f'description={quoteattr(desc_)}')
         if v.unit and v.type == "Real":
             attrs.append(f'declaredType="{FMI3_UNIT_TYPES[v.unit]}"')
-        if v.type in ("Real", "Integer"):
-            if math.isfinite(v.lo):
-                attrs.append(f'min="{fmt(int(v.lo) if v.type == "Integer" else v.lo)}"')
-            if math.isfinite(v.hi):
-                attrs.append(f'max="{fmt(int(v.hi) if v.type == "Integer" else v.hi)}"')
+        attrs += bounds(v)
         if v.start is not None:
             starts = [vars_[v3.first + k].start for k in range(v3.count)]
             attrs.append(f'start="{" ".join(fmt(s) for s in starts)}"')

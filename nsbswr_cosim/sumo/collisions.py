@@ -1,6 +1,6 @@
 """SUMO's own collision output as the judge of a run: the ego's collisions in
 ``collisions.xml`` (what batch and stress count), and of those, the ones whose exact
-footprints overlap (SUMO's lane-aligned boxes can touch where the real ones do not)."""
+footprints overlap (SUMO's strips along the lanes can touch where the real ones do not)."""
 
 from __future__ import annotations
 
@@ -28,10 +28,9 @@ def exact_overlaps(run_dir: Path, length: float = 4.0, width: float = 1.8, rear:
                    ego: str = "ego", window: float = 0.1) -> int:
     """Of the ego's collisions in SUMO's output, those where the exact footprints overlap
     (the ego's rotated rectangle from steps.parquet against the other vehicle's from
-    obstacles.csv, within ``window`` s of the collision): SUMO judges a vehicle on a lane by
-    a box along the lane's direction, so the box of an ego 10 degrees off its lane is up to
-    0.35 m off at its ends (the session centres it on the footprint). 0 without the
-    files."""
+    obstacles.csv, within ``window`` s of the collision): SUMO judges a vehicle by a strip
+    along its lane, so the strip of an ego 10 degrees off its lane is up to 0.35 m off at
+    its ends (the session centres it on the footprint). 0 without the files."""
     import re
 
     import pandas as pd

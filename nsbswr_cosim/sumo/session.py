@@ -33,8 +33,9 @@ JUMP = 2.0  # m: a footprint centre this far from its lane near the last box mov
 TURN_OFFSET = 0.02  # rad: a vehicle this close to its lane's direction is along it
 
 
-# a lane's segments: headings [rad], starts [m], the lane's length [m], first points
-LaneShape = tuple[list[float], list[float], float, list[tuple[float, float]]]
+# a lane's segments: headings [rad], starts [m], the lane's length [m], and each segment's
+# first point and unit direction (x, y, cos, sin)
+LaneShape = tuple[list[float], list[float], float, list[tuple[float, float, float, float]]]
 
 
 class SumoError(RuntimeError):
@@ -222,8 +223,8 @@ class SumoSession:
                 lane = f"{edge}_{index}"
             except Exception:  # noqa: BLE001  (no lane near: SUMO's own mapping)
                 return fx, fy
-        heads, starts, total, origins = self._lane_shape(lane)
-        n = len(heads)
+        _, starts, total, origins = self._lane_shape(lane)
+        n = len(starts)
         if n == 0:
             return fx, fy
         lo = max(0, bisect.bisect_right(starts, mid - length) - 1)
@@ -231,7 +232,7 @@ class SumoSession:
         best, s_c, lat = math.inf, 0.0, 0.0
         for seg_range in (range(lo, hi), range(n)):
             for i in seg_range:
-                (ox, oy), c, sn = origins[i], math.cos(heads[i]), math.sin(heads[i])
+                ox, oy, c, sn = origins[i]
                 seg = (starts[i + 1] if i + 1 < n else total) - starts[i]
                 u = (cx - ox) * c + (cy - oy) * sn
                 if not ((i == 0 and u < 0.0) or (i == n - 1 and u > seg)):
@@ -243,7 +244,8 @@ class SumoSession:
                 break  # else the ego jumped since the last step: the whole lane
         target = s_c + 0.5 * length
         j = min(max(bisect.bisect_right(starts, target) - 1, 0), n - 1)
-        (ox, oy), c, sn, u = origins[j], math.cos(heads[j]), math.sin(heads[j]), target - starts[j]
+        ox, oy, c, sn = origins[j]
+        u = target - starts[j]
         return ox + u * c - lat * sn, oy + u * sn + lat * c
 
     def place_ego(self, x: float, y: float, theta: float, length: float,
@@ -320,8 +322,8 @@ class SumoSession:
         return out
 
     def _lane_shape(self, lane: str) -> LaneShape:
-        """A lane's polyline as each segment's heading, where it starts [m] and its first
-        point, and the lane's length (read once per lane)."""
+        """A lane's polyline as each segment's heading, where it starts [m], its first point
+        and direction, and the lane's length (read once per lane)."""
         got = self._shapes.get(lane)
         if got is None:
             pts = self.ls.lane.getShape(lane)
@@ -331,7 +333,7 @@ class SumoSession:
                 if d > 1e-6:
                     heads.append(math.atan2(y1 - y0, x1 - x0))
                     starts.append(s)
-                    origins.append((x0, y0))
+                    origins.append((x0, y0, (x1 - x0) / d, (y1 - y0) / d))
                     s += d
             got = self._shapes[lane] = (heads, starts, s, origins)
         return got
