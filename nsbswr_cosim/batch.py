@@ -246,13 +246,13 @@ def _died(task: Task, out_root: Path, cause: str, reason: str, wall: float) -> d
 KILL_GRACE = 1.5  # a run this far over its --timeout (plus 10 s) is killed with its worker
 
 
-def _local(tasks: list[Task], out_root: Path, workers: int, timeout: float | None = None
-           ) -> Iterable[dict[str, Any]]:
+def _local(tasks: list[Task], out_root: Path, workers: int) -> Iterable[dict[str, Any]]:
     """Run the tasks on ``workers`` local processes (spawned: each starts clean, with no
     inherited libsumo, FMU or BLAS state). A worker that dies (killed, a segfault in a
     native library, out of memory) fails only the run it had, with the signal or exit code
-    as its cause, and is replaced. A run ends itself at its ``timeout`` (``wall_timeout``);
-    one still going well past it (stuck in a native call) is killed with its worker."""
+    as its cause, and is replaced. A run ends itself at its task's ``timeout``
+    (``wall_timeout``); one still going well past it (stuck in a native call) is killed with
+    its worker."""
     ctx = get_context("spawn")
     queue = list(tasks)
 
@@ -292,11 +292,11 @@ def _local(tasks: list[Task], out_root: Path, workers: int, timeout: float | Non
                     cause = (f"worker killed by {signal.Signals(-code).name}" if code and code < 0
                              else f"worker exited with code {code}")
                     yield _died(w.task, out_root, cause, "killed", wall)
-                elif timeout is not None and wall > KILL_GRACE * timeout + 10.0:
+                elif (budget := w.task.timeout) is not None and wall > KILL_GRACE * budget + 10.0:
                     # the run ends itself at its budget; one stuck in a native call is killed
                     w.proc.kill()
                     w.proc.join()
-                    yield _died(w.task, out_root, f"over its time budget of {timeout:g} s "
+                    yield _died(w.task, out_root, f"over its time budget of {budget:g} s "
                                 "(--timeout) and not ending: killed", "wall_timeout", wall)
                 else:
                     continue
@@ -372,7 +372,7 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
                     on_result(row)
         by_dir = {str(run_dir(out_root, t)): t for t in pending}
         stream = (_dask(pending, out_root, workers, scheduler) if scheduler
-                  else _local(pending, out_root, workers, timeout)) if pending else iter(())
+                  else _local(pending, out_root, workers)) if pending else iter(())
         for row in stream:
             t = by_dir[row["out_dir"]]
             rows[t] = row

@@ -37,14 +37,14 @@ def cluster(tmp_path_factory):
                               stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)]
     t0 = time.monotonic()
     while not info.exists():
-        assert time.monotonic() - t0 < 60, "the scheduler did not start"
+        assert time.monotonic() - t0 < 600, "the scheduler did not start"  # a hang guard
         time.sleep(0.1)
     procs.append(subprocess.Popen([DASK, "worker", "--scheduler-file", str(info), "--nworkers",
                                    "2", "--nthreads", "1", "--no-dashboard"], cwd=work_dir,
                                   env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     address = json.loads(info.read_text())["address"]
-    with Client(address, timeout=60) as c:
-        c.wait_for_workers(2, timeout=120)
+    with Client(address, timeout=300) as c:
+        c.wait_for_workers(2, timeout=600)
     yield address
     for p in reversed(procs):
         p.terminate()

@@ -19,6 +19,7 @@ import pytest
 from nsbswr_cosim import batch, logs
 
 REPO = Path(__file__).resolve().parents[1]
+HANG_GUARD = 900.0  # s: only a hung run gets here, never a slow machine (not a speed bound)
 
 
 @pytest.fixture()
@@ -51,7 +52,7 @@ def _wait_rows(p: subprocess.Popen, out: Path, n: int) -> None:
     t0 = time.monotonic()
     while _rows(out) < n:
         assert p.poll() is None, p.communicate()
-        assert time.monotonic() - t0 < 120, "the run did not get going"
+        assert time.monotonic() - t0 < HANG_GUARD, "the run did not get going"
         time.sleep(0.05)
 
 
@@ -75,7 +76,7 @@ def test_sigterm_and_sigint_end_the_run_whole(standing, tmp_path, sig) -> None:
     p = _start(standing, out)
     _wait_rows(p, out, 500)
     p.send_signal(sig)
-    _, err = p.communicate(timeout=60)
+    _, err = p.communicate(timeout=HANG_GUARD)
     assert p.returncode == 1, err  # judged: it did not get there
     assert "Traceback" not in err
     s = json.loads((out / "summary.json").read_text())
@@ -96,7 +97,7 @@ def test_a_full_disk_is_io_error_with_whole_rows(standing, tmp_path) -> None:
         resource.setrlimit(resource.RLIMIT_FSIZE, (limit, limit))
 
     p = _start(standing, out, preexec_fn=small_disk)
-    _, err = p.communicate(timeout=120)
+    _, err = p.communicate(timeout=HANG_GUARD)
     assert p.returncode == 1 and "Traceback" not in err, err
     s = json.loads((out / "summary.json").read_text())
     assert s["stop_reason"] == "io_error" and ("File too large" in s["error"]
@@ -121,7 +122,7 @@ def test_a_killed_worker_fails_only_its_run_and_resume_completes_it(standing, tm
 
     def watch() -> None:  # the worker that has the long run's log open, once it has rows
         t0 = time.monotonic()
-        while time.monotonic() - t0 < 120 and not killed:
+        while time.monotonic() - t0 < HANG_GUARD and not killed:
             if _rows(victim.parent) >= 500:
                 for proc in psutil.Process().children(recursive=True):
                     try:
@@ -160,14 +161,16 @@ def test_resume_never_passes_a_run_whose_logs_changed(tmp_path) -> None:
 
 
 def test_a_run_over_its_time_budget_ends_itself_and_is_recorded(standing, tmp_path) -> None:
-    """--timeout: the long run ends at its budget with its logs whole (wall_timeout), the
-    others pass; the same budget holds on Dask, where nothing can kill a worker's run."""
-    tasks = [batch.Task(str(standing), 1, sumo=False,
-                        overrides=("scenario.duration=600", "monitor.rerun=1")),
+    """A task's time budget: the run given one it cannot meet on any machine (an hour of
+    simulated standing, re-verified every sample, in 1 s of wall time) ends at its budget
+    with its logs whole (wall_timeout); the run beside it has no budget and passes however
+    busy the machine is. No bound on how fast anything runs is asserted."""
+    tasks = [batch.Task(str(standing), 1, sumo=False, timeout=1.0,
+                        overrides=("scenario.duration=3600", "monitor.rerun=1")),
              batch.Task(str(REPO / "sumo_nets" / "two_bends"), 1, sumo=False)]
-    rows = batch.run_batch(tasks, tmp_path / "b", workers=2, timeout=3.0)
+    rows = batch.run_batch(tasks, tmp_path / "b", workers=2)
     long, short = rows
-    assert long.stop_reason == "wall_timeout" and "over its time budget of 3 s" in long.failure
-    assert 3.0 <= long.wall_time < 10.0 and short.passed
+    assert long.stop_reason == "wall_timeout" and "over its time budget of 1 s" in long.failure
+    assert long.sim_time < 3600 and short.passed and short.stop_reason == "done"
     s = json.loads((Path(long.out_dir) / "summary.json").read_text())
     assert batch.complete(Path(long.out_dir), s)

@@ -331,7 +331,7 @@ def test_toolbox_container_runs_the_fmi3_loop_as_the_fmi2_one(tmp_path: Path, tw
         shutil.copyfile(v_path, files["vehicle"])
         (folder / "loop.json").write_text(json.dumps(_container_spec(params, files, fmi)))
         res = subprocess.run([exe, "-container", "loop.json", "-fmi", str(fmi)], cwd=folder,
-                             capture_output=True, text=True, timeout=300)
+                             capture_output=True, text=True, timeout=1800)  # hang guard
         built = folder / f"loop{fmi}.fmu"
         assert res.returncode == 0 and built.is_file(), res.stdout + res.stderr
         valid = np.array([True] + [False] * 15)

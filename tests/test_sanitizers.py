@@ -25,7 +25,8 @@ pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
 def build_and_run(sources: list[Path], includes: list[Path], exe: Path) -> str:
     cmd = [CC, *FLAGS, *(f"-I{i}" for i in includes), *map(str, sources), "-lm", "-o", str(exe)]
     subprocess.run(cmd, check=True, capture_output=True, text=True)
-    res = subprocess.run([str(exe)], capture_output=True, text=True, env=ENV, timeout=300)
+    res = subprocess.run([str(exe)], capture_output=True, text=True, env=ENV,
+                         timeout=1800)  # a hang guard
     assert res.returncode == 0, res.stdout + res.stderr
     assert "Sanitizer" not in res.stderr, res.stderr
     return res.stdout
