@@ -28,14 +28,24 @@ if(NOT FMI2_INCLUDE_DIR)
   endif()
 endif()
 
+# src/ is one folder a layer, bottom up; each includes only the layers below it
+# (tests/test_layers.py): base (sizes, plain types) <- numerics (intervals, AD, zonotopes,
+# geometry) <- law (the control law, the plant, target assignment, the limit cycle) <-
+# monitor (reachability) <- policy (risk, Algorithm 3, the fail-safe) <- fmi (the wrappers);
+# models/ and capi/ sit on top. Headers are included by name, so an FMU's sources/ is flat.
 set(SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-file(GLOB KERNEL_SOURCES ${SRC}/*.c)
-list(REMOVE_ITEM KERNEL_SOURCES ${SRC}/fmi2_wrapper.c ${SRC}/fmi3_wrapper.c)
-file(GLOB KERNEL_HEADERS ${SRC}/*.h ${SRC}/*.inc)
+set(LAYERS base numerics law monitor policy fmi)
+set(LAYER_DIRS)
+foreach(L ${LAYERS})
+  list(APPEND LAYER_DIRS ${SRC}/${L})
+endforeach()
+file(GLOB KERNEL_SOURCES ${SRC}/base/*.c ${SRC}/numerics/*.c ${SRC}/law/*.c ${SRC}/monitor/*.c
+     ${SRC}/policy/*.c)
+file(GLOB KERNEL_HEADERS ${SRC}/*/*.h ${SRC}/*/*.inc)
 
 # ---------------------------------------------------------------- C API library
 add_library(nsbswr_core SHARED capi/nsbswr_capi.c ${KERNEL_SOURCES})
-target_include_directories(nsbswr_core PRIVATE ${SRC} capi)
+target_include_directories(nsbswr_core PRIVATE ${LAYER_DIRS} capi)
 target_compile_options(nsbswr_core PRIVATE ${NSB_WARNINGS} -fvisibility=hidden)
 target_link_libraries(nsbswr_core PRIVATE m)
 install(TARGETS nsbswr_core LIBRARY DESTINATION nsbswr_cosim/_bin)
@@ -48,12 +58,12 @@ foreach(FMI 2 3)
   if(FMI EQUAL 2)
     set(SUFFIX "")
     set(PLATFORM linux64)
-    set(WRAPPER ${SRC}/fmi2_wrapper.c)
+    set(WRAPPER ${SRC}/fmi/fmi2_wrapper.c)
     set(FMI_HEADERS fmi2Functions.h fmi2FunctionTypes.h fmi2TypesPlatform.h)
   else()
     set(SUFFIX "-fmi3")
     set(PLATFORM x86_64-linux)
-    set(WRAPPER ${SRC}/fmi3_wrapper.c)
+    set(WRAPPER ${SRC}/fmi/fmi3_wrapper.c)
     set(FMI_HEADERS fmi3Functions.h fmi3FunctionTypes.h fmi3PlatformTypes.h)
   endif()
   set(FMI_HEADER_PATHS)
@@ -74,13 +84,13 @@ foreach(FMI 2 3)
     add_custom_command(
       OUTPUT ${GEN_OUT}
       COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${MODEL} ${GEN} ${FMI}
-      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${SRC}/sizes.h
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${SRC}/base/sizes.h
       COMMENT "Generating the ${MODEL} variable table (FMI ${FMI})")
 
     add_library(${TARGET} SHARED ${MODEL_DIR}/all.c ${GEN}/vars.h)
     set_target_properties(${TARGET} PROPERTIES PREFIX "" OUTPUT_NAME ${MODEL}
                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/lib${FMI})
-    target_include_directories(${TARGET} PRIVATE ${MODEL_DIR} ${GEN} ${SRC} ${FMI2_INCLUDE_DIR})
+    target_include_directories(${TARGET} PRIVATE ${MODEL_DIR} ${GEN} ${LAYER_DIRS} ${FMI2_INCLUDE_DIR})
     target_compile_options(${TARGET} PRIVATE ${NSB_WARNINGS} -fvisibility=hidden)
     target_link_options(${TARGET} PRIVATE -static-libgcc)
     target_link_libraries(${TARGET} PRIVATE m)

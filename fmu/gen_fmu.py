@@ -11,7 +11,7 @@ type, causality, variability, start value, range and unit. From it this script w
   plus the array table that maps each value reference onto its elements), and
 * with ``3``, ``<out>/buildDescription.xml`` for the FMU's sources.
 
-Slot sizes (``NSB_MAX_WP`` ...) are read from ``src/sizes.h`` so that C, XML and Python
+Slot sizes (``NSB_MAX_WP`` ...) are read from ``src/base/sizes.h`` so that C, XML and Python
 agree by construction. The GUID is a hash of the variable list, so an FMU whose
 interface changes gets a new GUID. Only the standard library is used: this runs inside
 the CMake build.
@@ -38,7 +38,7 @@ INF = float("inf")
 
 def read_sizes() -> dict[str, int]:
     """Parse ``#define NAME value`` lines of src/sizes.h."""
-    text = (HERE / "src" / "sizes.h").read_text()
+    text = (HERE / "src" / "base" / "sizes.h").read_text()
     return {m[1]: int(m[2]) for m in re.finditer(r"#define\s+(\w+)\s+(\d+)", text)}
 
 

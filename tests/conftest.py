@@ -12,8 +12,11 @@ from nsbswr_cosim import loader, scenario
 from nsbswr_cosim.binaries import fmu_path
 
 REPO = Path(__file__).resolve().parent.parent
-# The FMI wrappers in fmu/src/: not part of the kernels compiled with the C API
-WRAPPERS = ("fmi2_wrapper.c", "fmi3_wrapper.c")
+# fmu/src/ by layer, bottom up (fmu/CMakeLists.txt); the kernels compiled with the C API are
+# every layer's sources but the FMI wrappers'
+LAYERS = ("base", "numerics", "law", "monitor", "policy", "fmi")
+KERNEL_DIRS = [REPO / "fmu" / "src" / name for name in LAYERS]
+KERNEL_SOURCES = [p for d in KERNEL_DIRS[:-1] for p in sorted(d.glob("*.c"))]
 DEG = math.pi / 180.0
 
 

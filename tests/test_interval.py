@@ -12,7 +12,7 @@ import subprocess
 
 import mpmath as mp
 import pytest
-from conftest import REPO, WRAPPERS
+from conftest import KERNEL_DIRS, KERNEL_SOURCES, REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -184,10 +184,9 @@ def unrounded_library(tmp_path_factory: pytest.TempPathFactory) -> C.CDLL:
     if cc is None:
         pytest.skip("no C compiler")
     out = tmp_path_factory.mktemp("mutant") / "libmutant.so"
-    src = REPO / "fmu" / "src"
-    sources = [str(p) for p in sorted(src.glob("*.c")) if p.name not in WRAPPERS]
+    sources = [str(p) for p in KERNEL_SOURCES]
     subprocess.run([cc, "-std=c11", "-O2", "-shared", "-fPIC", "-DNSB_INTERVAL_NO_ROUNDING",
-                    f"-I{src}", f"-I{REPO / 'fmu' / 'capi'}",
+                    *(f"-I{d}" for d in KERNEL_DIRS), f"-I{REPO / 'fmu' / 'capi'}",
                     str(REPO / "fmu" / "capi" / "nsbswr_capi.c"), *sources, "-lm", "-o",
                     str(out)], check=True, capture_output=True)
     lib = C.CDLL(str(out))

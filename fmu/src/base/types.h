@@ -30,6 +30,15 @@ typedef struct {
     double E_angle;  /* heading tolerance [rad] */
 } nsb_waypoint;
 
+/* An obstacle: footprint centre [m], heading [rad], size [m], speed along its heading
+ * [m/s]; a moving one's path curvature bounds [1/m] (kappa_lo <= kappa_hi; 0, 0: it keeps
+ * its heading): along its path its heading turns by between kappa_lo s and kappa_hi s after
+ * s metres. */
+typedef struct {
+    double x, y, th, length, width, speed;
+    double kappa_lo, kappa_hi;
+} nsb_obstacle;
+
 /* Everything one evaluation of the control law computes. */
 typedef struct {
     double d, e_VT, e_th, e_x, e_y, xP; /* errors to the target (SPEC section 2) */

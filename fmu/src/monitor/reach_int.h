@@ -1,6 +1,8 @@
-/* The reachability monitor's inner parts (reach.h), shared by its files: the analysis
- * context, the enhanced and paper steps, the guard step, the split set, the avoidance mode
- * and the driver (reach.c). Not part of the kernel's interface. */
+/* The reachability monitor's inner parts (reach.h), shared by its files, in the one
+ * direction they call one another: the step kit (reach_step.c) <- the enhanced and paper
+ * steps <- the guard step and the split set <- the driver (reach.c) <- the avoidance
+ * mode's driver (reach_avoid.c). Each section below is called only by the files of the
+ * sections after it. Not part of the kernel's interface. */
 #ifndef NSB_REACH_INT_H
 #define NSB_REACH_INT_H
 
@@ -49,27 +51,13 @@ typedef struct {
                                     piece's heading width */
 } pieces_t;
 
-/* reach.c: shared helpers and the driver */
+/* reach_step.c: the step kit (calls no other part) */
 void rch_law_iv(const ctx_t *c, const nsb_iv seen[3], nsb_law_iv *e);
-int rch_fail(nsb_reach_result *res, int status, int reason, int step, const char *what);
 void rch_apriori_box(const ctx_t *c, const nsb_iv X[3], nsb_iv V, nsb_iv tg, nsb_iv A[3]);
 void rch_rule(const ctx_t *c, const nsb_iv B[3], int *all, int *any, nsb_law_iv *e);
 int rch_law_defined(const ctx_t *c, const nsb_law_iv *e);
 void rch_add_exit(nsb_reach_result *res, int *have, const nsb_iv B[3]);
 int rch_add_footprint(const nsb_reach_spec *sp, const nsb_iv A[3], nsb_hull_acc *acc);
-void rch_begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
-                  nsb_hull_acc *acc, ctx_t *c, nsb_iv B[3], nsb_zono *z);
-int rch_open_step(nsb_reach_result *res, double *boxes, int k, const nsb_iv B[3],
-                     const char *phase);
-int rch_close_step(const nsb_reach_spec *sp, nsb_reach_result *res, double *apriori, int k,
-                      const nsb_iv A[3], nsb_hull_acc *acc, const char *phase);
-int rch_analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
-                   nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
-                   const nsb_reach_stop *stop);
-int rch_start(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
-                 const nsb_hull_acc *acc, nsb_reach_result *res);
-double rch_cpu_now(void);
-int rch_finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, double c0);
 
 /* reach_enhanced.c: one sample of the enhanced mode */
 int rch_ad_finite(const nsb_ad F[3], int cols);
@@ -98,5 +86,22 @@ int rch_guard_step(const ctx_t *c, nsb_iv B[3], nsb_hull_acc *acc, nsb_iv Aout[3
 void rch_pieces_one(pieces_t *P, const nsb_iv B[3]);
 void rch_pieces_step(const ctx_t *c, pieces_t *P, nsb_iv B[3], nsb_iv A[3],
                         const nsb_law_iv *rule_law);
+
+/* reach.c: the driver; reach_avoid.c, the avoidance mode's driver, runs its steps through
+ * these (the steps above never call them) */
+int rch_fail(nsb_reach_result *res, int status, int reason, int step, const char *what);
+void rch_begin(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                  nsb_hull_acc *acc, ctx_t *c, nsb_iv B[3], nsb_zono *z);
+int rch_open_step(nsb_reach_result *res, double *boxes, int k, const nsb_iv B[3],
+                     const char *phase);
+int rch_close_step(const nsb_reach_spec *sp, nsb_reach_result *res, double *apriori, int k,
+                      const nsb_iv A[3], nsb_hull_acc *acc, const char *phase);
+int rch_analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                   nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
+                   const nsb_reach_stop *stop);
+int rch_start(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
+                 const nsb_hull_acc *acc, nsb_reach_result *res);
+double rch_cpu_now(void);
+int rch_finish(int st, nsb_hull_acc *acc, nsb_reach_result *res, double c0);
 
 #endif

@@ -9,17 +9,9 @@
 
 #include "geometry.h"
 #include "sizes.h"
+#include "types.h"
 
 enum { NSB_RISK_NONE = 0, NSB_RISK_LEFT = 1, NSB_RISK_RIGHT = 2, NSB_RISK_OBSTACLE = 3 };
-
-/* An obstacle: footprint centre [m], heading [rad], size [m], speed along its heading
- * [m/s]; a moving one's path curvature bounds [1/m] (kappa_lo <= kappa_hi; 0, 0: it keeps
- * its heading): along its path its heading turns by between kappa_lo s and kappa_hi s after
- * s metres. */
-typedef struct {
-    double x, y, th, length, width, speed;
-    double kappa_lo, kappa_hi;
-} nsb_obstacle;
 
 /* The one rule for what moves: an obstacle faster than 0.1 m/s either way; a slower one
  * stands (static: compared as it stands, with the static obstacles' berth). */

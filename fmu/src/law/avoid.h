@@ -35,7 +35,6 @@
 #ifndef NSB_AVOID_H
 #define NSB_AVOID_H
 
-#include "risk.h"
 #include "types.h"
 
 typedef struct {
