@@ -17,9 +17,9 @@ from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import quoteattr
 
-from . import cosim
 from .binaries import fmu_path
-from .cosim import NSB_MAX_BND
+from .master import params
+from .master.inputs import NSB_MAX_BND
 from .scenario import Scenario
 
 SSD_NS = ('xmlns:ssc="http://ssp-standard.org/SSP1/SystemStructureCommon" '
@@ -85,7 +85,7 @@ def parameters(scn: Scenario, seed: int | None = None) -> dict[str, Any]:
         raise ValueError(f"{scn.path}: an SSP system needs a scenario with its own [road] "
                          "(runs without SUMO)")
     pt, th = _frame(scn)
-    ctrl = cosim.nsbswr_parameters(scn)
+    ctrl = params.nsbswr_parameters(scn)
     for i in range(len(scn.waypoints)):
         ctrl[f"wp[{i}].x"], ctrl[f"wp[{i}].y"] = pt(ctrl[f"wp[{i}].x"], ctrl[f"wp[{i}].y"])
     from .world import ScenarioWorld
@@ -103,7 +103,7 @@ def parameters(scn: Scenario, seed: int | None = None) -> dict[str, Any]:
                      f"obs[{j}].length": o.length, f"obs[{j}].width": o.width,
                      f"obs[{j}].speed": 0.0, f"obs[{j}].valid": True})
     ctrl.update({"pose.x": 0.0, "pose.y": 0.0, "pose.theta": 0.0})
-    veh = cosim.vehicle_parameters(scn, seed) | {"x0": 0.0, "y0": 0.0, "theta0": 0.0,
+    veh = params.vehicle_parameters(scn, seed) | {"x0": 0.0, "y0": 0.0, "theta0": 0.0,
                                                   "V": 0.0, "gamma": 0.0}
     return ({f"controller.{k}": v for k, v in ctrl.items()}
             | {f"vehicle.{k}": v for k, v in veh.items()})

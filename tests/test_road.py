@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from nsbswr_cosim import cosim, loader, road
+from nsbswr_cosim.master import clearances
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -26,9 +27,9 @@ def test_road_clearance_finds_a_minimum_between_the_measured_rows(closest: int) 
     th = 0.03 * np.cos(0.7 * i)
     u = np.array([-v.rear_overhang, v.length - v.rear_overhang,
                   v.length - v.rear_overhang, -v.rear_overhang])
-    corners = cosim._corners(x, y, th, u, np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
+    corners = clearances.footprint_corners(x, y, th, u, np.array([-0.5, -0.5, 0.5, 0.5]) * v.width)
     exact = min(road.clearance(road.footprint(v, a, b, c), geom) for a, b, c in zip(x, y, th))
-    assert cosim._road_clearance(geom, corners) == pytest.approx(exact, abs=1e-12)
+    assert clearances.road_clearance(geom, corners) == pytest.approx(exact, abs=1e-12)
 
 
 def _side(line: np.ndarray, p: np.ndarray) -> float:

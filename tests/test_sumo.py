@@ -20,6 +20,7 @@ from shapely.geometry import LineString
 
 from nsbswr_cosim import cli, cosim, loader, road, scenario
 from nsbswr_cosim.fmu import FMU
+from nsbswr_cosim.master.inputs import ControllerInputs
 from nsbswr_cosim.sumo.network import route_geometry
 from nsbswr_cosim.world import SumoWorld
 
@@ -87,7 +88,7 @@ def sumo_and_controller(scn: scenario.Scenario):
         with FMU(cosim.fmu_path("NSbSWR"), "c") as ctrl:
             ctrl.initialize(0.0, cosim.nsbswr_parameters(scn))
             world.start(scn.start.x, scn.start.y, scn.start.theta)
-            yield world, ctrl, cosim._Inputs(ctrl)
+            yield world, ctrl, ControllerInputs(ctrl)
     finally:
         world.close()
 

@@ -1,0 +1,97 @@
+"""NSbSWR.fmu's obstacle and road-boundary inputs: the nearest obstacles into the FMU's
+slots and the boundary windows around the ego, each written only when it changed."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import road
+from ..fmu import FMU, Channel
+from ..road import RoadGeometry
+from ..world import Obstacle
+
+NSB_MAX_OBS = 16
+NSB_MAX_BND = 32
+BLOCKED_PROGRESS = 0.5  # m: less than this in [failsafe] blocked_after, held, is blocked
+BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reaches 60 m ahead)
+
+
+class ControllerInputs:
+    """The obstacle and road-boundary inputs of NSbSWR.fmu, resolved once."""
+
+    OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed", "kappa_lo", "kappa_hi")
+
+    def __init__(self, ctrl: FMU):
+        # one channel per slot count in use (only the used slots are written each step)
+        self._ctrl = ctrl
+        self._obs_real: dict[int, Channel] = {}
+        self.obs_valid = ctrl.channel([f"obs[{j}].valid" for j in range(NSB_MAX_OBS)])
+        self._last: list[tuple[float, ...]] | None = None
+        self.counts = ctrl.channel(["obs.count", "bnd_left.count", "bnd_right.count"])
+        self.bnd = ctrl.channel([f"bnd_{side}[{k}].{a}" for side in ("left", "right")
+                                 for a in ("x", "y") for k in range(NSB_MAX_BND)])
+        self.n_bnd = (0, 0)
+        self.n_obs = 0
+        self._geom: RoadGeometry | None = None
+        self._windows: tuple[road.Windows, road.Windows] | None = None
+        self._bnd_key: tuple[int, ...] | None = None
+
+    def set_obstacles(self, obs: list[Obstacle], x: float, y: float) -> None:
+        """Write the used slots with the obstacles nearest (x, y) (nothing when they did not
+        change: parked cars)."""
+        obs = nearest_obstacles(obs, x, y)
+        rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed, o.kappa_lo, o.kappa_hi)
+                for o in obs]
+        if rows == self._last:
+            return
+        n = len(rows)
+        if n:
+            ch = self._obs_real.get(n)
+            if ch is None:
+                ch = self._obs_real[n] = self._ctrl.channel(
+                    [f"obs[{j}].{f}" for j in range(n) for f in self.OBS_FIELDS])
+            ch.set([v for r in rows for v in r])
+        if self._last is None or len(self._last) != n:
+            self.obs_valid.set([j < n for j in range(NSB_MAX_OBS)])
+            self.n_obs = n
+            self.counts.set([self.n_obs, *self.n_bnd])
+        self._last = rows
+
+    def set_boundaries(self, geom: RoadGeometry, x: float, y: float) -> None:
+        """Write the boundary windows around (x, y) (nothing when they did not change)."""
+        windows = self._windows
+        if geom is not self._geom or windows is None:
+            self._geom = geom
+            windows = self._windows = (road.Windows(geom.left, -1.0, NSB_MAX_BND),
+                                       road.Windows(geom.right, 1.0, NSB_MAX_BND))
+            self._bnd_key = None
+        key = tuple(ws.nearest(x, y) for ws in windows)
+        if key == self._bnd_key:
+            return
+        vals, counts = [], []
+        for ws, i in zip(windows, key):
+            w = ws.at(i)
+            pad = [0.0] * (NSB_MAX_BND - len(w))
+            vals += w[:, 0].tolist() + pad + w[:, 1].tolist() + pad
+            counts.append(len(w))
+        self.bnd.set(vals)
+        self.n_bnd = (counts[0], counts[1])
+        self.counts.set([self.n_obs, *self.n_bnd])
+        self._bnd_key = key
+
+    def windows_cover(self, hull: list[list[float]]) -> bool:
+        """Whether the boundary windows last written reach every part of the borders nearest
+        the hull (True without borders)."""
+        if self._windows is None or self._bnd_key is None:
+            return True
+        return all(ws.covers(np.asarray(hull), i) for ws, i in zip(self._windows, self._bnd_key))
+
+
+def nearest_obstacles(obs: list[Obstacle], x: float, y: float) -> list[Obstacle]:
+    """The obstacles the FMU's NSB_MAX_OBS slots get: all of them, or the nearest to (x, y)
+    when there are more (a world need not sort them)."""
+    if len(obs) <= NSB_MAX_OBS:
+        return obs
+    return sorted(obs, key=lambda o: math.hypot(o.x - x, o.y - y))[:NSB_MAX_OBS]
