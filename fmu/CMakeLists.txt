@@ -44,7 +44,8 @@ file(GLOB KERNEL_SOURCES ${SRC}/base/*.c ${SRC}/numerics/*.c ${SRC}/law/*.c ${SR
 file(GLOB KERNEL_HEADERS ${SRC}/*/*.h ${SRC}/*/*.inc)
 
 # ---------------------------------------------------------------- C API library
-add_library(nsbswr_core SHARED capi/nsbswr_capi.c ${KERNEL_SOURCES})
+file(GLOB CAPI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/capi/*.c) # by what each exposes
+add_library(nsbswr_core SHARED ${CAPI_SOURCES} ${KERNEL_SOURCES})
 target_include_directories(nsbswr_core PRIVATE ${LAYER_DIRS} capi)
 target_compile_options(nsbswr_core PRIVATE ${NSB_WARNINGS} -fvisibility=hidden)
 target_link_libraries(nsbswr_core PRIVATE m)

@@ -17,6 +17,7 @@ REPO = Path(__file__).resolve().parent.parent
 LAYERS = ("base", "numerics", "law", "monitor", "policy", "fmi")
 KERNEL_DIRS = [REPO / "fmu" / "src" / name for name in LAYERS]
 KERNEL_SOURCES = [p for d in KERNEL_DIRS[:-1] for p in sorted(d.glob("*.c"))]
+CAPI_SOURCES = sorted((REPO / "fmu" / "capi").glob("*.c"))  # the C API, by what it exposes
 DEG = math.pi / 180.0
 
 

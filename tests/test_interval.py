@@ -12,7 +12,7 @@ import subprocess
 
 import mpmath as mp
 import pytest
-from conftest import KERNEL_DIRS, KERNEL_SOURCES, REPO
+from conftest import CAPI_SOURCES, KERNEL_DIRS, KERNEL_SOURCES, REPO
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -187,7 +187,7 @@ def unrounded_library(tmp_path_factory: pytest.TempPathFactory) -> C.CDLL:
     sources = [str(p) for p in KERNEL_SOURCES]
     subprocess.run([cc, "-std=c11", "-O2", "-shared", "-fPIC", "-DNSB_INTERVAL_NO_ROUNDING",
                     *(f"-I{d}" for d in KERNEL_DIRS), f"-I{REPO / 'fmu' / 'capi'}",
-                    str(REPO / "fmu" / "capi" / "nsbswr_capi.c"), *sources, "-lm", "-o",
+                    *map(str, CAPI_SOURCES), *sources, "-lm", "-o",
                     str(out)], check=True, capture_output=True)
     lib = C.CDLL(str(out))
     lib.nsb_iv_eval.argtypes = [C.c_int, C.POINTER(C.c_double), C.POINTER(C.c_double),

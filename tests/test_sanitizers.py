@@ -9,7 +9,7 @@ import zipfile
 from pathlib import Path
 
 import pytest
-from conftest import KERNEL_DIRS, KERNEL_SOURCES, REPO
+from conftest import CAPI_SOURCES, KERNEL_DIRS, KERNEL_SOURCES, REPO
 
 from nsbswr_cosim.binaries import fmu_path
 
@@ -34,7 +34,7 @@ def build_and_run(sources: list[Path], includes: list[Path], exe: Path) -> str:
 
 def test_kernels_and_c_api_are_clean(tmp_path: Path) -> None:
     out = build_and_run([REPO / "fmu" / "tests" / "selftest_kernels.c",
-                         REPO / "fmu" / "capi" / "nsbswr_capi.c", *KERNEL_SOURCES],
+                         *CAPI_SOURCES, *KERNEL_SOURCES],
                         [*KERNEL_DIRS, REPO / "fmu" / "capi"], tmp_path / "kernels")
     assert "all checks passed" in out
 

@@ -7,6 +7,7 @@
 #include "interval.c"
 #include "zonotope.c"
 #include "geometry.c"
+#include "polyline.c"
 #include "rng.c"
 #include "assign.c"
 #include "law.c"
@@ -23,6 +24,8 @@
 #include "adapt.c"
 #include "failsafe.c"
 #include "policy.c"
+#include "monitor.c" /* the model: its monitor and driving glue, then the FMU model */
+#include "drive.c"
 #include "model.c"
 #include "vars.h" /* NSB_FMI_VERSION: the FMU's FMI version picks its wrapper */
 #if NSB_FMI_VERSION == 3

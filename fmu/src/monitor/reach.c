@@ -196,6 +196,50 @@ static int stop_due(const nsb_reach_stop *stop, nsb_hull_acc *acc, nsb_reach_res
     return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_STOPPED, steps, why[0] ? why : "stopped");
 }
 
+/* Step k past the switch rule (some state may switch: any): the law's preconditions on
+ * the set; the part that switches leaves through the guard step, or the whole set steps
+ * in its mode. Returns 0 to go on, else the status the analysis ends with (VERIFIED when
+ * every state has switched). */
+static int step_set(const nsb_reach_spec *sp, ctx_t *c, pieces_t *P, nsb_iv B[3], nsb_iv A[3],
+                    int any, const nsb_law_iv *e, nsb_hull_acc *acc, nsb_reach_result *res,
+                    double *apriori, int *have_exit, int k)
+{
+    const int undefined = rch_law_defined(c, e);
+    if (undefined == NSB_RR_HEADING) {
+        return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
+                        "|e_theta| may reach pi/2 (outside Eq. 4)");
+    }
+    if (undefined == NSB_RR_LITERAL) {
+        return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_LITERAL, k,
+                        "literal 1/sin(e_theta) is unbounded where e_theta may be 0");
+    }
+    if (any) {
+        /* part of the set switches: it leaves, the rest goes on */
+        rch_add_exit(res, have_exit, B);
+        const int g = rch_guard_step(c, B, acc, A);
+        if (g == 1) {
+            res->t_f = k;
+            return NSB_RS_VERIFIED;
+        }
+        if (g < 0) {
+            return rch_fail(res, NSB_RS_UNVERIFIED, -g, k,
+                            "a part of the set that goes on past the switch guard could not be "
+                            "propagated");
+        }
+        rch_pieces_one(P, B);
+        store(apriori, k, A);
+        return 0;
+    }
+    if (sp->mode == NSB_REACH_ENHANCED) {
+        rch_pieces_step(c, P, B, A, e);
+        res->pieces = P->n > res->pieces ? P->n : res->pieces;
+    } else if (!rch_step_paper(c, B, A)) {
+        return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
+                        "no a priori enclosure (Picard iteration did not converge)");
+    }
+    return rch_close_step(sp, res, apriori, k, A, acc, "");
+}
+
 int rch_analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0[3],
                    nsb_hull_acc *acc, nsb_reach_result *res, double *boxes, double *apriori,
                    const nsb_reach_stop *stop)
@@ -232,42 +276,9 @@ int rch_analyse(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_iv x0
                      sp->horizon);
             return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why);
         }
-        const int undefined = rch_law_defined(&c, &e);
-        if (undefined == NSB_RR_HEADING) {
-            return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
-                        "|e_theta| may reach pi/2 (outside Eq. 4)");
-        }
-        if (undefined == NSB_RR_LITERAL) {
-            return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_LITERAL, k,
-                        "literal 1/sin(e_theta) is unbounded where e_theta may be 0");
-        }
-        if (any) {
-            /* part of the set switches: it leaves, the rest goes on */
-            rch_add_exit(res, &have_exit, B);
-            const int g = rch_guard_step(&c, B, acc, A);
-            if (g == 1) {
-                res->t_f = k;
-                return NSB_RS_VERIFIED;
-            }
-            if (g < 0) {
-                return rch_fail(res, NSB_RS_UNVERIFIED, -g, k,
-                            "a part of the set that goes on past the switch guard could not be "
-                            "propagated");
-            }
-            rch_pieces_one(&P, B);
-            store(apriori, k, A);
-        } else {
-            if (sp->mode == NSB_REACH_ENHANCED) {
-                rch_pieces_step(&c, &P, B, A, &e);
-                res->pieces = P.n > res->pieces ? P.n : res->pieces;
-            } else if (!rch_step_paper(&c, B, A)) {
-                return rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_PICARD, k,
-                            "no a priori enclosure (Picard iteration did not converge)");
-            }
-            const int lost = rch_close_step(sp, res, apriori, k, A, acc, "");
-            if (lost) {
-                return lost;
-            }
+        const int ended = step_set(sp, &c, &P, B, A, any, &e, acc, res, apriori, &have_exit, k);
+        if (ended) {
+            return ended;
         }
         const int stopped = stop_due(stop, acc, res, k + 1);
         if (stopped) {

@@ -145,6 +145,166 @@ static int cut_rows(nsb_reach_result *res, int last, int st)
     return st;
 }
 
+/* The states that may leave avoidance, in chunks of at most CHUNK consecutive steps (one
+ * box over all of them would be too wide for the nominal part): each chunk's hull E, its
+ * steps k1..k2 and the orbit's speed commands v1..v2 of the steps before. */
+enum { CHUNK = 8, MAX_CHUNKS = 64 };
+typedef struct {
+    struct {
+        nsb_iv E[3];
+        int k1, k2;
+        double v1, v2;
+    } ch[MAX_CHUNKS];
+    int n;
+} leaving_t;
+
+/* Box B of step k (speed command vprev before it) into the chunks of leaving states; 0 when
+ * there is no room for another chunk. */
+static int add_leaving(leaving_t *lv, int k, const nsb_iv B[3], double vprev)
+{
+    const int open = lv->n > 0 && lv->ch[lv->n - 1].k2 == k - 1 &&
+                     (k - lv->ch[lv->n - 1].k1 < CHUNK || lv->n == MAX_CHUNKS);
+    if (!open && lv->n == MAX_CHUNKS) {
+        return 0;
+    }
+    if (!open) {
+        memcpy(lv->ch[lv->n].E, B, 3 * sizeof *B);
+        lv->ch[lv->n].k1 = k;
+        lv->ch[lv->n].v1 = lv->ch[lv->n].v2 = vprev;
+        lv->n++;
+    }
+    for (int i = 0; i < 3; i++) {
+        lv->ch[lv->n - 1].E[i] = iv_hull(lv->ch[lv->n - 1].E[i], B[i]);
+    }
+    lv->ch[lv->n - 1].k2 = k;
+    lv->ch[lv->n - 1].v1 = vprev < lv->ch[lv->n - 1].v1 ? vprev : lv->ch[lv->n - 1].v1;
+    lv->ch[lv->n - 1].v2 = vprev > lv->ch[lv->n - 1].v2 ? vprev : lv->ch[lv->n - 1].v2;
+    return 1;
+}
+
+/* The orbit, step by step from box B, until every state is at the target, the fixed
+ * steps are done, or every state has left avoidance (into lv); *k gets the last step.
+ * Returns 0 to go on with the nominal part, else the status to finish with (the rows cut
+ * back to the first leaving step). */
+static int orbit_phase(const nsb_reach_spec *sp, const nsb_orbit *o, int fixed, int rated,
+                       ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_hull_acc *acc,
+                       nsb_reach_result *res, double *boxes, double *apriori, leaving_t *lv,
+                       int *have_exit, int *k)
+{
+    char why[160];
+    nsb_iv A[3];
+    double vprev = sp->v0.hi; /* the command of the sample before (a point in the FMU) */
+    for (*k = 0;; (*k)++) {
+        const int first_leave = lv->n > 0 ? lv->ch[0].k1 : -1;
+        const int bad = rch_open_step(res, boxes, *k, B, " (avoidance)");
+        if (bad) {
+            return cut_rows(res, first_leave, bad);
+        }
+        int all, any;
+        nsb_law_iv e;
+        rch_rule(c, B, &all, &any, &e);
+        if (any) {
+            rch_add_exit(res, have_exit, B); /* these leave the segment (at the target) */
+        }
+        if (all) {
+            res->t_f = *k;
+            return 0;
+        }
+        if (fixed > 0 && *k >= fixed) {
+            return 0; /* the avoidance law alone, over fixed steps */
+        }
+        const int left = fixed > 0 ? 0 : avoid_left(c, o, B);
+        if (left && !add_leaving(lv, *k, B, vprev)) {
+            return cut_rows(res, first_leave, rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON,
+                                                       *k, "leaves avoidance over too many "
+                                                       "steps"));
+        }
+        if (left == 2) {
+            return 0;
+        }
+        if (*k >= sp->horizon) {
+            snprintf(why, sizeof why, "still avoiding at the horizon of %d steps", sp->horizon);
+            return cut_rows(res, first_leave,
+                            rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, *k, why));
+        }
+        nsb_orbit ok = *o; /* this step's speed */
+        if (rated) {
+            ok.V = nsb_speed_follow(vprev, o->V, sp->a_max, sp->b_max, sp->lim.V_max, sp->dt);
+            vprev = ok.V;
+        }
+        if (!(ok.V > 0.0)) {
+            return cut_rows(res, first_leave,
+                            rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_BAD_INPUT, *k,
+                                     "the orbit's speed command is 0 (avoidance)"));
+        }
+        if (!step_avoid(c, &ok, z, B, A)) {
+            return cut_rows(res, first_leave,
+                            rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, *k,
+                                     "the heading error may reach pi/2 (avoidance)"));
+        }
+        const int lost = rch_close_step(sp, res, apriori, *k, A, acc, " (avoidance)");
+        if (lost) {
+            return cut_rows(res, first_leave, lost);
+        }
+    }
+}
+
+/* The nominal law from every state that left avoidance (the orbit ended at step k), chunk
+ * by chunk, each entering at any step of its window; the rows merged. Returns the status:
+ * VERIFIED with res->t_f the latest arrival, else the first chunk's failure. */
+static int nominal_phase(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_orbit *o,
+                         int rated, const leaving_t *lv, int k, nsb_hull_acc *acc,
+                         nsb_reach_result *res, double *boxes, double *apriori, double *work,
+                         int *have_exit)
+{
+    int nb = k + 1, na = k, t_f = res->t_f;
+    double *wb = work, *wa = work ? work + 6 * (sp->horizon + 1) : NULL;
+    for (int j = 0; j < lv->n; j++) {
+        nsb_reach_spec s2 = *sp;
+        /* the nominal law takes over from the orbit's speed command of the step before */
+        s2.v0 = rated ? iv(lv->ch[j].v1, lv->ch[j].v2) : iv_pt(o->V);
+        s2.horizon = sp->horizon - lv->ch[j].k2;
+        nsb_reach_result r2;
+        memset(&r2, 0, sizeof r2);
+        r2.t_f = -1;
+        int st = NSB_RS_UNVERIFIED;
+        if (s2.horizon >= 1) {
+            st = rch_analyse(&s2, t, lv->ch[j].E, acc, &r2, boxes ? wb : NULL,
+                             apriori ? wa : NULL, NULL);
+        } else {
+            rch_fail(&r2, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, 0, "no horizon left after avoidance");
+        }
+        res->pieces = r2.pieces > res->pieces ? r2.pieces : res->pieces;
+        merge_rows(boxes, nb, wb, r2.steps + 1, lv->ch[j].k1, lv->ch[j].k2);
+        merge_rows(apriori, na, wa, r2.steps, lv->ch[j].k1, lv->ch[j].k2);
+        nb = lv->ch[j].k2 + r2.steps + 1 > nb ? lv->ch[j].k2 + r2.steps + 1 : nb;
+        na = lv->ch[j].k2 + r2.steps > na ? lv->ch[j].k2 + r2.steps : na;
+        res->steps = na;
+        memcpy(res->last_box, r2.last_box, sizeof r2.last_box);
+        if (st != NSB_RS_VERIFIED) {
+            /* the rows hold every state only up to where this chunk's analysis stopped
+             * for the states that entered it first, and up to the step at which the next
+             * chunk's states leave avoidance (from there they follow the nominal law,
+             * which no chunk has analysed) */
+            cut_rows(res, lv->ch[j].k1 + r2.steps, 0);
+            if (j + 1 < lv->n) {
+                cut_rows(res, lv->ch[j + 1].k1, 0);
+            }
+            res->status = r2.status;
+            res->reason = r2.reason;
+            res->fail_step = lv->ch[j].k2 + r2.fail_step;
+            snprintf(res->message, sizeof res->message,
+                     "UNVERIFIED after avoidance (left at steps %d..%d): %.120s", lv->ch[j].k1,
+                     lv->ch[j].k2, r2.message);
+            return st;
+        }
+        rch_add_exit(res, have_exit, r2.exit_box);
+        t_f = lv->ch[j].k2 + r2.t_f > t_f ? lv->ch[j].k2 + r2.t_f : t_f;
+    }
+    res->t_f = t_f;
+    return NSB_RS_VERIFIED;
+}
+
 int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_orbit *o,
                     int fixed, const nsb_iv x0[3], nsb_hull_acc *acc, nsb_reach_result *res,
                     double *boxes, double *apriori, double *work)
@@ -164,7 +324,7 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
     }
     geo_acc_reset(acc);
     ctx_t c;
-    nsb_iv B[3], A[3];
+    nsb_iv B[3];
     nsb_zono z;
     rch_begin(sp, t, x0, acc, &c, B, &z);
     /* the orbit's speed is no function of the state: the command reaches it from v0 within
@@ -172,7 +332,6 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
      * step (the paper's instantaneous model: the orbit's speed at once) */
     c.vset = 0;
     const int rated = isfinite(sp->a_max) || isfinite(sp->b_max);
-    double vprev = sp->v0.hi; /* the command of the sample before (a point in the FMU) */
     if (rated && sp->v0.lo != sp->v0.hi) {
         res->status = NSB_RS_ERROR;
         res->reason = NSB_RR_BAD_INPUT;
@@ -181,140 +340,28 @@ int nsb_reach_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, const nsb_o
                  "[%g, %g]", sp->v0.lo, sp->v0.hi);
         return rch_finish(res->status, acc, res, c0);
     }
-    /* the states that may leave avoidance, in chunks of at most CHUNK consecutive steps
-     * (one box over all of them would be too wide for the nominal part) */
-    enum { CHUNK = 8, MAX_CHUNKS = 64 };
-    struct { nsb_iv E[3]; int k1, k2; double v1, v2; } ch[MAX_CHUNKS];
-    int nch = 0, have_exit = 0, k = 0;
-    for (;; k++) {
-        const int first_leave = nch > 0 ? ch[0].k1 : -1;
-        const int bad = rch_open_step(res, boxes, k, B, " (avoidance)");
-        if (bad) {
-            return rch_finish(cut_rows(res, first_leave, bad), acc, res, c0);
-        }
-        int all, any;
-        nsb_law_iv e;
-        rch_rule(&c, B, &all, &any, &e);
-        if (any) {
-            rch_add_exit(res, &have_exit, B); /* these leave the segment (at the target) */
-        }
-        if (all) {
-            res->t_f = k;
-            break;
-        }
-        if (fixed > 0 && k >= fixed) {
-            break; /* the avoidance law alone, over fixed steps */
-        }
-        const int left = fixed > 0 ? 0 : avoid_left(&c, o, B);
-        if (left) {
-            const int open = nch > 0 && ch[nch - 1].k2 == k - 1 &&
-                             (k - ch[nch - 1].k1 < CHUNK || nch == MAX_CHUNKS);
-            if (!open && nch == MAX_CHUNKS) {
-                return rch_finish(cut_rows(res, first_leave,
-                                       rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k,
-                                            "leaves avoidance over too many steps")),
-                              acc, res, c0);
-            }
-            if (!open) {
-                memcpy(ch[nch].E, B, sizeof B);
-                ch[nch].k1 = k;
-                ch[nch].v1 = ch[nch].v2 = vprev;
-                nch++;
-            }
-            for (int i = 0; i < 3; i++) {
-                ch[nch - 1].E[i] = iv_hull(ch[nch - 1].E[i], B[i]);
-            }
-            ch[nch - 1].k2 = k;
-            ch[nch - 1].v1 = vprev < ch[nch - 1].v1 ? vprev : ch[nch - 1].v1;
-            ch[nch - 1].v2 = vprev > ch[nch - 1].v2 ? vprev : ch[nch - 1].v2;
-        }
-        if (left == 2) {
-            break;
-        }
-        if (k >= sp->horizon) {
-            snprintf(why, sizeof why, "still avoiding at the horizon of %d steps", sp->horizon);
-            return rch_finish(cut_rows(res, first_leave,
-                                   rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, k, why)),
-                          acc, res, c0);
-        }
-        nsb_orbit ok = *o; /* this step's speed */
-        if (rated) {
-            ok.V = nsb_speed_follow(vprev, o->V, sp->a_max, sp->b_max, sp->lim.V_max, sp->dt);
-            vprev = ok.V;
-        }
-        if (!(ok.V > 0.0)) {
-            return rch_finish(cut_rows(res, first_leave,
-                                   rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_BAD_INPUT, k,
-                                        "the orbit's speed command is 0 (avoidance)")),
-                          acc, res, c0);
-        }
-        if (!step_avoid(&c, &ok, &z, B, A)) {
-            return rch_finish(cut_rows(res, first_leave,
-                                   rch_fail(res, NSB_RS_UNVERIFIED, NSB_RR_HEADING, k,
-                                        "the heading error may reach pi/2 (avoidance)")),
-                          acc, res, c0);
-        }
-        const int lost = rch_close_step(sp, res, apriori, k, A, acc, " (avoidance)");
-        if (lost) {
-            return rch_finish(cut_rows(res, first_leave, lost), acc, res, c0);
-        }
+    leaving_t lv;
+    lv.n = 0;
+    int have_exit = 0, k = 0;
+    const int stopped = orbit_phase(sp, o, fixed, rated, &c, &z, B, acc, res, boxes, apriori,
+                                    &lv, &have_exit, &k);
+    if (stopped) {
+        return rch_finish(stopped, acc, res, c0);
     }
-    /* the nominal law from every state that left avoidance, chunk by chunk, each entering
-     * at any step of its window */
-    int nb = k + 1, na = k, t_f = res->t_f;
-    double *wb = work, *wa = work ? work + 6 * (sp->horizon + 1) : NULL;
-    for (int j = 0; j < nch; j++) {
-        nsb_reach_spec s2 = *sp;
-        /* the nominal law takes over from the orbit's speed command of the step before */
-        s2.v0 = rated ? iv(ch[j].v1, ch[j].v2) : iv_pt(o->V);
-        s2.horizon = sp->horizon - ch[j].k2;
-        nsb_reach_result r2;
-        memset(&r2, 0, sizeof r2);
-        r2.t_f = -1;
-        int st = NSB_RS_UNVERIFIED;
-        if (s2.horizon >= 1) {
-            st = rch_analyse(&s2, t, ch[j].E, acc, &r2, boxes ? wb : NULL, apriori ? wa : NULL,
-                         NULL);
-        } else {
-            rch_fail(&r2, NSB_RS_UNVERIFIED, NSB_RR_HORIZON, 0, "no horizon left after avoidance");
-        }
-        res->pieces = r2.pieces > res->pieces ? r2.pieces : res->pieces;
-        merge_rows(boxes, nb, wb, r2.steps + 1, ch[j].k1, ch[j].k2);
-        merge_rows(apriori, na, wa, r2.steps, ch[j].k1, ch[j].k2);
-        nb = ch[j].k2 + r2.steps + 1 > nb ? ch[j].k2 + r2.steps + 1 : nb;
-        na = ch[j].k2 + r2.steps > na ? ch[j].k2 + r2.steps : na;
-        res->steps = na;
-        memcpy(res->last_box, r2.last_box, sizeof r2.last_box);
-        if (st != NSB_RS_VERIFIED) {
-            /* the rows hold every state only up to where this chunk's analysis stopped
-             * for the states that entered it first, and up to the step at which the next
-             * chunk's states leave avoidance (from there they follow the nominal law,
-             * which no chunk has analysed) */
-            cut_rows(res, ch[j].k1 + r2.steps, 0);
-            if (j + 1 < nch) {
-                cut_rows(res, ch[j + 1].k1, 0);
-            }
-            res->status = r2.status;
-            res->reason = r2.reason;
-            res->fail_step = ch[j].k2 + r2.fail_step;
-            snprintf(res->message, sizeof res->message,
-                     "UNVERIFIED after avoidance (left at steps %d..%d): %.120s", ch[j].k1,
-                     ch[j].k2, r2.message);
-            return rch_finish(st, acc, res, c0);
-        }
-        rch_add_exit(res, &have_exit, r2.exit_box);
-        t_f = ch[j].k2 + r2.t_f > t_f ? ch[j].k2 + r2.t_f : t_f;
+    const int st = nominal_phase(sp, t, o, rated, &lv, k, acc, res, boxes, apriori, work,
+                                 &have_exit);
+    if (st != NSB_RS_VERIFIED) {
+        return rch_finish(st, acc, res, c0);
     }
-    res->t_f = t_f;
     if (fixed > 0 && res->t_f < 0) {
         snprintf(res->message, sizeof res->message, "VERIFIED: avoiding over %d steps", k);
-    } else if (nch == 0) {
+    } else if (lv.n == 0) {
         snprintf(res->message, sizeof res->message,
                  "VERIFIED: t_f at step %d, still avoiding", res->t_f);
     } else {
         snprintf(res->message, sizeof res->message,
-                 "VERIFIED: avoidance left at steps %d..%d, t_f at step %d", ch[0].k1,
-                 ch[nch - 1].k2, res->t_f);
+                 "VERIFIED: avoidance left at steps %d..%d, t_f at step %d", lv.ch[0].k1,
+                 lv.ch[lv.n - 1].k2, res->t_f);
     }
     return rch_finish(NSB_RS_VERIFIED, acc, res, c0);
 }

@@ -236,11 +236,83 @@ void rch_input_bounds(const ctx_t *c, const nsb_relax *rx, double bnd[NSB_AD_N])
  * cell has its headings); a cell takes the first-order form F(c) + J(X) (x - c) (as for a
  * kink): its box is a small part of the set's, so the second order adds little there.
  * rule_law: the switch rule's natural extension of the law over B's seen poses, or NULL. */
+/* The step's expansions over X: the natural extension s, the second-order form q (a
+ * cell's: the first-order one, q->kink) and the Jacobian p at the set's centre; the second
+ * attempt, when the first has no finite Jacobian (the set is near the target, where
+ * a^2 / d^2 has no bounded derivative), takes sin^2 e_VT over the set as a bounded
+ * pseudo-input instead. Returns whether they are finite. */
+static int expand_step(const ctx_t *c, const nsb_zono *z, const nsb_iv X[3],
+                       const nsb_iv seen[3], nsb_relax *rx, int cell, nsb_step_ad *s,
+                       nsb_step_ad2 *q, nsb_ad p[3])
+{
+    const nsb_reach_spec *sp = c->sp;
+    for (int attempt = 0; attempt < 2; attempt++) {
+        if (attempt == 1) {
+            rch_sigma_input(c, seen, rx);
+        }
+        /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) (a
+         * cell: J_x over X and F(c)) */
+        rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, s);
+        if (cell) {
+            nsb_ad J[3];
+            rl_state_ad(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, 1, J);
+            const nsb_iv cp[3] = {iv_pt(z->c[0]), iv_pt(z->c[1]), iv_pt(z->c[2])};
+            rl_state_ad(&sp->gains, &sp->lim, c->t, cp, sp->dt, rx, 0, p);
+            q->kink = 1;
+            for (int i = 0; i < 3; i++) {
+                q->F[i] = ad2_const(J[i].v);
+                memcpy(q->F[i].d, J[i].d, sizeof q->F[i].d);
+            }
+        } else {
+            rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, q);
+            rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
+        }
+        if (jac_finite(s, q, p)) {
+            break;
+        }
+    }
+    return jac_finite(s, q, p);
+}
+
+/* The zonotope's image through the step's mean-value form (plus the Lagrange remainder
+ * over the set's radius, unless a cell's first-order form), its hull met with the natural
+ * extension into B; *reg_err: the heading the two regularisation relaxations' errors
+ * add. */
+static void image_step(const ctx_t *c, nsb_zono *z, const nsb_relax *rx,
+                       const nsb_step_ad *s, const nsb_step_ad2 *q, const nsb_ad p[3],
+                       nsb_iv B[3], double *reg_err)
+{
+    double rz[3];
+    zono_radius(z, rz);
+    nsb_iv base[3];
+    const nsb_iv *lin[3];
+    for (int i = 0; i < 3; i++) {
+        base[i] = p[i].v;
+        lin[i] = q->kink ? q->F[i].d : p[i].d;
+        if (!q->kink) {
+            base[i] = iv_add(base[i], rch_lagrange(&q->F[i], rz));
+        }
+    }
+    double bnd[NSB_AD_N]; /* the fresh inputs */
+    rch_input_bounds(c, rx, bnd);
+    if (reg_err) {
+        *reg_err = 0.0;
+        for (int l = NSB_ADD_RELAX; l < NSB_ADD_RELAX + 2; l++) {
+            *reg_err += iv_mag(s->F[2].d[l]) * bnd[l];
+        }
+    }
+    rch_zono_image(z, base, lin, s->F, bnd, c->sp->generators);
+    nsb_iv Z[3];
+    zono_hull(z, Z);
+    for (int i = 0; i < 3; i++) {
+        B[i] = rch_meet_natural(Z[i], s->F[i].v);
+    }
+}
+
 void rch_step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
                           const nsb_relax *cell_heading, const nsb_law_iv *rule_law,
                           double *reg_err)
 {
-    const nsb_reach_spec *sp = c->sp;
     nsb_iv X[3];
     rch_step_box(z, B, X);
     /* the regularisation terms relaxed over the seen headings of this step */
@@ -250,7 +322,6 @@ void rch_step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
     } else {
         rch_heading_relax(c, X, &relax);
     }
-    nsb_relax *rx = &relax;
     /* the switch rule evaluated the law over B's seen poses; the step box X is B (the
      * zonotope's hull contains B, so their meet is B), and when it is not, compute */
     int same = rule_law != NULL;
@@ -262,35 +333,7 @@ void rch_step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
     nsb_step_ad s;
     nsb_step_ad2 q;
     nsb_ad p[3];
-    for (int attempt = 0; attempt < 2; attempt++) {
-        if (attempt == 1) {
-            /* no finite Jacobian: the set is near the target, where a^2 / d^2 has no bounded
-             * derivative; take sin^2 e_VT over the set as a bounded pseudo-input instead */
-            rch_sigma_input(c, seen, &relax);
-        }
-        /* natural extension over X, W, N and J_wn; J_x and H over X; F(c) and J(c) (a
-         * cell: J_x over X and F(c)) */
-        rl_step_ad(&sp->gains, &sp->lim, c->t, X, c->W, c->N, sp->dt, rx, 0, &s);
-        if (cell_heading) {
-            nsb_ad J[3];
-            rl_state_ad(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, 1, J);
-            const nsb_iv cp[3] = {iv_pt(z->c[0]), iv_pt(z->c[1]), iv_pt(z->c[2])};
-            rl_state_ad(&sp->gains, &sp->lim, c->t, cp, sp->dt, rx, 0, p);
-            q.kink = 1;
-            for (int i = 0; i < 3; i++) {
-                q.F[i] = ad2_const(J[i].v);
-                memcpy(q.F[i].d, J[i].d, sizeof q.F[i].d);
-            }
-        } else {
-            rl_step_ad2(&sp->gains, &sp->lim, c->t, X, sp->dt, rx, &q);
-            rl_point_jac(&sp->gains, &sp->lim, c->t, z->c, sp->dt, rx, p);
-        }
-        if (jac_finite(&s, &q, p)) {
-            break;
-        }
-    }
-    const int finite = jac_finite(&s, &q, p);
-    if (!finite) {
+    if (!expand_step(c, z, X, seen, &relax, cell_heading != NULL, &s, &q, p)) {
         /* no finite Jacobian over X (the set covers the target, where a^2 / d^2 has no
          * bounded derivative): one step of the natural extension, restarting the zonotope */
         memcpy(B, (nsb_iv[3]){s.F[0].v, s.F[1].v, s.F[2].v}, 3 * sizeof(nsb_iv));
@@ -301,32 +344,6 @@ void rch_step_enhanced(const ctx_t *c, nsb_zono *z, nsb_iv B[3], nsb_iv A[3],
         }
         return;
     }
-
-    double rz[3];
-    zono_radius(z, rz);
-    nsb_iv base[3];
-    const nsb_iv *lin[3];
-    for (int i = 0; i < 3; i++) {
-        base[i] = p[i].v;
-        lin[i] = q.kink ? q.F[i].d : p[i].d;
-        if (!q.kink) {
-            base[i] = iv_add(base[i], rch_lagrange(&q.F[i], rz));
-        }
-    }
-    double bnd[NSB_AD_N]; /* the fresh inputs */
-    rch_input_bounds(c, rx, bnd);
-    if (reg_err) { /* the heading the two regularisation relaxations' errors add */
-        *reg_err = 0.0;
-        for (int l = NSB_ADD_RELAX; l < NSB_ADD_RELAX + 2; l++) {
-            *reg_err += iv_mag(s.F[2].d[l]) * bnd[l];
-        }
-    }
-    rch_zono_image(z, base, lin, s.F, bnd, sp->generators);
-
-    nsb_iv Z[3];
-    zono_hull(z, Z);
-    for (int i = 0; i < 3; i++) {
-        B[i] = rch_meet_natural(Z[i], s.F[i].v);
-    }
+    image_step(c, z, &relax, &s, &q, p, B, reg_err);
     rch_apriori_box(c, X, s.V, s.tg, A);
 }

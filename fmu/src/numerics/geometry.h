@@ -11,6 +11,12 @@ typedef struct {
     double x, y;
 } nsb_pt;
 
+/* The cross product (a - o) x (b - o): > 0 when o, a, b turn counter-clockwise. */
+static inline double geo_cross(nsb_pt o, nsb_pt a, nsb_pt b)
+{
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
 /* Andrew's monotone chain: the convex hull of n points, counter-clockwise, written over
  * pts (first n entries); returns its vertex count (collinear points dropped; 1 or 2 for
  * degenerate input). tmp must hold 2 n points. */

@@ -109,26 +109,12 @@ static void best_move(const nsb_zono *z, const int *order, const int *alive, int
     }
 }
 
-void zono_reduce(nsb_zono *z, int max_gen)
+/* Costs are compared in units of each axis' hull half-width (metres and radians do not
+ * compare, and a cost is what it adds relative to the set's extent): wt = 1 / half-width. */
+static void axis_weights(const nsb_zono *z, double wt[3])
 {
-    if (z->m <= max_gen) {
-        return;
-    }
-    /* Remove m - (max_gen - 3) generators (the box takes 3 slots), cheapest first, by two
-     * moves: box a generator (Girard: costs |g|_1 - |g|_inf, nothing for an axis-aligned
-     * one), or merge two nearly parallel generators g, h into g + s h (s = +-1):
-     *   g a + h b = (g + s h) (a + s b)/2 + (g - s h) (a - s b)/2,  both factors in [-1, 1],
-     * so the set is inside (g + s h) e1 + box(|g - s h|), which costs |g - s h|_1. Generators
-     * made by the same noise at neighbouring samples have gone through nearly the same maps
-     * and are nearly parallel: merging them loses far less than boxing them (on the
-     * Section 3.2 segment the y width at step 250 over the inner bound: 1.35 with boxing
-     * alone). Candidates for a merge are neighbours in the order of their direction in the
-     * (x, y) plane. */
-    const int n = z->m;
-    /* costs are compared in units of each axis' hull half-width (metres and radians do not
-     * compare, and a cost is what it adds relative to the set's extent) */
-    double wt[3] = {0.0, 0.0, 0.0};
-    for (int j = 0; j < n; j++) {
+    wt[0] = wt[1] = wt[2] = 0.0;
+    for (int j = 0; j < z->m; j++) {
         for (int i = 0; i < 3; i++) {
             wt[i] += fabs(z->g[j][i]);
         }
@@ -136,13 +122,18 @@ void zono_reduce(nsb_zono *z, int max_gen)
     for (int i = 0; i < 3; i++) {
         wt[i] = wt[i] > 0.0 ? 1.0 / wt[i] : 0.0;
     }
-    int order[NSB_ZONO_CAP], alive[NSB_ZONO_CAP];
+}
+
+/* The generators in the order of their direction in the (x, y) plane modulo pi (a
+ * generator and its negative are the same), by a pseudo-angle that increases with it:
+ * y / (x + |y|) of the representative with x > 0 (or x = 0, y >= 0), in (-1, 1]; 0 for no
+ * (x, y) part. Every generator starts alive. */
+static void direction_order(const nsb_zono *z, int order[], int alive[])
+{
+    const int n = z->m;
     double key[NSB_ZONO_CAP];
     for (int j = 0; j < n; j++) {
-        double *g = z->g[j];
-        /* the direction in the (x, y) plane modulo pi (a generator and its negative are the
-         * same), by a pseudo-angle that increases with it: y / (x + |y|) of the
-         * representative with x > 0 (or x = 0, y >= 0), in (-1, 1]; 0 for no (x, y) part */
+        const double *g = z->g[j];
         const int flip = g[0] < 0.0 || (g[0] == 0.0 && g[1] < 0.0);
         const double x = flip ? -g[0] : g[0], y = flip ? -g[1] : g[1];
         const double den = x + fabs(y);
@@ -159,54 +150,92 @@ void zono_reduce(nsb_zono *z, int max_gen)
         }
         order[b + 1] = v;
     }
-    /* each position's cheapest move, kept up to date for the positions a move touches (its
-     * own and the MERGE_WINDOW live ones before each changed one) */
+}
+
+/* The cheapest move of every live position: at most one call per step of the removal
+ * loop re-ranks a position; this is that loop's state. */
+typedef struct {
+    int order[NSB_ZONO_CAP], alive[NSB_ZONO_CAP];
     double cost[NSB_ZONO_CAP];
     int with[NSB_ZONO_CAP]; /* -1: box; else the position to merge into this one */
+    double wt[3];
+    int n;
+} moves_t;
+
+/* Make the cheapest move (box the generator at position bi, or merge position with[bi]
+ * into it), its loss into box; the moves of the positions it touches re-ranked (its own
+ * and the MERGE_WINDOW live ones before each changed one). */
+static void make_move(nsb_zono *z, moves_t *mv, int bi, double box[3])
+{
+    const int bj = mv->with[bi];
+    double *g = z->g[mv->order[bi]];
+    if (bj < 0) {
+        for (int i = 0; i < 3; i++) {
+            box[i] = iv_add_up(box[i], fabs(g[i]));
+        }
+        mv->alive[mv->order[bi]] = 0;
+    } else {
+        const double *h = z->g[mv->order[bj]];
+        const double sg = align(g, h);
+        double rest[3];
+        merge_rest(g, h, sg, rest);
+        for (int i = 0; i < 3; i++) {
+            box[i] = iv_add_up(box[i], rest[i]);
+            g[i] = g[i] + sg * h[i];
+        }
+        mv->alive[mv->order[bj]] = 0;
+        best_move(z, mv->order, mv->alive, mv->n, bi, mv->wt, &mv->cost[bi], &mv->with[bi]);
+    }
+    const int changed[2] = {bi, bj};
+    for (int c = 0; c < 2; c++) {
+        for (int p = changed[c] - 1, seen = 0; changed[c] >= 0 && p >= 0 && seen < MERGE_WINDOW;
+             p--) {
+            if (mv->alive[mv->order[p]]) {
+                best_move(z, mv->order, mv->alive, mv->n, p, mv->wt, &mv->cost[p],
+                          &mv->with[p]);
+                seen++;
+            }
+        }
+    }
+}
+
+void zono_reduce(nsb_zono *z, int max_gen)
+{
+    if (z->m <= max_gen) {
+        return;
+    }
+    /* Remove m - (max_gen - 3) generators (the box takes 3 slots), cheapest first, by two
+     * moves: box a generator (Girard: costs |g|_1 - |g|_inf, nothing for an axis-aligned
+     * one), or merge two nearly parallel generators g, h into g + s h (s = +-1):
+     *   g a + h b = (g + s h) (a + s b)/2 + (g - s h) (a - s b)/2,  both factors in [-1, 1],
+     * so the set is inside (g + s h) e1 + box(|g - s h|), which costs |g - s h|_1. Generators
+     * made by the same noise at neighbouring samples have gone through nearly the same maps
+     * and are nearly parallel: merging them loses far less than boxing them (on the
+     * Section 3.2 segment the y width at step 250 over the inner bound: 1.35 with boxing
+     * alone). Candidates for a merge are neighbours in the order of their direction in the
+     * (x, y) plane. */
+    const int n = z->m;
+    moves_t mv;
+    mv.n = n;
+    axis_weights(z, mv.wt);
+    direction_order(z, mv.order, mv.alive);
     for (int p = 0; p < n; p++) {
-        best_move(z, order, alive, n, p, wt, &cost[p], &with[p]);
+        best_move(z, mv.order, mv.alive, n, p, mv.wt, &mv.cost[p], &mv.with[p]);
     }
     double box[3] = {0.0, 0.0, 0.0};
     for (int left = n - (max_gen - 3); left > 0; left--) {
         double best = INFINITY;
         int bi = -1;
         for (int p = 0; p < n; p++) {
-            if (alive[order[p]] && cost[p] < best) {
-                best = cost[p], bi = p;
+            if (mv.alive[mv.order[p]] && mv.cost[p] < best) {
+                best = mv.cost[p], bi = p;
             }
         }
-        const int bj = with[bi];
-        double *g = z->g[order[bi]];
-        if (bj < 0) {
-            for (int i = 0; i < 3; i++) {
-                box[i] = iv_add_up(box[i], fabs(g[i]));
-            }
-            alive[order[bi]] = 0;
-        } else {
-            const double *h = z->g[order[bj]];
-            const double sg = align(g, h);
-            double rest[3];
-            merge_rest(g, h, sg, rest);
-            for (int i = 0; i < 3; i++) {
-                box[i] = iv_add_up(box[i], rest[i]);
-                g[i] = g[i] + sg * h[i];
-            }
-            alive[order[bj]] = 0;
-            best_move(z, order, alive, n, bi, wt, &cost[bi], &with[bi]);
-        }
-        const int changed[2] = {bi, bj};
-        for (int c = 0; c < 2; c++) {
-            for (int p = changed[c] - 1, seen = 0; changed[c] >= 0 && p >= 0 && seen < MERGE_WINDOW; p--) {
-                if (alive[order[p]]) {
-                    best_move(z, order, alive, n, p, wt, &cost[p], &with[p]);
-                    seen++;
-                }
-            }
-        }
+        make_move(z, &mv, bi, box);
     }
     int m = 0;
     for (int j = 0; j < n; j++) {
-        if (alive[j] && l1(z->g[j]) > 0.0) {
+        if (mv.alive[j] && l1(z->g[j]) > 0.0) {
             memmove(z->g[m], z->g[j], sizeof z->g[j]);
             m++;
         }

@@ -189,55 +189,65 @@ static const nsb_obstacle *widened(const nsb_fs_spec *sp, const nsb_obstacle *ob
     return buf;
 }
 
-static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
-                      const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
-                      const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+/* The swept space of a plan, block by block: each block's footprint hull points and its
+ * a priori box (for the moving obstacles' occupancies). */
+typedef struct {
+    double apriori[NSB_FS_BLOCKS * 6];
+    nsb_pt pts[(NSB_FS_BLOCKS + 1) * 12];
+    int np, blocks, per; /* points, blocks, samples per block */
+} fs_sweep;
+
+/* The nominal path of samples [k0, k1) of the plan (from + k) from q, open loop: q, the
+ * length s and time t advanced to the block's end, the block's displacement (Dx, Dy) and
+ * turn TH from c, unwrapped; returns the largest sagitta of its arcs. */
+static double advance_block(const nsb_fs_spec *sp, const nsb_fs_plan *plan, int from, int k0,
+                            int k1, const nsb_pose *c, nsb_pose *q, double *s, double *t,
+                            nsb_iv *Dx, nsb_iv *Dy, nsb_iv *TH)
+{
+    const double dt = sp->dt;
+    *Dx = iv_pt(q->x), *Dy = iv_pt(q->y), *TH = iv_pt(q->th - c->th);
+    double sag = 0.0;
+    for (int k = k0; k < k1; k++) {
+        const double V = plan->V[from + k], tg = plan->tg[from + k];
+        const double L = V * dt, cv = fabs(tg) / sp->lim.l_b;
+        const double sg = L * L * cv / 8.0;
+        sag = sg > sag ? sg : sag;
+        nsb_pose nq = *q;
+        nsb_plant_step(&sp->lim, &nq, V, atan(tg), NULL, dt, NULL, NULL);
+        nq.th = q->th + nsb_wrap(nq.th - q->th); /* unwrapped (the step wraps) */
+        *q = nq;
+        *s += L;
+        *t += dt;
+        *Dx = iv_hull(*Dx, iv_pt(q->x));
+        *Dy = iv_hull(*Dy, iv_pt(q->y));
+        *TH = iv_hull(*TH, iv_pt(q->th - c->th));
+    }
+    return sag;
+}
+
+/* The plan's swept space from the box x0 (nominal pose c), n samples from sample from;
+ * res gets the end box, samples, stop time and distance. 0: a heading range too wide for
+ * the footprint (not verified). */
+static int sweep_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                      const nsb_fs_plan *plan, int from, int n, fs_sweep *w,
                       nsb_fs_result *res)
 {
-    if (!res) {
-        return -1;
-    }
-    not_verified(res);
-    if (!sp || !x0 || !c || !plan || !spec_ok(sp) || plan->n < 0 || plan->n > NSB_FS_MAX ||
-        from < 0 || (no > 0 && !obs) || no < 0 || !iv_is_finite(x0[0]) ||
-        !iv_is_finite(x0[1]) || !iv_is_finite(x0[2]) || !isfinite(c->x + c->y + c->th)) {
-        return -1;
-    }
-    const double dt = sp->dt;
-    const int n = plan->n - from > 0 ? plan->n - from : 0;
     /* the start offsets: alpha = theta - c.th over the box */
     const nsb_iv A = iv_sub(x0[2], iv_pt(c->th));
     const nsb_iv cA = iv_cos(A), sA = iv_sin(A);
-    /* the nominal path from c, open loop, block by block */
     int nb = n < NSB_FS_BLOCKS ? n : NSB_FS_BLOCKS;
     nb = nb < 1 ? 1 : nb;
-    const int per = n > 0 ? (n + nb - 1) / nb : 1;
-    double apriori[NSB_FS_BLOCKS * 6];
-    nsb_pt pts[(NSB_FS_BLOCKS + 1) * 12], tmp[2 * (NSB_FS_BLOCKS + 1) * 12];
-    int np = 0, blocks = 0;
+    w->per = n > 0 ? (n + nb - 1) / nb : 1;
+    w->np = 0;
+    w->blocks = 0;
     /* displacement from c's position and the heading, unwrapped, along the nominal path */
     nsb_pose q = {0.0, 0.0, c->th};
     double s = 0.0, t = 0.0;
     const double W3 = sp->w_bound[2];
-    for (int k0 = 0; k0 < n; k0 += per, blocks++) {
-        const int k1 = k0 + per < n ? k0 + per : n;
-        nsb_iv Dx = iv_pt(q.x), Dy = iv_pt(q.y), TH = iv_pt(q.th - c->th);
-        double sag = 0.0;
-        for (int k = k0; k < k1; k++) {
-            const double V = plan->V[from + k], tg = plan->tg[from + k];
-            const double L = V * dt, cv = fabs(tg) / sp->lim.l_b;
-            const double sg = L * L * cv / 8.0;
-            sag = sg > sag ? sg : sag;
-            nsb_pose nq = q;
-            nsb_plant_step(&sp->lim, &nq, V, atan(tg), NULL, dt, NULL, NULL);
-            nq.th = q.th + nsb_wrap(nq.th - q.th); /* unwrapped (the step wraps) */
-            q = nq;
-            s += L;
-            t += dt;
-            Dx = iv_hull(Dx, iv_pt(q.x));
-            Dy = iv_hull(Dy, iv_pt(q.y));
-            TH = iv_hull(TH, iv_pt(q.th - c->th));
-        }
+    for (int k0 = 0; k0 < n; k0 += w->per, w->blocks++) {
+        const int k1 = k0 + w->per < n ? k0 + w->per : n;
+        nsb_iv Dx, Dy, TH;
+        const double sag = advance_block(sp, plan, from, k0, k1, c, &q, &s, &t, &Dx, &Dy, &TH);
         const double slack = FS_SLACK * (1.0 + s);
         const double e3 = iv_mul_up(W3, t) + slack;
         const double e[3] = {iv_add_up(iv_add_up(iv_mul_up(e3, s), iv_mul_up(sp->w_bound[0], t)),
@@ -252,41 +262,42 @@ static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
             place(x0, cA, sA, iv_pt(q.x), iv_pt(q.y), iv_pt(q.th - c->th), e, E);
             memcpy(res->end, E, sizeof E);
         }
-        const int m = geo_footprint_hull(&sp->fp, B[0], B[1], B[2], pts + np);
+        const int m = geo_footprint_hull(&sp->fp, B[0], B[1], B[2], w->pts + w->np);
         if (m == 0) {
             return 0; /* a heading range too wide for the footprint: not verified */
         }
-        np += m;
+        w->np += m;
         for (int i = 0; i < 3; i++) {
-            apriori[6 * blocks + 2 * i] = B[i].lo;
-            apriori[6 * blocks + 2 * i + 1] = B[i].hi;
+            w->apriori[6 * w->blocks + 2 * i] = B[i].lo;
+            w->apriori[6 * w->blocks + 2 * i + 1] = B[i].hi;
         }
     }
     if (n == 0) { /* standing: the box itself */
         memcpy(res->end, x0, 3 * sizeof *x0);
-        const int m = geo_footprint_hull(&sp->fp, x0[0], x0[1], x0[2], pts);
+        const int m = geo_footprint_hull(&sp->fp, x0[0], x0[1], x0[2], w->pts);
         if (m == 0) {
             return 0;
         }
-        np = m;
+        w->np = m;
         for (int i = 0; i < 3; i++) {
-            apriori[2 * i] = x0[i].lo;
-            apriori[2 * i + 1] = x0[i].hi;
+            w->apriori[2 * i] = x0[i].lo;
+            w->apriori[2 * i + 1] = x0[i].hi;
         }
-        blocks = 1;
+        w->blocks = 1;
     }
     res->samples = n;
-    res->t_stop = n * dt;
+    res->t_stop = n * sp->dt;
     res->dist = s;
-    int h = geo_convex_hull(pts, np, tmp);
-    if (h > 32) {
-        h = geo_hull_reduce(pts, h, 32);
-    }
-    memcpy(res->hull, pts, (size_t)h * sizeof *pts);
-    res->hull_n = h;
-    const nsb_motion mv = {apriori, blocks, per * dt, sp->fp, sp->obs_a_max};
-    /* only what can be near: the borders' stretch and the obstacles within NEAR of the swept
-     * space (a moving one: within NEAR plus how far it can come until the stop) */
+    return 1;
+}
+
+/* The swept hull (h points) against what can be near it: the borders' stretch and the
+ * obstacles within NEAR of it (a moving one: within NEAR plus how far it can come until
+ * the stop); the fast separation test first, the full risk check when that fails. */
+static int check_swept(const nsb_fs_spec *sp, const nsb_pt *pts, int h, const nsb_motion *mv,
+                       const nsb_pt *left, int nl, const nsb_pt *right, int nr,
+                       const nsb_obstacle *obs, int no, nsb_fs_result *res)
+{
     double bx0 = pts[0].x, bx1 = pts[0].x, by0 = pts[0].y, by1 = pts[0].y;
     for (int i = 1; i < h; i++) {
         bx0 = fmin(bx0, pts[i].x), bx1 = fmax(bx1, pts[i].x);
@@ -309,7 +320,7 @@ static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
         }
     }
     if (clear_fast(sp, pts, h, bx0, bx1, by0, by1, left + l0, ln, right + r0, rn, near, nn,
-                   &mv, &res->clearance)) {
+                   mv, &res->clearance)) {
         res->verified = 1;
         res->kind = NSB_RISK_NONE;
         res->obstacle = -1;
@@ -317,7 +328,7 @@ static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
         return 0;
     }
     nsb_risk rk;
-    if (nsb_risk_check(pts, h, left + l0, ln, right + r0, rn, near, nn, sp->margin, &mv,
+    if (nsb_risk_check(pts, h, left + l0, ln, right + r0, rn, near, nn, sp->margin, mv,
                        &rk) != 0) {
         return -1;
     }
@@ -335,6 +346,36 @@ static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
         }
     }
     return 0;
+}
+
+static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                      const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                      const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                      nsb_fs_result *res)
+{
+    if (!res) {
+        return -1;
+    }
+    not_verified(res);
+    if (!sp || !x0 || !c || !plan || !spec_ok(sp) || plan->n < 0 || plan->n > NSB_FS_MAX ||
+        from < 0 || (no > 0 && !obs) || no < 0 || !iv_is_finite(x0[0]) ||
+        !iv_is_finite(x0[1]) || !iv_is_finite(x0[2]) || !isfinite(c->x + c->y + c->th)) {
+        return -1;
+    }
+    const int n = plan->n - from > 0 ? plan->n - from : 0;
+    fs_sweep w;
+    if (!sweep_plan(sp, x0, c, plan, from, n, &w, res)) {
+        return 0;
+    }
+    nsb_pt tmp[2 * (NSB_FS_BLOCKS + 1) * 12];
+    int h = geo_convex_hull(w.pts, w.np, tmp);
+    if (h > 32) {
+        h = geo_hull_reduce(w.pts, h, 32);
+    }
+    memcpy(res->hull, w.pts, (size_t)h * sizeof *w.pts);
+    res->hull_n = h;
+    const nsb_motion mv = {w.apriori, w.blocks, w.per * sp->dt, sp->fp, sp->obs_a_max};
+    return check_swept(sp, w.pts, h, &mv, left, nl, right, nr, obs, no, res);
 }
 
 int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,

@@ -214,6 +214,161 @@ static int candidates(const nsb_policy *pol, const nsb_waypoint *t, const nsb_po
                                pol->adapt_tries);
 }
 
+/* What one assessment carries from lever to lever: its inputs, the spec with the K_theta
+ * being tried, the last analysis and the best so far, and the decision taken. */
+typedef struct {
+    const nsb_policy *pol;
+    const nsb_waypoint *t;
+    const nsb_pose *p;
+    const nsb_iv *x0;
+    const nsb_env *env;
+    nsb_hull_acc *acc;
+    double *apriori;
+    nsb_motion mv;
+    double time;
+    int cur;
+    nsb_msgs *log;
+    nsb_reach_spec sp;
+    nsb_reach_result res, best_res;
+    nsb_risk rk, best_rk;
+    double K, th_R;
+    int tried, mitigated;
+    nsb_policy_out *out;
+} assess_t;
+
+/* The nominal analysis' prediction into the log (and its theta_R). */
+static void report_nominal(assess_t *a)
+{
+    const nsb_risk *rk = &a->rk;
+    if (!rk->risk) {
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle "
+            "%.3f m)", a->time, a->cur, isnan(rk->clear[0]) ? 1e9 : rk->clear[0],
+            isnan(rk->clear[1]) ? 1e9 : rk->clear[1], isnan(rk->clear[2]) ? 1e9 : rk->clear[2]);
+        return;
+    }
+    a->th_R = nsb_policy_theta_R(a->env, &a->res, rk, a->p);
+    say(a->log, "logRisk", "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), "
+        "depth %.3f m, theta_R %.2f deg%s", a->time, a->cur, nsb_policy_what(rk->kind),
+        rk->kind == NSB_RISK_OBSTACLE ? a->env->slot[rk->obstacle] : -1, rk->depth,
+        a->th_R * 180.0 / NSB_PI, rk->first_step >= 0 ? " (moving obstacle)" : "");
+    if (rk->first_step >= 0) {
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: occupancies overlap in samples %d..%d "
+            "(t + %.2f .. %.2f s)", a->time, a->cur, rk->first_step, rk->last_step,
+            rk->first_step * a->sp.dt, (rk->last_step + 1) * a->sp.dt);
+    }
+}
+
+/* Algorithm 3: the K_theta candidates that turn the reachable space by theta_R,
+ * re-verified in order (with the early stop), the first clear one kept, else the least
+ * deep verified one. */
+static void adapt_gain(assess_t *a)
+{
+    const nsb_policy *pol = a->pol;
+    double Ks[NSB_GAIN_TABLE], rot[NSB_GAIN_TABLE];
+    int idx[10], nt;
+    const int nc = candidates(pol, a->t, a->p, a->sp.dt, &a->res, a->th_R, Ks, rot, &nt, idx);
+    for (int c = 0; c < nc && !a->mitigated; c++) {
+        a->sp.gains.K_th = Ks[idx[c]];
+        nsb_policy_stop_ctx sc = {a->env, NSB_LESS_DEEP * a->best_rk.depth};
+        const nsb_reach_stop stop = {nsb_policy_stop, &sc, NSB_STOP_EVERY};
+        nsb_reach_until(&a->sp, a->t, a->x0, a->acc, &a->res, NULL, a->apriori,
+                        pol->early_stop ? &stop : NULL);
+        a->tried++;
+        a->out->analyses++;
+        if (a->res.reason == NSB_RR_STOPPED) { /* neither clear nor better than the best */
+            say(a->log, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s",
+                a->time, a->cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, a->res.message);
+            continue;
+        }
+        nsb_policy_check(a->env, &a->res, &a->mv, &a->rk);
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s",
+            a->time, a->cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, a->res.message,
+            a->rk.risk ? "still enters " : "clear", a->rk.risk ? nsb_policy_what(a->rk.kind) : "");
+        if (!a->rk.risk && a->res.status == NSB_RS_VERIFIED) {
+            a->mitigated = 1;
+            a->K = Ks[idx[c]];
+            a->best_res = a->res, a->best_rk = a->rk;
+        } else if (a->rk.risk && a->res.status == NSB_RS_VERIFIED &&
+                   a->rk.depth < NSB_LESS_DEEP * a->best_rk.depth) {
+            a->K = Ks[idx[c]];
+            a->best_res = a->res, a->best_rk = a->rk;
+        }
+    }
+    if (nc == 0) {
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] of "
+            "the %s table turns the reachable space by %.2f deg%s", a->time, a->cur, Ks[0],
+            Ks[nt - 1], pol->adapt_mode == 2 ? "segment's" : "offline",
+            a->th_R * 180.0 / NSB_PI, pol->adapt_mode == 2 ? " (saturated steering?)"
+                                      : " (the offline table ignores the start errors)");
+    } else if (!a->mitigated) {
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: unmitigated after %d re-verifications; "
+            "keeping K_theta %.4g (depth %.3f m)", a->time, a->cur, a->tried, a->K,
+            a->best_rk.depth);
+    }
+}
+
+/* Waiting for a moving obstacle that no speed clears: the footprint of the current box
+ * against the occupancy over the recheck interval (and twice that, for margin). */
+static void stop_for_moving(assess_t *a)
+{
+    const int n = 2 * a->pol->slow_recheck < NSB_POLICY_HORIZON ? 2 * a->pol->slow_recheck
+                                                                 : NSB_POLICY_HORIZON;
+    for (int k = 0; k < n; k++) {
+        for (int j = 0; j < 3; j++) {
+            a->apriori[6 * k + 2 * j] = a->x0[j].lo;
+            a->apriori[6 * k + 2 * j + 1] = a->x0[j].hi;
+        }
+    }
+    nsb_motion stopped = a->mv;
+    stopped.steps = n;
+    int f = -1, l = -1;
+    double cl;
+    nsb_pt pa, pb;
+    const nsb_obstacle *o = &a->env->obs[a->best_rk.obstacle];
+    const int overl = nsb_risk_moving(&stopped, o, a->env->LD, &f, &l, &cl, &pa, &pb);
+    a->out->speed_factor = 0.0;
+    a->mitigated = overl == 0;
+    say(a->log, "logRisk", "t = %.3f s: wp[%d]: stop for obstacle slot %d: %s (clearance "
+        "%.3f m over the next %.2f s)", a->time, a->cur, a->env->slot[a->best_rk.obstacle],
+        overl ? "still overlaps, stopping is the least risk" : "clear", cl, n * a->sp.dt);
+}
+
+/* Speed as a lever (after K_theta): a moving obstacle's occupancy that still overlaps, or
+ * a prediction that acts (an LD-grown obstacle, a border itself), is re-verified at lower
+ * set-point speeds, the first clear one kept; a moving obstacle that none clears is
+ * waited for (stop), anything else is left to the fail-safe, which stops the ego before
+ * it if the risk is real. */
+static void speed_lever(assess_t *a, int moving)
+{
+    static const double F[3] = {0.75, 0.5, 0.25};
+    for (int c = 0; c < 3 && !a->mitigated; c++) {
+        nsb_reach_spec ss = a->sp;
+        nsb_waypoint ts = *a->t;
+        ss.gains.K_th = a->K;
+        ts.V_T *= F[c]; /* (V_max stays: the command may not drop faster than b_max) */
+        nsb_reach(&ss, &ts, a->x0, a->acc, &a->res, NULL, a->apriori);
+        nsb_policy_check(a->env, &a->res, &a->mv, &a->rk);
+        a->out->analyses++;
+        a->tried++;
+        const int still = moving ? a->rk.risk : nsb_policy_acts(a->env, &a->res, &a->mv, &a->rk);
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s",
+            a->time, a->cur, F[c], ts.V_T, a->res.message, still ? "still overlaps" : "clear");
+        if (!still && a->res.status == NSB_RS_VERIFIED) {
+            a->mitigated = 1;
+            a->out->speed_factor = F[c];
+            a->best_res = a->res, a->best_rk = a->rk;
+            a->out->speed_changed = 1;
+        }
+    }
+    if (!a->mitigated && !moving) {
+        say(a->log, "logRisk", "t = %.3f s: wp[%d]: unmitigated at every speed: driving on "
+            "under the verified fail-safe", a->time, a->cur);
+    }
+    if (!a->mitigated && moving) {
+        stop_for_moving(a);
+    }
+}
+
 int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *spec, const nsb_waypoint *t,
                       const nsb_pose *p, const nsb_iv x0[3], const nsb_env *env,
                       nsb_hull_acc *acc, double *apriori, double obs_a_max, double time,
@@ -225,145 +380,38 @@ int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *spec, const n
         return -1;
     }
     memset(out, 0, sizeof *out);
-    nsb_reach_spec sp = *spec;
+    assess_t a = {.pol = pol, .t = t, .p = p, .x0 = x0, .env = env, .acc = acc,
+                  .apriori = apriori, .time = time, .cur = cur, .log = log, .sp = *spec,
+                  .out = out};
     const double K_nom = pol->gains.K_th;
-    sp.gains.K_th = K_nom;
-    const nsb_motion mv = {apriori, 0, sp.dt, sp.fp, obs_a_max};
-    nsb_reach_result res;
-    nsb_risk rk;
-    nsb_reach(&sp, t, x0, acc, &res, NULL, apriori);
-    nsb_policy_check(env, &res, &mv, &rk);
+    a.sp.gains.K_th = K_nom;
+    a.mv = (nsb_motion){apriori, 0, a.sp.dt, a.sp.fp, obs_a_max};
+    nsb_reach(&a.sp, t, x0, acc, &a.res, NULL, apriori);
+    nsb_policy_check(env, &a.res, &a.mv, &a.rk);
     out->analyses = 1;
-    nsb_reach_result best_res = res;
-    nsb_risk best_rk = rk;
-    double K = K_nom, th_R = 0.0;
-    int tried = 0, mitigated = 0;
-    out->risk = rk.risk;
-    if (rk.risk) {
-        th_R = nsb_policy_theta_R(env, &res, &rk, p);
-        say(log, "logRisk", "t = %.3f s: wp[%d]: predicted intersection with %s (slot %d), "
-            "depth %.3f m, theta_R %.2f deg%s", time, cur, nsb_policy_what(rk.kind),
-            rk.kind == NSB_RISK_OBSTACLE ? env->slot[rk.obstacle] : -1, rk.depth,
-            th_R * 180.0 / NSB_PI, rk.first_step >= 0 ? " (moving obstacle)" : "");
-        if (rk.first_step >= 0) {
-            say(log, "logRisk", "t = %.3f s: wp[%d]: occupancies overlap in samples %d..%d "
-                "(t + %.2f .. %.2f s)", time, cur, rk.first_step, rk.last_step,
-                rk.first_step * sp.dt, (rk.last_step + 1) * sp.dt);
-        }
-    } else {
-        say(log, "logRisk", "t = %.3f s: wp[%d]: clear (left %.3f m, right %.3f m, obstacle "
-            "%.3f m)", time, cur, isnan(rk.clear[0]) ? 1e9 : rk.clear[0],
-            isnan(rk.clear[1]) ? 1e9 : rk.clear[1], isnan(rk.clear[2]) ? 1e9 : rk.clear[2]);
-    }
-    if (rk.risk && pol->adapt_mode != 0 && th_R != 0.0) {
-        double Ks[NSB_GAIN_TABLE], rot[NSB_GAIN_TABLE];
-        int idx[10], nt;
-        const int nc = candidates(pol, t, p, sp.dt, &res, th_R, Ks, rot, &nt, idx);
-        for (int c = 0; c < nc && !mitigated; c++) {
-            sp.gains.K_th = Ks[idx[c]];
-            nsb_policy_stop_ctx sc = {env, NSB_LESS_DEEP * best_rk.depth};
-            const nsb_reach_stop stop = {nsb_policy_stop, &sc, NSB_STOP_EVERY};
-            nsb_reach_until(&sp, t, x0, acc, &res, NULL, apriori,
-                            pol->early_stop ? &stop : NULL);
-            tried++;
-            out->analyses++;
-            if (res.reason == NSB_RR_STOPPED) { /* neither clear nor better than the best */
-                say(log, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s",
-                    time, cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message);
-                continue;
-            }
-            nsb_policy_check(env, &res, &mv, &rk);
-            say(log, "logRisk", "t = %.3f s: wp[%d]: K_theta %.4g (rotation %.2f deg): %s, %s%s",
-                time, cur, Ks[idx[c]], rot[idx[c]] * 180.0 / NSB_PI, res.message,
-                rk.risk ? "still enters " : "clear", rk.risk ? nsb_policy_what(rk.kind) : "");
-            if (!rk.risk && res.status == NSB_RS_VERIFIED) {
-                mitigated = 1;
-                K = Ks[idx[c]];
-                best_res = res, best_rk = rk;
-            } else if (rk.risk && res.status == NSB_RS_VERIFIED &&
-                       rk.depth < NSB_LESS_DEEP * best_rk.depth) {
-                K = Ks[idx[c]];
-                best_res = res, best_rk = rk;
-            }
-        }
-        if (nc == 0) {
-            say(log, "logRisk", "t = %.3f s: wp[%d]: unmitigated: no K_theta in [%.3g, %.3g] of "
-                "the %s table turns the reachable space by %.2f deg%s", time, cur, Ks[0],
-                Ks[nt - 1], pol->adapt_mode == 2 ? "segment's" : "offline",
-                th_R * 180.0 / NSB_PI, pol->adapt_mode == 2 ? " (saturated steering?)"
-                                       : " (the offline table ignores the start errors)");
-        } else if (!mitigated) {
-            say(log, "logRisk", "t = %.3f s: wp[%d]: unmitigated after %d re-verifications; "
-                "keeping K_theta %.4g (depth %.3f m)", time, cur, tried, K, best_rk.depth);
-        }
+    a.best_res = a.res;
+    a.best_rk = a.rk;
+    a.K = K_nom;
+    a.th_R = 0.0;
+    out->risk = a.rk.risk;
+    report_nominal(&a);
+    if (a.rk.risk && pol->adapt_mode != 0 && a.th_R != 0.0) {
+        adapt_gain(&a);
     }
     out->speed_factor = 1.0;
-    const int moving = best_rk.kind == NSB_RISK_OBSTACLE && best_rk.first_step >= 0;
-    if (best_rk.risk && !mitigated && pol->slow_on &&
-        (moving || (pol->slow_static && nsb_policy_acts(env, &best_res, &mv, &best_rk)))) {
-        /* speed as a lever (after K_theta): a moving obstacle's occupancy that still
-         * overlaps, or a prediction that acts (an LD-grown obstacle, a border itself), is
-         * re-verified at lower set-point speeds, the first clear one kept; a moving obstacle
-         * that none clears is waited for (stop), anything else is left to the fail-safe,
-         * which stops the ego before it if the risk is real */
-        static const double F[3] = {0.75, 0.5, 0.25};
-        for (int c = 0; c < 3 && !mitigated; c++) {
-            nsb_reach_spec ss = sp;
-            nsb_waypoint ts = *t;
-            ss.gains.K_th = K;
-            ts.V_T *= F[c]; /* (V_max stays: the command may not drop faster than b_max) */
-            nsb_reach(&ss, &ts, x0, acc, &res, NULL, apriori);
-            nsb_policy_check(env, &res, &mv, &rk);
-            out->analyses++;
-            tried++;
-            const int still = moving ? rk.risk : nsb_policy_acts(env, &res, &mv, &rk);
-            say(log, "logRisk", "t = %.3f s: wp[%d]: speed x%.2f (V_T %.2f m/s): %s, %s", time,
-                cur, F[c], ts.V_T, res.message, still ? "still overlaps" : "clear");
-            if (!still && res.status == NSB_RS_VERIFIED) {
-                mitigated = 1;
-                out->speed_factor = F[c];
-                best_res = res, best_rk = rk;
-                out->speed_changed = 1;
-            }
-        }
-        if (!mitigated && !moving) {
-            say(log, "logRisk", "t = %.3f s: wp[%d]: unmitigated at every speed: driving on "
-                "under the verified fail-safe", time, cur);
-        }
-        if (!mitigated && moving) {
-            /* stop: the footprint of the current box against the occupancy over the recheck
-             * interval (and twice that, for margin) */
-            const int n = 2 * pol->slow_recheck < NSB_POLICY_HORIZON ? 2 * pol->slow_recheck
-                                                                      : NSB_POLICY_HORIZON;
-            for (int k = 0; k < n; k++) {
-                for (int j = 0; j < 3; j++) {
-                    apriori[6 * k + 2 * j] = x0[j].lo;
-                    apriori[6 * k + 2 * j + 1] = x0[j].hi;
-                }
-            }
-            nsb_motion stopped = mv;
-            stopped.steps = n;
-            int f = -1, l = -1;
-            double cl;
-            nsb_pt a, b;
-            const nsb_obstacle *o = &env->obs[best_rk.obstacle];
-            const int overl = nsb_risk_moving(&stopped, o, env->LD, &f, &l, &cl, &a, &b);
-            out->speed_factor = 0.0;
-            mitigated = overl == 0;
-            say(log, "logRisk", "t = %.3f s: wp[%d]: stop for obstacle slot %d: %s (clearance "
-                "%.3f m over the next %.2f s)", time, cur, env->slot[best_rk.obstacle],
-                overl ? "still overlaps, stopping is the least risk" : "clear", cl,
-                n * sp.dt);
-        }
+    const int moving = a.best_rk.kind == NSB_RISK_OBSTACLE && a.best_rk.first_step >= 0;
+    if (a.best_rk.risk && !a.mitigated && pol->slow_on &&
+        (moving || (pol->slow_static && nsb_policy_acts(env, &a.best_res, &a.mv, &a.best_rk)))) {
+        speed_lever(&a, moving);
     }
-    out->K = K;
-    out->th_R = th_R;
-    out->mitigated = mitigated;
-    out->unmitigated = best_rk.risk && !mitigated;
-    out->tried = tried;
-    out->last_status = res.status;
-    out->res = best_res;
-    out->rk = best_rk;
+    out->K = a.K;
+    out->th_R = a.th_R;
+    out->mitigated = a.mitigated;
+    out->unmitigated = a.best_rk.risk && !a.mitigated;
+    out->tried = a.tried;
+    out->last_status = a.res.status;
+    out->res = a.best_res;
+    out->rk = a.best_rk;
     return 0;
 }
 
