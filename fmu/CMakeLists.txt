@@ -85,7 +85,8 @@ foreach(FMI 2 3)
     add_custom_command(
       OUTPUT ${GEN_OUT}
       COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${MODEL} ${GEN} ${FMI}
-      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${SRC}/base/sizes.h
+      DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gen_fmu.py ${CMAKE_CURRENT_SOURCE_DIR}/fmu_tables.py
+              ${SRC}/base/sizes.h
       COMMENT "Generating the ${MODEL} variable table (FMI ${FMI})")
 
     add_library(${TARGET} SHARED ${MODEL_DIR}/all.c ${GEN}/vars.h)

@@ -46,7 +46,30 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
     its entries (red crosses)."""
     fig, ax = plt.subplots(figsize=(12, 8))
     fig.subplots_adjust(right=0.76)
-    for a in analyses or []:
+    _draw_analyses(ax, analyses or [])
+    g = geom if geom is not None else (road.geometry(scn.road) if scn.road is not None else None)
+    if g is not None:
+        _draw_road(ax, g)
+    _draw_obstacles(ax, scn, obstacles)
+    _draw_waypoints(ax, scn)
+    every = max(1, int(round(footprint_every / scn.dt)))
+    for _, r in df.iloc[::every].iterrows():
+        xs, ys = road.footprint(scn.vehicle, r.x, r.y, r.theta).exterior.xy
+        ax.plot(xs, ys, color="tab:blue", lw=0.5, alpha=0.5)
+    ax.plot(df.x, df.y, color="tab:blue", lw=1.5, label="ego (rear axle)")
+    ax.plot([scn.start.x], [scn.start.y], "ko", ms=4, label="start")
+    handles, _ = ax.get_legend_handles_labels()
+    ax.legend(handles=handles + _trajectory_keys(footprint_every, g is not None,
+                                                 bool(analyses)),
+              loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=7, borderaxespad=0.0)
+    _frame_route(fig, ax, scn, df, g)
+    return _finish_plan(fig, ax, f"{scn.id}: {scn.description}", path, legend=False)
+
+
+def _draw_analyses(ax, analyses: list[dict]) -> None:
+    """Each analysis' hull (red: with a prediction; dashed: not verified), its clearance
+    segments up to GAP_SHOWN long (Fig. 14's green ones) and its entries (red crosses)."""
+    for a in analyses:
         if len(a["hull"]) >= 3:
             h = np.array(a["hull"] + a["hull"][:1])
             ok = a["status"] == "VERIFIED"
@@ -60,13 +83,19 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
                 continue  # a far region (the parked car seen from the far bend) says nothing
             else:
                 ax.plot([x0], [y0], "x", color="tab:red", ms=7, mew=2)
-    g = geom if geom is not None else (road.geometry(scn.road) if scn.road is not None else None)
-    if g is not None:
-        for line in (g.left, g.right):
-            ax.plot(line[:, 0], line[:, 1], color="0.45", lw=2)
-        for line in (g.left_LD, g.right_LD):
-            ax.plot(line[:, 0], line[:, 1], color="tab:green", lw=1, ls="--")
-        ax.plot(g.centre[:, 0], g.centre[:, 1], color="0.75", lw=0.8, ls=":")
+
+
+def _draw_road(ax, g: road.RoadGeometry) -> None:
+    """The road borders, the LD lines and the centre line."""
+    for line in (g.left, g.right):
+        ax.plot(line[:, 0], line[:, 1], color="0.45", lw=2)
+    for line in (g.left_LD, g.right_LD):
+        ax.plot(line[:, 0], line[:, 1], color="tab:green", lw=1, ls="--")
+    ax.plot(g.centre[:, 0], g.centre[:, 1], color="0.75", lw=0.8, ls=":")
+
+
+def _draw_obstacles(ax, scn: Scenario, obstacles: pd.DataFrame | None) -> None:
+    """The logged obstacles every 2 s and their tracks, or the scenario's own ones."""
     if obstacles is not None and len(obstacles):
         every = max(1, int(round(2.0 / scn.dt)))
         snap = obstacles[obstacles.step % every == 0]
@@ -76,29 +105,31 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
                     else None)
         for _, tr in obstacles.groupby("id"):
             ax.plot(tr.x, tr.y, color="tab:red", lw=0.6, alpha=0.6)
-    else:
-        for o in scn.obstacles:
-            xs, ys = road.obstacle_polygon(o).exterior.xy
-            ax.fill(xs, ys, color="tab:red", alpha=0.5, label=f"{o.kind} obstacle")
+        return
+    for o in scn.obstacles:
+        xs, ys = road.obstacle_polygon(o).exterior.xy
+        ax.fill(xs, ys, color="tab:red", alpha=0.5, label=f"{o.kind} obstacle")
+
+
+def _draw_waypoints(ax, scn: Scenario) -> None:
+    """The waypoints with their error circles, Eq. 9 headings and names."""
     th = core.headings(core.waypoint_array(scn.waypoints))
     for w, h in zip(scn.waypoints, th):
         ax.add_patch(plt.Circle((w.x, w.y), w.E_d, fill=False, color="tab:orange", lw=0.8))
         ax.arrow(w.x, w.y, 1.5 * math.cos(h), 1.5 * math.sin(h), head_width=0.4,
                  color="tab:orange", length_includes_head=True)
         ax.annotate(w.name, (w.x, w.y), textcoords="offset points", xytext=(4, 4), fontsize=8)
-    every = max(1, int(round(footprint_every / scn.dt)))
-    for _, r in df.iloc[::every].iterrows():
-        xs, ys = road.footprint(scn.vehicle, r.x, r.y, r.theta).exterior.xy
-        ax.plot(xs, ys, color="tab:blue", lw=0.5, alpha=0.5)
-    ax.plot(df.x, df.y, color="tab:blue", lw=1.5, label="ego (rear axle)")
-    ax.plot([scn.start.x], [scn.start.y], "ko", ms=4, label="start")
+
+
+def _trajectory_keys(footprint_every: float, borders: bool, analyses: bool) -> list:
+    """Legend keys for what has no labelled artist of its own."""
     from matplotlib.lines import Line2D
 
     keys = [Line2D([], [], color="tab:blue", lw=0.5,
                    label=f"footprint every {footprint_every:g} s"),
             Line2D([], [], color="tab:orange", marker="o", mfc="none", ls="none",
                    label="waypoints, error circle E_d, Eq. 9 heading")]
-    if g is not None:
+    if borders:
         keys += [Line2D([], [], color="0.45", lw=2, label="road borders"),
                  Line2D([], [], color="tab:green", lw=1, ls="--", label="LD lines")]
     if analyses:
@@ -109,11 +140,12 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
                  Line2D([], [], color="tab:green", lw=2.5,
                         label=f"clearance (up to {GAP_SHOWN:g} m)"),
                  Line2D([], [], color="tab:red", marker="x", ls="none", label="hull entry")]
-    handles, _ = ax.get_legend_handles_labels()
-    ax.legend(handles=handles + keys, loc="upper left", bbox_to_anchor=(1.02, 1.0),
-              fontsize=7, borderaxespad=0.0)
-    # frame the ego's route (its path and waypoints) with a margin, not the whole network;
-    # a panel beside it shows the whole network with the frame when that is much larger
+    return keys
+
+
+def _frame_route(fig, ax, scn: Scenario, df: pd.DataFrame, g: road.RoadGeometry | None) -> None:
+    """Frame the ego's route (its path and waypoints) with a margin, not the whole network;
+    a panel beside it shows the whole network with the frame when that is much larger."""
     xs = np.concatenate([df.x.to_numpy(), [w.x for w in scn.waypoints]])
     ys = np.concatenate([df.y.to_numpy(), [w.y for w in scn.waypoints]])
     m = 12.0
@@ -133,7 +165,6 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
         inset.set_xticks([])
         inset.set_yticks([])
         inset.set_title("whole road", fontsize=7)
-    return _finish_plan(fig, ax, f"{scn.id}: {scn.description}", path, legend=False)
 
 
 def errors(scn: Scenario, df: pd.DataFrame, path: Path) -> Path:

@@ -1,0 +1,88 @@
+"""The verified fail-safe through the C API: the braking plan from a pose and its enclosure,
+and the per-sample decision."""
+
+from __future__ import annotations
+
+import ctypes as C
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from .lib import (
+    CFootprint,
+    CFsDecision,
+    CFsPlan,
+    CFsResult,
+    CFsSpec,
+    CFsState,
+    CGains,
+    CLimits,
+    CWaypoint,
+    _check,
+    library,
+)
+
+FS_MODES = {0: "nominal", 4: "brake", 5: "emergency"}
+
+
+class FailSafe:
+    """The fail-safe decision of NSbSWR.fmu sample by sample (nsb_fs_decide), for tests and
+    studies without the FMU: ``decide`` takes the command and the surroundings of one
+    sample and returns (mode, V, tan gamma) to send; the held plan lives in ``state``."""
+
+    def __init__(self, g: CGains, lim: CLimits, wps: C.Array[CWaypoint], *, b: float,
+                 b_emergency: float = math.inf, dt: float = 0.02,
+                 w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
+                 obs_a_max: float = 3.0,
+                 footprint: tuple[float, float, float] = (4.0, 1.8, 0.7), hold: float = 0.0,
+                 static_margin: float = 0.0):
+        self.spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b,
+                            margin, obs_a_max, hold, static_margin)
+        self.g, self.wps, self.b_emergency = g, wps, b_emergency
+        self.state = CFsState()
+        self.last = CFsDecision()
+
+    def decide(self, cur: int, pose: Sequence[float], half: Sequence[float], V: float,
+               tg: float, left: np.ndarray | None = None, right: np.ndarray | None = None,
+               obstacles: Sequence[Sequence[float]] = ()) -> tuple[str, float, float]:
+        lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
+        rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
+        ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
+        box = (C.c_double * 6)(*[v for m, h in zip(pose, half) for v in (m - h, m + h)])
+        d = CFsDecision()
+        _check(library().nsb_failsafe_decide_api(
+            C.byref(self.spec), C.byref(self.g), self.wps, len(self.wps), cur,
+            (C.c_double * 3)(*pose), box, V, tg, self.b_emergency, lf.ctypes.data, len(lf),
+            rt.ctypes.data, len(rt), ob.ctypes.data, len(ob), C.byref(self.state),
+            C.byref(d)))
+        self.last = d
+        return FS_MODES[d.mode], d.V, d.tg
+
+
+def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: Sequence[float],
+             half: Sequence[float], V: float, tg: float = math.nan, *, b: float,
+             dt: float = 0.02, w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
+             obs_a_max: float = 3.0, footprint: tuple[float, float, float] = (4.0, 1.8, 0.7),
+             left: np.ndarray | None = None, right: np.ndarray | None = None,
+             obstacles: Sequence[Sequence[float]] = (),
+             static_margin: float = 0.0) -> tuple[CFsResult, np.ndarray]:
+    """The verified fail-safe (fmu/src/failsafe.h) from ``pose`` with the box of
+    half-widths ``half`` about it: the first command V [m/s], tan(gamma) ``tg`` (NaN: the
+    law's), then braking at ``b`` [m/s^2] along the law's path towards wps[cur:]; borders
+    as (n, 2) arrays, obstacles as (x, y, heading, length, width, speed) rows. Returns the
+    result and the plan as an (n, 2) array of (V, tan gamma) per sample. A static obstacle
+    (speed <= 0.1 m/s) is kept ``static_margin`` away when that is more than ``margin``."""
+    spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b, margin,
+                   obs_a_max, 0.0, static_margin)
+    lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
+    rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
+    ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
+    res, plan = CFsResult(), CFsPlan()
+    box = (C.c_double * 6)(*[v for m, h in zip(pose, half) for v in (m - h, m + h)])
+    _check(library().nsb_failsafe_api(C.byref(spec), C.byref(g), wps, len(wps), cur,
+                                      (C.c_double * 3)(*pose), box, V, tg, lf.ctypes.data,
+                                      len(lf), rt.ctypes.data, len(rt), ob.ctypes.data, len(ob),
+                                      C.byref(res), C.byref(plan)))
+    n = plan.n
+    return res, np.column_stack([np.array(plan.V[:n]), np.array(plan.tg[:n])])
