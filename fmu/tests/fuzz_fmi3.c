@@ -137,6 +137,205 @@ static void fill_values(const fmi3ValueReference vr[], size_t nvr, double *v, si
     }
 }
 
+/* One case's instance as the fuzzer knows it: quiet without a logger (no message can
+ * come), its stored states and its time. */
+typedef struct {
+    fmi3Instance c;
+    long quiet;
+    fmi3FMUState states[4];
+    double t;
+} fz_case;
+
+#define CHECKED(what, expr) (f->quiet ? (calls++, (int)(expr)) : CALL(what, expr))
+
+/* A set of fuzzed values of one type (op 0-2 Float64, half the parameter changes skipped
+ * so that runs keep going; 3 Int32; 4 Boolean), or the three getters with a canary past
+ * nValues (5). */
+static void value_call(fz_case *f, int op)
+{
+    static double v[MAX_VALUES];
+    static fmi3Int32 iv[MAX_VALUES];
+    static fmi3Boolean bv[MAX_VALUES];
+    fmi3Instance c = f->c;
+    fmi3ValueReference vr[2];
+    size_t nvr = 0;
+    if (op <= 2) {
+        const size_t nv = refs(vr, &nvr);
+        const nsb_var_info *e0 = elem(vr[0], 0);
+        if (pick(2) && e0 && e0->causality == NSB_CAUS_PARAMETER) {
+            return; /* half the parameter changes are skipped: runs keep going */
+        }
+        fill_values(vr, nvr, v, nv);
+        CHECKED("fmi3SetFloat64", fmi3SetFloat64(c, vr, nvr, v, nv));
+    } else if (op == 3) {
+        const size_t nv = refs(vr, &nvr);
+        for (size_t j = 0; j < nv; j++) {
+            iv[j] = pick(4) ? pick(70) - 3 : (fmi3Int32)next();
+        }
+        CHECKED("fmi3SetInt32", fmi3SetInt32(c, vr, nvr, iv, nv));
+    } else if (op == 4) {
+        const size_t nv = refs(vr, &nvr);
+        for (size_t j = 0; j < nv; j++) {
+            bv[j] = pick(2);
+        }
+        CHECKED("fmi3SetBoolean", fmi3SetBoolean(c, vr, nvr, bv, nv));
+    } else {
+        const size_t nv = refs(vr, &nvr);
+        for (size_t j = 0; j < nv + GUARD; j++) {
+            v[j] = CANARY;
+        }
+        CHECKED("fmi3GetFloat64", fmi3GetFloat64(c, vr, nvr, v, nv));
+        guard_intact(v, nv, "fmi3GetFloat64");
+        CHECKED("fmi3GetInt32", fmi3GetInt32(c, vr, nvr, iv, nv));
+        CHECKED("fmi3GetBoolean", fmi3GetBoolean(c, vr, nvr, bv, nv));
+    }
+}
+
+/* The types this FMU has no variable of, and what it does not provide. */
+static void refused_call(fz_case *f)
+{
+    static double v[MAX_VALUES];
+    fmi3Instance c = f->c;
+    fmi3ValueReference vr[2];
+    vr[0] = some_vr();
+    const size_t none = (size_t)pick(2);
+    fmi3UInt64 u = 0;
+    fmi3Clock clk = fmi3False;
+    CHECKED("fmi3GetUInt64", fmi3GetUInt64(c, vr, none, &u, none));
+    CHECKED("fmi3GetClock", fmi3GetClock(c, vr, none, &clk));
+    CHECKED("fmi3SetFloat32", fmi3SetFloat32(c, vr, none, (const fmi3Float32[]){1}, none));
+    CHECKED("fmi3EnterConfigurationMode", fmi3EnterConfigurationMode(c));
+    CHECKED("fmi3GetOutputDerivatives",
+            fmi3GetOutputDerivatives(c, vr, 1, (const fmi3Int32[]){1}, v, 1));
+}
+
+/* Initialization (7, 8), event mode and back (9). */
+static void mode_call(fz_case *f, int op)
+{
+    fmi3Instance c = f->c;
+    if (op == 7) {
+        CHECKED("fmi3EnterInitializationMode",
+                fmi3EnterInitializationMode(c, fmi3False, 0.0, pick(8) ? 0.0 : NAN,
+                                            fmi3False, 0.0));
+    } else if (op == 8) {
+        if (CHECKED("fmi3ExitInitializationMode", fmi3ExitInitializationMode(c)) <=
+            fmi3Warning) {
+            outputs_finite(c, "fmi3ExitInitializationMode");
+            f->t = 0.0;
+        }
+    } else {
+        fmi3Boolean fl[5];
+        double next_t;
+        switch (pick(3)) {
+        case 0: CHECKED("fmi3EnterEventMode", fmi3EnterEventMode(c)); break;
+        case 1:
+            CHECKED("fmi3UpdateDiscreteStates",
+                    fmi3UpdateDiscreteStates(c, &fl[0], &fl[1], &fl[2], &fl[3], &fl[4], &next_t));
+            break;
+        default: CHECKED("fmi3EnterStepMode", fmi3EnterStepMode(c)); break;
+        }
+    }
+}
+
+/* A step of a fuzzed size from the fuzzer's time (or a wrong one); its flags checked. */
+static void step_call(fz_case *f)
+{
+    fmi3Instance c = f->c;
+    const double h = pick(5) ? 0.005 * (1 + pick(20)) : (pick(2) ? -0.02 : 1e9);
+    const double at = pick(8) ? f->t : f->t + 1.0;
+    fmi3Boolean ev = fmi3True, term = fmi3True, early = fmi3True;
+    double last = -1.0;
+    if (CHECKED("fmi3DoStep", fmi3DoStep(c, at, h, fmi3True, &ev, &term, &early,
+                                          &last)) <= fmi3Warning) {
+        outputs_finite(c, "fmi3DoStep");
+        f->t = at + h;
+        steps_ok++;
+        if (ev || term || early || fabs(last - f->t) > 1e-9 * (1.0 + fabs(f->t))) {
+            fprintf(stderr, "finding: fmi3DoStep's flags or lastSuccessfulTime\n");
+            findings++;
+        }
+    }
+}
+
+/* A state serialized, its bits flipped, deserialized, run from if accepted. */
+static void flipped_state(fz_case *f)
+{
+    fmi3Instance c = f->c;
+    fmi3FMUState s = f->states[pick(4)];
+    size_t size = 0;
+    if (!s || fmi3SerializedFMUStateSize(c, s, &size) != fmi3OK || size == 0) {
+        return;
+    }
+    fmi3Byte *bytes = malloc(size);
+    if (CHECKED("fmi3SerializeFMUState", fmi3SerializeFMUState(c, s, bytes, size)) ==
+        fmi3OK) {
+        flip_bits((unsigned char *)bytes, size);
+        fmi3FMUState d = NULL;
+        if (CHECKED("fmi3DeserializeFMUState",
+                    fmi3DeserializeFMUState(c, bytes, size, &d)) == fmi3OK) {
+            const fmi3ValueReference tv = 0;
+            double tt = 0.0;
+            if (CHECKED("fmi3SetFMUState", fmi3SetFMUState(c, d)) == fmi3OK &&
+                fmi3GetFloat64(c, &tv, 1, &tt, 1) == fmi3OK) {
+                fmi3Boolean ev, term, early;
+                double last;
+                f->t = tt;
+                if (CHECKED("fmi3DoStep", fmi3DoStep(c, f->t, 0.02, fmi3True, &ev, &term,
+                                                      &early, &last)) <= fmi3Warning) {
+                    f->t += 0.02;
+                }
+            }
+            CHECKED("fmi3FreeFMUState", fmi3FreeFMUState(c, &d));
+        }
+    }
+    free(bytes);
+}
+
+/* Take (13), set (14), free (15) or flip (16) a stored state. */
+static void state_call(fz_case *f, int op)
+{
+    fmi3Instance c = f->c;
+    if (op == 13) {
+        CHECKED("fmi3GetFMUState", fmi3GetFMUState(c, &f->states[pick(4)]));
+    } else if (op == 14) {
+        fmi3FMUState s = f->states[pick(4)];
+        const fmi3ValueReference tv = 0;
+        if (s && CHECKED("fmi3SetFMUState", fmi3SetFMUState(c, s)) == fmi3OK) {
+            double tt;
+            f->t = fmi3GetFloat64(c, &tv, 1, &tt, 1) == fmi3OK ? tt : f->t;
+        }
+    } else if (op == 15) {
+        CHECKED("fmi3FreeFMUState", fmi3FreeFMUState(c, &f->states[pick(4)]));
+    } else {
+        flipped_state(f);
+    }
+}
+
+/* One fuzzed call. */
+static void one_call(fz_case *f)
+{
+    fmi3Instance c = f->c;
+    const int op = pick(18);
+    if (op <= 5) {
+        value_call(f, op);
+    } else if (op == 6) {
+        refused_call(f);
+    } else if (op <= 9) {
+        mode_call(f, op);
+    } else if (op <= 12) {
+        step_call(f);
+    } else if (op <= 16) {
+        state_call(f, op);
+    } else {
+        if (pick(3) == 0) {
+            CHECKED("fmi3Reset", fmi3Reset(c));
+            f->t = 0.0;
+        } else {
+            CHECKED("fmi3Terminate", fmi3Terminate(c));
+        }
+    }
+}
+
 static void one_case(int id)
 {
     const int with_logger = pick(8) != 0, event_mode = pick(3) == 0;
@@ -153,13 +352,7 @@ static void one_case(int id)
         }
         return;
     }
-    const long quiet = with_logger ? 0 : 1; /* without a logger no message can come */
-    fmi3FMUState states[4] = {NULL, NULL, NULL, NULL};
-    double t = 0.0;
-    static double v[MAX_VALUES];
-    static fmi3Int32 iv[MAX_VALUES];
-    static fmi3Boolean bv[MAX_VALUES];
-#define CHECKED(what, expr) (quiet ? (calls++, (int)(expr)) : CALL(what, expr))
+    fz_case fc = {c, with_logger ? 0 : 1, {NULL, NULL, NULL, NULL}, 0.0};
     if (pick(3)) { /* most cases start from a running instance: the step paths get fuzzed */
         fmi3EnterInitializationMode(c, fmi3False, 0.0, 0.0, fmi3False, 0.0);
         some_waypoints(c);
@@ -170,169 +363,17 @@ static void one_case(int id)
     }
     const int n = 20 + pick(60);
     for (int k = 0; k < n; k++) {
-        fmi3ValueReference vr[2];
-        size_t nvr = 0;
-        switch (pick(18)) {
-        case 0:
-        case 1:
-        case 2: {
-            const size_t nv = refs(vr, &nvr);
-            const nsb_var_info *e0 = elem(vr[0], 0);
-            if (pick(2) && e0 && e0->causality == NSB_CAUS_PARAMETER) {
-                break; /* half the parameter changes are skipped: runs keep going */
-            }
-            fill_values(vr, nvr, v, nv);
-            CHECKED("fmi3SetFloat64", fmi3SetFloat64(c, vr, nvr, v, nv));
-            break;
-        }
-        case 3: {
-            const size_t nv = refs(vr, &nvr);
-            for (size_t j = 0; j < nv; j++) {
-                iv[j] = pick(4) ? pick(70) - 3 : (fmi3Int32)next();
-            }
-            CHECKED("fmi3SetInt32", fmi3SetInt32(c, vr, nvr, iv, nv));
-            break;
-        }
-        case 4: {
-            const size_t nv = refs(vr, &nvr);
-            for (size_t j = 0; j < nv; j++) {
-                bv[j] = pick(2);
-            }
-            CHECKED("fmi3SetBoolean", fmi3SetBoolean(c, vr, nvr, bv, nv));
-            break;
-        }
-        case 5: {
-            const size_t nv = refs(vr, &nvr);
-            for (size_t j = 0; j < nv + GUARD; j++) {
-                v[j] = CANARY;
-            }
-            CHECKED("fmi3GetFloat64", fmi3GetFloat64(c, vr, nvr, v, nv));
-            guard_intact(v, nv, "fmi3GetFloat64");
-            CHECKED("fmi3GetInt32", fmi3GetInt32(c, vr, nvr, iv, nv));
-            CHECKED("fmi3GetBoolean", fmi3GetBoolean(c, vr, nvr, bv, nv));
-            break;
-        }
-        case 6: { /* the types this FMU has no variable of, and what it does not provide */
-            vr[0] = some_vr();
-            const size_t none = (size_t)pick(2);
-            fmi3UInt64 u = 0;
-            fmi3Clock clk = fmi3False;
-            CHECKED("fmi3GetUInt64", fmi3GetUInt64(c, vr, none, &u, none));
-            CHECKED("fmi3GetClock", fmi3GetClock(c, vr, none, &clk));
-            CHECKED("fmi3SetFloat32", fmi3SetFloat32(c, vr, none, (const fmi3Float32[]){1}, none));
-            CHECKED("fmi3EnterConfigurationMode", fmi3EnterConfigurationMode(c));
-            CHECKED("fmi3GetOutputDerivatives",
-                    fmi3GetOutputDerivatives(c, vr, 1, (const fmi3Int32[]){1}, v, 1));
-            break;
-        }
-        case 7:
-            CHECKED("fmi3EnterInitializationMode",
-                    fmi3EnterInitializationMode(c, fmi3False, 0.0, pick(8) ? 0.0 : NAN,
-                                                fmi3False, 0.0));
-            break;
-        case 8:
-            if (CHECKED("fmi3ExitInitializationMode", fmi3ExitInitializationMode(c)) <=
-                fmi3Warning) {
-                outputs_finite(c, "fmi3ExitInitializationMode");
-                t = 0.0;
-            }
-            break;
-        case 9: { /* event mode and back */
-            fmi3Boolean f[5];
-            double next_t;
-            switch (pick(3)) {
-            case 0: CHECKED("fmi3EnterEventMode", fmi3EnterEventMode(c)); break;
-            case 1:
-                CHECKED("fmi3UpdateDiscreteStates",
-                        fmi3UpdateDiscreteStates(c, &f[0], &f[1], &f[2], &f[3], &f[4], &next_t));
-                break;
-            default: CHECKED("fmi3EnterStepMode", fmi3EnterStepMode(c)); break;
-            }
-            break;
-        }
-        case 10:
-        case 11:
-        case 12: {
-            const double h = pick(5) ? 0.005 * (1 + pick(20)) : (pick(2) ? -0.02 : 1e9);
-            const double at = pick(8) ? t : t + 1.0;
-            fmi3Boolean ev = fmi3True, term = fmi3True, early = fmi3True;
-            double last = -1.0;
-            if (CHECKED("fmi3DoStep", fmi3DoStep(c, at, h, fmi3True, &ev, &term, &early,
-                                                  &last)) <= fmi3Warning) {
-                outputs_finite(c, "fmi3DoStep");
-                t = at + h;
-                steps_ok++;
-                if (ev || term || early || fabs(last - t) > 1e-9 * (1.0 + fabs(t))) {
-                    fprintf(stderr, "finding: fmi3DoStep's flags or lastSuccessfulTime\n");
-                    findings++;
-                }
-            }
-            break;
-        }
-        case 13:
-            CHECKED("fmi3GetFMUState", fmi3GetFMUState(c, &states[pick(4)]));
-            break;
-        case 14: {
-            fmi3FMUState s = states[pick(4)];
-            const fmi3ValueReference tv = 0;
-            if (s && CHECKED("fmi3SetFMUState", fmi3SetFMUState(c, s)) == fmi3OK) {
-                double tt;
-                t = fmi3GetFloat64(c, &tv, 1, &tt, 1) == fmi3OK ? tt : t;
-            }
-            break;
-        }
-        case 15:
-            CHECKED("fmi3FreeFMUState", fmi3FreeFMUState(c, &states[pick(4)]));
-            break;
-        case 16: { /* serialize, flip bytes, deserialize, run from it if accepted */
-            fmi3FMUState s = states[pick(4)];
-            size_t size = 0;
-            if (!s || fmi3SerializedFMUStateSize(c, s, &size) != fmi3OK || size == 0) {
-                break;
-            }
-            fmi3Byte *bytes = malloc(size);
-            if (CHECKED("fmi3SerializeFMUState", fmi3SerializeFMUState(c, s, bytes, size)) ==
-                fmi3OK) {
-                flip_bits((unsigned char *)bytes, size);
-                fmi3FMUState d = NULL;
-                if (CHECKED("fmi3DeserializeFMUState",
-                            fmi3DeserializeFMUState(c, bytes, size, &d)) == fmi3OK) {
-                    const fmi3ValueReference tv = 0;
-                    double tt = 0.0;
-                    if (CHECKED("fmi3SetFMUState", fmi3SetFMUState(c, d)) == fmi3OK &&
-                        fmi3GetFloat64(c, &tv, 1, &tt, 1) == fmi3OK) {
-                        fmi3Boolean ev, term, early;
-                        double last;
-                        t = tt;
-                        if (CHECKED("fmi3DoStep", fmi3DoStep(c, t, 0.02, fmi3True, &ev, &term,
-                                                              &early, &last)) <= fmi3Warning) {
-                            t += 0.02;
-                        }
-                    }
-                    CHECKED("fmi3FreeFMUState", fmi3FreeFMUState(c, &d));
-                }
-            }
-            free(bytes);
-            break;
-        }
-        default:
-            if (pick(3) == 0) {
-                CHECKED("fmi3Reset", fmi3Reset(c));
-                t = 0.0;
-            } else {
-                CHECKED("fmi3Terminate", fmi3Terminate(c));
-            }
-            break;
-        }
+        one_call(&fc);
     }
-#undef CHECKED
     if (pick(2)) { /* or leave them to fmi3FreeInstance */
         for (int s = 0; s < 4; s++) {
-            fmi3FreeFMUState(c, &states[s]);
+            fmi3FreeFMUState(c, &fc.states[s]);
         }
     }
     fmi3FreeInstance(c);
 }
+
+#undef CHECKED
 
 int main(int argc, char **argv)
 {

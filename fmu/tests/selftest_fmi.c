@@ -61,12 +61,13 @@ static fmi2ValueReference vr_of(const char *name)
     exit(2);
 }
 
-int main(void)
+/* Instantiation refused for a wrong GUID, Model Exchange or no name; a NULL instance
+ * refused by every entry point, without a crash. */
+static void check_refused(const fmi2CallbackFunctions *cb)
 {
-    const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
-    CHECK(fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", "", &cb, 0, 0) == NULL);
-    CHECK(fmi2Instantiate("x", fmi2ModelExchange, MODEL_GUID, "", &cb, 0, 0) == NULL);
-    CHECK(fmi2Instantiate("", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 0) == NULL);
+    CHECK(fmi2Instantiate("x", fmi2CoSimulation, "{wrong}", "", cb, 0, 0) == NULL);
+    CHECK(fmi2Instantiate("x", fmi2ModelExchange, MODEL_GUID, "", cb, 0, 0) == NULL);
+    CHECK(fmi2Instantiate("", fmi2CoSimulation, MODEL_GUID, "", cb, 0, 0) == NULL);
     { /* a NULL instance is refused by every entry point, without a crash */
         fmi2FMUstate s = NULL;
         size_t n = 0;
@@ -76,10 +77,12 @@ int main(void)
         CHECK(fmi2GetFMUstate(NULL, &s) == fmi2Error && fmi2SetFMUstate(NULL, s) == fmi2Error);
         CHECK(fmi2SerializedFMUstateSize(NULL, s, &n) == fmi2Error);
     }
-    fmi2Component a = fmi2Instantiate("a", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
-    fmi2Component b = fmi2Instantiate("b", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
-    CHECK(a && b && a != b);
+}
 
+/* Bad input before initialization: calls out of order, NaN, inf, out of range, unknown
+ * references, NULL arrays, unknown log categories. */
+static void check_bad_input(fmi2Component a)
+{
     const fmi2ValueReference dt_vr = vr_of("dt");
     double dt = 0.0;
     CHECK(fmi2DoStep(a, 0.0, 0.02, fmi2True) == fmi2Error); /* before initialization */
@@ -95,7 +98,14 @@ int main(void)
     CHECK(fmi2SetString(a, NULL, 0, NULL) == fmi2OK);
     CHECK(fmi2SetDebugLogging(a, fmi2True, 1, (const fmi2String[]){"nope"}) == fmi2Error);
     CHECK(fmi2SetDebugLogging(a, fmi2True, 0, NULL) == fmi2OK);
+}
 
+/* Initialization, the steps (wrong points, negative, too long, not a multiple of dt) and
+ * a state taken at t = 0; returns that state. */
+static fmi2FMUstate check_steps(fmi2Component a, const fmi2CallbackFunctions *cb)
+{
+    const fmi2ValueReference dt_vr = vr_of("dt");
+    double dt = 0.0;
     CHECK(fmi2SetupExperiment(a, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK);
     CHECK(fmi2EnterInitializationMode(a) == fmi2OK);
     CHECK(fmi2ExitInitializationMode(a) <= fmi2Warning);
@@ -105,7 +115,7 @@ int main(void)
     CHECK(fmi2DoStep(a, 0.0, 1e9 * 0.02, fmi2True) == fmi2Error); /* over the per-call bound */
     fmi2FMUstate st = NULL;
     CHECK(fmi2GetFMUstate(a, &st) == fmi2OK);
-    fmi2FMUstate foreign = (fmi2FMUstate)&cb;
+    fmi2FMUstate foreign = (fmi2FMUstate)cb;
     CHECK(fmi2SetFMUstate(a, foreign) == fmi2Error); /* not a state of this instance */
     CHECK(fmi2DoStep(a, 0.0, 0.03, fmi2True) == fmi2OK);  /* not a multiple of dt: held */
     CHECK(fmi2DoStep(a, 0.03, 0.005, fmi2True) == fmi2OK); /* shorter than dt */
@@ -116,13 +126,12 @@ int main(void)
         CHECK(fmi2DoStep(a, k * 0.02, 0.02, fmi2True) == fmi2OK);
     }
     CHECK(fmi2DoStep(a, 1.0, 0.1, fmi2True) == fmi2OK); /* 5 samples at once */
-    size_t size = 0;
-    CHECK(fmi2SerializedFMUstateSize(a, st, &size) == fmi2OK && size > 0);
-    fmi2Byte *bytes = malloc(size);
-    CHECK(fmi2SerializeFMUstate(a, st, bytes, size) == fmi2OK);
-    fmi2FMUstate st2 = NULL;
-    CHECK(fmi2DeSerializeFMUstate(a, bytes, size, &st2) == fmi2OK);
-    CHECK(fmi2DeSerializeFMUstate(a, bytes, size - 1, &st2) == fmi2Error);
+    return st;
+}
+
+/* Tampered bytes: each refused, field by field, as fmi2Set* would refuse the value. */
+static void check_tampered(fmi2Component a, const fmi2Byte *bytes, size_t size)
+{
     { /* tampered bytes: each refused, field by field, as fmi2Set* would refuse the value */
         const size_t hdr = size - sizeof(ModelState);
         fmi2Byte *bad = malloc(size);
@@ -160,11 +169,30 @@ int main(void)
         free(ms);
         free(bad);
     }
+}
+
+/* The state st serialized, loaded back (and a byte short refused), tampered with, set and
+ * freed. */
+static void check_serialized(fmi2Component a, fmi2FMUstate st)
+{
+    size_t size = 0;
+    CHECK(fmi2SerializedFMUstateSize(a, st, &size) == fmi2OK && size > 0);
+    fmi2Byte *bytes = malloc(size);
+    CHECK(fmi2SerializeFMUstate(a, st, bytes, size) == fmi2OK);
+    fmi2FMUstate st2 = NULL;
+    CHECK(fmi2DeSerializeFMUstate(a, bytes, size, &st2) == fmi2OK);
+    CHECK(fmi2DeSerializeFMUstate(a, bytes, size - 1, &st2) == fmi2Error);
+    check_tampered(a, bytes, size);
     CHECK(fmi2SetFMUstate(a, st2) == fmi2OK);
     CHECK(fmi2DoStep(a, 0.0, 0.02, fmi2True) == fmi2OK); /* back at t = 0 */
     CHECK(fmi2FreeFMUstate(a, &st) == fmi2OK && st == NULL);
     CHECK(fmi2FreeFMUstate(a, &st2) == fmi2OK);
     free(bytes);
+}
+
+/* The end of a's run (last successful time, terminate, reset); b untouched by it. */
+static void check_end(fmi2Component a, fmi2Component b)
+{
     fmi2Real tl = -1.0;
     CHECK(fmi2GetRealStatus(a, fmi2LastSuccessfulTime, &tl) == fmi2OK && fabs(tl - 0.02) < 1e-12);
     CHECK(fmi2Terminate(a) == fmi2OK);
@@ -176,12 +204,15 @@ int main(void)
     CHECK(fmi2EnterInitializationMode(b) == fmi2OK);
     CHECK(fmi2ExitInitializationMode(b) <= fmi2Warning);
     CHECK(fmi2DoStep(b, 0.0, 0.02, fmi2True) == fmi2OK);
+}
 
+static void check_avoidance_run(const fmi2CallbackFunctions *cb)
+{
     if (has_var("avoid.mode")) {
         /* NSbSWR.fmu: a car on the line to the waypoint with avoidance and the monitor on,
          * the pose moved along the commanded speed and steering (a crude plant): the
          * avoidance analysis and its per-step obstacle check run under the sanitizers */
-        fmi2Component c = fmi2Instantiate("c", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+        fmi2Component c = fmi2Instantiate("c", fmi2CoSimulation, MODEL_GUID, "", cb, 0, 1);
         CHECK(c != NULL);
         CHECK(fmi2EnterInitializationMode(c) == fmi2OK);
         const fmi2ValueReference av = vr_of("avoid.mode"), ov = vr_of("obs[0].valid");
@@ -218,6 +249,20 @@ int main(void)
         CHECK(avoided);
         fmi2FreeInstance(c);
     }
+}
+
+int main(void)
+{
+    const fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
+    check_refused(&cb);
+    fmi2Component a = fmi2Instantiate("a", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+    fmi2Component b = fmi2Instantiate("b", fmi2CoSimulation, MODEL_GUID, "", &cb, 0, 1);
+    CHECK(a && b && a != b);
+    check_bad_input(a);
+    fmi2FMUstate st = check_steps(a, &cb);
+    check_serialized(a, st);
+    check_end(a, b);
+    check_avoidance_run(&cb);
     fmi2FreeInstance(a);
     fmi2FreeInstance(b);
     fmi2FreeInstance(NULL);

@@ -62,7 +62,10 @@ static fmi3Instance make(const char *name, int event_mode)
         CHECK(errors_logged > before_);                                                    \
     } while (0)
 
-int main(void)
+/* Instantiation refused (wrong token, no name, intermediate update, Model Exchange,
+ * Scheduled Execution); an instance without a logger; a NULL instance refused by every
+ * entry point, without a crash. */
+static void check_refused(void)
 {
     CHECK(strcmp(fmi3GetVersion(), "3.0") == 0);
     CHECK(fmi3InstantiateCoSimulation("x", "{wrong}", "", 0, 0, 0, 0, NULL, 0, NULL, logger,
@@ -98,8 +101,13 @@ int main(void)
         CHECK(fmi3SerializedFMUStateSize(NULL, s, &n) == fmi3Error);
         CHECK(fmi3GetFloat64(NULL, &one, 1, &x, 1) == fmi3Error);
     }
-    fmi3Instance a = make("a", 0), b = make("b", 0);
-    CHECK(a && b && a != b);
+}
+
+/* Bad input before initialization: calls out of order, NaN, inf, out of range, time,
+ * unknown references, nValues, types, log categories, modes not provided. */
+static void check_bad_input(fmi3Instance a)
+{
+    const fmi3ValueReference one = 1;
     const fmi3ValueReference dt_vr = vr_of("dt"), t_vr = 0;
     double dt = 0.0;
     fmi3Boolean ev = 1, term = 1, early = 1;
@@ -127,7 +135,12 @@ int main(void)
     REFUSED(fmi3EnterConfigurationMode(a));
     REFUSED(fmi3GetNumberOfContinuousStates(a, &(size_t){0}));
     REFUSED(fmi3EnterEventMode(a)); /* instantiated, and without eventModeUsed */
+}
 
+/* Initialization (a bad start and stop refused) and, in NSbSWR.fmu, the obstacle slots as
+ * arrays: all or nothing, mixed with time. */
+static void check_init(fmi3Instance a)
+{
     REFUSED(fmi3EnterInitializationMode(a, fmi3False, 0.0, NAN, fmi3False, 0.0));
     REFUSED(fmi3EnterInitializationMode(a, fmi3False, 0.0, 1.0, fmi3True, 0.5));
     CHECK(fmi3EnterInitializationMode(a, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
@@ -154,6 +167,16 @@ int main(void)
         CHECK(fmi3GetFloat64(a, two, 2, tv, (size_t)n + 1) == fmi3OK);
         CHECK(tv[0] == 0.0 && tv[1] == 100.0 && tv[n] == 100.0 + n - 1);
     }
+}
+
+/* The steps after initialization (wrong points, negative, too long, not a multiple of dt)
+ * and a state taken at t = 0; returns that state. */
+static fmi3FMUState check_steps(fmi3Instance a)
+{
+    const fmi3ValueReference dt_vr = vr_of("dt"), t_vr = 0;
+    double dt = 0.0;
+    fmi3Boolean ev = 1, term = 1, early = 1;
+    double last = -1.0;
     CHECK(fmi3ExitInitializationMode(a) <= fmi3Warning);
     REFUSED(fmi3SetFloat64(a, &dt_vr, 1, &dt, 1)); /* fixed parameter after init */
     REFUSED(fmi3DoStep(a, 1.0, 0.02, fmi3True, &ev, &term, &early, &last));
@@ -174,14 +197,12 @@ int main(void)
     }
     double now = -1.0;
     CHECK(fmi3GetFloat64(a, &t_vr, 1, &now, 1) == fmi3OK && fabs(now - 1.0) < 1e-12);
-    size_t size = 0;
-    CHECK(fmi3SerializedFMUStateSize(a, st, &size) == fmi3OK && size > sizeof(ModelState));
-    fmi3Byte *bytes = malloc(size);
-    CHECK(fmi3SerializeFMUState(a, st, bytes, size) == fmi3OK);
-    REFUSED(fmi3SerializeFMUState(a, st, bytes, size - 1));
-    fmi3FMUState st2 = NULL;
-    CHECK(fmi3DeserializeFMUState(a, bytes, size, &st2) == fmi3OK);
-    REFUSED(fmi3DeserializeFMUState(a, bytes, size - 1, &st2));
+    return st;
+}
+
+/* Tampered bytes are refused field by field. */
+static void check_tampered(fmi3Instance a, const fmi3Byte *bytes, size_t size)
+{
     { /* tampered bytes are refused field by field */
         const size_t hdr = size - sizeof(ModelState);
         fmi3Byte *bad = malloc(size);
@@ -202,11 +223,35 @@ int main(void)
         free(ms);
         free(bad);
     }
+}
+
+/* The state st serialized (a byte short refused), loaded back, tampered with, set and
+ * freed. */
+static void check_serialized(fmi3Instance a, fmi3FMUState st)
+{
+    fmi3Boolean ev = 1, term = 1, early = 1;
+    double last = -1.0;
+    size_t size = 0;
+    CHECK(fmi3SerializedFMUStateSize(a, st, &size) == fmi3OK && size > sizeof(ModelState));
+    fmi3Byte *bytes = malloc(size);
+    CHECK(fmi3SerializeFMUState(a, st, bytes, size) == fmi3OK);
+    REFUSED(fmi3SerializeFMUState(a, st, bytes, size - 1));
+    fmi3FMUState st2 = NULL;
+    CHECK(fmi3DeserializeFMUState(a, bytes, size, &st2) == fmi3OK);
+    REFUSED(fmi3DeserializeFMUState(a, bytes, size - 1, &st2));
+    check_tampered(a, bytes, size);
     CHECK(fmi3SetFMUState(a, st2) == fmi3OK);
     CHECK(fmi3DoStep(a, 0.0, 0.02, fmi3True, &ev, &term, &early, &last) == fmi3OK);
     CHECK(fmi3FreeFMUState(a, &st) == fmi3OK && st == NULL);
     CHECK(fmi3FreeFMUState(a, &st2) == fmi3OK);
     free(bytes);
+}
+
+/* The end of a's run (terminate, reset); b untouched by it. */
+static void check_end(fmi3Instance a, fmi3Instance b)
+{
+    fmi3Boolean ev = 1, term = 1, early = 1;
+    double last = -1.0;
     CHECK(fmi3Terminate(a) == fmi3OK);
     REFUSED(fmi3DoStep(a, 0.02, 0.02, fmi3True, &ev, &term, &early, &last));
     CHECK(fmi3Reset(a) == fmi3OK);
@@ -216,7 +261,13 @@ int main(void)
     CHECK(fmi3EnterInitializationMode(b, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
     CHECK(fmi3ExitInitializationMode(b) <= fmi3Warning);
     CHECK(fmi3DoStep(b, 0.0, 0.02, fmi3True, &ev, &term, &early, &last) == fmi3OK);
+}
 
+/* An importer that uses event mode: it passes through, nothing ever happens. */
+static void check_event_mode(void)
+{
+    fmi3Boolean ev = 1, term = 1, early = 1;
+    double last = -1.0;
     { /* an importer that uses event mode: it passes through, nothing ever happens */
         fmi3Instance e = make("e", 1);
         CHECK(fmi3EnterInitializationMode(e, fmi3False, 0.0, 0.0, fmi3False, 0.0) == fmi3OK);
@@ -233,6 +284,19 @@ int main(void)
         CHECK(fmi3Terminate(e) == fmi3OK);
         fmi3FreeInstance(e);
     }
+}
+
+int main(void)
+{
+    check_refused();
+    fmi3Instance a = make("a", 0), b = make("b", 0);
+    CHECK(a && b && a != b);
+    check_bad_input(a);
+    check_init(a);
+    fmi3FMUState st = check_steps(a);
+    check_serialized(a, st);
+    check_end(a, b);
+    check_event_mode();
     fmi3FreeInstance(a);
     fmi3FreeInstance(b);
     fmi3FreeInstance(NULL);

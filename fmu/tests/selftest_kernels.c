@@ -55,15 +55,65 @@ static int footprint_hull_ok(const nsb_footprint *fp, nsb_iv x, nsb_iv y, nsb_iv
     return 1;
 }
 
-int main(void)
-{
-    const double D = 3.14159265358979323846 / 180.0;
-    nsb_gains g = {0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0};
-    nsb_limits lim = {2.5, 20 * D, 3.0};
-    nsb_waypoint t = {20.0, 0.0, 0.0, 1.0, 0.0, 1.0, 15 * D};
-    nsb_pose p = {0.0, 0.0, 0.0};
-    nsb_control_out o;
+/* The shared set-up of the checks: the paper's gains and limits, a target 20 m ahead. */
+typedef struct {
+    nsb_gains g;
+    nsb_limits lim;
+    nsb_waypoint t;
+    nsb_pose p;
+} fixture;
 
+#define D (3.14159265358979323846 / 180.0)
+
+static fixture make_fixture(void)
+{
+    const fixture f = {{0.1, 1.8, 60.0, 0.4, 0.01, 0.19, 0.05, 0}, {2.5, 20 * D, 3.0},
+                       {20.0, 0.0, 0.0, 1.0, 0.0, 1.0, 15 * D}, {0.0, 0.0, 0.0}};
+    return f;
+}
+
+/* The Section 3.2-like segment's spec (120 steps) and a faster one that verifies. */
+static nsb_reach_spec slow_spec(const fixture *f)
+{
+    const nsb_reach_spec rs = {f->g, f->lim, 0.02, NSB_REACH_ENHANCED, 2, 20, 120,
+                               {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}, 8,
+                               INFINITY, INFINITY, {0.0, 0.0}};
+    return rs;
+}
+
+static const nsb_limits FAST = {2.5, 20 * D, 10.0};
+static const nsb_waypoint TF = {12.0, 1.0, 10 * D, 5.0, 0.0, 1.0, 15 * D};
+static const double XF[6] = {-0.1, 0.1, -0.1, 0.1, -0.5 * D, 0.5 * D};
+static const nsb_waypoint T32 = {18.0, 3.0, 15 * D, 1.0, 0.0, 1.0, 15 * D};
+
+static nsb_reach_spec fast_spec(const fixture *f)
+{
+    const nsb_reach_spec rf = {f->g, FAST, 0.02, NSB_REACH_ENHANCED, 2, 20, 400,
+                               {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}, 8,
+                               INFINITY, INFINITY, {0.0, 0.0}};
+    return rf;
+}
+
+static nsb_sim_spec sim_spec(const fixture *f)
+{
+    const nsb_sim_spec spec = {f->g, f->lim, 0.02, {0.05, 0.05, 0.5 * D}, {0.05, 0.05, 0.5 * D},
+                               {0.01, 0.01, 0.1 * D}, 3000, 0, 42, INFINITY, INFINITY, 0.0};
+    return spec;
+}
+
+#define FIXTURE                                                                           \
+    fixture fx_ = make_fixture();                                                         \
+    nsb_gains g = fx_.g;                                                                  \
+    const nsb_limits lim = fx_.lim;                                                       \
+    const nsb_waypoint t = fx_.t;                                                         \
+    const nsb_pose p = fx_.p;                                                             \
+    (void)g, (void)lim, (void)t, (void)p
+
+/* The literal law at e_th = e_VT = 0 gives no NaN; bad arguments are refused with a code, never a crash. */
+static void check_law(void)
+{
+    FIXTURE;
+    nsb_control_out o;
     /* The literal law at e_th = e_VT = 0 must not produce NaN. */
     g.literal = 1;
     CHECK(nsb_control_step(&g, &lim, &t, &p, &o) == NSB_OK);
@@ -72,6 +122,21 @@ int main(void)
     CHECK(nsb_control_step(&g, &lim, &t, &p, &o) == NSB_OK);
     CHECK(fabs(o.gamma) < 1e-12 && o.V > 0.0);
 
+    /* Bad arguments are refused with a code, never a crash. */
+    CHECK(nsb_control_step(NULL, &lim, &t, &p, &o) == NSB_E_NULL);
+    nsb_pose bad = {NAN, 0.0, 0.0};
+    CHECK(nsb_control_step(&g, &lim, &t, &bad, &o) == NSB_E_RANGE);
+    nsb_gains neg = g;
+    neg.K_th = -1.0;
+    CHECK(nsb_control_step(&neg, &lim, &t, &p, &o) == NSB_E_RANGE);
+    CHECK(nsb_sizeof("nsb_pose") == (int)sizeof(nsb_pose));
+    CHECK(nsb_sizeof("nope") == -1);
+}
+
+/* The footprint hull without sorting equals the hull of the 32 points. */
+static void check_footprint_hull(void)
+{
+    FIXTURE;
     /* The footprint hull without sorting equals the hull of the 32 points, over headings
      * all around, wide and narrow heading ranges and thin and fat boxes. */
     {
@@ -86,7 +151,12 @@ int main(void)
         CHECK(geo_footprint_hull(&fp, iv(NAN, 0.0), iv(0.0, 0.0), iv(0.0, 0.0), h) == 0);
         CHECK(geo_footprint_hull(&fp, iv(0.0, 0.0), iv(0.0, 0.0), iv(0.0, 3.5), h) == 0);
     }
+}
 
+/* The hull accumulator never drops points. */
+static void check_hull_accumulator(void)
+{
+    FIXTURE;
     /* The hull accumulator never drops points: 5000 points in order around a circle keep
      * every compacted hull at thousands of vertices (more than the buffer holds), and the
      * final 32-vertex hull still encloses all of them. */
@@ -113,16 +183,12 @@ int main(void)
         }
         free(acc);
     }
-    /* Bad arguments are refused with a code, never a crash. */
-    CHECK(nsb_control_step(NULL, &lim, &t, &p, &o) == NSB_E_NULL);
-    nsb_pose bad = {NAN, 0.0, 0.0};
-    CHECK(nsb_control_step(&g, &lim, &t, &bad, &o) == NSB_E_RANGE);
-    nsb_gains neg = g;
-    neg.K_th = -1.0;
-    CHECK(nsb_control_step(&neg, &lim, &t, &p, &o) == NSB_E_RANGE);
-    CHECK(nsb_sizeof("nsb_pose") == (int)sizeof(nsb_pose));
-    CHECK(nsb_sizeof("nope") == -1);
+}
 
+/* Exact arc: a full circle at constant curvature comes back to the start. */
+static void check_arc(void)
+{
+    FIXTURE;
     /* Exact arc: a full circle at constant curvature comes back to the start. */
     nsb_pose c = {0.0, 0.0, 0.0};
     const double gam = 10 * D, V = 2.0;
@@ -132,12 +198,16 @@ int main(void)
         CHECK(nsb_plant_step_api(&lim, &c, V, gam, NULL, period / n) == NSB_OK);
     }
     CHECK(hypot(c.x, c.y) < 1e-9);
+}
 
+/* Closed loop over several runs with every kind of noise; outputs all filled. */
+static void check_simulate(void)
+{
+    FIXTURE;
     /* Closed loop over several runs with every kind of noise; outputs all filled. */
     nsb_waypoint wp[3] = {{10, 0, 0, 1, 0, 1, 15 * D}, {20, 5, 0, 1, 0, 1, 15 * D},
                           {30, 5, 0, 1, 0, 1, 15 * D}};
-    nsb_sim_spec spec = {g, lim, 0.02, {0.05, 0.05, 0.5 * D}, {0.05, 0.05, 0.5 * D},
-                         {0.01, 0.01, 0.1 * D}, 3000, 0, 42, INFINITY, INFINITY, 0.0};
+    nsb_sim_spec spec = sim_spec(&fx_);
     enum { RUNS = 4 };
     const size_t per = (size_t)spec.max_steps + 1;
     double *states = calloc(RUNS * per * 3, sizeof *states);
@@ -161,12 +231,15 @@ int main(void)
     free(vl);
     free(target);
     free(sat);
+}
 
+/* Reachability in both modes, a straddled guard, and bad input. */
+static void check_reach_modes(void)
+{
+    FIXTURE;
     /* Reachability in both modes, a straddled guard (two_bends-like speed) and bad input. */
-    nsb_waypoint t32 = {18.0, 3.0, 15 * D, 1.0, 0.0, 1.0, 15 * D};
-    nsb_reach_spec rs = {g, lim, 0.02, NSB_REACH_ENHANCED, 2, 20, 120,
-                         {0.05, 0.05, 0.5 * D}, {0.01, 0.01, 0.1 * D}, {4.0, 1.8, 0.7}, 8,
-                         INFINITY, INFINITY, {0.0, 0.0}};
+    nsb_waypoint t32 = T32;
+    nsb_reach_spec rs = slow_spec(&fx_);
     const double x0[6] = {-0.05, 0.05, -0.05, 0.05, -0.5 * D, 0.5 * D};
     nsb_reach_result rr;
     double *boxes = malloc(sizeof *boxes * 6 * 121), *apri = malloc(sizeof *apri * 6 * 120);
@@ -176,14 +249,31 @@ int main(void)
     rs.mode = NSB_REACH_PAPER;
     CHECK(nsb_reach_segment(&rs, &t32, x0, &rr, boxes, apri) == NSB_OK);
     CHECK(rr.status == NSB_RS_UNVERIFIED);
-    nsb_limits fast = {2.5, 20 * D, 10.0};
-    nsb_reach_spec rf = {g, fast, 0.02, NSB_REACH_ENHANCED, 2, 20, 400,
-                         {0.1, 0.1, 0.5 * D}, {0.0, 0.0, 0.0}, {4.0, 1.8, 0.7}, 8,
-                         INFINITY, INFINITY, {0.0, 0.0}};
-    nsb_waypoint tf = {12.0, 1.0, 10 * D, 5.0, 0.0, 1.0, 15 * D};
-    const double xf[6] = {-0.1, 0.1, -0.1, 0.1, -0.5 * D, 0.5 * D};
+    nsb_reach_spec rf = fast_spec(&fx_);
+    const nsb_waypoint tf = TF;
+    const double *xf = XF;
     CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
     CHECK(rr.status == NSB_RS_VERIFIED && rr.t_f > 0);
+    const double nan_box[6] = {NAN, 0.0, 0.0, 0.0, 0.0, 0.0};
+    CHECK(nsb_reach_segment(&rf, &tf, nan_box, &rr, NULL, NULL) == NSB_OK);
+    CHECK(rr.status == NSB_RS_ERROR);
+    rf.generators = 1000;
+    CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
+    CHECK(rr.status == NSB_RS_ERROR);
+    free(boxes);
+    free(apri);
+}
+
+/* The rate-limited speed command; the fail-safe. */
+static void check_rate_limit_and_failsafe(void)
+{
+    FIXTURE;
+    nsb_reach_spec rf = fast_spec(&fx_);
+    const nsb_waypoint tf = TF;
+    const double *xf = XF;
+    const nsb_limits fast = FAST;
+    nsb_reach_result rr;
+    (void)fast, (void)tf, (void)xf, (void)rf;
     {
         /* the rate-limited speed command (interval clip limits) from a lower speed, and a
          * v0 outside [0, V_max] refused */
@@ -211,6 +301,18 @@ int main(void)
                                &fr, NULL) == NSB_OK);
         CHECK(fr.verified == 0 && fr.obstacle == 0);
     }
+}
+
+/* two_bends' fifth segment splits into pieces. */
+static void check_pieces(void)
+{
+    FIXTURE;
+    nsb_reach_spec rf = fast_spec(&fx_);
+    const nsb_waypoint tf = TF;
+    const double *xf = XF;
+    const nsb_limits fast = FAST;
+    nsb_reach_result rr;
+    (void)fast, (void)tf, (void)xf, (void)rf;
     {
         /* two_bends' fifth segment: its set splits into pieces (the splitting under the
          * sanitizers); since the guard step slices headings it verifies in one piece too */
@@ -232,6 +334,17 @@ int main(void)
         free(b5);
         free(a5);
     }
+}
+
+/* An early stop; the cheap entry depth. */
+static void check_early_stop(void)
+{
+    FIXTURE;
+    nsb_reach_spec rf = fast_spec(&fx_);
+    const nsb_waypoint tf = TF;
+    const double *xf = XF;
+    const nsb_limits fast = FAST;
+    (void)fast, (void)tf, (void)xf, (void)rf;
     {
         /* an early stop, asked every 16 steps with the exact partial hull: ~5 m at step 16,
          * past 6 m at step 32 (5 m/s) */
@@ -252,18 +365,23 @@ int main(void)
         const nsb_obstacle car = {1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0};
         CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, NULL, 0, &car, 1, 0.0) - 1.5) < 1e-12);
     }
-    const double nan_box[6] = {NAN, 0.0, 0.0, 0.0, 0.0, 0.0};
-    CHECK(nsb_reach_segment(&rf, &tf, nan_box, &rr, NULL, NULL) == NSB_OK);
-    CHECK(rr.status == NSB_RS_ERROR);
-    rf.generators = 1000;
-    CHECK(nsb_reach_segment(&rf, &tf, xf, &rr, NULL, NULL) == NSB_OK);
-    CHECK(rr.status == NSB_RS_ERROR);
-    free(boxes);
-    free(apri);
-    nsb_sim_spec as = spec;
+}
+
+/* The adversarial inner bound finds a spread. */
+static void check_adversarial(void)
+{
+    FIXTURE;
+    nsb_sim_spec as = sim_spec(&fx_);
+    const nsb_waypoint t32 = T32;
     double value = 0.0, traj[21 * 3];
     const double dir[3] = {0.0, 1.0, 0.0};
     CHECK(nsb_adversarial(&as, &t32, &p, 20, dir, 10, traj, &value) >= 1 && value > 0.0);
+}
+
+/* The risk check, hulls, offsets, boundary windows, an interval operation. */
+static void check_risk_and_polylines(void)
+{
+    FIXTURE;
     /* Risk check on a hull between two borders and beside an obstacle; hull of points. */
     const double hull[8] = {-1, -1, 1, -1, 1, 1, -1, 1};
     const double left[4] = {-20, 3, 20, 3}, right[4] = {-20, -3, 20, -3};
@@ -297,7 +415,12 @@ int main(void)
     CHECK(nsb_polyline_window(arcv, sarc, 41, 2.0, 14.0, 33, 1.0, win) == NSB_E_RANGE);
     double o2[2];
     CHECK(nsb_iv_eval(NSB_OP_SIN, (const double[]){0.1, 0.2}, NULL, o2) == NSB_OK && o2[0] < o2[1]);
+}
 
+/* Limit-cycle avoidance: the ellipse, obstruction, side, clipped steering, the monitor's avoidance analysis. */
+static void check_avoidance(void)
+{
+    FIXTURE;
     /* Limit-cycle avoidance (avoid.h): the ellipse, obstruction, side, the steering is
      * clipped, and the monitor's avoidance analysis runs (fixed horizon) and rejects a bad
      * orbit. */
@@ -315,7 +438,7 @@ int main(void)
     const double gs = nsb_avoid_steer(&ob, &lim, &(nsb_pose){20.0, 0.0, 1.5}, &clipped);
     CHECK(clipped && fabs(fabs(gs) - lim.gamma_max) < 1e-12);
     {
-        nsb_reach_spec ra = rs;
+        nsb_reach_spec ra = slow_spec(&fx_);
         ra.lim.V_max = 10.0;
         ra.horizon = 100;
         nsb_waypoint ta = {45.0, 0.0, 0.0, 4.0, 0.0, 1.0, 0.26};
@@ -338,6 +461,22 @@ int main(void)
         free(acc);
         free(work);
     }
+}
+
+int main(void)
+{
+    check_law();
+    check_footprint_hull();
+    check_hull_accumulator();
+    check_arc();
+    check_simulate();
+    check_reach_modes();
+    check_rate_limit_and_failsafe();
+    check_pieces();
+    check_early_stop();
+    check_adversarial();
+    check_risk_and_polylines();
+    check_avoidance();
 
     if (failures) {
         fprintf(stderr, "%d check(s) failed\n", failures);
