@@ -1,5 +1,6 @@
 """nsbswr-cosim: NSbSWR waypoint navigation with a reachability monitor, packaged as FMI 2.0
-Co-Simulation FMUs (a C core) and co-simulated from Python with fmpy (and SUMO)."""
+and FMI 3.0 Co-Simulation FMUs (one C core) and co-simulated from Python with fmpy against
+SUMO. docs/code-map.md maps the package's layers."""
 
 import os as _os
 

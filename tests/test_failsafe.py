@@ -1,4 +1,4 @@
-"""The verified fail-safe (fmu/src/failsafe.h) through the C API, and the longitudinal limits
+"""The verified fail-safe (fmu/src/policy/failsafe.h) through the C API, and the longitudinal limits
 of the FMUs: the braking plan's swept space holds every state its open-loop execution can
 reach (sampled at the box's corners and inside, with extreme and random disturbances, and
 between samples), it stops where physics says, and it is not verified exactly where an

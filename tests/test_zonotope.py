@@ -1,4 +1,4 @@
-"""Order reduction of the enhanced mode's zonotopes (fmu/src/zonotope.c): the reduced
+"""Order reduction of the enhanced mode's zonotopes (fmu/src/numerics/zonotope.c): the reduced
 zonotope must contain the original (checked by support functions, h(d) = c.d + sum |g.d|,
 in many directions: for convex sets containment is domination of h in every direction),
 and on generators that drift slowly in direction (what the noise of neighbouring samples

@@ -71,7 +71,7 @@ int nsb_simulate(const nsb_sim_spec *spec, const nsb_waypoint *wp, int n_wp,
 
 /* ---------------------------------------------------------------- reachability */
 
-/* One segment's reachability analysis (see fmu/src/reach.h); x0 is the initial box as
+/* One segment's reachability analysis (see fmu/src/monitor/reach.h); x0 is the initial box as
  * [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi]. boxes / apriori as in nsb_reach. */
 int nsb_reach_segment(const nsb_reach_spec *spec, const nsb_waypoint *t, const double x0[6],
                       nsb_reach_result *res, double *boxes, double *apriori);

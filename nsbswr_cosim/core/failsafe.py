@@ -67,7 +67,7 @@ def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: S
              left: np.ndarray | None = None, right: np.ndarray | None = None,
              obstacles: Sequence[Sequence[float]] = (),
              static_margin: float = 0.0) -> tuple[CFsResult, np.ndarray]:
-    """The verified fail-safe (fmu/src/failsafe.h) from ``pose`` with the box of
+    """The verified fail-safe (fmu/src/policy/failsafe.h) from ``pose`` with the box of
     half-widths ``half`` about it: the first command V [m/s], tan(gamma) ``tg`` (NaN: the
     law's), then braking at ``b`` [m/s^2] along the law's path towards wps[cur:]; borders
     as (n, 2) arrays, obstacles as (x, y, heading, length, width, speed) rows. Returns the

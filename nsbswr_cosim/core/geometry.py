@@ -122,7 +122,7 @@ def occupancy(obstacle: Sequence[float], t0: float, t1: float, a_max: float = 3.
 
 
 def policy_acts(hull, left=(), right=(), obstacles=(), LD: float = 1.0) -> tuple[bool, CRisk]:
-    """Whether a hull's prediction acts (fmu/src/policy.h): it enters an obstacle grown by LD
+    """Whether a hull's prediction acts (fmu/src/policy/policy.h): it enters an obstacle grown by LD
     or crosses a border itself; one that only enters the road's LD margin is reported (the
     risk, as reported, is the second value). Static obstacles (x, y, th, length, width,
     speed)."""

@@ -79,7 +79,7 @@ class CReachResult(C.Structure):
 
 
 class COrbit(C.Structure):
-    """nsb_orbit (fmu/src/avoid.h): the limit-cycle ellipse and its tracking law."""
+    """nsb_orbit (fmu/src/law/avoid.h): the limit-cycle ellipse and its tracking law."""
 
     _fields_ = [("cx", C.c_double), ("cy", C.c_double), ("phi", C.c_double), ("a", C.c_double),
                 ("b", C.c_double), ("cphi", C.c_double), ("sphi", C.c_double),
@@ -88,7 +88,7 @@ class COrbit(C.Structure):
 
 
 class CFsSpec(C.Structure):
-    """nsb_fs_spec (fmu/src/failsafe.h): the fail-safe braking manoeuvre's settings."""
+    """nsb_fs_spec (fmu/src/policy/failsafe.h): the fail-safe braking manoeuvre's settings."""
 
     _fields_ = [("lim", CLimits), ("fp", CFootprint), ("dt", C.c_double),
                 ("w_bound", C.c_double * 3), ("b", C.c_double), ("margin", C.c_double),

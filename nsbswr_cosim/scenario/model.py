@@ -206,7 +206,7 @@ ADAPT_MODES = {"off": 0, "table": 1, "online": 2}  # the values of adapt.mode in
 
 @dataclass(frozen=True)
 class Avoidance:
-    """Limit-cycle obstacle avoidance of NSbSWR.fmu (fmu/src/avoid.h): ``enabled``, the
+    """Limit-cycle obstacle avoidance of NSbSWR.fmu (fmu/src/law/avoid.h): ``enabled``, the
     radial gain ``mu`` [1/s], the clearance ``margin`` beyond LD and half the footprint width [m],
     the ``activation`` distance [m] and the heading-tracking gain ``K_h`` [1/s]. Static
     obstacles only; off by default. The monitor verifies each orbit before it is driven."""
@@ -220,7 +220,7 @@ class Avoidance:
 
 @dataclass(frozen=True)
 class Failsafe:
-    """The verified fail-safe of NSbSWR.fmu (fmu/src/failsafe.h): ``enabled``; the
+    """The verified fail-safe of NSbSWR.fmu (fmu/src/policy/failsafe.h): ``enabled``; the
     clearance ``margin`` [m] its braking manoeuvre keeps from obstacles and road borders,
     and ``static_margin`` [m] from static obstacles (parked cars, whose doors may open; below
     ``margin``, ``margin`` holds); ``hold`` [s]: how long the stand-still after a command's
