@@ -268,12 +268,11 @@ static void check_reach_modes(void)
 static void check_rate_limit_and_failsafe(void)
 {
     FIXTURE;
-    nsb_reach_spec rf = fast_spec(&fx_);
+    const nsb_reach_spec rf = fast_spec(&fx_);
     const nsb_waypoint tf = TF;
     const double *xf = XF;
     const nsb_limits fast = FAST;
     nsb_reach_result rr;
-    (void)fast, (void)tf, (void)xf, (void)rf;
     {
         /* the rate-limited speed command (interval clip limits) from a lower speed, and a
          * v0 outside [0, V_max] refused */
@@ -307,12 +306,8 @@ static void check_rate_limit_and_failsafe(void)
 static void check_pieces(void)
 {
     FIXTURE;
-    nsb_reach_spec rf = fast_spec(&fx_);
-    const nsb_waypoint tf = TF;
-    const double *xf = XF;
-    const nsb_limits fast = FAST;
+    const nsb_reach_spec rf = fast_spec(&fx_);
     nsb_reach_result rr;
-    (void)fast, (void)tf, (void)xf, (void)rf;
     {
         /* two_bends' fifth segment: its set splits into pieces (the splitting under the
          * sanitizers); since the guard step slices headings it verifies in one piece too */
@@ -340,11 +335,8 @@ static void check_pieces(void)
 static void check_early_stop(void)
 {
     FIXTURE;
-    nsb_reach_spec rf = fast_spec(&fx_);
+    const nsb_reach_spec rf = fast_spec(&fx_);
     const nsb_waypoint tf = TF;
-    const double *xf = XF;
-    const nsb_limits fast = FAST;
-    (void)fast, (void)tf, (void)xf, (void)rf;
     {
         /* an early stop, asked every 16 steps with the exact partial hull: ~5 m at step 16,
          * past 6 m at step 32 (5 m/s) */
