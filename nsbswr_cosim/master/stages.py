@@ -10,7 +10,7 @@ import math
 from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 from ..core import NSB_MAX_HULL
 from ..fmu import FMU, Channel
@@ -68,9 +68,9 @@ class Channels:
                                  for m in range(NSB_MAX_HULL)]))
 
 
-@dataclass(frozen=True)
-class ControllerOut:
-    """NSbSWR.fmu's outputs of one sample (CTRL_OUT_REAL, CTRL_OUT_INT, CTRL_OUT_BOOL)."""
+class ControllerOut(NamedTuple):
+    """NSbSWR.fmu's outputs of one sample (CTRL_OUT_REAL, CTRL_OUT_INT, CTRL_OUT_BOOL; a
+    tuple: built every sample, it costs what a tuple costs)."""
 
     V: float
     gamma: float
@@ -162,7 +162,8 @@ def feed_controller(ch: Channels, inputs: ControllerInputs, obs: list[Obstacle],
 def step_controller(ch: Channels, t: float, dt: float, trace: Trace) -> ControllerOut:
     """NSbSWR.doStep(t_k, dt) and its outputs (its counters into the trace)."""
     ch.ctrl.do_step(t, dt)
-    out = ControllerOut(*ch.real.get(), *ch.int_.get(), *(bool(b) for b in ch.bool_.get()))
+    done, sat, fs_ok = ch.bool_.get()
+    out = ControllerOut(*ch.real.get(), *ch.int_.get(), bool(done), bool(sat), bool(fs_ok))
     trace.switches, trace.speed_changes = out.switches, out.speed_changes
     return out
 
