@@ -69,6 +69,7 @@ class Outcome:
     label: str = ""
     sumo_collisions: int = 0  # <collision> elements of SUMO's own output naming the ego
     exact_collisions: int = 0  # of those, where the exact rotated footprints overlap
+    contacts: int = 0  # samples' contacts of the exact footprints (the run's own judge)
     max_braking: float = 0.0  # m/s^2, the plant's hardest
     failsafe_samples: int = 0
     emergency_samples: int = 0
@@ -85,7 +86,8 @@ def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
         why.append(f"stopped by {summary['stop_reason']}"
                    + (f" ({summary['error']})" if summary.get("error") else ""))
     if extra.get("collisions", 0):
-        why.append(f"{extra['collisions']} collision(s) in SUMO")
+        why.append(f"{extra['collisions']} collision(s): {extra.get('contacts', 0)} by the "
+                   f"exact footprints, {extra.get('sumo_collisions', 0)} reported by SUMO")
     exp = scn.expected
     if exp.waypoints_reached is not None and summary["switches"] != exp.waypoints_reached:
         why.append(f"expected {exp.waypoints_reached} waypoints, reached {summary['switches']}")
@@ -124,7 +126,7 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         min_obstacle_clearance=float(extra.get("min_obstacle_clearance", nan)),
         unmitigated=int(extra.get("unmitigated", 0)), world=str(extra.get("world", "")),
         resumed=resumed, out_dir=str(out), label=task.label, sumo_collisions=sumo_coll,
-        exact_collisions=exact,
+        exact_collisions=exact, contacts=int(extra.get("contacts", 0)),
         max_braking=float(extra.get("max_braking", 0.0)),
         failsafe_samples=int(extra.get("failsafe_samples", 0)),
         emergency_samples=int(extra.get("emergency_samples", 0)),

@@ -14,15 +14,16 @@ Coupling order per sample k (t_k = k dt; Gauss-Seidel inside the FMU pair):
    the pose of t_{k+1};
 5. the ego is mirrored into the world at that pose (``moveToXY``), seen at the next step:
    the one-step coupling delay of the obstacles is that they are read at t_k;
-6. one log row for sample k is streamed to disk.
+6. the exact contact judge compares the ego's footprint at t_k with every obstacle's, and
+   one log row for sample k is streamed to disk.
 
-Stop reasons: ``done`` (last waypoint switched), ``timeout``, ``collision`` (SUMO reported
-one), ``blocked`` (no progress, held by the fail-safe or a stop), ``unverified`` (standing
-still because the current segment's reachability is not verified), ``ego_removed`` (SUMO
-removed the ego), ``sumo_error`` (SUMO failed or the net file is unusable), ``fmu_error``
-(an FMI call failed; the message is kept). Whatever happens, the rows logged so far,
-``summary.json``, ``reach.json``, ``events.json``, ``fmu.log`` and
-``effective_config.toml`` are written.
+Stop reasons: ``done`` (last waypoint switched), ``timeout``, ``collision`` (the exact
+footprints of the ego and an obstacle overlap, or SUMO reported a collision), ``blocked``
+(no progress, held by the fail-safe or a stop), ``unverified`` (standing still because the
+current segment's reachability is not verified), ``ego_removed`` (SUMO removed the ego),
+``sumo_error`` (SUMO failed or the net file is unusable), ``fmu_error`` (an FMI call
+failed; the message is kept). Whatever happens, the rows logged so far, ``summary.json``,
+``reach.json``, ``events.json``, ``fmu.log`` and ``effective_config.toml`` are written.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ from .binaries import fmu_path
 from .fmu import FMU, FMUError, LogRecord
 from .logs import ObstacleLog, StepLog
 from .master.inputs import NSB_MAX_BND, NSB_MAX_OBS, ControllerInputs, nearest_obstacles
-from .master.judge import BlockedWatch, judge
+from .master.judge import Judge
 from .master.params import POSE, nsbswr_parameters, vehicle_parameters
 from .master.stages import (
     CTRL_OUT_INT,
@@ -123,8 +124,9 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
          max_steps: int | None, sumo: bool, gui: bool, world: World | None,
          stop: dict[str, str], wall_budget: float | None) -> RunResult:
     """The run as its stages: open the world and the FMUs, then per sample read the world,
-    feed and step the controller, keep a new analysis, log, judge, step the plant and
-    mirror the ego; close everything, whatever happened; write the closing files."""
+    feed and step the controller, keep a new analysis, find the exact contacts, log, judge,
+    step the plant and mirror the ego; close everything, whatever happened; write the
+    closing files."""
     (out_dir / "effective_config.toml").write_text(tomli_w.dumps(scn.raw))
     t_wall = time.perf_counter()
     n_steps = int(round(scn.duration / scn.dt)) if max_steps is None else max_steps
@@ -138,7 +140,7 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
             world = (SumoWorld(scn, _seed(scn, seed), gui, out_dir / "sumo.log",
                                out_dir / "collisions.xml") if sumo else ScenarioWorld(scn))
         ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus)
-        watch = BlockedWatch(max(1, int(round(scn.failsafe.blocked_after / scn.dt))))
+        referee = Judge(scn)
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt
@@ -154,8 +156,10 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
             if gui and analysis is not None:
                 world.draw_hull(f"hull{len(trace.analyses)}", analysis["hull"],
                                 analysis["risk"])
-            log_sample(log, trace, k, t, pose, meas, out, ev, obs, plant)
-            if judge(scn, out, ev, obs, pose, k, t, watch, trace) or k == n_steps:
+            hits = referee.touching(pose, obs)
+            log_sample(log, trace, k, t, pose, meas, out, ev, obs, plant,
+                       bool(hits or ev.collisions))
+            if referee.sample(out, ev, hits, obs, pose, k, t, trace) or k == n_steps:
                 break
             pose, plant = step_plant(ch, out, t, scn.dt, trace)
             mirror(world, pose, out)

@@ -82,7 +82,8 @@ SCHEMA: tuple[Column, ...] = (
     Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
     Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "
            "nearest obstacle centre (NaN: none)"),
-    Column("collision", "bool", "", "the world (SUMO) reported a collision of the ego"),
+    Column("collision", "bool", "", "a collision of the ego: its exact footprint overlaps an "
+           "obstacle's, or the world (SUMO) reported one"),
     Column("world_time", "float64", "s", "time of the world (SUMO) after its step"),
 )
 
@@ -122,7 +123,9 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("predicted", "bool", "", "the prediction acts (an obstacle grown by LD, a border)")),
     "events.json": (  # a list, one object per event
         C("step", "int32", "", "sample of the event"), C("t", "float64", "s", "its time"),
-        C("event", "str", "", "collision (with), teleport (vehicle), ego_removed, "
+        C("event", "str", "", "contact (with, overlap_m2, ego and other poses: the exact "
+          "footprints overlap), collision (with: SUMO reported it), teleport (vehicle), "
+          "ego_removed, "
           "obstacles_truncated (seen, slots), hull_beyond_window (target), blocked (by), "
           "unverified (target), interrupted (signal), wall_timeout")),
     "summary.json": (
@@ -138,7 +141,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("error", "str", "", "what stopped it, when not done (null: nothing)"),
         C("extra", "object", "", "clearances [m] (min_road_clearance, "
           "min_obstacle_clearance), world, scenario_file (the scenario.toml a name resolved "
-          "to), collisions, sumo_seed, ego_inserted, "
+          "to), collisions (vehicles in contact by either judge), contacts (exact footprint "
+          "overlaps), sumo_collisions (SUMO's reports), sumo_seed, ego_inserted, "
           "speed_changes, failsafe_samples, emergency_samples, max_braking and "
           "max_acceleration [m/s^2], the monitor's figures (reach_analyses, reach_verified, "
           "reach_cpu_us_mean/max [us], predicted_intersections, gain_changes, mitigated, "

@@ -8,7 +8,8 @@ the junctions), and traffic on and around it: cars parked on the ego's lane or b
 a slow car ahead, oncoming cars, a flow across the network. The ego is inserted by the
 tool (the routes file does not name it). Each scenario then runs in SUMO through both
 FMUs (``batch.run_batch``: a process per run), with avoidance off and on, and every run is
-judged by SUMO's own collision output (``collisions.xml``), not by our geometry.
+judged by the exact footprints every sample (the master's contact judge, outside the
+controller) and by SUMO's own collision output (``collisions.xml``).
 """
 
 from __future__ import annotations
@@ -287,6 +288,8 @@ def summarize(rows: list) -> dict:  # rows: batch.Outcome
 
     out: dict = {"runs": len(rows), "sumo_collisions": sum(r.sumo_collisions for r in rows),
                  "exact_collisions": sum(r.exact_collisions for r in rows),
+                 "contacts": sum(r.contacts for r in rows),
+                 "runs_with_contact": sum(r.contacts > 0 for r in rows),
                  "max_braking": max((r.max_braking for r in rows), default=0.0),
                  "runs_with_emergency": sum(r.emergency_samples > 0 for r in rows),
                  "emergency_samples": sum(r.emergency_samples for r in rows),

@@ -98,6 +98,8 @@ def _cmd_stress(args: argparse.Namespace) -> int:
           "scenarios/)")
     for label, counts in summary["by_stop_reason"].items():
         print(f"  {label}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    print(f"  ego contacts (the exact footprints, every sample): {summary['contacts']} in "
+          f"{summary['runs_with_contact']} run(s)")
     print(f"  ego collisions (SUMO's collision output): {summary['sumo_collisions']}, of them "
           f"with the exact footprints overlapping: {summary['exact_collisions']}")
     print(f"  hardest braking: {summary['max_braking']:.3f} m/s^2; runs with emergency "
@@ -105,18 +107,20 @@ def _cmd_stress(args: argparse.Namespace) -> int:
     errors = [r for r in rows if r.stop_reason in ("error", "fmu_error", "sumo_error")]
     for r in errors[:10]:
         print(f"  ERROR {r.scenario} {r.label} seed {r.seed}: {r.failure}", file=sys.stderr)
-    return 1 if summary["sumo_collisions"] or errors else 0
+    return 1 if summary["sumo_collisions"] or summary["contacts"] or errors else 0
 
 
 def add_stress(sub: argparse._SubParsersAction) -> None:
-    st = sub.add_parser("stress", help="generated SUMO scenarios judged by SUMO's collisions",
+    st = sub.add_parser("stress", help="generated SUMO scenarios judged by exact contacts",
                         description="Generate --count scenarios the project never saw (SUMO "
                         "netgenerate grids, spiders and random networks, 1-3 lanes, a random "
                         "route, waypoints along it, parked, slow, oncoming and flowing "
                         "traffic), run each per seed with avoidance off and on (a process per "
-                        "run) and judge every run by SUMO's own collision output. Writes "
+                        "run) and judge every run by the exact footprints, every sample, and by "
+                        "SUMO's own collision output. Writes "
                         "results.csv, results.parquet, junit.xml, stress.json and the "
-                        "scenario folders. Exit code 1 on any ego collision or run error.")
+                        "scenario folders. Exit code 1 on any ego contact or collision, or run "
+                        "error.")
     st.add_argument("--count", type=int, default=20, help="scenarios to generate (default 20)")
     st.add_argument("--first", type=int, default=1, help="seed of the first scenario "
                     "(default 1; scenario k is drawn from seed k)")

@@ -1,6 +1,7 @@
-"""The judge of each sample: whether the run stops here, and why (a collision the world
-reported, the last waypoint switched, or the ego standing still where it cannot go on).
-It sits outside the controller: nothing here feeds back into the FMU."""
+"""The judge of each sample: whether the run stops here, and why (a contact of the exact
+footprints or a collision the world reported, the last waypoint switched, or the ego
+standing still where it cannot go on). It sits outside the controller: nothing here feeds
+back into the FMU."""
 
 from __future__ import annotations
 
@@ -10,6 +11,7 @@ from typing import Any
 
 from ..scenario import Scenario
 from ..world import Obstacle
+from .contacts import Contact, ContactJudge
 from .inputs import nearest_obstacles
 from .stages import RISK_KINDS, ControllerOut, Pose, Trace
 
@@ -36,25 +38,60 @@ class BlockedWatch:
                 and math.hypot(x - self.recent[0][0], y - self.recent[0][1]) < BLOCKED_PROGRESS)
 
 
-def judge(scn: Scenario, out: ControllerOut, ev: Any, obs: list[Obstacle], pose: Pose,
-          k: int, t: float, watch: BlockedWatch, trace: Trace) -> bool:
-    """The world's collisions and teleports into the events; True when the run stops at
-    this sample (``collision``, ``done``, ``unverified`` or ``blocked``, in that order)."""
-    for c in ev.collisions:
-        trace.events.append({"step": k, "t": t, "event": "collision", "with": c})
-    for tp in ev.teleports:
-        trace.events.append({"step": k, "t": t, "event": "teleport", "vehicle": tp})
-    if ev.collisions:
-        return trace.stop("collision",
-                          f"collision with {', '.join(ev.collisions)} at t = {t:.2f} s", None)
-    if out.done:
-        trace.finish = t
-        return trace.stop("done", None, None)
-    # the FMU will not drive on an unverified segment
-    unverified = out.V == 0.0 and out.reach_status == 2 and out.mode == 0
-    held = out.mode in HELD_MODES or unverified
-    if not watch.stuck(pose[0], pose[1], held):
-        return False
+class Judge:
+    """The judge of a run's samples: the exact contact judge and the blocked window."""
+
+    def __init__(self, scn: Scenario):
+        self.scn = scn
+        self.contacts = ContactJudge(scn.vehicle)
+        self.watch = BlockedWatch(max(1, int(round(scn.failsafe.blocked_after / scn.dt))))
+
+    def touching(self, pose: Pose, obs: list[Obstacle]) -> list[Contact]:
+        """The obstacles whose exact footprint overlaps the ego's this sample."""
+        return self.contacts.contacts(pose, obs)
+
+    def sample(self, out: ControllerOut, ev: Any, hits: list[Contact], obs: list[Obstacle],
+               pose: Pose, k: int, t: float, trace: Trace) -> bool:
+        """The sample's contacts (``hits``), the world's collisions and teleports into the
+        events; True when the run stops at this sample (``collision``, ``done``,
+        ``unverified`` or ``blocked``, in that order)."""
+        if self._collided(ev, hits, pose, k, t, trace):
+            return True
+        if out.done:
+            trace.finish = t
+            return trace.stop("done", None, None)
+        # the FMU will not drive on an unverified segment
+        unverified = out.V == 0.0 and out.reach_status == 2 and out.mode == 0
+        held = out.mode in HELD_MODES or unverified
+        if not self.watch.stuck(pose[0], pose[1], held):
+            return False
+        return _held(self.scn, out, obs, pose, k, t, unverified, trace)
+
+    def _collided(self, ev: Any, hits: list[Contact], pose: Pose, k: int, t: float,
+                  trace: Trace) -> bool:
+        """A contact of the exact footprints, or a collision the world reported: either
+        stops the run (``collision``), whatever the other says."""
+        for c in hits:
+            trace.events.append({"step": k, "t": t, "event": "contact", "with": c.other,
+                                 "overlap_m2": c.area, "ego": [pose[0], pose[1], pose[2]],
+                                 "other": list(c.pose)})
+        for c in ev.collisions:
+            trace.events.append({"step": k, "t": t, "event": "collision", "with": c})
+        for tp in ev.teleports:
+            trace.events.append({"step": k, "t": t, "event": "teleport", "vehicle": tp})
+        if not hits and not ev.collisions:
+            return False
+        why = [f"contact with {c.other} (the exact footprints overlap, {c.area:.3g} m^2)"
+               for c in hits]
+        if ev.collisions:
+            why.append(f"collision with {', '.join(ev.collisions)} reported by the world")
+        return trace.stop("collision", f"{'; '.join(why)} at t = {t:.2f} s", None)
+
+
+def _held(scn: Scenario, out: ControllerOut, obs: list[Obstacle], pose: Pose, k: int,
+          t: float, unverified: bool, trace: Trace) -> bool:
+    """The run stops where the ego is stuck: ``unverified`` when the FMU will not drive an
+    unverified segment, else ``blocked``, naming what held it."""
     wait = scn.failsafe.blocked_after
     if unverified:
         return trace.stop(

@@ -205,9 +205,10 @@ def record_analysis(ch: Channels, out: ControllerOut, inputs: ControllerInputs,
 
 
 def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: Pose,
-               out: ControllerOut, ev: Any, obs: list[Obstacle], plant: tuple[float, float]
-               ) -> None:
-    """One row of steps.* for sample k, and the trace's per-sample figures."""
+               out: ControllerOut, ev: Any, obs: list[Obstacle], plant: tuple[float, float],
+               collided: bool) -> None:
+    """One row of steps.* for sample k (``collided``: a contact of the exact footprints or
+    a collision the world reported), and the trace's per-sample figures."""
     near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs), default=math.nan)
     mode = MODES[out.mode]
     log.append({
@@ -223,7 +224,7 @@ def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: P
         "failsafe_clearance": out.fs_clearance,
         "failsafe_kind": RISK_KINDS[out.fs_kind] or "", "failsafe_obstacle": out.fs_slot,
         "n_obstacles": len(obs), "nearest_obstacle": near,
-        "collision": bool(ev.collisions), "world_time": ev.time})
+        "collision": collided, "world_time": ev.time})
     trace.modes[mode] += 1
     trace.poses.append((k, pose[0], pose[1], pose[2]))
 

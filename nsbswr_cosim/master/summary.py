@@ -65,7 +65,11 @@ def finish(scn: Scenario, out_dir: Path, result: RunResult, trace: Trace,
     result.extra = clearances(scn, trace.poses, trace.obs_rows, geom)
     result.extra["world"] = world.name if world is not None else ("sumo" if sumo else "scenario")
     result.extra["scenario_file"] = str(scn.path)  # which copy a name resolved to
-    result.extra["collisions"] = sum(e["event"] == "collision" for e in events)
+    # any contact counts, whoever judged it: the exact footprints, or SUMO's own check
+    result.extra["contacts"] = sum(e["event"] == "contact" for e in events)
+    result.extra["sumo_collisions"] = sum(e["event"] == "collision" for e in events)
+    result.extra["collisions"] = len({e["with"] for e in events
+                                      if e["event"] in ("contact", "collision")})
     session = getattr(world, "session", None)
     if session is not None:  # SUMO's seed is the run's (the .sumocfg's is overridden)
         result.extra["sumo_seed"] = session.seed
