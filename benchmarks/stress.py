@@ -1,11 +1,13 @@
 """Generated SUMO scenarios as the judge of the closed loop, in one run: ``--count`` networks
 from netgenerate (grid, spider, random; 1-3 lanes), a random route and random traffic each,
-run per seed with avoidance off and on; SUMO's own collision output counts the ego's
-collisions. Prints the outcome counts per avoidance setting, collisions, the hardest
-braking against b_max and b_emergency, and the runs' wall time.
+run per seed with avoidance off and on; the exact contact judge (the footprints, every
+sample) and SUMO's own collision output count the ego's collisions. Prints the outcome
+counts per avoidance setting, contacts and collisions, the hardest braking against b_max
+and b_emergency, and the runs' wall time.
 
-Target (issue): 0 ego collisions over >= 300 scenarios x 2 seeds, avoidance on and off;
-braking never above b_emergency, above b_max only in reported emergency stops.
+Target: 0 contacts by the exact footprints and 0 SUMO-judged ego collisions over >= 300
+scenarios x 2 seeds, avoidance on and off; braking never above b_emergency, above b_max
+only in reported emergency stops.
 Usage: ``python benchmarks/stress.py [--count 300] [--seeds 1-2] [--out DIR]``.
 """
 
@@ -42,6 +44,11 @@ def main() -> None:
         print(f"| {label} | {n} | {counts.get('done', 0)} | {counts.get('blocked', 0)} | "
               f"{counts.get('timeout', 0)} | {other} |")
     emerg = [r for r in rows if r.emergency_samples]
+    print(f"ego contacts by the exact footprints (every sample): {s['contacts']} in "
+          f"{s['runs_with_contact']} runs")
+    for r in rows:
+        if r.contacts:
+            print(f"  {r.scenario} {r.label} seed {r.seed}: {r.failure}")
     print(f"ego collisions in SUMO's collision output: {s['sumo_collisions']} (of them with the "
           f"exact rotated footprints overlapping: {s['exact_collisions']})")
     for r in rows:
