@@ -44,6 +44,12 @@ def main() -> None:
         print(f"| {label} | {n} | {counts.get('done', 0)} | {counts.get('blocked', 0)} | "
               f"{counts.get('timeout', 0)} | {other} |")
     emerg = [r for r in rows if r.emergency_samples]
+    print("| avoidance | SUMO's driver done (no contact) | ego done there too | share | "
+          "median finish-time ratio ego / driver |")
+    print("|---|---:|---:|---:|---:|")
+    for label, cmp in s["versus_sumo_driver"].items():
+        n, m = cmp["driver_done"], cmp["ego_done_where_driver_done"]
+        print(f"| {label} | {n} | {m} | {m / max(1, n):.0%} | {cmp['median_time_ratio']} |")
     print(f"ego contacts by the exact footprints (every sample): {s['contacts']} in "
           f"{s['runs_with_contact']} runs")
     for r in rows:

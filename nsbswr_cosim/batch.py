@@ -42,6 +42,7 @@ class Task:
     overrides: tuple[str, ...] = ()
     label: str = ""
     timeout: float | None = None  # s of wall time: the run ends wall_timeout past it
+    sumo_driver: bool = False  # also drive the route with SUMO's own driver (the yardstick)
 
 
 @dataclass
@@ -70,6 +71,13 @@ class Outcome:
     sumo_collisions: int = 0  # <collision> elements of SUMO's own output naming the ego
     exact_collisions: int = 0  # of those, where the exact rotated footprints overlap
     contacts: int = 0  # samples' contacts of the exact footprints (the run's own judge)
+    # SUMO's own driver on the same route (batch --sumo-driver, stress): its outcome, and
+    # the ego's beside it; the ego's finish time over the driver's when both are done
+    driver_stop_reason: str = ""
+    driver_finish_time: float = float("nan")
+    driver_contacts: int = 0
+    versus: str = ""
+    time_ratio: float = float("nan")
     max_braking: float = 0.0  # m/s^2, the plant's hardest
     failsafe_samples: int = 0
     emergency_samples: int = 0
@@ -127,11 +135,27 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         unmitigated=int(extra.get("unmitigated", 0)), world=str(extra.get("world", "")),
         resumed=resumed, out_dir=str(out), label=task.label, sumo_collisions=sumo_coll,
         exact_collisions=exact, contacts=int(extra.get("contacts", 0)),
+        **_driver_fields(summary, out),
         max_braking=float(extra.get("max_braking", 0.0)),
         failsafe_samples=int(extra.get("failsafe_samples", 0)),
         emergency_samples=int(extra.get("emergency_samples", 0)),
         predicted_intersections=int(extra.get("predicted_intersections", 0)),
         gain_changes=int(extra.get("gain_changes", 0)))
+
+
+def _driver_fields(summary: dict[str, Any], out: Path) -> dict[str, Any]:
+    """The results' columns of SUMO's driver beside the run (none when it was not driven)."""
+    from .master import sumo_driver
+
+    d = sumo_driver.read(out)
+    if d is None:
+        return {}
+    done = summary["stop_reason"] == "done"
+    both = done and d.stop_reason == "done" and d.finish_time
+    return {"driver_stop_reason": d.stop_reason,
+            "driver_finish_time": float("nan") if d.finish_time is None else d.finish_time,
+            "driver_contacts": d.contacts, "versus": sumo_driver.versus(done, d),
+            "time_ratio": summary["finish_time"] / d.finish_time if both else float("nan")}
 
 
 def run_dir(out_root: Path, task: Task) -> Path:
@@ -155,6 +179,10 @@ def run_task(task: Task, out_root: str) -> dict[str, Any]:
         scn = loader.load(task.scenario, list(task.overrides))
         cosim.run(scn, out, seed=task.seed, progress=False, sumo=task.sumo,
                   wall_budget=task.timeout)
+        if task.sumo_driver and task.sumo:
+            from .master import sumo_driver
+
+            sumo_driver.drive(scn, task.seed, out)
         cosim.freeze_long_lived()  # once per worker: the libraries are loaded now
         summary = json.loads((out / "summary.json").read_text())
         return asdict(_outcome(task, scn, summary, out, resumed=False))
@@ -183,6 +211,8 @@ def _resumed(task: Task, out_root: Path) -> dict[str, Any] | None:
         scn = loader.load(task.scenario, list(task.overrides))
         if not complete(out, summary):
             return None  # its logs are not the ones it describes: run it again
+        if task.sumo_driver and task.sumo and not (out / "sumo_driver.json").is_file():
+            return None  # SUMO's driver was asked for and has not driven: run it again
     except (OSError, ValueError, KeyError, scenario.ScenarioError):
         return None  # unreadable: run it again
     return asdict(_outcome(task, scn, summary, out, resumed=True))

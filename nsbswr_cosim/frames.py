@@ -28,6 +28,13 @@ def front_from_rear(x: float, y: float, theta: float, length: float,
     return x + a * math.cos(theta), y + a * math.sin(theta)
 
 
+def rear_from_front(x: float, y: float, theta: float, length: float,
+                    rear_overhang: float) -> tuple[float, float]:
+    """Rear-axle midpoint of a vehicle whose front-bumper centre is (x, y)."""
+    a = length - rear_overhang
+    return x - a * math.cos(theta), y - a * math.sin(theta)
+
+
 def centre_from_front(x: float, y: float, theta: float, length: float) -> tuple[float, float]:
     """Footprint centre of a vehicle whose front-bumper centre is (x, y)."""
     return x - 0.5 * length * math.cos(theta), y - 0.5 * length * math.sin(theta)

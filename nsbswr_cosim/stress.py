@@ -277,7 +277,7 @@ def tasks(folders: list[Path], seeds: list[int], avoidance: tuple[str, ...] = ("
     """The batch tasks: every scenario folder x seed x avoidance setting."""
     from .batch import Task
 
-    return [Task(str(f), seed, True, AVOIDANCE[a], f"avoid-{a}")
+    return [Task(str(f), seed, True, AVOIDANCE[a], f"avoid-{a}", sumo_driver=True)
             for f in folders for a in avoidance for seed in seeds]
 
 
@@ -294,10 +294,29 @@ def summarize(rows: list) -> dict:  # rows: batch.Outcome
                  "runs_with_emergency": sum(r.emergency_samples > 0 for r in rows),
                  "emergency_samples": sum(r.emergency_samples for r in rows),
                  "by_stop_reason": {}}
+    out["versus_sumo_driver"] = {}
     for label in sorted({r.label for r in rows}):
-        out["by_stop_reason"][label] = dict(Counter(r.stop_reason for r in rows
-                                                    if r.label == label).most_common())
+        mine = [r for r in rows if r.label == label]
+        out["by_stop_reason"][label] = dict(Counter(r.stop_reason for r in mine).most_common())
+        out["versus_sumo_driver"][label] = driver_comparison(mine)
     return out
+
+
+def driver_comparison(rows: list) -> dict:  # rows: batch.Outcome of one setting
+    """The ego beside SUMO's driver on the same routes: the outcome pairs, the share of the
+    scenarios SUMO's driver got through without contact that the ego got through too, and
+    the median ego / driver finish-time ratio where both did."""
+    from collections import Counter
+
+    import numpy as np
+
+    driven = [r for r in rows if r.driver_stop_reason]
+    ok = [r for r in driven if r.driver_stop_reason == "done" and not r.driver_contacts]
+    ratios = [r.time_ratio for r in driven if r.time_ratio == r.time_ratio]  # not NaN
+    return {"pairs": dict(Counter(r.versus for r in driven).most_common()),
+            "driver_done": len(ok),
+            "ego_done_where_driver_done": sum(r.stop_reason == "done" for r in ok),
+            "median_time_ratio": round(float(np.median(ratios)), 3) if ratios else None}
 
 
 def run(out: Path, count: int, seeds: list[int], first: int = 1,

@@ -17,6 +17,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from nsbswr_cosim import batch, cli, core, loader, logs, road
+from nsbswr_cosim.master import sumo_driver
 from nsbswr_cosim.master.contacts import ContactJudge
 from nsbswr_cosim.sumo.collisions import ego_collisions
 from nsbswr_cosim.traffic import Obstacle
@@ -86,3 +87,20 @@ def test_the_bundled_run_has_no_contact(tmp_path) -> None:
     assert cli.main(["run", str(scn_dir), "--out", str(tmp_path / "o"), "--no-progress"]) == 0
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s["extra"]["contacts"] == 0 and s["extra"]["min_obstacle_clearance"] > 0.5
+
+
+def test_sumo_driver_beside_the_ego(tmp_path) -> None:
+    """batch --sumo-driver: SUMO's own driver drives the same route in the same traffic
+    (a plain SUMO vehicle of the ego's size and limits); its outcome and the ego's beside
+    it are in the results, and a resumed batch keeps them."""
+    task = batch.Task("junction", 1, sumo_driver=True)
+    row = batch.run_batch([task], tmp_path / "b")[0]
+    assert row.passed and row.driver_stop_reason == "done" and row.driver_contacts == 0
+    assert row.versus == "both done" and row.time_ratio > 1.0  # the ego is the slower
+    assert row.driver_finish_time == pytest.approx(row.finish_time / row.time_ratio)
+    d = json.loads((batch.run_dir(tmp_path / "b", task) / "sumo_driver.json").read_text())
+    assert d["stop_reason"] == "done" and d["finish_time"] == row.driver_finish_time
+    again = batch.run_batch([task], tmp_path / "b", resume=True)[0]
+    assert again.resumed and again.versus == "both done"
+    assert sumo_driver.versus(False, sumo_driver.DriverResult("done", 9.0, 9.0)) == \
+        "only SUMO's driver done"

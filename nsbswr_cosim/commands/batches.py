@@ -98,6 +98,10 @@ def _cmd_stress(args: argparse.Namespace) -> int:
           "scenarios/)")
     for label, counts in summary["by_stop_reason"].items():
         print(f"  {label}: " + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    for label, cmp in summary["versus_sumo_driver"].items():
+        print(f"  {label} beside SUMO's driver: ego done in {cmp['ego_done_where_driver_done']} "
+              f"of the {cmp['driver_done']} scenarios it got through without contact; median "
+              f"finish-time ratio {cmp['median_time_ratio']}; {cmp['pairs']}")
     print(f"  ego contacts (the exact footprints, every sample): {summary['contacts']} in "
           f"{summary['runs_with_contact']} run(s)")
     print(f"  ego collisions (SUMO's collision output): {summary['sumo_collisions']}, of them "
@@ -157,7 +161,8 @@ def _cmd_batch(args: argparse.Namespace) -> int:
         for cell in cells:  # fail before starting anything, naming the file and field
             loader.load(n, [*args.set, *cell])
     tasks = [batch.Task(n, s, sumo=not args.no_sumo, overrides=(*args.set, *cell),
-                        label=",".join(cell)) for n in names for cell in cells for s in seeds]
+                        label=",".join(cell), sumo_driver=args.sumo_driver)
+             for n in names for cell in cells for s in seeds]
     out = Path(args.out)
     bar = tqdm(total=len(tasks), desc="batch", unit="run", disable=args.no_progress)
 
@@ -232,6 +237,11 @@ def add_batch(sub: argparse._SubParsersAction) -> None:
                    "(0.01 m) beyond tolerance fails the run")
     b.add_argument("--save-baseline", metavar="FILE",
                    help="write this batch's results as a baseline (.parquet, or .csv)")
+    b.add_argument("--sumo-driver", action="store_true",
+                   help="also drive each run's route with SUMO's own driver (a plain SUMO "
+                   "vehicle of the ego's size and limits, the same traffic and seed, judged "
+                   "the same way): results gain driver_stop_reason, driver_finish_time, "
+                   "versus and time_ratio")
     b.add_argument("--timeout", type=float, metavar="SECONDS",
                    help="a run ends after this much wall time (wall_timeout), locally and on "
                    "Dask; one stuck in a native call is killed with its local worker")

@@ -84,6 +84,7 @@ class EgoSpec:
     route: tuple[str, ...] = ()
     lane: int = 0
     depart_pos: float = 0.0
+    max_speed: float | None = None  # m/s, for SUMO's own driver of the ego (driven)
 
 
 def routes_define(config: Path, vehicle: str) -> bool:
@@ -114,8 +115,9 @@ class SumoSession:
     def __init__(self, config: Path, ego: str, seed: int = 1, step_length: float = 0.02,
                  lateral_resolution: float = 0.1, gui: bool = False,
                  log_file: Path | None = None, ego_spec: EgoSpec | None = None,
-                 collision_file: Path | None = None):
+                 collision_file: Path | None = None, driven: bool = False):
         self.config, self.ego = Path(config), ego
+        self.driven = driven  # SUMO's own driver drives the ego (no placement by the master)
         self.log_file, self.collision_file = log_file, collision_file
         self.ego_spec = ego_spec
         self.inserted = False  # the ego was inserted by the tool (not in the routes)
@@ -175,11 +177,17 @@ class SumoSession:
             self.close()
             raise SumoError(f"{self.config}: the ego vehicle {self.ego!r} was not inserted "
                             "at t = 0 (check its route and depart time)")
-        ls.vehicle.setSpeedMode(self.ego, 0)
-        ls.vehicle.setLaneChangeMode(self.ego, 0)
-        if spec is not None:  # what other drivers expect of the ego
-            for setter, v in ((ls.vehicle.setAccel, spec.accel), (ls.vehicle.setDecel, spec.decel),
-                              (ls.vehicle.setEmergencyDecel, spec.emergency_decel)):
+        if not self.driven:  # the master places the ego: SUMO's own control off
+            ls.vehicle.setSpeedMode(self.ego, 0)
+            ls.vehicle.setLaneChangeMode(self.ego, 0)
+        if spec is not None:  # what other drivers expect of the ego (and its own driver)
+            setters = [(ls.vehicle.setAccel, spec.accel), (ls.vehicle.setDecel, spec.decel),
+                       (ls.vehicle.setEmergencyDecel, spec.emergency_decel)]
+            if self.driven:
+                setters += [(ls.vehicle.setLength, spec.length),
+                            (ls.vehicle.setWidth, spec.width),
+                            (ls.vehicle.setMaxSpeed, spec.max_speed)]
+            for setter, v in setters:
                 if v is not None and math.isfinite(v):
                     setter(self.ego, v)
 
@@ -269,6 +277,15 @@ class SumoSession:
         self._placed = True
         if speed is not None:
             self.ls.vehicle.setSpeed(self.ego, max(0.0, speed))
+
+    def ego_state(self, length: float, rear_overhang: float
+                  ) -> tuple[float, float, float, float]:
+        """The ego as SUMO has it: its rear-axle pose (x, y, heading [rad]) and speed [m/s]
+        (what SUMO's own driver did, for a driven ego)."""
+        fx, fy = self.ls.vehicle.getPosition(self.ego)
+        th = frames.heading(self.ls.vehicle.getAngle(self.ego))
+        x, y = frames.rear_from_front(fx, fy, th, length, rear_overhang)
+        return x, y, th, self.ls.vehicle.getSpeed(self.ego)
 
     def step(self) -> StepEvents:
         """Advance one step, then report collisions, teleports and the ego's presence.
