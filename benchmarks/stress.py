@@ -51,7 +51,8 @@ def main() -> None:
         n, m = cmp["driver_done"], cmp["ego_done_where_driver_done"]
         print(f"| {label} | {n} | {m} | {m / max(1, n):.0%} | {cmp['median_time_ratio']} |")
     print(f"ego contacts by the exact footprints (every sample): {s['contacts']} in "
-          f"{s['runs_with_contact']} runs")
+          f"{s['runs_with_contact']} runs; standing inside a junction of the route: "
+          f"{s['stopped_in_junction_s']} s in {s['runs_stopped_in_junction']} runs")
     for r in rows:
         if r.contacts:
             print(f"  {r.scenario} {r.label} seed {r.seed}: {r.failure}")

@@ -219,6 +219,9 @@ def _policy_parameters(sz: dict[str, int]) -> list[Var]:
              "must stay clear of the moving obstacles' occupancy (those following the vehicle "
              "aside): the vehicle does not drive on into a place where crossing or turning "
              "traffic may come while it stands (0: not checked)", 0.0, "s", 0.0, 30.0),
+        boolean("failsafe.junction_box", "parameter", "Experimental: no stand-still in the "
+                "junction box input (box): a command goes only if its stop ends outside it or "
+                "a plan through it to a stop beyond verifies against the traffic", False),
         integer("adapt.mode", "parameter", "Risk management (Algorithm 3): 0 off, 1 the "
                 "offline table adapt.table (the paper's), 2 an online table per segment "
                 "(default)", 2, 0, 2),
@@ -276,6 +279,9 @@ def _inputs(sz: dict[str, int]) -> list[Var]:
         real("kappa_hi", "input", "A moving obstacle's greatest path curvature (positive: to "
              "the left); the occupancy covers every path between the two bounds and straight",
              0.0, "1/m", -1.0, 1.0, cname="R_OBS_KHI"),
+        real("s_max", "input", "The furthest a moving obstacle may travel along its path: the "
+             "distance to the stop line where it must yield to the vehicle (0: no bound)", 0.0,
+             "m", 0.0, 1e9, cname="R_OBS_SMAX"),
         boolean("valid", "input", "The slot holds an obstacle", False, cname="B_OBS_VALID"),
     ])
     for side in ("left", "right"):
@@ -289,6 +295,14 @@ def _inputs(sz: dict[str, int]) -> list[Var]:
             real("y", "input", f"{side.capitalize()} road boundary point y", 0.0, "m",
                  cname=f"R_BND{side[0].upper()}_Y"),
         ])
+    v.append(integer("box.count", "input", "Vertices of the junction box ahead (0: none): a "
+                     "convex polygon, counter-clockwise, where the vehicle must not come to a "
+                     "stand-still; it enters only when a plan through it to a stop beyond "
+                     "verifies", 0, 0, sz["NSB_MAX_BOX"]))
+    v += slots("box", sz["NSB_MAX_BOX"], [
+        real("x", "input", "Junction box vertex x", 0.0, "m", cname="R_BOX_X"),
+        real("y", "input", "Junction box vertex y", 0.0, "m", cname="R_BOX_Y"),
+    ])
     return v
 
 

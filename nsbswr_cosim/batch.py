@@ -71,6 +71,7 @@ class Outcome:
     sumo_collisions: int = 0  # <collision> elements of SUMO's own output naming the ego
     exact_collisions: int = 0  # of those, where the exact rotated footprints overlap
     contacts: int = 0  # samples' contacts of the exact footprints (the run's own judge)
+    stopped_in_junction_s: float = 0.0  # s standing with the footprint in a route junction
     # SUMO's own driver on the same route (batch --sumo-driver, stress): its outcome, and
     # the ego's beside it; the ego's finish time over the driver's when both are done
     driver_stop_reason: str = ""
@@ -135,6 +136,7 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         unmitigated=int(extra.get("unmitigated", 0)), world=str(extra.get("world", "")),
         resumed=resumed, out_dir=str(out), label=task.label, sumo_collisions=sumo_coll,
         exact_collisions=exact, contacts=int(extra.get("contacts", 0)),
+        stopped_in_junction_s=float(extra.get("stopped_in_junction_s", 0.0)),
         **_driver_fields(summary, out),
         max_braking=float(extra.get("max_braking", 0.0)),
         failsafe_samples=int(extra.get("failsafe_samples", 0)),

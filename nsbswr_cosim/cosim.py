@@ -42,7 +42,13 @@ from tqdm import tqdm
 from .binaries import fmu_path
 from .fmu import FMU, FMUError, LogRecord
 from .logs import ObstacleLog, StepLog
-from .master.inputs import NSB_MAX_BND, NSB_MAX_OBS, ControllerInputs, nearest_obstacles
+from .master.inputs import (
+    NSB_MAX_BND,
+    NSB_MAX_OBS,
+    ControllerInputs,
+    JunctionAhead,
+    nearest_obstacles,
+)
 from .master.judge import Judge
 from .master.params import POSE, nsbswr_parameters, vehicle_parameters
 from .master.stages import (
@@ -139,8 +145,10 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
         if world is None:
             world = (SumoWorld(scn, _seed(scn, seed), gui, out_dir / "sumo.log",
                                out_dir / "collisions.xml") if sumo else ScenarioWorld(scn))
-        ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus)
-        referee = Judge(scn)
+        junctions = getattr(world, "junctions", list)()
+        ahead = JunctionAhead(junctions, scn.vehicle)
+        ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus, ahead)
+        referee = Judge(scn, junctions)
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt
@@ -150,13 +158,13 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
             if seen is None:
                 break
             ev, obs = seen
-            meas = feed_controller(ch, inputs, obs, geom, pose, k)
+            meas = feed_controller(ch, inputs, obs, geom, ahead, pose, k)
             out = step_controller(ch, t, scn.dt, trace)
             analysis = record_analysis(ch, out, inputs, trace, k, t)
             if gui and analysis is not None:
                 world.draw_hull(f"hull{len(trace.analyses)}", analysis["hull"],
                                 analysis["risk"])
-            hits = referee.touching(pose, obs)
+            hits = referee.touching(pose, obs, plant[0], trace)
             log_sample(log, trace, k, t, pose, meas, out, ev, obs, plant,
                        bool(hits or ev.collisions))
             if referee.sample(out, ev, hits, obs, pose, k, t, trace) or k == n_steps:
@@ -197,7 +205,8 @@ def _seed(scn: Scenario, seed: int | None) -> int:
     return scn.disturbance.seed if seed is None else seed
 
 
-def _start(scn: Scenario, seed: int | None, world: World, sink: _LogFile, fmus: list[FMU]
+def _start(scn: Scenario, seed: int | None, world: World, sink: _LogFile, fmus: list[FMU],
+           ahead: JunctionAhead
            ) -> tuple[Channels, ControllerInputs, RoadGeometry | None, list[float],
                       tuple[float, float]]:
     """Both FMUs instantiated (into ``fmus`` as each opens, so a failure closes those
@@ -220,6 +229,7 @@ def _start(scn: Scenario, seed: int | None, world: World, sink: _LogFile, fmus: 
     inputs.set_obstacles(world.obstacles(pose[0], pose[1]), pose[0], pose[1])
     if geom is not None:
         inputs.set_boundaries(geom, pose[0], pose[1])
+    inputs.set_box(ahead.box(pose))
     ctrl.exit_initialization()
     V_app, accel = ch.plant.get()
     return ch, inputs, geom, pose, (V_app, accel)

@@ -96,7 +96,9 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("x", "float64", "m", "footprint centre x"), C("y", "float64", "m", "centre y"),
         C("theta", "float64", "rad", "heading"), C("length", "float64", "m", "length"),
         C("width", "float64", "m", "width"),
-        C("speed", "float64", "m/s", "speed along its heading (<= 0.1: standing)")),
+        C("speed", "float64", "m/s", "speed along its heading (<= 0.1: standing)"),
+        C("s_max", "float64", "m", "how far it may go along its path: its stop line, where it "
+          "must yield to the ego (0: no bound)")),
     "reach.json": (  # a list, one object per analysis
         C("step", "int32", "", "sample at which the analysis ran"),
         C("t", "float64", "s", "its time"), C("target", "int32", "", "waypoint index analysed"),
@@ -142,7 +144,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("extra", "object", "", "clearances [m] (min_road_clearance, "
           "min_obstacle_clearance), world, scenario_file (the scenario.toml a name resolved "
           "to), collisions (vehicles in contact by either judge), contacts (exact footprint "
-          "overlaps), sumo_collisions (SUMO's reports), sumo_seed, ego_inserted, "
+          "overlaps), sumo_collisions (SUMO's reports), stopped_in_junction_s [s] (standing "
+          "with the footprint in a junction of the route), sumo_seed, ego_inserted, "
           "speed_changes, failsafe_samples, emergency_samples, max_braking and "
           "max_acceleration [m/s^2], the monitor's figures (reach_analyses, reach_verified, "
           "reach_cpu_us_mean/max [us], predicted_intersections, gain_changes, mitigated, "
@@ -299,12 +302,14 @@ class StepLog(_TableLog):
 
 OBSTACLE_COLUMNS: tuple[tuple[str, str], ...] = (
     ("step", "int32"), ("t", "float64"), ("id", "str"), ("x", "float64"), ("y", "float64"),
-    ("theta", "float64"), ("length", "float64"), ("width", "float64"), ("speed", "float64"))
+    ("theta", "float64"), ("length", "float64"), ("width", "float64"), ("speed", "float64"),
+    ("s_max", "float64"))
 
 
 class ObstacleLog(_TableLog):
     """``obstacles.csv``: every obstacle the world reports at every sample (step, t, id,
-    centre x, y, heading theta, length, width, speed), rows given as tuples in that order,
+    centre x, y, heading theta, length, width, speed, s_max), rows given as tuples in that
+    order,
     streamed like the step log (the csv module cost the two_bends loop ~10 ms per run)."""
 
     def __init__(self, path: Path, flush_every: int = 250):

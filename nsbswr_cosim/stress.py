@@ -290,6 +290,8 @@ def summarize(rows: list) -> dict:  # rows: batch.Outcome
                  "exact_collisions": sum(r.exact_collisions for r in rows),
                  "contacts": sum(r.contacts for r in rows),
                  "runs_with_contact": sum(r.contacts > 0 for r in rows),
+                 "stopped_in_junction_s": round(sum(r.stopped_in_junction_s for r in rows), 2),
+                 "runs_stopped_in_junction": sum(r.stopped_in_junction_s > 0 for r in rows),
                  "max_braking": max((r.max_braking for r in rows), default=0.0),
                  "runs_with_emergency": sum(r.emergency_samples > 0 for r in rows),
                  "emergency_samples": sum(r.emergency_samples for r in rows),

@@ -37,6 +37,7 @@ class World(Protocol):
     def road(self) -> RoadGeometry | None: ...
     def place_ego(self, x: float, y: float, theta: float, speed: float) -> None: ...
     def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None: ...
+    def junctions(self) -> list[list[tuple[float, float]]]: ...
     def close(self) -> None: ...
 
 
@@ -73,6 +74,9 @@ class ScenarioWorld:
 
     def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None:
         pass
+
+    def junctions(self) -> list[list[tuple[float, float]]]:
+        return []  # a road of pieces has no junctions
 
     def close(self) -> None:
         pass
@@ -123,6 +127,10 @@ class SumoWorld:
                                    collision_file=collision_file)
         self._road = route_geometry(self.cfg.net, list(self.cfg.route),
                                     scn.LD)
+        from .sumo.network import priority_junctions
+
+        # the junctions of the route the ego enters with priority (others there yield)
+        self._priority = priority_junctions(self.cfg.net, list(self.cfg.route))
 
     def start(self, x: float, y: float, theta: float) -> None:
         self.session.start()
@@ -133,7 +141,9 @@ class SumoWorld:
         return Events(ev.time, ev.collisions, ev.teleports, ev.ego_present)
 
     def obstacles(self, x: float, y: float) -> list[Obstacle]:
-        return self.session.obstacles(x, y, self.cfg.radius)
+        j = self.session.ego_junction()
+        return self.session.obstacles(x, y, self.cfg.radius,
+                                      j if j in self._priority else None)
 
     def road(self) -> RoadGeometry | None:
         return self._road
@@ -145,6 +155,12 @@ class SumoWorld:
     def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None:
         if len(hull) >= 3:
             self.session.draw_polygon(name, [tuple(p) for p in hull], risk)
+
+    def junctions(self) -> list[list[tuple[float, float]]]:
+        """The shapes of the junctions on the ego's route."""
+        from .sumo.network import route_junctions
+
+        return route_junctions(self.cfg.net, list(self.cfg.route))
 
     def close(self) -> None:
         self.session.close()

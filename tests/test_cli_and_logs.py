@@ -141,7 +141,7 @@ def test_obstacle_log_keeps_every_digit_and_odd_ids(tmp_path: Path) -> None:
     quotes survive, and rows are on disk after each flush, before close."""
     import csv
 
-    vals = [1 / 3, 0.1 + 0.2, 1e-300, 123456.78901234567, -2.5e-7, 16.449290176334042]
+    vals = [1 / 3, 0.1 + 0.2, 1e-300, 123456.78901234567, -2.5e-7, 16.449290176334042, 7.25]
     log = logs.ObstacleLog(tmp_path / "obstacles.csv", flush_every=2)
     ids = ["car,1", 'say "hi"', "plain"]
     for k in range(3):
@@ -153,7 +153,7 @@ def test_obstacle_log_keeps_every_digit_and_odd_ids(tmp_path: Path) -> None:
     assert rows[0] == [n for n, _ in logs.OBSTACLE_COLUMNS] and len(rows) == 4
     for k, r in enumerate(rows[1:]):
         assert int(r[0]) == k and r[2] == ids[k]
-        assert [float(v) for v in r[3:9]] == vals
+        assert [float(v) for v in r[3:10]] == vals
 
 
 def test_reach_command_writes_the_segment_plot(tmp_path: Path, capsys) -> None:

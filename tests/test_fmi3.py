@@ -25,7 +25,7 @@ from nsbswr_cosim import ssp
 from nsbswr_cosim.binaries import fmu_path
 
 SLOT = re.compile(r"(.+)\[(\d+)\]\.(.+)")
-GROUPS = ("adapt.table", "bnd_left", "bnd_right", "hull", "obs", "wp")  # the FMI 2.0 slots
+GROUPS = ("adapt.table", "bnd_left", "bnd_right", "box", "hull", "obs", "wp")  # FMI 2.0 slots
 
 
 def element_names(name: str, n: int) -> list[str]:

@@ -19,6 +19,29 @@ API int nsb_geo_hull(const double *pts, int n, double *out)
     return k;
 }
 
+API int nsb_geo_hull_enclosing(const double *pts, int n, int max_n, double *out)
+{
+    if (!pts || !out || n < 0) {
+        return NSB_E_NULL;
+    }
+    if (max_n < 3) {
+        return NSB_E_RANGE;
+    }
+    nsb_pt *p = malloc(sizeof *p * (size_t)(n + 1)), *tmp = malloc(sizeof *tmp * (size_t)(2 * n + 2));
+    if (!p || !tmp) {
+        free(p), free(tmp);
+        return NSB_E_NULL;
+    }
+    memcpy(p, pts, sizeof *p * (size_t)n);
+    int k = geo_convex_hull(p, n, tmp);
+    if (k > max_n) {
+        k = geo_hull_reduce(p, k, max_n);
+    }
+    memcpy(out, p, sizeof *p * (size_t)k);
+    free(p), free(tmp);
+    return k;
+}
+
 API int nsb_geo_acc_hull(const double *pts, int n, int chunk, double *out)
 {
     if (!pts || !out) {

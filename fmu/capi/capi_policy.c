@@ -13,7 +13,7 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
     nsb_obstacle o[NSB_MAX_OBS];
     for (int j = 0; j < no && j < NSB_MAX_OBS; j++) {
         const double *r = obs + 6 * j;
-        const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5], 0.0, 0.0};
+        const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5], 0.0, 0.0, 0.0};
         o[j] = v;
     }
     nsb_motion mv = {apriori, steps, dt, {4.0, 1.8, 0.7}, a_max};
@@ -24,13 +24,13 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
                           nr, o, no, LD, apriori ? &mv : NULL, out) == 0 ? NSB_OK : NSB_E_RANGE;
 }
 
-API int nsb_occupancy_api(const double o[8], double t0, double t1, double a_max, double LD,
+API int nsb_occupancy_api(const double o[9], double t0, double t1, double a_max, double LD,
                           double r[8])
 {
     if (!o || !r) {
         return NSB_E_NULL;
     }
-    for (int k = 0; k < 8; k++) {
+    for (int k = 0; k < 9; k++) {
         if (!isfinite(o[k])) {
             return NSB_E_RANGE;
         }
@@ -40,7 +40,7 @@ API int nsb_occupancy_api(const double o[8], double t0, double t1, double a_max,
         o[6] > o[7]) {
         return NSB_E_RANGE;
     }
-    const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7]};
+    const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8]};
     nsb_occupancy(&ob, t0, t1, a_max, LD, (nsb_pt *)r);
     return NSB_OK;
 }
@@ -82,7 +82,7 @@ static int fs_inputs(const double *left, int nl, const double *right, int nr,
     }
     for (int k = 0; k < no; k++) {
         const double *o = obstacles + 6 * k;
-        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], 0.0, 0.0};
+        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], 0.0, 0.0, 0.0};
         O[k] = ob;
     }
     return 1;

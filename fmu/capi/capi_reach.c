@@ -59,7 +59,7 @@ API int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h,
         return NSB_E_NULL;
     }
     const nsb_obstacle ob = {obstacle[0], obstacle[1], obstacle[2], obstacle[3], obstacle[4],
-                             0.0,         0.0,         0.0};
+                             0.0,         0.0,         0.0,         0.0};
     nsb_orbit_make(o, &ob, q, mu, K_h, V);
     o->dir = dir;
     return NSB_OK;

@@ -136,6 +136,9 @@ int nsb_policy_acts_api(const double *hull, int n, const double *left, int nl,
 /* Geometry kernels (for the shapely comparison tests and Python plots); points as
  * [x0, y0, x1, y1, ...]. */
 int nsb_geo_hull(const double *pts, int n, double *out); /* returns the vertex count */
+/* The convex hull of pts, simplified to at most max_n (>= 3) vertices that still enclose it
+ * (geo_hull_reduce): counter-clockwise into out (room for n); returns the vertex count. */
+int nsb_geo_hull_enclosing(const double *pts, int n, int max_n, double *out);
 /* The same through the monitor's streaming accumulator (points added `chunk` at a time,
  * 1..64, the buffer compacted whenever it fills): the exact hull, for tests of the
  * accumulator's compaction. */
@@ -147,8 +150,8 @@ double nsb_geo_polyline_side(const double *line, int n, const double p[2]);
 /* The polyline offset by d to its left (mitred joints), n points into out. */
 int nsb_geo_polyline_offset(const double *line, int n, double d, double *out);
 /* A moving obstacle's occupancy over [t0, t1] (nsb_occupancy, risk.h): o = [x, y, th,
- * length, width, speed, kappa_lo, kappa_hi], the rectangle's 4 corners into r. */
-int nsb_occupancy_api(const double o[8], double t0, double t1, double a_max, double LD,
+ * length, width, speed, kappa_lo, kappa_hi, s_max], the rectangle's 4 corners into r. */
+int nsb_occupancy_api(const double o[9], double t0, double t1, double a_max, double LD,
                       double r[8]);
 /* Risk check of a hull against boundaries and obstacles (see risk.h); obstacles as
  * [x, y, th, length, width, speed] rows; apriori (steps x 6, or NULL: every obstacle

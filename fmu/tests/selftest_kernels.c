@@ -286,7 +286,8 @@ static void check_rate_limit_and_failsafe(void)
         CHECK(nsb_reach_segment(&ra, &tf, xf, &rr, NULL, NULL) == NSB_OK);
         CHECK(rr.status == NSB_RS_ERROR);
         /* the fail-safe: clear on an empty road, not verified with a car just ahead */
-        const nsb_fs_spec fs = {fast, {4.0, 1.8, 0.7}, 0.02, {0.05, 0.05, 0.01}, 4.5, 0.2, 3.0, 0.0, 0.0};
+        const nsb_fs_spec fs = {fast, {4.0, 1.8, 0.7}, 0.02, {0.05, 0.05, 0.01}, 4.5, 0.2, 3.0, 0.0,
+                                0.0, INFINITY, NULL, 0};
         const double p0[3] = {0.0, 0.0, 0.0};
         const double bx[6] = {-0.1, 0.1, -0.1, 0.1, -0.01, 0.01};
         const nsb_waypoint far = {60.0, 0.0, 0.0, 8.0, 0.0, 1.0, 15 * D};
@@ -354,7 +355,7 @@ static void check_early_stop(void)
         const nsb_pt sq[4] = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}};
         const nsb_pt right[2] = {{-5.0, 0.5}, {5.0, 0.5}};
         CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, right, 2, NULL, 0, 0.0) - 0.5) < 1e-12);
-        const nsb_obstacle car = {1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0};
+        const nsb_obstacle car = {1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0};
         CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, NULL, 0, &car, 1, 0.0) - 1.5) < 1e-12);
     }
 }
@@ -417,7 +418,7 @@ static void check_avoidance(void)
      * clipped, and the monitor's avoidance analysis runs (fixed horizon) and rejects a bad
      * orbit. */
     const nsb_pose q0 = {0.0, 0.0, 0.0};
-    const nsb_obstacle parked = {30.0, 0.4, 0.0, 4.5, 1.8, 0.0, 0.0, 0.0};
+    const nsb_obstacle parked = {30.0, 0.4, 0.0, 4.5, 1.8, 0.0, 0.0, 0.0, 0.0};
     nsb_orbit ob;
     nsb_orbit_make(&ob, &parked, 2.2, 0.5, 2.0, 4.0);
     CHECK(ob.a > ob.b && fabs(ob.b - 1.1 * 3.1) < 1e-12);

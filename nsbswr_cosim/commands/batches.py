@@ -103,7 +103,8 @@ def _cmd_stress(args: argparse.Namespace) -> int:
               f"of the {cmp['driver_done']} scenarios it got through without contact; median "
               f"finish-time ratio {cmp['median_time_ratio']}; {cmp['pairs']}")
     print(f"  ego contacts (the exact footprints, every sample): {summary['contacts']} in "
-          f"{summary['runs_with_contact']} run(s)")
+          f"{summary['runs_with_contact']} run(s); standing inside a junction: "
+          f"{summary['stopped_in_junction_s']} s in {summary['runs_stopped_in_junction']} run(s)")
     print(f"  ego collisions (SUMO's collision output): {summary['sumo_collisions']}, of them "
           f"with the exact footprints overlapping: {summary['exact_collisions']}")
     print(f"  hardest braking: {summary['max_braking']:.3f} m/s^2; runs with emergency "

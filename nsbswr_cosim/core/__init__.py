@@ -19,6 +19,7 @@ from .geometry import (  # noqa: F401
     convex_distance,
     convex_hull,
     convex_intersect,
+    enclosing_hull,
     occupancy,
     policy_acts,
     polyline_offset,

@@ -36,9 +36,14 @@ class FailSafe:
                  w_bound: Sequence[float] = (0, 0, 0), margin: float = 0.2,
                  obs_a_max: float = 3.0,
                  footprint: tuple[float, float, float] = (4.0, 1.8, 0.7), hold: float = 0.0,
-                 static_margin: float = 0.0):
+                 static_margin: float = 0.0, a: float = math.inf,
+                 junction: np.ndarray | None = None):
+        # junction: the junction box, (n, 2) counter-clockwise vertices (kept alive here)
+        self._box = np.ascontiguousarray(junction if junction is not None else np.zeros((0, 2)),
+                                         dtype=float)
         self.spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b,
-                            margin, obs_a_max, hold, static_margin)
+                            margin, obs_a_max, hold, static_margin, a,
+                            self._box.ctypes.data if len(self._box) else None, len(self._box))
         self.g, self.wps, self.b_emergency = g, wps, b_emergency
         self.state = CFsState()
         self.last = CFsDecision()
@@ -74,7 +79,7 @@ def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: S
     result and the plan as an (n, 2) array of (V, tan gamma) per sample. A static obstacle
     (speed <= 0.1 m/s) is kept ``static_margin`` away when that is more than ``margin``."""
     spec = CFsSpec(lim, CFootprint(*footprint), dt, (C.c_double * 3)(*w_bound), b, margin,
-                   obs_a_max, 0.0, static_margin)
+                   obs_a_max, 0.0, static_margin, math.inf, None, 0)
     lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
     rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
     ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))

@@ -26,6 +26,12 @@ def convex_hull(points) -> np.ndarray:
     return _hull(points, library().nsb_geo_hull)
 
 
+def enclosing_hull(points, max_n: int) -> np.ndarray:
+    """The convex hull of points simplified to at most ``max_n`` vertices that still
+    enclose it (counter-clockwise)."""
+    return _hull(points, lambda p, n, out: library().nsb_geo_hull_enclosing(p, n, max_n, out))
+
+
 def streamed_hull(points, chunk: int = 12) -> np.ndarray:
     """The same hull through the monitor's streaming accumulator (points added ``chunk``
     at a time, compacted whenever its buffer fills; for property tests)."""
@@ -114,8 +120,9 @@ def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0,
 def occupancy(obstacle: Sequence[float], t0: float, t1: float, a_max: float = 3.0,
               LD: float = 0.0) -> np.ndarray:
     """A moving obstacle's occupancy over [t0, t1] s (the FMU's own rectangle, (4, 2)):
-    obstacle = (x, y, heading, length, width, speed, kappa_lo, kappa_hi)."""
-    o = (C.c_double * 8)(*obstacle)
+    obstacle = (x, y, heading, length, width, speed, kappa_lo, kappa_hi[, s_max]) (s_max:
+    the furthest it may travel along its path, its stop line; 0 or left out: no bound)."""
+    o = (C.c_double * 9)(*obstacle, *([0.0] * (9 - len(obstacle))))
     r = (C.c_double * 8)()
     _check(library().nsb_occupancy_api(o, t0, t1, a_max, LD, r))
     return np.array(r[:], dtype=float).reshape(4, 2)

@@ -93,7 +93,8 @@ class CFsSpec(C.Structure):
     _fields_ = [("lim", CLimits), ("fp", CFootprint), ("dt", C.c_double),
                 ("w_bound", C.c_double * 3), ("b", C.c_double), ("margin", C.c_double),
                 ("obs_a_max", C.c_double), ("hold", C.c_double),
-                ("static_margin", C.c_double)]
+                ("static_margin", C.c_double), ("a", C.c_double),
+                ("box", C.c_void_p), ("box_n", C.c_int)]
 
 
 class CFsResult(C.Structure):
@@ -195,6 +196,7 @@ def library() -> C.CDLL:
                                         C.POINTER(CRisk)]
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
+    lib.nsb_geo_hull_enclosing.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_zono_reduce_api.argtypes = [P, P, C.c_int, C.c_int]
     lib.nsb_step_ad2_api.argtypes = [C.POINTER(CGains), C.POINTER(CLimits),
                                      C.POINTER(CWaypoint), P, C.c_double, P]

@@ -1,5 +1,6 @@
-"""NSbSWR.fmu's obstacle and road-boundary inputs: the nearest obstacles into the FMU's
-slots and the boundary windows around the ego, each written only when it changed."""
+"""NSbSWR.fmu's obstacle, road-boundary and junction-box inputs: the nearest obstacles into
+the FMU's slots, the boundary windows around the ego and the junction box ahead, each
+written only when it changed."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from ..world import Obstacle
 
 NSB_MAX_OBS = 16
 NSB_MAX_BND = 32
+NSB_MAX_BOX = 32  # vertices of the junction-box input (sizes.h)
 BLOCKED_PROGRESS = 0.5  # m: less than this in [failsafe] blocked_after, held, is blocked
 BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reaches 60 m ahead)
 
@@ -21,7 +23,8 @@ BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reach
 class ControllerInputs:
     """The obstacle and road-boundary inputs of NSbSWR.fmu, resolved once."""
 
-    OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed", "kappa_lo", "kappa_hi")
+    OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed", "kappa_lo", "kappa_hi",
+                  "s_max")
 
     def __init__(self, ctrl: FMU):
         # one channel per slot count in use (only the used slots are written each step)
@@ -34,6 +37,10 @@ class ControllerInputs:
                                  for a in ("x", "y") for k in range(NSB_MAX_BND)])
         self.n_bnd = (0, 0)
         self.n_obs = 0
+        self.box_count = ctrl.channel(["box.count"])
+        self.box_xy = ctrl.channel([f"box[{k}].{a}" for a in ("x", "y")
+                                    for k in range(NSB_MAX_BOX)])
+        self._box: int | None = None  # id of the box last written (None: none yet)
         self._geom: RoadGeometry | None = None
         self._windows: tuple[road.Windows, road.Windows] | None = None
         self._bnd_key: tuple[int, ...] | None = None
@@ -42,8 +49,8 @@ class ControllerInputs:
         """Write the used slots with the obstacles nearest (x, y) (nothing when they did not
         change: parked cars)."""
         obs = nearest_obstacles(obs, x, y)
-        rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed, o.kappa_lo, o.kappa_hi)
-                for o in obs]
+        rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed, o.kappa_lo, o.kappa_hi,
+                 o.s_max) for o in obs]
         if rows == self._last:
             return
         n = len(rows)
@@ -81,6 +88,19 @@ class ControllerInputs:
         self.counts.set([self.n_obs, *self.n_bnd])
         self._bnd_key = key
 
+    def set_box(self, box: np.ndarray | None) -> None:
+        """Write the junction box (None: none; nothing when it did not change)."""
+        key = id(box) if box is not None else 0
+        if key == self._box:
+            return
+        if box is None:
+            self.box_count.set([0])
+        else:
+            pad = [0.0] * (NSB_MAX_BOX - len(box))
+            self.box_xy.set(box[:, 0].tolist() + pad + box[:, 1].tolist() + pad)
+            self.box_count.set([len(box)])
+        self._box = key
+
     def windows_cover(self, hull: list[list[float]]) -> bool:
         """Whether the boundary windows last written reach every part of the borders nearest
         the hull (True without borders)."""
@@ -95,3 +115,43 @@ def nearest_obstacles(obs: list[Obstacle], x: float, y: float) -> list[Obstacle]
     if len(obs) <= NSB_MAX_OBS:
         return obs
     return sorted(obs, key=lambda o: math.hypot(o.x - x, o.y - y))[:NSB_MAX_OBS]
+
+
+
+class JunctionAhead:
+    """The junction box the FMU gets: of the junctions on the ego's route (in route order),
+    the next one the ego has not left yet, as the convex polygon of at most NSB_MAX_BOX
+    vertices that encloses SUMO's junction shape. A junction is left once the footprint
+    has met it and meets it no more, or once the next one is nearer."""
+
+    def __init__(self, junctions: list[list[tuple[float, float]]], vehicle):  # Vehicle
+        from shapely import Polygon, prepare
+
+        from .. import core
+
+        self.boxes = [core.enclosing_hull(np.asarray(j, dtype=float), NSB_MAX_BOX)
+                      for j in junctions]
+        self.shapes = [Polygon(b) for b in self.boxes]
+        for s in self.shapes:
+            prepare(s)
+        self.vehicle = vehicle
+        self.cur, self.inside = 0, False
+
+    def box(self, pose) -> np.ndarray | None:  # pose: x, y, heading
+        """The box for the ego at ``pose`` (None: no junction ahead)."""
+        if self.cur >= len(self.shapes):
+            return None
+        v = self.vehicle
+        fp = road.rectangle(pose[0], pose[1], pose[2], v.length, v.width, v.rear_overhang)
+        while self.cur < len(self.shapes):
+            meets = self.shapes[self.cur].intersects(fp)
+            nxt = self.cur + 1
+            if meets:
+                self.inside = True
+                break
+            if self.inside or (nxt < len(self.shapes) and self.shapes[nxt].distance(fp)
+                               < self.shapes[self.cur].distance(fp)):
+                self.cur, self.inside = nxt, False  # left it, or it lies behind
+                continue
+            break
+        return self.boxes[self.cur] if self.cur < len(self.boxes) else None

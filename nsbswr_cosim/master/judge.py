@@ -9,6 +9,7 @@ import math
 from collections import deque
 from typing import Any
 
+from .. import road
 from ..scenario import Scenario
 from ..world import Obstacle
 from .contacts import Contact, ContactJudge
@@ -16,6 +17,7 @@ from .inputs import nearest_obstacles
 from .stages import RISK_KINDS, ControllerOut, Pose, Trace
 
 BLOCKED_PROGRESS = 0.5  # m: less than this in [failsafe] blocked_after, held, is blocked
+STANDING = 0.1  # m/s: slower is standing (the FMU's rule for what moves)
 HELD_MODES = (3, 4, 5)  # stop, failsafe, emergency
 
 
@@ -39,15 +41,27 @@ class BlockedWatch:
 
 
 class Judge:
-    """The judge of a run's samples: the exact contact judge and the blocked window."""
+    """The judge of a run's samples: the exact contact judge, the samples the ego stands
+    inside a junction on its route, and the blocked window."""
 
-    def __init__(self, scn: Scenario):
+    def __init__(self, scn: Scenario, junctions: list[list[tuple[float, float]]]):
+        from shapely import Polygon, prepare
+
         self.scn = scn
         self.contacts = ContactJudge(scn.vehicle)
         self.watch = BlockedWatch(max(1, int(round(scn.failsafe.blocked_after / scn.dt))))
+        self.junctions = [Polygon(j) for j in junctions]
+        for j in self.junctions:
+            prepare(j)
 
-    def touching(self, pose: Pose, obs: list[Obstacle]) -> list[Contact]:
-        """The obstacles whose exact footprint overlaps the ego's this sample."""
+    def touching(self, pose: Pose, obs: list[Obstacle], speed: float, trace: Trace
+                 ) -> list[Contact]:
+        """The obstacles whose exact footprint overlaps the ego's this sample; a sample
+        standing (below 0.1 m/s) with the footprint inside a junction is counted."""
+        if speed < STANDING and self.junctions:
+            v = self.scn.vehicle
+            fp = road.rectangle(pose[0], pose[1], pose[2], v.length, v.width, v.rear_overhang)
+            trace.stopped_in_junction += any(j.intersects(fp) for j in self.junctions)
         return self.contacts.contacts(pose, obs)
 
     def sample(self, out: ControllerOut, ev: Any, hits: list[Contact], obs: list[Obstacle],

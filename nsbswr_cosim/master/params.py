@@ -33,6 +33,7 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
         "failsafe.margin": scn.failsafe.margin,
         "failsafe.static_margin": scn.failsafe.static_margin,
         "failsafe.hold": scn.failsafe.hold,
+        "failsafe.junction_box": scn.failsafe.junction_box,
     }
     for i, w in enumerate(scn.waypoints):
         p.update({f"wp[{i}].x": w.x, f"wp[{i}].y": w.y, f"wp[{i}].V_T": w.V_T,

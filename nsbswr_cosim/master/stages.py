@@ -17,7 +17,7 @@ from ..fmu import FMU, Channel
 from ..logs import ObstacleLog, StepLog
 from ..road import RoadGeometry
 from ..world import Obstacle, World
-from .inputs import BOUNDARY_EVERY, NSB_MAX_OBS, ControllerInputs
+from .inputs import BOUNDARY_EVERY, NSB_MAX_OBS, ControllerInputs, JunctionAhead
 from .params import POSE
 
 CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used",
@@ -115,6 +115,7 @@ class Trace:
     switches: int = 0
     speed_changes: int = 0
     finish: float | None = None
+    stopped_in_junction: int = 0  # samples standing with the footprint in a route junction
     seen: int = 0  # analyses read so far
     predicted: int = 0  # predicted intersections counted so far
 
@@ -142,16 +143,20 @@ def read_world(world: World, pose: Pose, k: int, t: float, trace: Trace,
         trace.events.append({"step": k, "t": t, "event": "obstacles_truncated",
                              "seen": len(obs), "slots": NSB_MAX_OBS})
     for o in obs:
-        obs_log.append((k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width, o.speed))
+        obs_log.append((k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width, o.speed,
+                        o.s_max))
         trace.obs_rows.append((k, o.x, o.y, o.theta, o.length, o.width))
     return ev, obs
 
 
 def feed_controller(ch: Channels, inputs: ControllerInputs, obs: list[Obstacle],
-                    geom: RoadGeometry | None, pose: Pose, k: int) -> Pose:
-    """The obstacles, every BOUNDARY_EVERY samples the road borders, and the measured pose
-    (perfect sensing in the loop; the EKF is in validate) into NSbSWR.fmu."""
+                    geom: RoadGeometry | None, ahead: JunctionAhead, pose: Pose, k: int
+                    ) -> Pose:
+    """The obstacles, every BOUNDARY_EVERY samples the road borders, the junction box ahead
+    and the measured pose (perfect sensing in the loop; the EKF is in validate) into
+    NSbSWR.fmu."""
     inputs.set_obstacles(obs, pose[0], pose[1])
+    inputs.set_box(ahead.box(pose))
     if geom is not None and k % BOUNDARY_EVERY == 0:
         inputs.set_boundaries(geom, pose[0], pose[1])
     meas = pose

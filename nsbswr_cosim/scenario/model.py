@@ -226,13 +226,15 @@ class Failsafe:
     ``margin``, ``margin`` holds); ``hold`` [s]: how long the stand-still after a command's
     stop must stay clear of the moving vehicles' predicted occupancy (those following the
     ego aside); a run whose ego makes less than 0.5 m of progress in ``blocked_after`` [s],
-    held by the fail-safe or a stop, ends ``blocked``."""
+    held by the fail-safe or a stop, ends ``blocked``; ``junction_box``: no stand-still in
+    a junction of the route, entered only when a plan through it verifies (experimental)."""
 
     enabled: bool = True
     margin: float = 0.2
     blocked_after: float = 10.0
     hold: float = 3.0
     static_margin: float = 0.2
+    junction_box: bool = False
 
 
 @dataclass(frozen=True)

@@ -51,7 +51,8 @@ def _failsafe(t: Table | None) -> Failsafe:
     return Failsafe(t.boolean("enabled", d.enabled), t.num("margin", d.margin, lo=0.0, hi=100.0),
                     t.num("blocked_after", d.blocked_after, lo=0.0, strict=True),
                     t.num("hold", d.hold, lo=0.0, hi=30.0),
-                    t.num("static_margin", d.static_margin, lo=0.0, hi=100.0))
+                    t.num("static_margin", d.static_margin, lo=0.0, hi=100.0),
+                    t.boolean("junction_box", d.junction_box))
 
 
 def _pose(t: Table, heading_key: str = "theta_deg") -> Pose:

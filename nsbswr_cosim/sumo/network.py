@@ -284,3 +284,31 @@ def lane_points(net_file: Path, lane: str, start: float, end: float, spacing: fl
     end = min(end, line.length)
     n = int(np.floor((end - start) / spacing + 1e-9)) + 1
     return [(p.x, p.y) for p in (line.interpolate(start + i * spacing) for i in range(n))]
+
+
+def route_junctions(net_file: Path, edges: list[str]) -> list[list[tuple[float, float]]]:
+    """The shapes of the junctions the route passes through (between consecutive edges):
+    where the ego must not come to a stop. Junctions without a shape are left out."""
+    net = read_net(net_file)
+    out = []
+    for e in _edges(net, net_file, edges)[:-1]:
+        shape = e.getToNode().getShape()
+        if len(shape) >= 3:
+            out.append([(float(x), float(y)) for x, y, *_ in shape])
+    return out
+
+
+MAJOR = ("M", "G", "O")  # link states with priority: major, green major, off-blinking
+
+
+def priority_junctions(net_file: Path, edges: list[str]) -> frozenset[str]:
+    """The junctions the route passes through on a link with priority (its connection's
+    state major or green): there the vehicles on minor links must yield to the ego."""
+    net = read_net(net_file)
+    es = _edges(net, net_file, edges)
+    out = set()
+    for a, b in zip(es, es[1:]):
+        conns = a.getConnections(b)
+        if conns and all(c.getState() in MAJOR for c in conns):
+            out.add(a.getToNode().getID())
+    return frozenset(out)

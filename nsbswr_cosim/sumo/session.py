@@ -31,6 +31,9 @@ TURN_AHEAD = 80.0  # m of a moving vehicle's path ahead whose turns bound its cu
 TURN_MIN = 2.0  # m: a turn closer than this counts as made over this distance
 JUMP = 2.0  # m: a footprint centre this far from its lane near the last box moved away
 TURN_OFFSET = 0.02  # rad: a vehicle this close to its lane's direction is along it
+# SUMO link states of a vehicle that must let the ego pass: minor, stop, red
+YIELD_STATES = ("m", "s", "r")
+YIELD_DECEL = 4.5  # m/s^2: a yielding vehicle that cannot stop at its line by this may go
 
 
 # a lane's segments: headings [rad], starts [m], the lane's length [m], and each segment's
@@ -316,9 +319,12 @@ class SumoSession:
             self._dims.pop(vid, None)
         return ev
 
-    def obstacles(self, x: float, y: float, radius: float) -> list[Obstacle]:
+    def obstacles(self, x: float, y: float, radius: float, priority_at: str | None = None
+                  ) -> list[Obstacle]:
         """Vehicles other than the ego whose centre is within radius of (x, y), nearest
-        first."""
+        first. ``priority_at``: the junction the ego enters with priority, where a vehicle
+        whose next link into it must yield (and that can still stop) gets its stop line
+        as the bound of how far it goes (``Obstacle.s_max``)."""
         ls = self.ls
         out = []
         ids = self._ids if self._ids is not None else ls.vehicle.getIDList()
@@ -334,9 +340,41 @@ class SumoSession:
             if math.hypot(cx - x, cy - y) <= radius:
                 v = ls.vehicle.getSpeed(vid)
                 k_lo, k_hi = self._turning(vid, th) if v > MOVING else (0.0, 0.0)
-                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi))
+                s_max = self._stop_line(vid, v, priority_at) if priority_at else 0.0
+                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi, s_max))
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
+
+    def _stop_line(self, vid: str, speed: float, junction: str) -> float:
+        """How far a vehicle may go when its next link is into ``junction`` and must yield
+        there (minor, stop or red; SUMO's link state): to its stop line (the end of its
+        lane) [m], if it can still stop there at YIELD_DECEL; else 0 (no bound: a vehicle
+        already in a junction, on a link with priority, or too fast to stop, may go on)."""
+        ls = self.ls
+        lane = ls.vehicle.getLaneID(vid)
+        if not lane or lane.startswith(":"):
+            return 0.0
+        links = ls.vehicle.getNextLinks(vid)
+        if not links or links[0][5] not in YIELD_STATES:
+            return 0.0
+        if ls.edge.getToJunction(ls.lane.getEdgeID(lane)) != junction:
+            return 0.0
+        dist = ls.lane.getLength(lane) - ls.vehicle.getLanePosition(vid)
+        if speed * speed > 2.0 * YIELD_DECEL * dist:
+            return 0.0
+        return max(dist, 1e-3)
+
+    def ego_junction(self) -> str:
+        """The junction the ego is in or heading for on its lane ("" when unknown)."""
+        lane = self._lane
+        if not lane:
+            return ""
+        if lane.startswith(":"):
+            return lane[1:].rsplit("_", 2)[0]
+        try:
+            return self.ls.edge.getToJunction(self._edge)
+        except Exception:  # noqa: BLE001  (an edge SUMO does not know)
+            return ""
 
     def _lane_shape(self, lane: str) -> LaneShape:
         """A lane's polyline as each segment's heading, where it starts [m], its first point

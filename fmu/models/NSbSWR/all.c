@@ -22,7 +22,9 @@
 #include "reach_avoid.c"
 #include "risk.c"
 #include "adapt.c"
+#include "plans.c"
 #include "failsafe.c"
+#include "decide.c"
 #include "policy.c"
 #include "monitor.c" /* the model: its monitor and driving glue, then the FMU model */
 #include "drive.c"

@@ -117,10 +117,16 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     for (int j = 0; j < 3; j++) { /* the true state: within the initial box and n */
         x0[j] = iv_add(x0[j], iv(-sp.n_bound[j], sp.n_bound[j]));
     }
+    nsb_pt box[NSB_MAX_BOX];
+    const int box_n = s->b[B_failsafe_junction_box] ? s->i[I_box_count] : 0;
+    for (int k = 0; k < box_n; k++) {
+        box[k].x = s->r[R_BOX_X(k)];
+        box[k].y = s->r[R_BOX_Y(k)];
+    }
     const nsb_fs_spec fs = {m->lim, sp.fp, dt, {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
                             isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
                             s->r[R_obs_a_max], s->r[R_failsafe_hold],
-                            s->r[R_failsafe_static_margin]};
+                            s->r[R_failsafe_static_margin], m->acc.a_max, box, box_n};
     Env env;
     gather(s, &env);
     const int was = m->fs.mode;

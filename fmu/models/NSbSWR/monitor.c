@@ -87,7 +87,7 @@ static void gather(const ModelState *s, Env *e)
         }
         const nsb_obstacle o = {s->r[R_OBS_X(j)],   s->r[R_OBS_Y(j)],   s->r[R_OBS_TH(j)],
                                 s->r[R_OBS_L(j)],   s->r[R_OBS_W(j)],   s->r[R_OBS_V(j)],
-                                s->r[R_OBS_KLO(j)], s->r[R_OBS_KHI(j)]};
+                                s->r[R_OBS_KLO(j)], s->r[R_OBS_KHI(j)], s->r[R_OBS_SMAX(j)]};
         e->slot[e->no] = j;
         e->obs[e->no++] = o;
     }

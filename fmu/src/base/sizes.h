@@ -10,5 +10,6 @@
 #define NSB_MAX_HULL 32 /* vertices of the reported reachable-space hull hull[0..31] */
 #define NSB_MAX_OBS 16  /* obstacle input slots obs[0..15] */
 #define NSB_MAX_BND 32  /* points of each road-boundary input polyline bnd_left/right[0..31] */
+#define NSB_MAX_BOX 32  /* vertices of the junction-box input polygon box[0..31] */
 
 #endif

@@ -37,6 +37,8 @@ typedef struct {
 typedef struct {
     double x, y, th, length, width, speed;
     double kappa_lo, kappa_hi;
+    double s_max; /* > 0: the furthest it may travel along its path [m] (its stop line where
+                   * it must yield to the vehicle); <= 0: no bound */
 } nsb_obstacle;
 
 /* Everything one evaluation of the control law computes. */

@@ -1,5 +1,6 @@
 /* The verified fail-safe: a path-holding braking plan and its enclosure (failsafe.h). */
 #include "failsafe.h"
+#include "failsafe_int.h"
 
 #include <math.h>
 #include <string.h>
@@ -10,7 +11,7 @@
 
 #define FS_SLACK 1e-9 /* m or rad: covers the double nominal path's own rounding */
 
-static int spec_ok(const nsb_fs_spec *sp)
+int nsb_fs_spec_ok(const nsb_fs_spec *sp)
 {
     int ok = sp->dt > 0.0 && isfinite(sp->dt) && sp->b > 0.0 && isfinite(sp->b) &&
              sp->margin >= 0.0 && isfinite(sp->margin) && sp->obs_a_max >= 0.0 &&
@@ -18,47 +19,16 @@ static int spec_ok(const nsb_fs_spec *sp)
              sp->lim.V_max > 0.0 && isfinite(sp->lim.V_max) && sp->lim.gamma_max > 0.0 &&
              sp->lim.gamma_max < 1.5 && sp->fp.length > 0.0 && sp->fp.width > 0.0 &&
              sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length && sp->hold >= 0.0 &&
-             isfinite(sp->hold) && sp->static_margin >= 0.0 && isfinite(sp->static_margin);
+             isfinite(sp->hold) && sp->static_margin >= 0.0 && isfinite(sp->static_margin) &&
+             sp->a > 0.0 && sp->box_n >= 0 && sp->box_n <= NSB_MAX_BOX &&
+             (sp->box_n < 3 || sp->box != NULL);
+    for (int i = 0; i < sp->box_n && i < NSB_MAX_BOX && sp->box && ok; i++) {
+        ok = isfinite(sp->box[i].x) && isfinite(sp->box[i].y);
+    }
     for (int i = 0; i < 3 && ok; i++) {
         ok = sp->w_bound[i] >= 0.0 && isfinite(sp->w_bound[i]);
     }
     return ok;
-}
-
-int nsb_fs_make(const nsb_nav *nav, const nsb_orbit *orbit, const nsb_pose *p, double V0,
-                double tg0, double b, double dt, nsb_fs_plan *plan)
-{
-    if (!nav || !p || !plan || !(b > 0.0) || !(dt > 0.0) || !(V0 >= 0.0) ||
-        !(V0 <= nav->lim.V_max) || !isfinite(p->x + p->y + p->th)) {
-        return -1;
-    }
-    nsb_nav nv = *nav; /* the plan's own target sequence */
-    nsb_pose q = *p;
-    const double tg_max = tan(nav->lim.gamma_max);
-    double V = V0;
-    int n = 0;
-    while (V > 0.0) {
-        if (n == NSB_FS_MAX) {
-            return -1;
-        }
-        double tg = tg0;
-        if ((n > 0 || isnan(tg0)) && orbit) {
-            int sat;
-            tg = tan(nsb_avoid_steer(orbit, &nav->lim, &q, &sat));
-        } else if (n > 0 || isnan(tg0)) {
-            nsb_control_out out;
-            nsb_nav_sample(&nv, &q, &out); /* done: gamma 0, straight on */
-            tg = tan(out.gamma);
-        }
-        tg = tg < -tg_max ? -tg_max : (tg > tg_max ? tg_max : tg);
-        plan->V[n] = V;
-        plan->tg[n] = tg;
-        nsb_plant_step(&nav->lim, &q, V, atan(tg), NULL, dt, NULL, NULL);
-        n++;
-        V = nsb_speed_follow(V, 0.0, INFINITY, b, nav->lim.V_max, dt);
-    }
-    plan->n = n;
-    return n;
 }
 
 /* The stretch of a polyline (first point, count) whose segments come within NEAR of the box
@@ -144,7 +114,7 @@ static int clear_fast(const nsb_fs_spec *sp, const nsb_pt *hull, int h, double b
     return 1;
 }
 
-static void not_verified(nsb_fs_result *res)
+void nsb_fs_not_verified(nsb_fs_result *res)
 {
     memset(res, 0, sizeof *res);
     res->obstacle = -1;
@@ -169,7 +139,7 @@ static void place(const nsb_iv x0[3], nsb_iv cA, nsb_iv sA, nsb_iv Dx, nsb_iv Dy
  * than margin, a copy in buf whose static ones are wider and longer by twice the difference
  * (the rectangle grown by margin then holds the obstacle grown by static_margin, its
  * rounded corners included). NULL: more than NSB_MAX_OBS, or none given for no > 0. */
-static const nsb_obstacle *widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no,
+const nsb_obstacle *nsb_fs_widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no,
                                    nsb_obstacle *buf)
 {
     if (no < 0 || no > NSB_MAX_OBS || (no > 0 && !obs)) {
@@ -348,7 +318,7 @@ static int check_swept(const nsb_fs_spec *sp, const nsb_pt *pts, int h, const ns
     return 0;
 }
 
-static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+int nsb_fs_check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                       const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
                       const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                       nsb_fs_result *res)
@@ -356,8 +326,8 @@ static int check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
     if (!res) {
         return -1;
     }
-    not_verified(res);
-    if (!sp || !x0 || !c || !plan || !spec_ok(sp) || plan->n < 0 || plan->n > NSB_FS_MAX ||
+    nsb_fs_not_verified(res);
+    if (!sp || !x0 || !c || !plan || !nsb_fs_spec_ok(sp) || plan->n < 0 || plan->n > NSB_FS_MAX ||
         from < 0 || (no > 0 && !obs) || no < 0 || !iv_is_finite(x0[0]) ||
         !iv_is_finite(x0[1]) || !iv_is_finite(x0[2]) || !isfinite(c->x + c->y + c->th)) {
         return -1;
@@ -384,167 +354,12 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                   nsb_fs_result *res)
 {
     nsb_obstacle buf[NSB_MAX_OBS];
-    const nsb_obstacle *checked_obs = sp ? widened(sp, obs, no, buf) : NULL;
+    const nsb_obstacle *checked_obs = sp ? nsb_fs_widened(sp, obs, no, buf) : NULL;
     if (!checked_obs && no != 0) {
         if (res) {
-            not_verified(res);
+            nsb_fs_not_verified(res);
         }
         return -1;
     }
-    return check_plan(sp, x0, c, plan, from, left, nl, right, nr, checked_obs, no, res);
-}
-
-/* Whether standing in box end from t0 on for sp->hold seconds is clear (sp->margin) of the
- * occupancy of every moving obstacle that does not follow the vehicle (one driving its way,
- * within 60 degrees of its heading, from behind it). When it is not, r says so: not
- * verified, held_up, the obstacle met. */
-#define HOLD_BLOCKS 8
-static int hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs, int no,
-                      nsb_fs_result *r)
-{
-    if (!(sp->hold > 0.0)) {
-        return 1;
-    }
-    nsb_iv E[3]; /* standing, it may still drift with the disturbance */
-    for (int i = 0; i < 3; i++) {
-        const double w = iv_mul_up(sp->w_bound[i], sp->hold);
-        E[i] = iv_add(r->end[i], iv(-w, w));
-    }
-    nsb_pt hull[12];
-    const int h = geo_footprint_hull(&sp->fp, E[0], E[1], E[2], hull);
-    if (h == 0) {
-        return 0;
-    }
-    const double th = 0.5 * (E[2].lo + E[2].hi);
-    const double cx = 0.5 * (E[0].lo + E[0].hi), cy = 0.5 * (E[1].lo + E[1].hi);
-    for (int j = 0; j < no; j++) {
-        const nsb_obstacle *o = &obs[j];
-        if (!NSB_MOVING(o)) {
-            continue;
-        }
-        if (cos(o->th - th) > 0.5 && (o->x - cx) * cos(th) + (o->y - cy) * sin(th) < 0.0) {
-            continue; /* a follower */
-        }
-        for (int k = 0; k < HOLD_BLOCKS; k++) {
-            nsb_pt rect[4];
-            const double ta = t0 + k * sp->hold / HOLD_BLOCKS;
-            nsb_occupancy(o, ta, ta + sp->hold / HOLD_BLOCKS, sp->obs_a_max, sp->margin, rect);
-            if (geo_convex_intersect(hull, h, rect, 4)) {
-                r->verified = 0;
-                r->held_up = 1;
-                r->kind = NSB_RISK_OBSTACLE;
-                r->obstacle = j;
-                return 0;
-            }
-        }
-    }
-    return 1;
-}
-
-static int checked(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
-                   const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
-                   const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
-                   nsb_fs_result *r)
-{
-    return check_plan(sp, x0, c, plan, from, left, nl, right, nr, obs, no, r) == 0 &&
-           r->verified;
-}
-
-/* A plan that fails the margin only because the vehicle is inside it already: its swept
- * space comes no closer to anything than the box where it stands (and that is still clear
- * of the obstacles and borders themselves by NO_CLOSER_KEEP), so it may move on, out of
- * the margin or along it, instead of standing still there for ever. */
-#define NO_CLOSER_KEEP 0.02 /* m */
-#define NO_CLOSER_TOL 1e-5  /* m: the enclosure's own slack (1e-6 footprint margin, rounding) */
-static int no_closer(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
-                     const nsb_pt *left, int nl, const nsb_pt *right, int nr,
-                     const nsb_obstacle *obs, int no, const nsb_fs_result *moved)
-{
-    if (moved->verified || !(moved->clearance > -sp->margin + NO_CLOSER_KEEP)) {
-        return 0;
-    }
-    nsb_fs_plan standing;
-    standing.n = 0;
-    nsb_fs_result here;
-    return check_plan(sp, x0, c, &standing, 0, left, nl, right, nr, obs, no, &here) == 0 &&
-           !here.verified && moved->clearance >= here.clearance - NO_CLOSER_TOL;
-}
-
-int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *orbit,
-                  const nsb_iv x0[3],
-                  const nsb_pose *c, double V, double tg, double b_emergency,
-                  const nsb_pt *left, int nl, const nsb_pt *right, int nr,
-                  const nsb_obstacle *obs, int no, nsb_fs_plan *scratch, nsb_fs_state *st,
-                  nsb_fs_decision *d)
-{
-    if (!d) {
-        return -1;
-    }
-    memset(d, 0, sizeof *d);
-    not_verified(&d->first);
-    not_verified(&d->last);
-    d->mode = NSB_FS_EMERGENCY;
-    if (!sp || !nav || !x0 || !c || !scratch || !st || !spec_ok(sp) || !isfinite(V + tg) ||
-        !(b_emergency > 0.0) || st->from < 0 || st->held.n < 0 || st->held.n > NSB_FS_MAX) {
-        return -1;
-    }
-    nsb_obstacle buf[NSB_MAX_OBS]; /* static ones with their wider berth, if asked */
-    obs = widened(sp, obs, no, buf);
-    if (!obs && no != 0) {
-        return -1;
-    }
-    const double dt = sp->dt;
-    int hold = 0; /* the plan in scratch becomes the held one */
-    const int hf = st->from;
-    const double Vb = nsb_speed_follow(st->V_prev, 0.0, INFINITY, sp->b, sp->lim.V_max, dt);
-    const int made = nsb_fs_make(nav, orbit, c, V, tg, sp->b, dt, scratch) >= 0;
-    if (made &&
-        (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->first) ||
-         no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->first)) &&
-        hold_clear(sp, d->first.t_stop, obs, no, &d->first)) {
-        /* A: the command, then a verified stop (or, already inside the margin, one that
-         * comes no closer to anything than standing where it is) */
-        d->mode = NSB_FS_NOMINAL, d->V = V, d->tg = tg, d->last = d->first, hold = 1;
-    } else if (V > st->V_prev && st->V_prev > 0.0 &&
-               nsb_fs_make(nav, orbit, c, st->V_prev, tg, sp->b, dt, scratch) >= 0 &&
-               (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last) ||
-                no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->last)) &&
-               hold_clear(sp, d->last.t_stop, obs, no, &d->last)) {
-        /* A': the law asks for more speed than verifies; its steering at the speed already
-         * reached, then a verified stop (the speed is held, not sawn between accelerating
-         * and braking) */
-        d->mode = NSB_FS_NOMINAL, d->V = st->V_prev, d->tg = tg, d->first = d->last, hold = 1;
-    } else if (nsb_fs_make(nav, orbit, c, Vb, NAN, sp->b, dt, scratch) >= 0 &&
-               (checked(sp, x0, c, scratch, 0, left, nl, right, nr, obs, no, &d->last) ||
-                no_closer(sp, x0, c, left, nl, right, nr, obs, no, &d->last))) {
-        /* B: a stop from here along the law's path */
-        d->mode = NSB_FS_BRAKE, hold = 1;
-        d->V = scratch->n > 0 ? scratch->V[0] : 0.0;
-        d->tg = scratch->n > 0 ? scratch->tg[0] : st->tg_prev;
-    } else if (hf < st->held.n && st->held.V[hf] == Vb &&
-               (checked(sp, x0, c, &st->held, hf, left, nl, right, nr, obs, no, &d->last) ||
-                d->last.clearance > -sp->margin + NO_CLOSER_KEEP)) {
-        /* C: the held plan goes on while it keeps clear of the things themselves (its margin
-         * may be eaten into: braking harder for a millimetre of margin is the worse risk) */
-        d->mode = NSB_FS_BRAKE, d->V = st->held.V[hf], d->tg = st->held.tg[hf];
-        st->from++;
-    } else if (st->V_prev == 0.0) {
-        /* standing: nothing to brake, stay */
-        d->mode = NSB_FS_BRAKE, d->V = 0.0, d->tg = st->tg_prev;
-    } else {
-        /* D: nothing verifies */
-        const double be = isfinite(b_emergency) ? b_emergency : 1e12;
-        d->mode = NSB_FS_EMERGENCY;
-        d->V = nsb_speed_follow(st->V_prev, 0.0, INFINITY, be, sp->lim.V_max, dt);
-        d->tg = hf < st->held.n ? st->held.tg[hf] : st->tg_prev;
-        st->from = st->held.n; /* the held plan no longer holds */
-    }
-    if (hold) {
-        st->held = *scratch;
-        st->from = 1;
-    }
-    st->V_prev = d->V;
-    st->tg_prev = d->tg;
-    st->mode = d->mode;
-    return d->mode;
+    return nsb_fs_check_plan(sp, x0, c, plan, from, left, nl, right, nr, checked_obs, no, res);
 }

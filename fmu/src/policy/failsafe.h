@@ -52,6 +52,11 @@ typedef struct {
     double static_margin; /* clearance kept from the static obstacles (|speed| <= 0.1 m/s:
                            * parked cars, whose doors may open) [m], >= 0; below margin,
                            * margin holds (0: the same as every other obstacle) */
+    double a;             /* acceleration of a plan through the junction box [m/s^2], > 0
+                           * (INFINITY: the law's speed at once) */
+    const nsb_pt *box;    /* the junction box ahead: a convex polygon, counter-clockwise,
+                           * where the vehicle must not come to a stand-still (NULL: none) */
+    int box_n;            /* its vertices (fewer than 3: none), at most NSB_MAX_BOX */
 } nsb_fs_spec;
 
 typedef struct {
@@ -77,6 +82,18 @@ typedef struct {
 int nsb_fs_make(const nsb_nav *nav, const nsb_orbit *orbit, const nsb_pose *p, double V0,
                 double tg0, double b, double dt, nsb_fs_plan *plan);
 
+/* The plan through the junction box sp->box from pose p: the first command (V0, tg0), then
+ * the law's speed (within sp->a and sp->b) and steering until the nominal footprint has
+ * entered the box and left it again, then braking at sp->b to a stand-still beyond it.
+ * Returns the number of samples, or -1 when the footprint does not leave the box within
+ * NSB_FS_MAX samples, or an argument is bad. */
+int nsb_fs_make_through(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *orbit,
+                        const nsb_pose *p, double V0, double tg0, nsb_fs_plan *plan);
+
+/* Whether the footprints of the stand-still box r->end meet the junction box (0 without
+ * one; 1 when the end's heading range is too wide for a footprint). */
+int nsb_fs_ends_in_box(const nsb_fs_spec *sp, const nsb_fs_result *r);
+
 /* Check samples from..n-1 of a plan, started at pose c (the box x0's nominal start) as if
  * sample `from` were the first. Borders as in nsb_risk_check (fewer than 2 points: not
  * given); static obstacles with the berth static_margin, the others with margin. Returns 0,
@@ -91,6 +108,7 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
 typedef struct {
     nsb_fs_plan held;
     int from;
+    int through;            /* 1: the held plan goes through the junction box */
     double V_prev, tg_prev; /* the last command: speed [m/s], tan(gamma) */
     int mode;               /* NSB_FS_... of the last sample */
 } nsb_fs_state;
@@ -107,7 +125,10 @@ typedef struct {
 /* One sample's decision for the command (V, tg) from pose c with the true state in box x0
  * (nav: the law and its targets, for the plans' steering, or the orbit while avoiding, not
  * NULL; b_emergency: INFINITY for none):
- *   A. the command, if followed by a verified path-holding stop at sp->b (held from now),
+ *   A. the command, if followed by a verified path-holding stop at sp->b (held from now)
+ *      that does not end in the junction box sp->box, or else by a verified plan through
+ *      the box to a stop beyond it (nsb_fs_make_through: the way out clear, so the vehicle
+ *      does not enter a junction it may have to stop in),
  *      or, when the vehicle stands inside the margin already, by a stop whose swept space
  *      comes no closer to anything than where it stands (and keeps 2 cm from the things
  *      themselves): it may move out of the margin instead of standing there for ever; and
@@ -119,9 +140,13 @@ typedef struct {
  *      the speed already reached, checked as in A: the speed is held where it verifies
  *      instead of sawing between accelerating (A) and braking (B) each sample;
  *   B. else braking now along the law's path, if that verifies (or comes no closer, as
- *      in A) (held from now);
+ *      in A) (held from now); when that stop ends in the junction box, a verified plan
+ *      through it from the speed reached comes first;
  *   C. else the held plan's next sample, if the rest of it still keeps 2 cm from the
- *      obstacles and borders themselves from here (its margin may be eaten into);
+ *      obstacles and borders themselves from here (its margin may be eaten into); a held
+ *      plan through the junction box, while it still verifies against the traffic (once
+ *      in, the way out);
+ *   B'. else braking now, as in B, although it ends in the junction box;
  *   D. else standing still when already still, or braking at b_emergency (EMERGENCY).
  * Updates st (the held plan, the command sent). Returns the mode, or -1 for bad input
  * (then nothing is changed and d says EMERGENCY with a zero command). */

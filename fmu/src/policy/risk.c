@@ -133,6 +133,10 @@ static void occupancy(const nsb_obstacle *o, double c, double s, double t0, doub
     if (o->speed >= 0.0 && s0 < 0.0) {
         s0 = 0.0;
     }
+    if (o->s_max > 0.0 && o->speed >= 0.0) { /* it stops at its stop line: no further */
+        s1 = fmin(s1, o->s_max);
+        s0 = fmin(s0, s1);
+    }
     const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
     if (lo == 0.0 && hi == 0.0) { /* its footprint swept along its heading */
         const double mid = 0.5 * (s0 + s1), ext = s1 - s0;

@@ -56,8 +56,9 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
 /* The occupancy of a moving obstacle over [t0, t1] s from now, grown by LD: a rectangle
  * (counter-clockwise) holding its footprint at every speed profile with |acceleration| <=
  * a_max that does not reverse (a reversing one: either way along the path) and every path
- * whose heading stays within the curvature bounds. Straight (both bounds 0): its footprint
- * swept along its heading. */
+ * whose heading stays within the curvature bounds, no further along its path than s_max
+ * when that is given (a vehicle that must yield stops at its stop line). Straight (both
+ * bounds 0): its footprint swept along its heading. */
 void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
                    nsb_pt r[4]);
 

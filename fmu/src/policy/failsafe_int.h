@@ -1,0 +1,25 @@
+/* The fail-safe's inner parts shared by its files: the enclosure and its checks
+ * (failsafe.c), used by the decision (decide.c). Not part of the kernel's interface. */
+#ifndef NSB_FAILSAFE_INT_H
+#define NSB_FAILSAFE_INT_H
+
+#include "failsafe.h"
+
+/* The spec's values are in range. */
+int nsb_fs_spec_ok(const nsb_fs_spec *sp);
+
+/* A result that says: not verified, nothing known. */
+void nsb_fs_not_verified(nsb_fs_result *res);
+
+/* The obstacles as the fail-safe checks them (the static ones with their wider berth, in
+ * buf when asked; NULL: more than NSB_MAX_OBS, or none given for no > 0). */
+const nsb_obstacle *nsb_fs_widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no,
+                                   nsb_obstacle *buf);
+
+/* nsb_fs_check on obstacles as given (already widened). */
+int nsb_fs_check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                      const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
+                      const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
+                      nsb_fs_result *res);
+
+#endif
