@@ -64,7 +64,9 @@ API int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_
     return NSB_OK;
 }
 
-/* The border and obstacle arrays of the fail-safe calls as kernel types; 0 when bad. */
+/* The border and obstacle arrays of the fail-safe calls as kernel types (an obstacle: x, y,
+ * heading, length, width, speed, kappa_lo, kappa_hi, s_max); 0 when bad. */
+#define FS_OBS_COLUMNS 9
 static int fs_inputs(const double *left, int nl, const double *right, int nr,
                      const double *obstacles, int no, nsb_pt *L, nsb_pt *R, nsb_obstacle *O)
 {
@@ -81,8 +83,8 @@ static int fs_inputs(const double *left, int nl, const double *right, int nr,
         R[k].y = right[2 * k + 1];
     }
     for (int k = 0; k < no; k++) {
-        const double *o = obstacles + 6 * k;
-        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], 0.0, 0.0, 0.0};
+        const double *o = obstacles + FS_OBS_COLUMNS * k;
+        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8]};
         O[k] = ob;
     }
     return 1;

@@ -110,7 +110,8 @@ int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_p
  * (V, tg), tg NaN for the law's; then braking at spec->b steering by the law towards
  * wp[cur..n_wp)), checked from box x0 [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi] about p;
  * borders as point lists [x0, y0, ...] (nl, nr points; fewer than 2: none), obstacles as
- * [x, y, heading, length, width, speed] rows. The plan goes to *plan (may be NULL). */
+ * [x, y, heading, length, width, speed, kappa_lo, kappa_hi, s_max] rows (nsb_obstacle). The
+ * plan goes to *plan (may be NULL). */
 int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
                      int n_wp, int cur, const double p[3], const double x0[6], double V,
                      double tg, const double *left, int nl, const double *right, int nr,

@@ -26,6 +26,13 @@ from .lib import (
 FS_MODES = {0: "nominal", 4: "brake", 5: "emergency"}
 
 
+def _obstacle_rows(obstacles: Sequence[Sequence[float]]) -> np.ndarray:
+    """Obstacles as the C API's rows: (x, y, heading, length, width, speed[, kappa_lo,
+    kappa_hi[, s_max]]), the ones left out 0 (straight on, no stop line)."""
+    rows = [list(o) + [0.0] * (9 - len(o)) for o in obstacles]
+    return np.ascontiguousarray(np.asarray(rows, dtype=float).reshape(-1, 9))
+
+
 class FailSafe:
     """The fail-safe decision of NSbSWR.fmu sample by sample (nsb_fs_decide), for tests and
     studies without the FMU: ``decide`` takes the command and the surroundings of one
@@ -53,7 +60,7 @@ class FailSafe:
                obstacles: Sequence[Sequence[float]] = ()) -> tuple[str, float, float]:
         lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
         rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
-        ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
+        ob = _obstacle_rows(obstacles)
         box = (C.c_double * 6)(*[v for m, h in zip(pose, half) for v in (m - h, m + h)])
         d = CFsDecision()
         _check(library().nsb_failsafe_decide_api(
@@ -82,7 +89,7 @@ def failsafe(g: CGains, lim: CLimits, wps: C.Array[CWaypoint], cur: int, pose: S
                    obs_a_max, 0.0, static_margin, math.inf, None, 0)
     lf = np.ascontiguousarray(left if left is not None else np.zeros((0, 2)), dtype=float)
     rt = np.ascontiguousarray(right if right is not None else np.zeros((0, 2)), dtype=float)
-    ob = np.ascontiguousarray(np.asarray(obstacles, dtype=float).reshape(-1, 6))
+    ob = _obstacle_rows(obstacles)
     res, plan = CFsResult(), CFsPlan()
     box = (C.c_double * 6)(*[v for m, h in zip(pose, half) for v in (m - h, m + h)])
     _check(library().nsb_failsafe_api(C.byref(spec), C.byref(g), wps, len(wps), cur,

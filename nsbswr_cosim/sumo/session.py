@@ -33,7 +33,7 @@ JUMP = 2.0  # m: a footprint centre this far from its lane near the last box mov
 TURN_OFFSET = 0.02  # rad: a vehicle this close to its lane's direction is along it
 # SUMO link states of a vehicle that must let the ego pass: minor, stop, red
 YIELD_STATES = ("m", "s", "r")
-YIELD_DECEL = 4.5  # m/s^2: a yielding vehicle that cannot stop at its line by this may go
+YIELD_DECEL = 9.0  # m/s^2, emergency braking: a yielding vehicle that cannot stop by then may go
 
 
 # a lane's segments: headings [rad], starts [m], the lane's length [m], and each segment's
