@@ -296,7 +296,7 @@ static void check_rate_limit_and_failsafe(void)
         CHECK(nsb_failsafe_api(&fs, &g, &far, 1, 0, p0, bx, 8.0, NAN, NULL, 0, NULL, 0, NULL,
                                0, &fr, &plan) == NSB_OK);
         CHECK(fr.verified == 1 && fr.samples > 80 && fr.dist > 7.0 && plan.n == fr.samples);
-        const double car[6] = {12.0, 0.0, 0.0, 4.5, 1.8, 0.0};
+        const double car[9] = {12.0, 0.0, 0.0, 4.5, 1.8, 0.0, 0.0, 0.0, 0.0};
         CHECK(nsb_failsafe_api(&fs, &g, &far, 1, 0, p0, bx, 8.0, NAN, NULL, 0, NULL, 0, car, 1,
                                &fr, NULL) == NSB_OK);
         CHECK(fr.verified == 0 && fr.obstacle == 0);
