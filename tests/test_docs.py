@@ -60,3 +60,21 @@ def test_fmu_guide_ssp_example_runs(tmp_path, monkeypatch) -> None:
     r = env["r"]
     assert r["controller.done"].any() and r["controller.switches"].max() == 12
     assert 12.4 < r["time"][int(np.argmax(r["controller.done"]))] < 12.9
+
+
+def test_user_guide_sumo_driver_example_runs(tmp_path, monkeypatch) -> None:
+    """The user guide's `batch --sumo-driver` command, as written (in a scratch folder):
+    the results table gains SUMO's driver beside the ego."""
+    import shlex
+
+    import pandas as pd
+
+    from nsbswr_cosim import cli
+
+    cmds = re.findall(r"```bash\n(nsbswr-cosim batch [^\n]*--sumo-driver[^\n]*)\n```",
+                      (REPO / "docs" / "user-guide.md").read_text())
+    assert len(cmds) == 1
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(shlex.split(cmds[0])[1:] + ["--no-progress"]) == 0
+    r = pd.read_csv(tmp_path / "runs" / "vs-driver" / "results.csv")
+    assert list(r.versus) == ["both done"] and r.time_ratio.iloc[0] > 1.0
