@@ -50,6 +50,14 @@ def main() -> None:
     for label, cmp in s["versus_sumo_driver"].items():
         n, m = cmp["driver_done"], cmp["ego_done_where_driver_done"]
         print(f"| {label} | {n} | {m} | {m / max(1, n):.0%} | {cmp['median_time_ratio']} |")
+    print("| avoidance, where both are done | time standing [s] ego / driver | acceleration sign "
+          "changes ego / driver | peak jerk [m/s^3] ego / driver |")
+    print("|---|---:|---:|---:|")
+    for label, cmp in s["versus_sumo_driver"].items():
+        e, d = cmp["smoothness_both_done"]["ego"], cmp["smoothness_both_done"]["sumo_driver"]
+        print(f"| {label} | {e['time_stopped_s']} / {d['time_stopped_s']} | "
+              f"{e['accel_sign_changes']} / {d['accel_sign_changes']} | "
+              f"{e['peak_jerk']} / {d['peak_jerk']} |")
     print(f"ego contacts by the exact footprints (every sample): {s['contacts']} in "
           f"{s['runs_with_contact']} runs; standing inside a junction of the route: "
           f"{s['stopped_in_junction_s']} s in {s['runs_stopped_in_junction']} runs")

@@ -79,6 +79,13 @@ class Outcome:
     driver_contacts: int = 0
     versus: str = ""
     time_ratio: float = float("nan")
+    # how smoothly each drove: time standing [s], acceleration sign changes, peak jerk
+    time_stopped_s: float = float("nan")
+    accel_sign_changes: int = -1
+    peak_jerk: float = float("nan")  # m/s^3
+    driver_time_stopped_s: float = float("nan")
+    driver_accel_sign_changes: int = -1
+    driver_peak_jerk: float = float("nan")
     max_braking: float = 0.0  # m/s^2, the plant's hardest
     failsafe_samples: int = 0
     emergency_samples: int = 0
@@ -137,6 +144,9 @@ def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: P
         resumed=resumed, out_dir=str(out), label=task.label, sumo_collisions=sumo_coll,
         exact_collisions=exact, contacts=int(extra.get("contacts", 0)),
         stopped_in_junction_s=float(extra.get("stopped_in_junction_s", 0.0)),
+        time_stopped_s=float(extra.get("time_stopped_s", nan)),
+        accel_sign_changes=int(extra.get("accel_sign_changes", -1)),
+        peak_jerk=float(extra.get("peak_jerk", nan)),
         **_driver_fields(summary, out),
         max_braking=float(extra.get("max_braking", 0.0)),
         failsafe_samples=int(extra.get("failsafe_samples", 0)),
@@ -154,7 +164,8 @@ def _driver_fields(summary: dict[str, Any], out: Path) -> dict[str, Any]:
         return {}
     done = summary["stop_reason"] == "done"
     both = done and d.stop_reason == "done" and d.finish_time
-    return {"driver_stop_reason": d.stop_reason,
+    return {"driver_stop_reason": d.stop_reason, "driver_time_stopped_s": d.time_stopped,
+            "driver_accel_sign_changes": d.accel_sign_changes, "driver_peak_jerk": d.peak_jerk,
             "driver_finish_time": float("nan") if d.finish_time is None else d.finish_time,
             "driver_contacts": d.contacts, "versus": sumo_driver.versus(done, d),
             "time_ratio": summary["finish_time"] / d.finish_time if both else float("nan")}

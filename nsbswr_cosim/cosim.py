@@ -55,6 +55,7 @@ from .master.stages import (
     CTRL_OUT_INT,
     CTRL_OUT_REAL,
     Channels,
+    Ride,
     Trace,
     feed_controller,
     log_sample,
@@ -139,7 +140,7 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
     sink = _LogFile(out_dir / "fmu.log")
     log, obs_log = StepLog(out_dir), ObstacleLog(out_dir / "obstacles.csv")
     fmus: list[FMU] = []
-    trace = Trace()
+    trace = Trace(ride=Ride(scn.dt))
     k, t, geom = 0, 0.0, None
     try:
         if world is None:

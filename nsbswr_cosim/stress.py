@@ -315,7 +315,21 @@ def driver_comparison(rows: list) -> dict:  # rows: batch.Outcome of one setting
     driven = [r for r in rows if r.driver_stop_reason]
     ok = [r for r in driven if r.driver_stop_reason == "done" and not r.driver_contacts]
     ratios = [r.time_ratio for r in driven if r.time_ratio == r.time_ratio]  # not NaN
+    both = [r for r in driven if r.versus == "both done" and r.accel_sign_changes >= 0]
+
+    def mean(xs: list[float]) -> float | None:
+        return round(float(np.mean(xs)), 2) if xs else None
+
     return {"pairs": dict(Counter(r.versus for r in driven).most_common()),
+            # where both got through: how smoothly each drove (means per run)
+            "smoothness_both_done": {
+                "ego": {"time_stopped_s": mean([r.time_stopped_s for r in both]),
+                        "accel_sign_changes": mean([r.accel_sign_changes for r in both]),
+                        "peak_jerk": mean([r.peak_jerk for r in both])},
+                "sumo_driver": {
+                    "time_stopped_s": mean([r.driver_time_stopped_s for r in both]),
+                    "accel_sign_changes": mean([r.driver_accel_sign_changes for r in both]),
+                    "peak_jerk": mean([r.driver_peak_jerk for r in both])}},
             "driver_done": len(ok),
             "ego_done_where_driver_done": sum(r.stop_reason == "done" for r in ok),
             "median_time_ratio": round(float(np.median(ratios)), 3) if ratios else None}

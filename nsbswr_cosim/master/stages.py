@@ -98,6 +98,33 @@ class ControllerOut(NamedTuple):
 
 
 @dataclass
+class Ride:
+    """How smoothly a vehicle drives, sample by sample (the ego's plant, or SUMO's driver):
+    time standing, sign changes of the acceleration, the largest jerk."""
+
+    dt: float = 0.02
+    stopped: float = 0.0  # s below 0.1 m/s
+    sign_changes: int = 0
+    peak_jerk: float = 0.0  # m/s^3
+    _a: float | None = None
+    _sign: int = 0
+
+    def add(self, speed: float, accel: float) -> None:
+        self.stopped += self.dt if speed < 0.1 else 0.0
+        sign = (accel > 1e-6) - (accel < -1e-6)
+        if sign and self._sign and sign != self._sign:
+            self.sign_changes += 1
+        self._sign = sign or self._sign
+        if self._a is not None:
+            self.peak_jerk = max(self.peak_jerk, abs(accel - self._a) / self.dt)
+        self._a = accel
+
+    def figures(self) -> dict[str, float]:
+        return {"time_stopped_s": round(self.stopped, 4), "accel_sign_changes": self.sign_changes,
+                "peak_jerk": round(self.peak_jerk, 3)}
+
+
+@dataclass
 class Trace:
     """What a run keeps beside its logs, for its closing files (and why it stopped)."""
 
@@ -112,6 +139,7 @@ class Trace:
     truncated: bool = False  # obstacles_truncated reported
     max_brake: float = 0.0  # the plant's, over the run [m/s^2]
     max_accel: float = 0.0
+    ride: Ride = field(default_factory=Ride)  # how smoothly it drove
     switches: int = 0
     speed_changes: int = 0
     finish: float | None = None
@@ -243,6 +271,7 @@ def step_plant(ch: Channels, out: ControllerOut, t: float, dt: float, trace: Tra
     pose = ch.pose_out.get()
     V_app, accel = ch.plant.get()
     trace.max_brake, trace.max_accel = max(trace.max_brake, -accel), max(trace.max_accel, accel)
+    trace.ride.add(V_app, accel)
     return pose, (V_app, accel)
 
 

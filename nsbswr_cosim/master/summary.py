@@ -79,6 +79,7 @@ def finish(scn: Scenario, out_dir: Path, result: RunResult, trace: Trace,
     result.extra["failsafe_samples"] = modes.get("failsafe", 0)
     result.extra["emergency_samples"] = modes.get("emergency", 0)
     result.extra["max_braking"] = round(trace.max_brake, 4)  # m/s^2, the plant's largest
+    result.extra.update(trace.ride.figures())  # time standing, sign changes, peak jerk
     result.extra["max_acceleration"] = round(trace.max_accel, 4)
     if analyses:
         cpu = [a["cpu_us"] for a in analyses]

@@ -21,9 +21,9 @@ from pathlib import Path
 from ..scenario import Scenario
 from .contacts import ContactJudge
 from .judge import BLOCKED_PROGRESS
+from .stages import Ride
 
 FILE = "sumo_driver.json"  # in the ego's run folder
-STOPPED = 0.1  # m/s: slower counts as standing
 
 
 @dataclass
@@ -39,6 +39,7 @@ class DriverResult:
     accel_sign_changes: int = 0
     max_braking: float = 0.0  # m/s^2
     error: str | None = None
+    peak_jerk: float = 0.0  # m/s^3
 
 
 def _past_last_waypoint(scn: Scenario, x: float, y: float) -> bool:
@@ -87,7 +88,7 @@ def _drive(scn: Scenario, session) -> DriverResult:  # session: sumo.session.Sum
     window: deque[tuple[float, float]] = deque(
         maxlen=max(1, int(round(scn.failsafe.blocked_after / dt))))
     res = DriverResult("timeout", None, 0.0)
-    prev_v, prev_sign = None, 0
+    ride, prev_v = Ride(dt), None
     for k in range(n_steps + 1):
         t = k * dt
         res.sim_time = t
@@ -95,7 +96,7 @@ def _drive(scn: Scenario, session) -> DriverResult:  # session: sumo.session.Sum
         if not ev.ego_present:
             arrived = session.ego in ev.arrived
             res.stop_reason, res.finish_time = ("done", t) if arrived else ("ego_removed", None)
-            return res
+            return _rode(res, ride)
         x, y, th, speed = session.ego_state(v.length, v.rear_overhang)
         hits = judge.contacts((x, y, th), session.obstacles(x, y, scn.sumo.radius))
         if hits or ev.collisions:
@@ -103,18 +104,13 @@ def _drive(scn: Scenario, session) -> DriverResult:  # session: sumo.session.Sum
             res.stop_reason = "collision"
             res.error = "; ".join([f"contact with {c.other}" for c in hits] +
                                   [f"SUMO collision with {c}" for c in ev.collisions])
-            return res
+            return _rode(res, ride)
         if _past_last_waypoint(scn, x, y):
             res.stop_reason, res.finish_time = "done", t
-            return res
-        res.time_stopped += dt if speed < STOPPED else 0.0
-        if prev_v is not None:
-            a = (speed - prev_v) / dt
-            res.max_braking = max(res.max_braking, -a)
-            sign = (a > 1e-6) - (a < -1e-6)
-            if sign and prev_sign and sign != prev_sign:
-                res.accel_sign_changes += 1
-            prev_sign = sign or prev_sign
+            return _rode(res, ride)
+        a = 0.0 if prev_v is None else (speed - prev_v) / dt
+        ride.add(speed, a)
+        res.max_braking = max(res.max_braking, -a)
         prev_v = speed
         window.append((x, y))
         if len(window) == window.maxlen and math.hypot(
@@ -122,7 +118,14 @@ def _drive(scn: Scenario, session) -> DriverResult:  # session: sumo.session.Sum
             res.stop_reason = "blocked"
             res.error = (f"no progress for {scn.failsafe.blocked_after:g} s at "
                          f"t = {t:.2f} s")
-            return res
+            return _rode(res, ride)
+    return _rode(res, ride)
+
+
+def _rode(res: DriverResult, ride: Ride) -> DriverResult:
+    """The result with how smoothly the driver drove."""
+    res.time_stopped = round(ride.stopped, 4)
+    res.accel_sign_changes, res.peak_jerk = ride.sign_changes, round(ride.peak_jerk, 3)
     return res
 
 
