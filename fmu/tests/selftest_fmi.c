@@ -157,6 +157,8 @@ static void check_tampered(fmi2Component a, const fmi2Byte *bytes, size_t size)
         TAMPER(ms->m.cur = -3);
         TAMPER(ms->m.fs.held.n = NSB_FS_MAX + 1);
         TAMPER(ms->m.avoid_slot = 99);
+        TAMPER(ms->i[I_mode] = -1); /* a stored mode that indexes nothing */
+        TAMPER(ms->m.fs.through = 7);
 #else /* Vehicle.fmu */
         TAMPER(ms->m.V = -1.0);
         TAMPER(ms->m.pose.x = NAN);

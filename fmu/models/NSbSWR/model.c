@@ -282,8 +282,11 @@ const char *model_state_check(const ModelState *s)
     if (m->fs.held.n < 0 || m->fs.held.n > NSB_FS_MAX || m->fs.from < 0 ||
         m->fs.from > NSB_FS_MAX || !all_finite(m->fs.held.V, m->fs.held.n) ||
         !all_finite(m->fs.held.tg, m->fs.held.n) || !isfinite(m->fs.V_prev) ||
-        !isfinite(m->fs.tg_prev)) {
+        !isfinite(m->fs.tg_prev) || (m->fs.through != 0 && m->fs.through != 1)) {
         return "the fail-safe's held plan is outside its array or not finite";
+    }
+    if (s->i[I_mode] < 0 || s->i[I_mode] > 5) {
+        return "the driving mode is not one of its values (0 to 5)";
     }
     if (m->avoid_dir < -1 || m->avoid_dir > 1 || m->avoid_slot < -1 ||
         m->avoid_slot >= NSB_MAX_OBS) {
