@@ -28,6 +28,7 @@ from typing import Any
 from xml.etree import ElementTree as ET
 
 from . import loader, scenario
+from .master.verdict import judge
 
 
 @dataclass(frozen=True)
@@ -91,28 +92,6 @@ class Outcome:
     emergency_samples: int = 0
     predicted_intersections: int = 0
     gain_changes: int = 0
-
-
-def judge(scn: scenario.Scenario, summary: dict[str, Any]) -> str:
-    """Why a run's summary fails its scenario's expectations ("" when it passes): any stop
-    other than ``done``, a collision, or ``[expected]`` waypoints / finish time missed."""
-    why = []
-    extra = summary.get("extra", {})
-    if summary["stop_reason"] != "done":
-        why.append(f"stopped by {summary['stop_reason']}"
-                   + (f" ({summary['error']})" if summary.get("error") else ""))
-    if extra.get("collisions", 0):
-        why.append(f"{extra['collisions']} collision(s): {extra.get('contacts', 0)} by the "
-                   f"exact footprints, {extra.get('sumo_collisions', 0)} reported by SUMO")
-    exp = scn.expected
-    if exp.waypoints_reached is not None and summary["switches"] != exp.waypoints_reached:
-        why.append(f"expected {exp.waypoints_reached} waypoints, reached {summary['switches']}")
-    t = summary.get("finish_time")
-    if t is not None and exp.time_min is not None and t < exp.time_min:
-        why.append(f"finish time {t} below the expected minimum {exp.time_min} s")
-    if t is not None and exp.time_max is not None and t > exp.time_max:
-        why.append(f"finish time {t} above the expected maximum {exp.time_max} s")
-    return "; ".join(why)
 
 
 def _outcome(task: Task, scn: scenario.Scenario, summary: dict[str, Any], out: Path,

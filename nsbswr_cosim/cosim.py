@@ -161,7 +161,8 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
             ev, obs = seen
             meas = feed_controller(ch, inputs, obs, geom, ahead, pose, k)
             out = step_controller(ch, t, scn.dt, trace)
-            analysis = record_analysis(ch, out, inputs, trace, k, t)
+            analysis = record_analysis(ch, out, inputs, trace, k, t,
+                                       nearest_obstacles(obs, pose[0], pose[1]))
             if gui and analysis is not None:
                 world.draw_hull(f"hull{len(trace.analyses)}", analysis["hull"],
                                 analysis["risk"])

@@ -114,7 +114,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
           "boundary input's end"),
         C("risk", "bool", "", "a predicted intersection"),
         C("risk_kind", "str", "", "left, right or obstacle (empty: none)"),
-        C("risk_obstacle", "str", "", "the obstacle's id (empty: none)"),
+        C("risk_obstacle", "str", "", "the obstacle's id, the world's (empty: none)"),
+        C("risk_slot", "int32", "", "its NSbSWR.fmu obstacle slot (-1: none)"),
         C("risk_depth", "float64", "m", "penetration of the deepest entry"),
         C("theta_R", "float64", "rad", "the rotation that would clear it (Fig. 13)"),
         C("regions", "object", "m", "per region (left, right, obstacle): clearance and the "
@@ -141,7 +142,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("finish_time", "float64", "s", "time of the last switch (null: not done)"),
         C("wall_time", "float64", "s", "wall time of the run"),
         C("error", "str", "", "what stopped it, when not done (null: nothing)"),
-        C("extra", "object", "", "clearances [m] (min_road_clearance, "
+        C("extra", "object", "", "verdict (pass or fail, as run and batch judge the run) and "
+          "verdict_reasons, clearances [m] (min_road_clearance, "
           "min_obstacle_clearance), world, scenario_file (the scenario.toml a name resolved "
           "to), collisions (vehicles in contact by either judge), contacts (exact footprint "
           "overlaps), sumo_collisions (SUMO's reports), stopped_in_junction_s [s] (standing "

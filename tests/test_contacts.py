@@ -64,6 +64,8 @@ def test_a_contact_the_world_misses_stops_the_run(tmp_path, capsys, sumo) -> Non
     assert s["stop_reason"] == "collision" and "contact with " in s["error"]
     assert s["extra"]["contacts"] == 1 and s["extra"]["collisions"] == 1
     assert s["extra"]["sumo_collisions"] == 0  # the world said nothing
+    assert s["extra"]["verdict"] == "fail" and any(  # the summary carries the verdict
+        r.startswith("stopped by collision") for r in s["extra"]["verdict_reasons"])
     if sumo:
         assert ego_collisions(out, "ego") == 0  # nor did SUMO's own collision output
     contact = [e for e in json.loads((out / "events.json").read_text())
@@ -87,6 +89,12 @@ def test_the_bundled_run_has_no_contact(tmp_path) -> None:
     assert cli.main(["run", str(scn_dir), "--out", str(tmp_path / "o"), "--no-progress"]) == 0
     s = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert s["extra"]["contacts"] == 0 and s["extra"]["min_obstacle_clearance"] > 0.5
+    assert s["extra"]["verdict"] == "pass" and s["extra"]["verdict_reasons"] == []
+    # reach.json names a predicted obstacle by SUMO's id, beside its FMU slot
+    named = [(a["risk_obstacle"], a["risk_slot"])
+             for a in json.loads((tmp_path / "o" / "reach.json").read_text())
+             if a["risk_kind"] == "obstacle"]
+    assert named and all(n == ("parked0", 0) for n in named)
 
 
 def test_sumo_driver_beside_the_ego(tmp_path) -> None:

@@ -202,9 +202,11 @@ def step_controller(ch: Channels, t: float, dt: float, trace: Trace) -> Controll
 
 
 def record_analysis(ch: Channels, out: ControllerOut, inputs: ControllerInputs,
-                    trace: Trace, k: int, t: float) -> dict[str, Any] | None:
+                    trace: Trace, k: int, t: float, fed: list[Obstacle]
+                    ) -> dict[str, Any] | None:
     """A new analysis (reach.count moved): its result, hull, prediction and gain into the
-    trace (reach.json); None when there was none this sample."""
+    trace (reach.json), the obstacle it predicts named by the world's id (``fed``: the
+    obstacles in the FMU's slots this sample); None when there was none this sample."""
     if out.reach_count == trace.seen:
         return None
     trace.seen = out.reach_count
@@ -228,7 +230,9 @@ def record_analysis(ch: Channels, out: ControllerOut, inputs: ControllerInputs,
         "step": k, "t": t, "target": r_target, "status": REACH_STATUS[out.reach_status],
         "reason": r_reason, "steps": r_steps, "t_f": t_f, "cpu_us": cpu, "pieces": pieces,
         "hull": hull, "window_covered": covered, "border_beyond": beyond,
-        "risk": bool(kind), "risk_kind": RISK_KINDS[kind], "risk_obstacle": obs_slot,
+        "risk": bool(kind), "risk_kind": RISK_KINDS[kind] or "",
+        "risk_obstacle": fed[obs_slot].id if kind == 3 and 0 <= obs_slot < len(fed) else "",
+        "risk_slot": obs_slot if kind == 3 else -1,
         "risk_depth": rv[0], "theta_R": rv[1], "regions": regions,
         "tried": tried, "mitigated": bool(mitigated), "K_theta": out.K_theta,
         "predicted": n_pred > trace.predicted}

@@ -16,6 +16,7 @@ from ..scenario import Scenario
 from ..world import World
 from .clearances import clearances
 from .stages import Trace
+from .verdict import judge
 
 
 @dataclass
@@ -95,4 +96,7 @@ def finish(scn: Scenario, out_dir: Path, result: RunResult, trace: Trace,
             "predicted_in_periods": [a["target"] for a in analyses if a["predicted"]]})
     if modes:
         result.extra["samples_by_mode"] = dict(modes.most_common())
+    why = judge(scn, asdict(result))  # the verdict, as batch and run judge the run
+    result.extra["verdict"] = "fail" if why else "pass"
+    result.extra["verdict_reasons"] = why.split("; ") if why else []
     write_summary(out_dir, result)
