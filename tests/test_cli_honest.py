@@ -132,3 +132,15 @@ def test_no_sumo_needs_no_sumo_files_and_the_summary_names_the_copy(copy, tmp_pa
     assert s["extra"]["scenario_file"] == str(copy / "scenario.toml")
     rc, err = run([str(copy), "--out", str(tmp_path / "s")], capsys)  # with SUMO it needs them
     assert rc == 2 and "sumo.config" in err and "not found" in err
+
+
+def test_every_option_has_help_text() -> None:
+    """Every argument of every command says what it is in --help."""
+    import argparse
+
+    sub = next(a for a in cli.build_parser()._actions
+               if isinstance(a, argparse._SubParsersAction))
+    missing = [f"{name} {a.option_strings or a.dest}" for name, sp in sub.choices.items()
+               for a in sp._actions
+               if not a.help and not isinstance(a, argparse._HelpAction)]
+    assert len(sub.choices) >= 11 and missing == []

@@ -60,7 +60,9 @@ def add_reach(sub: argparse._SubParsersAction) -> None:
     a = sub.add_parser("reach", help="analyse the Section 3.2 segment, plot boxes and hull",
                        description="One segment's reachability (docs/method.md): step boxes, "
                        "the reachable-space hull and Monte Carlo runs in a PNG (Fig. 5).")
-    a.add_argument("--mode", choices=["enhanced", "paper"], default="enhanced")
+    a.add_argument("--mode", choices=["enhanced", "paper"], default="enhanced",
+                   help="the monitor's mode: enhanced (mean-value zonotopes, the default) or "
+                   "paper (the interval Taylor method, Algorithm 2)")
     a.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,
                    help="enhanced mode (4..64)")
     a.add_argument("--pieces", type=int, default=scenario.DEFAULT_PIECES,
@@ -96,10 +98,11 @@ def add_validate(sub: argparse._SubParsersAction) -> None:
                        description="Monte Carlo (true state and EKF) and the adversarial inner "
                        "bound against both modes: containment counts, width ratios, Figs. 7-10, "
                        "report.md and report.json. Exit code 1 if any point is outside.")
-    v.add_argument("--runs", type=int, default=200)
-    v.add_argument("--seed", type=int, default=1)
+    v.add_argument("--runs", type=int, default=200,
+                   help="Monte Carlo runs drawn for the containment check (default 200)")
+    v.add_argument("--seed", type=int, default=1, help="seed of the Monte Carlo runs (default 1)")
     v.add_argument("--no-ekf", action="store_true", help="skip the EKF batch")
-    v.add_argument("--no-progress", action="store_true")
+    v.add_argument("--no-progress", action="store_true", help="no progress bars")
     v.add_argument("--out", default="runs/validate", help="output folder")
     v.add_argument("--generators", type=int, default=scenario.DEFAULT_GENERATORS,
                    help="zonotope generators of the enhanced mode (4..64; default "
@@ -175,9 +178,10 @@ def add_sweep(sub: argparse._SubParsersAction) -> None:
     s.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="with --scenario: override a scenario key (repeatable)")
     s.add_argument("--runs", type=int, default=100, help="Monte Carlo runs per segment")
-    s.add_argument("--seed", type=int, default=2026)
+    s.add_argument("--seed", type=int, default=2026,
+                   help="seed of the random segments and runs (default 2026)")
     s.add_argument("--out", default="runs/sweep", help="output folder")
-    s.add_argument("--no-progress", action="store_true")
+    s.add_argument("--no-progress", action="store_true", help="no progress bars")
     s.set_defaults(func=_cmd_sweep)
 
 
@@ -220,11 +224,17 @@ def add_gain_table(sub: argparse._SubParsersAction) -> None:
                        "each segment of a scenario (from its nominal start), the rotation of "
                        "the nominal path's direction for equally spaced K_theta. The FMU "
                        "builds the same table online per segment.")
-    t.add_argument("scenario", nargs="?", default="two_bends")
-    t.add_argument("--k-min", type=float, default=0.02)
-    t.add_argument("--k-max", type=float, default=2.0)
+    t.add_argument("scenario", nargs="?", default="two_bends",
+                   help="scenario id, folder or scenario.toml (default: two_bends)")
+    t.add_argument("--k-min", type=float, default=0.02,
+                   help="smallest K_theta of the table (default 0.02)")
+    t.add_argument("--k-max", type=float, default=2.0,
+                   help="largest K_theta of the table (default 2.0)")
     t.add_argument("--n", type=int, default=34, help="K_theta values")
     t.add_argument("--steps", type=int, default=100, help="samples of each nominal run")
-    t.add_argument("--set", action="append", default=[], metavar="KEY=VALUE")
-    t.add_argument("--out", default="runs/gain_table")
+    t.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario key (repeatable)")
+    t.add_argument("--out", default="runs/gain_table",
+                   help="output folder for the table (CSV) and its plot (default: "
+                   "runs/gain_table)")
     t.set_defaults(func=_cmd_gain_table)
