@@ -144,3 +144,13 @@ def test_every_option_has_help_text() -> None:
                for a in sp._actions
                if not a.help and not isinstance(a, argparse._HelpAction)]
     assert len(sub.choices) >= 11 and missing == []
+
+
+def test_info_is_readable_and_names_the_versions(capsys) -> None:
+    assert cli.main(["info"]) == 0
+    out = capsys.readouterr().out
+    assert "eclipse-sumo 1.28.0" in out and "fmpy 0.3.32" in out
+    assert "NSbSWR-fmi3.fmu: FMI 3.0" in out
+    assert cli.main(["info", "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["versions"]["libsumo"] == "1.28.0" and info["junction_box_vertices"] == 32

@@ -63,6 +63,19 @@ def add_build_fmu(sub: argparse._SubParsersAction) -> None:
     b.set_defaults(func=_cmd_build_fmu)
 
 
+def _versions() -> dict[str, str]:
+    """The versions of what the product runs on (SUMO's from its package)."""
+    from importlib import metadata
+
+    out = {}
+    for name in ("eclipse-sumo", "libsumo", "sumolib", "fmpy"):
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            out[name] = "not installed"
+    return out
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
     from .. import core
     from ..binaries import bin_dir, fmu_path
@@ -71,15 +84,31 @@ def _cmd_info(args: argparse.Namespace) -> int:
     fmus = {m: describe(fmu_path(m)) for m in ("NSbSWR", "Vehicle")}
     fmus |= {f"{m}-fmi3": describe(fmu_path(m, 3)) for m in ("NSbSWR", "Vehicle")}
     slots = fmus["NSbSWR"]["slots"]
-    info = {"version": __version__, "bin_dir": str(bin_dir()),
+    info = {"version": __version__, "bin_dir": str(bin_dir()), "versions": _versions(),
             "waypoint_slots": core.max_waypoints(), "obstacle_slots": slots.get("obs", 0),
             "boundary_slots": {"left": slots.get("bnd_left", 0),
                                "right": slots.get("bnd_right", 0)},
+            "junction_box_vertices": slots.get("box", 0),
             "hull_points": slots.get("hull", 0), "fmus": fmus}
-    print(json.dumps(info, indent=1))
+    if args.json:
+        print(json.dumps(info, indent=1))
+        return 0
+    print(f"nsbswr-cosim {__version__}; the C core and FMUs in {info['bin_dir']}")
+    print("  " + ", ".join(f"{k} {v}" for k, v in info["versions"].items()))
+    print(f"  slots: {info['waypoint_slots']} waypoints, {info['obstacle_slots']} obstacles, "
+          f"{slots.get('bnd_left', 0)} + {slots.get('bnd_right', 0)} border points, "
+          f"{info['junction_box_vertices']} junction-box vertices, {info['hull_points']} hull "
+          "points")
+    for name, d in fmus.items():
+        print(f"  {name}.fmu: FMI {d['fmi']}, {d['variables']} variables "
+              f"({', '.join(f'{n} {k}' for k, n in d['by_causality'].items())}), "
+              f"guid {d['guid']}")
     return 0
 
 
 def add_info(sub: argparse._SubParsersAction) -> None:
-    i = sub.add_parser("info", help="show the installed FMUs and the C core")
+    i = sub.add_parser("info", help="show the installed FMUs, the C core and the versions of "
+                       "SUMO and fmpy")
+    i.add_argument("--json", action="store_true", help="everything as JSON (the FMUs' "
+                   "variable counts, slots, paths)")
     i.set_defaults(func=_cmd_info)
