@@ -154,3 +154,21 @@ def test_info_is_readable_and_names_the_versions(capsys) -> None:
     assert cli.main(["info", "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert info["versions"]["libsumo"] == "1.28.0" and info["junction_box_vertices"] == 32
+
+
+def test_build_net_never_writes_into_the_installed_package(tmp_path, monkeypatch,
+                                                           capsys) -> None:
+    """An id that resolves to the copy installed with the package is refused (exit 2, one
+    line naming what to do); a copy of the folder is rebuilt."""
+    from importlib import resources
+
+    installed = Path(str(resources.files("nsbswr_cosim"))) / "sumo_nets" / "two_bends"
+    monkeypatch.chdir(tmp_path)  # no ./sumo_nets here: the id resolves to the package's
+    before = (installed / "two_bends.net.xml").read_bytes()
+    assert cli.main(["build-net", "two_bends"]) == 2
+    assert "copy the folder" in capsys.readouterr().err
+    assert (installed / "two_bends.net.xml").read_bytes() == before
+    mine = tmp_path / "copy" / "two_bends"  # a scenario's folder is named after its id
+    shutil.copytree(installed, mine)
+    assert cli.main(["build-net", str(mine)]) == 0
+    assert (mine / "two_bends.net.xml").is_file()

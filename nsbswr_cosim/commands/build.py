@@ -13,9 +13,16 @@ from .common import UsageError
 
 
 def _cmd_build_net(args: argparse.Namespace) -> int:
+    from importlib import resources
+
     from ..sumo import netbuild
 
     folder = scenario.resolve(args.scenario).parent
+    installed = Path(str(resources.files("nsbswr_cosim"))).resolve()
+    if folder.resolve().is_relative_to(installed):
+        raise UsageError(f"{args.scenario}: resolves to the copy installed with the package "
+                         f"({folder}), which build-net does not rewrite: copy the folder "
+                         f"(cp -r {folder} .) and give the copy")
     print(netbuild.build(folder))
     return 0
 
