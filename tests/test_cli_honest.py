@@ -172,3 +172,16 @@ def test_build_net_never_writes_into_the_installed_package(tmp_path, monkeypatch
     shutil.copytree(installed, mine)
     assert cli.main(["build-net", str(mine)]) == 0
     assert (mine / "two_bends.net.xml").is_file()
+
+
+def test_the_run_help_example_passes(tmp_path, capsys) -> None:
+    """The --set example of `run --help` ends as its text implies: the run passes."""
+    import re
+    import shlex
+
+    with pytest.raises(SystemExit):
+        cli.main(["run", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    example = re.search(r"e\.g\. --set ('[^']+'|\S+)", text).group(1)
+    assert cli.main(["run", "two_bends", "--no-sumo", "--no-progress", "--out",
+                     str(tmp_path / "r"), "--set", *shlex.split(example)]) == 0

@@ -108,6 +108,7 @@ def add_run(sub: argparse._SubParsersAction) -> None:
                    help="replace the earlier run in --out")
     r.add_argument("--seed", type=int, help="disturbance seed (default: the scenario's)")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="override a scenario key, e.g. --set gains.K_theta=0.3 (repeatable)")
+                   help="override a scenario key, e.g. --set 'monitor.mode=\"paper\"' (the "
+                   "paper's interval Taylor monitor; repeatable)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.set_defaults(func=_cmd_run)
