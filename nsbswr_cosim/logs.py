@@ -79,6 +79,13 @@ SCHEMA: tuple[Column, ...] = (
     Column("failsafe_kind", "str", "", "what the unverified manoeuvre met: left, right, "
            "obstacle (empty: nothing)"),
     Column("failsafe_obstacle", "int32", "", "obstacle slot it met (-1: none)"),
+    Column("prediction", "str", "", "what the last analysis still predicts after the risk "
+           "management: an intersection with the left or right border or an obstacle (empty: "
+           "nothing, or it was cleared)"),
+    Column("prediction_with", "str", "", "the obstacle of that prediction, by the world's id "
+           "(empty: a border, or none)"),
+    Column("prediction_mitigated", "bool", "", "the last analysis predicted an intersection "
+           "and the risk management cleared it (a K_theta or a slower speed verified clear)"),
     Column("n_obstacles", "int32", "", "obstacles fed to NSbSWR.fmu at this sample"),
     Column("nearest_obstacle", "float64", "m", "distance from the ego's rear axle to the "
            "nearest obstacle centre (NaN: none)"),

@@ -116,3 +116,15 @@ def test_sumo_driver_beside_the_ego(tmp_path) -> None:
     assert again.resumed and again.versus == "both done"
     assert sumo_driver.versus(False, sumo_driver.DriverResult("done", 9.0, 9.0)) == \
         "only SUMO's driver done"
+
+
+def test_the_steps_carry_the_active_prediction(tmp_path) -> None:
+    """steps.*: each sample names what the last analysis still predicts and with what, and
+    whether a prediction was cleared; on two_bends the parked car is predicted by its id."""
+    assert cli.main(["run", "two_bends", "--out", str(tmp_path), "--no-progress"]) == 0
+    s = logs.read_steps(tmp_path)
+    assert set(s["prediction"]) <= {"", "left", "right", "obstacle"}
+    assert set(s.loc[s["prediction"] == "obstacle", "prediction_with"]) == {"parked0"}
+    assert (s.loc[s["prediction"] != "obstacle", "prediction_with"] == "").all()
+    assert s["prediction_mitigated"].any() and not (
+        s["prediction_mitigated"] & (s["prediction"] != "")).any()

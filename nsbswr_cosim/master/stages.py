@@ -248,6 +248,7 @@ def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: P
     a collision the world reported), and the trace's per-sample figures."""
     near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs), default=math.nan)
     mode = MODES[out.mode]
+    last = trace.analyses[-1] if trace.analyses else None  # the active prediction
     log.append({
         "step": k, "t": t, "x": pose[0], "y": pose[1], "theta": pose[2],
         "meas_x": meas[0], "meas_y": meas[1], "meas_theta": meas[2],
@@ -260,6 +261,9 @@ def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: P
         "V_applied": plant[0], "accel": plant[1], "failsafe_verified": out.fs_verified,
         "failsafe_clearance": out.fs_clearance,
         "failsafe_kind": RISK_KINDS[out.fs_kind] or "", "failsafe_obstacle": out.fs_slot,
+        "prediction": (last["risk_kind"] if last and last["predicted"] else ""),
+        "prediction_with": (last["risk_obstacle"] if last and last["predicted"] else ""),
+        "prediction_mitigated": bool(last and last["predicted"] and last["mitigated"]),
         "n_obstacles": len(obs), "nearest_obstacle": near,
         "collision": collided, "world_time": ev.time})
     trace.modes[mode] += 1
