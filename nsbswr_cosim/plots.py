@@ -38,12 +38,13 @@ GAP_SHOWN = 3.0  # m: clearance segments (Fig. 14) longer than this are not draw
 
 def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: float = 0.5,
                analyses: list[dict] | None = None, geom: road.RoadGeometry | None = None,
-               obstacles: pd.DataFrame | None = None) -> Path:
+               obstacles: pd.DataFrame | None = None, stopped: str | None = None) -> Path:
     """Trajectory PNG: road borders (grey), LD lines (green), obstacles, waypoints with
     their Eq. 9 headings and error circles, the path and footprints every
     ``footprint_every`` seconds, and the reachable-space hull of each analysis (solid:
     VERIFIED, dashed: UNVERIFIED), with its clearance segments up to GAP_SHOWN long and
-    its entries (red crosses)."""
+    its entries (red crosses); ``stopped``: the stop reason of a run that did not get
+    there, marked where it stopped."""
     fig, ax = plt.subplots(figsize=(12, 8))
     fig.subplots_adjust(right=0.76)
     _draw_analyses(ax, analyses or [])
@@ -58,6 +59,10 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
         ax.plot(xs, ys, color="tab:blue", lw=0.5, alpha=0.5)
     ax.plot(df.x, df.y, color="tab:blue", lw=1.5, label="ego (rear axle)")
     ax.plot([scn.start.x], [scn.start.y], "ko", ms=4, label="start")
+    if stopped and len(df):
+        end = df.iloc[-1]
+        ax.plot([end.x], [end.y], "X", color="black", mfc="yellow", ms=12,
+                label=f"stopped here: {stopped} at t = {end.t:.2f} s")
     handles, _ = ax.get_legend_handles_labels()
     ax.legend(handles=handles + _trajectory_keys(footprint_every, g is not None,
                                                  bool(analyses)),

@@ -74,7 +74,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
                                   scn.LD)
         obstacles = pd.read_csv(out / "obstacles.csv")
         plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,
-                         geom=geom, obstacles=obstacles)
+                         geom=geom, obstacles=obstacles,
+                         stopped=None if res.stop_reason == "done" else res.stop_reason)
         plots.errors(scn, df, out / "plots" / "errors.png")
         plots.avoidance_run(scn, df, obstacles, out / "plots" / "avoidance.png", geom=geom)
     print(f"{scn.id} ({res.extra.get('world')}): {res.stop_reason} after {res.sim_time:.2f} s "
