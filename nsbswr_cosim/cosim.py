@@ -146,6 +146,7 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
         if world is None:
             world = (SumoWorld(scn, _seed(scn, seed), gui, out_dir / "sumo.log",
                                out_dir / "collisions.xml") if sumo else ScenarioWorld(scn))
+        _fit_warning(scn, world, trace)
         junctions = getattr(world, "junctions", list)()
         ahead = JunctionAhead(junctions, scn.vehicle)
         ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus, ahead)
@@ -200,6 +201,24 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
         with contextlib.suppress(OSError):
             write_summary(out_dir, result)
     return result
+
+
+def _fit_warning(scn: Scenario, world: World, trace: Trace) -> None:
+    """A warning at the start (an event, and the summary's ``warnings``) when the ego cannot
+    fit the narrowest lane of its route with the fail-safe's margin on both sides and its
+    initial uncertainty: it would then be held at every border."""
+    width = getattr(world, "lane_width", None)
+    if width is None:
+        return
+    lane = width()
+    need = scn.vehicle.width + 2.0 * scn.failsafe.margin + 2.0 * scn.monitor.x0[1]
+    if lane < need:
+        msg = (f"the narrowest lane of the route is {lane:.2f} m wide, less than the ego's "
+               f"{scn.vehicle.width:g} m with the fail-safe's margin and the initial "
+               f"uncertainty on both sides ({need:.2f} m): expect it held at the borders")
+        trace.events.append({"step": 0, "t": 0.0, "event": "lane_too_narrow", "lane": lane,
+                             "needed": need})
+        trace.warnings.append(msg)
 
 
 def _seed(scn: Scenario, seed: int | None) -> int:

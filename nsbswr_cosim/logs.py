@@ -133,7 +133,9 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("predicted", "bool", "", "the prediction acts (an obstacle grown by LD, a border)")),
     "events.json": (  # a list, one object per event
         C("step", "int32", "", "sample of the event"), C("t", "float64", "s", "its time"),
-        C("event", "str", "", "contact (with, overlap_m2, ego and other poses: the exact "
+        C("event", "str", "", "lane_too_narrow (lane, needed: the ego does not fit its "
+          "route's narrowest lane with its margins), contact (with, overlap_m2, ego and "
+          "other poses: the exact "
           "footprints overlap), collision (with: SUMO reported it), teleport (vehicle), "
           "ego_removed, "
           "obstacles_truncated (seen, slots), hull_beyond_window (target), blocked (by), "
@@ -150,7 +152,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("wall_time", "float64", "s", "wall time of the run"),
         C("error", "str", "", "what stopped it, when not done (null: nothing)"),
         C("extra", "object", "", "verdict (pass or fail, as run and batch judge the run) and "
-          "verdict_reasons, clearances [m] (min_road_clearance, "
+          "verdict_reasons, warnings (what the user should know), clearances [m] "
+          "(min_road_clearance, "
           "min_obstacle_clearance), world, scenario_file (the scenario.toml a name resolved "
           "to), collisions (vehicles in contact by either judge), contacts (exact footprint "
           "overlaps), sumo_collisions (SUMO's reports), stopped_in_junction_s [s] (standing "

@@ -156,6 +156,12 @@ class SumoWorld:
         if len(hull) >= 3:
             self.session.draw_polygon(name, [tuple(p) for p in hull], risk)
 
+    def lane_width(self) -> float:
+        """The narrowest lane of the ego's route [m]."""
+        from .sumo.network import route_lane_width
+
+        return route_lane_width(self.cfg.net, list(self.cfg.route))
+
     def junctions(self) -> list[list[tuple[float, float]]]:
         """The shapes of the junctions on the ego's route."""
         from .sumo.network import route_junctions

@@ -128,3 +128,16 @@ def test_the_steps_carry_the_active_prediction(tmp_path) -> None:
     assert (s.loc[s["prediction"] != "obstacle", "prediction_with"] == "").all()
     assert s["prediction_mitigated"].any() and not (
         s["prediction_mitigated"] & (s["prediction"] != "")).any()
+
+
+def test_a_run_warns_when_the_ego_cannot_fit_its_lane(tmp_path) -> None:
+    """A 3.2 m wide ego in junction's 3.5 m lanes with 0.2 m margins: warned at the start
+    (summary warnings, a lane_too_narrow event); the bundled run is not warned."""
+    assert cli.main(["run", "junction", "--out", str(tmp_path / "wide"), "--no-progress",
+                     "--set", "vehicle.width=3.2"]) == 1
+    s = json.loads((tmp_path / "wide" / "summary.json").read_text())
+    assert "3.50 m wide" in s["extra"]["warnings"][0]
+    ev = json.loads((tmp_path / "wide" / "events.json").read_text())
+    assert ev[0]["event"] == "lane_too_narrow" and ev[0]["needed"] == pytest.approx(3.7)
+    assert cli.main(["run", "junction", "--out", str(tmp_path / "ok"), "--no-progress"]) == 0
+    assert "warnings" not in json.loads((tmp_path / "ok" / "summary.json").read_text())["extra"]

@@ -132,6 +132,7 @@ class Trace:
     error: str | None = None
     analyses: list[dict[str, Any]] = field(default_factory=list)
     events: list[dict[str, Any]] = field(default_factory=list)
+    warnings: list[str] = field(default_factory=list)  # what the user should know
     modes: Counter[str] = field(default_factory=Counter)  # logged samples per mode
     # what the post-run clearances need, kept as logged (not read back from the files)
     poses: list[tuple[int, float, float, float]] = field(default_factory=list)

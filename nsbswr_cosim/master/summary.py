@@ -96,6 +96,8 @@ def finish(scn: Scenario, out_dir: Path, result: RunResult, trace: Trace,
             "predicted_in_periods": [a["target"] for a in analyses if a["predicted"]]})
     if modes:
         result.extra["samples_by_mode"] = dict(modes.most_common())
+    if trace.warnings:
+        result.extra["warnings"] = list(trace.warnings)
     why = judge(scn, asdict(result))  # the verdict, as batch and run judge the run
     result.extra["verdict"] = "fail" if why else "pass"
     result.extra["verdict_reasons"] = why.split("; ") if why else []

@@ -312,3 +312,10 @@ def priority_junctions(net_file: Path, edges: list[str]) -> frozenset[str]:
         if conns and all(c.getState() in MAJOR for c in conns):
             out.add(a.getToNode().getID())
     return frozenset(out)
+
+
+def route_lane_width(net_file: Path, edges: list[str]) -> float:
+    """The narrowest lane of the route's edges [m] (inf without lanes)."""
+    net = read_net(net_file)
+    widths = [ln.getWidth() for e in _edges(net, net_file, edges) for ln in e.getLanes()]
+    return min(widths, default=float("inf"))
