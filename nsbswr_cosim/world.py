@@ -141,7 +141,7 @@ class SumoWorld:
         return Events(ev.time, ev.collisions, ev.teleports, ev.ego_present)
 
     def obstacles(self, x: float, y: float) -> list[Obstacle]:
-        j = self.session.ego_junction()
+        j = self.session.ego_junction() if self._priority else ""  # no call without any
         return self.session.obstacles(x, y, self.cfg.radius,
                                       j if j in self._priority else None)
 

@@ -147,6 +147,8 @@ class Trace:
     stopped_in_junction: int = 0  # samples standing with the footprint in a route junction
     seen: int = 0  # analyses read so far
     predicted: int = 0  # predicted intersections counted so far
+    active: tuple[str, str, bool] = ("", "", False)  # the last analysis' prediction: kind,
+    # obstacle id, mitigated
 
     def stop(self, reason: str, error: str | None, event: dict[str, Any] | None) -> bool:
         """End the run with this reason (and its event); True, for ``return`` in a stage."""
@@ -239,6 +241,9 @@ def record_analysis(ch: Channels, out: ControllerOut, inputs: ControllerInputs,
         "predicted": n_pred > trace.predicted}
     trace.predicted = n_pred
     trace.analyses.append(analysis)
+    p = analysis["predicted"]  # the prediction active until the next analysis
+    trace.active = (analysis["risk_kind"] if p else "", analysis["risk_obstacle"] if p else "",
+                    bool(p and analysis["mitigated"]))
     return analysis
 
 
@@ -249,7 +254,6 @@ def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: P
     a collision the world reported), and the trace's per-sample figures."""
     near = min((math.hypot(o.x - pose[0], o.y - pose[1]) for o in obs), default=math.nan)
     mode = MODES[out.mode]
-    last = trace.analyses[-1] if trace.analyses else None  # the active prediction
     log.append({
         "step": k, "t": t, "x": pose[0], "y": pose[1], "theta": pose[2],
         "meas_x": meas[0], "meas_y": meas[1], "meas_theta": meas[2],
@@ -262,9 +266,8 @@ def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: P
         "V_applied": plant[0], "accel": plant[1], "failsafe_verified": out.fs_verified,
         "failsafe_clearance": out.fs_clearance,
         "failsafe_kind": RISK_KINDS[out.fs_kind] or "", "failsafe_obstacle": out.fs_slot,
-        "prediction": (last["risk_kind"] if last and last["predicted"] else ""),
-        "prediction_with": (last["risk_obstacle"] if last and last["predicted"] else ""),
-        "prediction_mitigated": bool(last and last["predicted"] and last["mitigated"]),
+        "prediction": trace.active[0], "prediction_with": trace.active[1],
+        "prediction_mitigated": trace.active[2],
         "n_obstacles": len(obs), "nearest_obstacle": near,
         "collision": collided, "world_time": ev.time})
     trace.modes[mode] += 1
