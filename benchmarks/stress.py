@@ -85,22 +85,21 @@ def main() -> None:
 
 def smoothness(rows: list) -> tuple[list[int], list[int]]:
     """Per run, how often the fail-safe took over (entries into mode failsafe) and how
-    often the applied acceleration changed sign: a speed sawn between speeding up and
-    braking shows as many of both."""
+    often the applied acceleration changed sign (the run's own count, accel_sign_changes):
+    a speed sawn between speeding up and braking shows as many of both."""
     import numpy as np
     import pandas as pd
 
     entries, flips = [], []
     for r in rows:
         try:
-            d = pd.read_parquet(Path(r.out_dir) / "steps.parquet", columns=["mode", "accel"])
+            d = pd.read_parquet(Path(r.out_dir) / "steps.parquet", columns=["mode"])
         except (OSError, ValueError):
             continue
         fs = d["mode"].to_numpy() == "failsafe"
-        a = np.sign(np.round(d["accel"].to_numpy(), 6))
-        a = a[a != 0]
         entries.append(int(np.sum(fs[1:] & ~fs[:-1])))
-        flips.append(int(np.sum(a[1:] != a[:-1])))
+        if r.accel_sign_changes >= 0:
+            flips.append(r.accel_sign_changes)
     return entries, flips
 
 

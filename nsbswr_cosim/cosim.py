@@ -148,7 +148,8 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
                                out_dir / "collisions.xml") if sumo else ScenarioWorld(scn))
         _fit_warning(scn, world, trace)
         junctions = getattr(world, "junctions", list)()
-        ahead = JunctionAhead(junctions, scn.vehicle)
+        # the junction box goes to the FMU only for its rule: no footprint test per sample else
+        ahead = JunctionAhead(junctions if scn.failsafe.junction_box else [], scn.vehicle)
         ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus, ahead)
         referee = Judge(scn, junctions)
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)

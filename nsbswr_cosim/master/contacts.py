@@ -32,6 +32,7 @@ class ContactJudge:
     """The ego's footprint against the obstacles' footprints, sample by sample."""
 
     def __init__(self, vehicle: Vehicle):
+        self.vehicle = vehicle
         self.length, self.width, self.rear = vehicle.length, vehicle.width, vehicle.rear_overhang
         # the farthest footprint point from the rear-axle reference point
         self.reach = math.hypot(max(self.rear, self.length - self.rear), 0.5 * self.width)
@@ -54,7 +55,7 @@ class ContactJudge:
             other_c = _corners(o.x, o.y, o.theta, -0.5 * o.length, 0.5 * o.length, o.width)
             if _separated(ego_c, other_c, th) or _separated(other_c, ego_c, o.theta):
                 continue
-            ego = road.rectangle(x, y, th, self.length, self.width, back=self.rear)
+            ego = road.footprint(self.vehicle, x, y, th)
             other = road.rectangle(o.x, o.y, o.theta, o.length, o.width)
             if ego.intersects(other):
                 out.append(Contact(o.id, float(f"{ego.intersection(other).area:.3g}"),

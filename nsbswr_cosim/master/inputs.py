@@ -16,7 +16,6 @@ from ..world import Obstacle
 NSB_MAX_OBS = 16
 NSB_MAX_BND = 32
 NSB_MAX_BOX = 32  # vertices of the junction-box input (sizes.h)
-BLOCKED_PROGRESS = 0.5  # m: less than this in [failsafe] blocked_after, held, is blocked
 BOUNDARY_EVERY = 25  # samples between boundary-window updates (the window reaches 60 m ahead)
 
 
@@ -117,7 +116,6 @@ def nearest_obstacles(obs: list[Obstacle], x: float, y: float) -> list[Obstacle]
     return sorted(obs, key=lambda o: math.hypot(o.x - x, o.y - y))[:NSB_MAX_OBS]
 
 
-
 class JunctionAhead:
     """The junction box the FMU gets: of the junctions on the ego's route (in route order),
     the next one the ego has not left yet, as the convex polygon of at most NSB_MAX_BOX
@@ -141,8 +139,7 @@ class JunctionAhead:
         """The box for the ego at ``pose`` (None: no junction ahead)."""
         if self.cur >= len(self.shapes):
             return None
-        v = self.vehicle
-        fp = road.rectangle(pose[0], pose[1], pose[2], v.length, v.width, v.rear_overhang)
+        fp = road.footprint(self.vehicle, pose[0], pose[1], pose[2])
         while self.cur < len(self.shapes):
             meets = self.shapes[self.cur].intersects(fp)
             nxt = self.cur + 1

@@ -59,8 +59,7 @@ class Judge:
         """The obstacles whose exact footprint overlaps the ego's this sample; a sample
         standing (below 0.1 m/s) with the footprint inside a junction is counted."""
         if speed < STANDING and self.junctions:
-            v = self.scn.vehicle
-            fp = road.rectangle(pose[0], pose[1], pose[2], v.length, v.width, v.rear_overhang)
+            fp = road.footprint(self.scn.vehicle, pose[0], pose[1], pose[2])
             trace.stopped_in_junction += any(j.intersects(fp) for j in self.junctions)
         return self.contacts.contacts(pose, obs)
 

@@ -111,7 +111,8 @@ class Ride:
 
     def add(self, speed: float, accel: float) -> None:
         self.stopped += self.dt if speed < 0.1 else 0.0
-        sign = (accel > 1e-6) - (accel < -1e-6)
+        a6 = round(accel, 6)  # below a micro-m/s^2 it holds its speed
+        sign = (a6 > 0.0) - (a6 < 0.0)
         if sign and self._sign and sign != self._sign:
             self.sign_changes += 1
         self._sign = sign or self._sign
