@@ -148,6 +148,11 @@ def _gains_and_waypoints(sz: dict[str, int]) -> list[Var]:
         real("E_d", "parameter", "Error-circle radius", 1.0, "m", 0.0, INF, cname="R_WP_ED"),
         real("E_angle", "parameter", "Heading tolerance of the error circle", 15 * DEG, "rad",
              0.0, math.pi, deg=True, cname="R_WP_EA"),
+        real("lane_left", "parameter", "Distance from this waypoint to the centre of the "
+             "adjacent lane of its direction on its left (0: none there, or not to be used): "
+             "where a verified lane change may move it", 0.0, "m", 0.0, 20.0, cname="R_WP_LL"),
+        real("lane_right", "parameter", "Distance to the centre of the adjacent lane of its "
+             "direction on its right (0: none)", 0.0, "m", 0.0, 20.0, cname="R_WP_LR"),
     ])
     v += slots("wp", n_wp, [
         real("unc.x", "parameter", "Period ending here: x half-width of the initial box and "
@@ -219,6 +224,13 @@ def _policy_parameters(sz: dict[str, int]) -> list[Var]:
              "must stay clear of the moving obstacles' occupancy (those following the vehicle "
              "aside): the vehicle does not drive on into a place where crossing or turning "
              "traffic may come while it stands (0: not checked)", 0.0, "s", 0.0, 30.0),
+        boolean("lane_change.mode", "parameter", "Verified lane changes: when a static "
+                "obstacle obstructs the waypoints' lane within lane_change.lookahead, move the "
+                "waypoints ahead to an adjacent lane (wp[k].lane_left / lane_right) if driving "
+                "past the obstacle there and stopping verifies against the traffic; back once "
+                "past, as verified (lanes.h)", True),
+        real("lane_change.lookahead", "parameter", "How far ahead along the waypoints a static "
+             "obstacle obstructing the lane starts a lane change", 30.0, "m", 0.0, 1000.0),
         boolean("failsafe.junction_box", "parameter", "Experimental: no stand-still in the "
                 "junction box input (box): a command goes only if its stop ends outside it or "
                 "a plan through it to a stop beyond verifies against the traffic", False),
@@ -370,6 +382,10 @@ def _policy_outputs(sz: dict[str, int]) -> list[Var]:
         integer("avoid.dir", "output", "Orbit direction while avoiding: +1 counter-clockwise, "
                 "-1 clockwise, 0 not avoiding"),
         integer("avoid.obstacle", "output", "Obstacle slot being avoided (-1: none)"),
+        integer("lane", "output", "The lane the waypoints ahead are in: 0 their own, +1 the "
+                "adjacent one on the left, -1 on the right (a verified lane change)"),
+        integer("lane_changes", "output", "Verified lane changes so far (there and back count "
+                "two)"),
         real("avoid.radius", "output", "Semi-minor axis of the orbit ellipse in use, its clearance "
              "beside the obstacle centre (0: not avoiding)", unit="m"),
         real("speed_setpoint", "output", "Set-point speed in use (V_T times the fallback "

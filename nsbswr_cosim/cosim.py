@@ -245,7 +245,9 @@ def _start(scn: Scenario, seed: int | None, world: World, sink: _LogFile, fmus: 
     inputs = ControllerInputs(ctrl)
     geom = world.road()
     # the first analysis runs when initialization ends: give it the surroundings
-    ctrl.enter_initialization(0.0, nsbswr_parameters(scn))
+    lanes = (world.lane_offsets([(w.x, w.y) for w in scn.waypoints]) if scn.lanes.change
+             else None)
+    ctrl.enter_initialization(0.0, nsbswr_parameters(scn, lanes))
     ch = Channels.of(ctrl, veh)
     ch.pose_in.set(pose)
     inputs.set_obstacles(world.obstacles(pose[0], pose[1]), pose[0], pose[1])

@@ -66,6 +66,8 @@ SCHEMA: tuple[Column, ...] = (
            "safe), emergency (braking at b_emergency: not even the fail-safe verified)"),
     Column("avoid_dir", "int32", "", "orbit direction while avoiding: +1 counter-clockwise, "
            "-1 clockwise, 0 not avoiding"),
+    Column("lane", "int32", "", "the lane the waypoints ahead are in: 0 their own, +1 the "
+           "adjacent one on the left, -1 on the right (a verified lane change)"),
     Column("speed_setpoint", "float64", "m/s", "set-point speed in use (0 when stopped)"),
     Column("V_applied", "float64", "m/s", "speed Vehicle.fmu applied over [t - dt, t) (the "
            "command within its acceleration limits)"),
@@ -160,7 +162,8 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
           "with the footprint in a junction of the route), time_stopped_s [s], "
           "accel_sign_changes, peak_jerk [m/s^3] (how smoothly it drove), sumo_seed, "
           "ego_inserted, "
-          "speed_changes, failsafe_samples, emergency_samples, max_braking and "
+          "speed_changes, lane_changes (verified lane changes, there and back two), "
+          "failsafe_samples, emergency_samples, max_braking and "
           "max_acceleration [m/s^2], the monitor's figures (reach_analyses, reach_verified, "
           "reach_cpu_us_mean/max [us], predicted_intersections, gain_changes, mitigated, "
           "unmitigated, predicted_in_periods), samples_by_mode"),

@@ -38,6 +38,8 @@ class World(Protocol):
     def place_ego(self, x: float, y: float, theta: float, speed: float) -> None: ...
     def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None: ...
     def junctions(self) -> list[list[tuple[float, float]]]: ...
+    def lane_offsets(self, points: list[tuple[float, float]]
+                     ) -> list[tuple[float, float]]: ...
     def close(self) -> None: ...
 
 
@@ -76,7 +78,13 @@ class ScenarioWorld:
         pass
 
     def junctions(self) -> list[list[tuple[float, float]]]:
-        return []  # a road of pieces has no junctions
+        return []
+
+    def lane_offsets(self, points: list[tuple[float, float]]
+                     ) -> list[tuple[float, float]]:
+        """No lanes to change to on the scenario's own road (its obstacles are static: the
+        limit-cycle avoidance passes them)."""
+        return [(0.0, 0.0)] * len(points)  # a road of pieces has no junctions
 
     def close(self) -> None:
         pass
@@ -167,6 +175,14 @@ class SumoWorld:
         from .sumo.network import route_junctions
 
         return route_junctions(self.cfg.net, list(self.cfg.route))
+
+    def lane_offsets(self, points: list[tuple[float, float]]
+                     ) -> list[tuple[float, float]]:
+        """Per waypoint, the distances to the adjacent lanes of its direction, left and right
+        (0: none; sumo.network.lane_offsets)."""
+        from .sumo.network import lane_offsets
+
+        return lane_offsets(self.cfg.net, list(self.cfg.route), points)
 
     def close(self) -> None:
         self.session.close()

@@ -44,8 +44,8 @@ BAD_KEYS = [
     (("[gains]", "[gainz]\nK_d = 1.0\n\n[gains]"), [],
      "{file}: gainz: unknown key (did you mean gains?)"),
     (None, ["nosuch.key=1"], "--set nosuch.key=1: nosuch: unknown key (the keys of the file "
-     "are avoidance, disturbance, expected, failsafe, gains, monitor, obstacles, risk, road, "
-     "scenario, start, sumo, uncertainty, vehicle, waypoints)"),
+     "are avoidance, disturbance, expected, failsafe, gains, lanes, monitor, obstacles, risk, "
+     "road, scenario, start, sumo, uncertainty, vehicle, waypoints)"),
     (None, ["gains.K_thta=0.3"],
      "--set gains.K_thta=0.3: gains.K_thta: unknown key (did you mean gains.K_theta?)"),
     (None, ["duration=400"],

@@ -21,8 +21,11 @@ def _limit(a: float) -> float:
     return 0.0 if math.isinf(a) else a
 
 
-def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
-    """Start values of NSbSWR.fmu for a scenario (by variable name)."""
+def nsbswr_parameters(scn: Scenario, lanes: list[tuple[float, float]] | None = None
+                      ) -> dict[str, Any]:
+    """Start values of NSbSWR.fmu for a scenario (by variable name); ``lanes``: per
+    waypoint the distances [m] to the adjacent lanes left and right that a lane change may
+    use (the world's lane_offsets; None: none)."""
     g, v = scn.gains, scn.vehicle
     p: dict[str, Any] = {
         "K_d": g.K_d, "K_l": g.K_l, "K_o": g.K_o, "K_x": g.K_x, "K_VT": g.K_VT,
@@ -34,7 +37,10 @@ def nsbswr_parameters(scn: Scenario) -> dict[str, Any]:
         "failsafe.static_margin": scn.failsafe.static_margin,
         "failsafe.hold": scn.failsafe.hold,
         "failsafe.junction_box": scn.failsafe.junction_box,
+        "lane_change.mode": scn.lanes.change, "lane_change.lookahead": scn.lanes.lookahead,
     }
+    for i, (left, right) in enumerate(lanes or []):
+        p.update({f"wp[{i}].lane_left": left, f"wp[{i}].lane_right": right})
     for i, w in enumerate(scn.waypoints):
         p.update({f"wp[{i}].x": w.x, f"wp[{i}].y": w.y, f"wp[{i}].V_T": w.V_T,
                   f"wp[{i}].E_d": w.E_d, f"wp[{i}].E_angle": w.E_angle})

@@ -24,7 +24,7 @@ CTRL_OUT_REAL = ["V", "gamma", "V_L", "e_d", "e_theta", "e_VT", "K_theta_used",
                  "speed_setpoint", "failsafe.clearance"]
 CTRL_OUT_INT = ["target", "switches", "reach.status", "reach.count", "gain_changes", "mode",
                 "avoid.dir", "failsafe.kind", "failsafe.obstacle", "speed_changes",
-                "avoid.obstacle"]
+                "avoid.obstacle", "lane", "lane_changes"]
 CTRL_OUT_BOOL = ["done", "steer_saturated", "failsafe.verified"]
 REACH_OUT = ["reach.t_f", "reach.cpu_us"]
 REACH_INT = ["reach.target", "reach.steps", "reach.reason", "hull.count", "risk.kind",
@@ -92,6 +92,8 @@ class ControllerOut(NamedTuple):
     fs_slot: int
     speed_changes: int
     avoid_slot: int
+    lane: int
+    lane_changes: int
     done: bool
     saturated: bool
     fs_verified: bool
@@ -144,6 +146,7 @@ class Trace:
     ride: Ride = field(default_factory=Ride)  # how smoothly it drove
     switches: int = 0
     speed_changes: int = 0
+    lane_changes: int = 0
     finish: float | None = None
     stopped_in_junction: int = 0  # samples standing with the footprint in a route junction
     seen: int = 0  # analyses read so far
@@ -202,6 +205,7 @@ def step_controller(ch: Channels, t: float, dt: float, trace: Trace) -> Controll
     done, sat, fs_ok = ch.bool_.get()
     out = ControllerOut(*ch.real.get(), *ch.int_.get(), bool(done), bool(sat), bool(fs_ok))
     trace.switches, trace.speed_changes = out.switches, out.speed_changes
+    trace.lane_changes = out.lane_changes
     return out
 
 
@@ -263,7 +267,7 @@ def log_sample(log: StepLog, trace: Trace, k: int, t: float, pose: Pose, meas: P
         "e_VT": out.e_VT, "steer_saturated": out.saturated,
         "reach_status": out.reach_status, "reach_count": out.reach_count,
         "K_theta": out.K_theta, "gain_changes": out.gain_changes, "mode": mode,
-        "speed_setpoint": out.speed_setpoint, "avoid_dir": out.avoid_dir,
+        "speed_setpoint": out.speed_setpoint, "avoid_dir": out.avoid_dir, "lane": out.lane,
         "V_applied": plant[0], "accel": plant[1], "failsafe_verified": out.fs_verified,
         "failsafe_clearance": out.fs_clearance,
         "failsafe_kind": RISK_KINDS[out.fs_kind] or "", "failsafe_obstacle": out.fs_slot,

@@ -76,6 +76,7 @@ def finish(scn: Scenario, out_dir: Path, result: RunResult, trace: Trace,
         result.extra["sumo_seed"] = session.seed
         result.extra["ego_inserted"] = session.inserted  # by the tool, not the routes
     result.extra["speed_changes"] = trace.speed_changes
+    result.extra["lane_changes"] = trace.lane_changes
     result.extra["stopped_in_junction_s"] = round(trace.stopped_in_junction * scn.dt, 4)
     result.extra["failsafe_samples"] = modes.get("failsafe", 0)
     result.extra["emergency_samples"] = modes.get("emergency", 0)

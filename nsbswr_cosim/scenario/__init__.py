@@ -27,6 +27,7 @@ from .model import (
     Expected,
     Failsafe,
     Gains,
+    Lanes,
     Monitor,
     Network,
     NetworkLookupError,
@@ -44,7 +45,7 @@ from .parse import parse
 from .tables import apply_overrides, check_unknown
 
 __all__ = ["ADAPT_MODES", "DEFAULT_GENERATORS", "DEFAULT_PIECES", "DEG", "MAX_PIECES",
-           "MONITOR_MODES", "Avoidance", "Disturbance", "Expected", "Failsafe", "Gains",
+           "MONITOR_MODES", "Avoidance", "Disturbance", "Expected", "Failsafe", "Gains", "Lanes",
            "Monitor", "Network", "NetworkLookupError", "Obstacle", "Piece", "Pose", "Road",
            "Scenario", "ScenarioError", "SumoSetup", "Vehicle", "Waypoint", "apply_overrides",
            "check_unknown", "defaults", "load", "merge", "parse", "resolve"]

@@ -219,6 +219,17 @@ class Avoidance:
 
 
 @dataclass(frozen=True)
+class Lanes:
+    """Verified lane changes of NSbSWR.fmu (fmu/src/policy/lanes.h), SUMO runs only:
+    ``change``: when a static obstacle obstructs the waypoints' lane within ``lookahead``
+    [m] ahead, move the waypoints to an adjacent lane of their direction if the manoeuvre
+    verifies against the traffic there, and back once past it."""
+
+    change: bool = True
+    lookahead: float = 30.0
+
+
+@dataclass(frozen=True)
 class Failsafe:
     """The verified fail-safe of NSbSWR.fmu (fmu/src/policy/failsafe.h): ``enabled``; the
     clearance ``margin`` [m] its braking manoeuvre keeps from obstacles and road borders,
@@ -283,4 +294,5 @@ class Scenario:
     raw: dict[str, Any] = field(repr=False, compare=False)
     avoidance: Avoidance = Avoidance()
     failsafe: Failsafe = Failsafe()
+    lanes: Lanes = Lanes()
     LD: float = 1.0  # m, the safety distance ([risk] LD, else [road] LD)

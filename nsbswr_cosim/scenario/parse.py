@@ -19,6 +19,7 @@ from .model import (
     Expected,
     Failsafe,
     Gains,
+    Lanes,
     Monitor,
     Network,
     NetworkLookupError,
@@ -53,6 +54,14 @@ def _failsafe(t: Table | None) -> Failsafe:
                     t.num("hold", d.hold, lo=0.0, hi=30.0),
                     t.num("static_margin", d.static_margin, lo=0.0, hi=100.0),
                     t.boolean("junction_box", d.junction_box))
+
+
+def _lanes(t: Table | None) -> Lanes:
+    if t is None:
+        return Lanes()
+    d = Lanes()
+    return Lanes(t.boolean("change", d.change), t.num("lookahead", d.lookahead, lo=0.0,
+                                                       hi=1000.0))
 
 
 def _pose(t: Table, heading_key: str = "theta_deg") -> Pose:
@@ -298,7 +307,8 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network |
         waypoints=waypoints, uncertainty=tuple(periods), disturbance=dist, expected=expected,
         monitor=_monitor(top.table("monitor", optional=True)),
         sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)),
-        failsafe=_failsafe(top.table("failsafe", optional=True)), LD=LD)
+        failsafe=_failsafe(top.table("failsafe", optional=True)),
+        lanes=_lanes(top.table("lanes", optional=True)), LD=LD)
 
 
 def _risk_LD(top: Table, road_t: Table | None) -> float:

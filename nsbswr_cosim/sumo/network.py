@@ -8,7 +8,7 @@ import functools
 from pathlib import Path
 
 import numpy as np
-from shapely.geometry import LineString
+from shapely.geometry import LineString, Point
 
 from ..road import RoadGeometry
 from ..scenario import NetworkLookupError
@@ -319,3 +319,46 @@ def route_lane_width(net_file: Path, edges: list[str]) -> float:
     net = read_net(net_file)
     widths = [ln.getWidth() for e in _edges(net, net_file, edges) for ln in e.getLanes()]
     return min(widths, default=float("inf"))
+
+
+LANE_KEEP = 25.0  # m before an edge's end where only a lane that leads on along the route counts
+
+
+def lane_offsets(net_file: Path, edges: list[str], points: list[tuple[float, float]]
+                 ) -> list[tuple[float, float]]:
+    """Per waypoint, how far [m] the centres of the adjacent lanes of its direction lie to its
+    left and right (0: none): the lanes a verified lane change may move it to. A waypoint is
+    on the lane of the route's edges nearest it (none within half its width: in a junction,
+    (0, 0)); a neighbour lane counts where passenger cars may use it and, in the last
+    LANE_KEEP metres of an edge, only if it connects to the route's next edge."""
+    net = read_net(net_file)
+    es = _edges(net, net_file, edges)
+    lanes = [(k, ln, LineString(ln.getShape())) for k, e in enumerate(es) for ln in e.getLanes()]
+    out: list[tuple[float, float]] = []
+    for x, y in points:
+        p = Point(x, y)
+        k, ln, line = min(lanes, key=lambda t: t[2].distance(p))
+        s = line.project(p)
+        if line.distance(p) > 0.5 * ln.getWidth() + 0.05 or not 0.0 < s < line.length:
+            out.append((0.0, 0.0))  # in a junction (past the lane's end)
+            continue
+        e, i = es[k], ln.getIndex()
+        near_end = k + 1 < len(es) and line.length - s < LANE_KEEP
+        a, b = line.interpolate(max(0.0, s - 0.5)), line.interpolate(min(line.length, s + 0.5))
+        left = right = 0.0
+        for j in (i - 1, i + 1):
+            if not 0 <= j < e.getLaneNumber():
+                continue
+            nb = e.getLane(j)
+            if not nb.allows("passenger") or (near_end and not any(
+                    c.getTo() == es[k + 1] for c in nb.getOutgoing())):
+                continue
+            nl = LineString(nb.getShape())
+            q = nl.interpolate(nl.project(p))
+            side = (b.x - a.x) * (q.y - a.y) - (b.y - a.y) * (q.x - a.x)  # > 0: on the left
+            if side > 0:
+                left = float(q.distance(p))
+            else:
+                right = float(q.distance(p))
+        out.append((left, right))
+    return out

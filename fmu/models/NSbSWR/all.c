@@ -25,9 +25,11 @@
 #include "plans.c"
 #include "failsafe.c"
 #include "decide.c"
+#include "lanes.c"
 #include "policy.c"
 #include "monitor.c" /* the model: its monitor and driving glue, then the FMU model */
 #include "drive.c"
+#include "lane_change.c"
 #include "model.c"
 #include "vars.h" /* NSB_FMI_VERSION: the FMU's FMI version picks its wrapper */
 #if NSB_FMI_VERSION == 3

@@ -103,6 +103,31 @@ static int avoid_update(Instance *inst, ModelState *s, const nsb_pose *p)
     return 1;
 }
 
+/* The fail-safe's settings for this sample (the junction box in box when its rule is on)
+ * and the box x0 of the true state about the measured pose p (the monitor's initial box
+ * and the perception error). */
+static void fs_setup(ModelState *s, const nsb_pose *p, nsb_fs_spec *fs, nsb_iv x0[3],
+                     nsb_pt box[NSB_MAX_BOX])
+{
+    ModelData *m = &s->m;
+    nsb_reach_spec sp;
+    monitor_setup(m, p, &sp, x0);
+    for (int j = 0; j < 3; j++) { /* the true state: within the initial box and n */
+        x0[j] = iv_add(x0[j], iv(-sp.n_bound[j], sp.n_bound[j]));
+    }
+    const int box_n = s->b[B_failsafe_junction_box] ? s->i[I_box_count] : 0;
+    for (int k = 0; k < box_n; k++) {
+        box[k].x = s->r[R_BOX_X(k)];
+        box[k].y = s->r[R_BOX_Y(k)];
+    }
+    const nsb_fs_spec f = {m->lim, sp.fp, s->r[R_dt],
+                           {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
+                           isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
+                           s->r[R_obs_a_max], s->r[R_failsafe_hold],
+                           s->r[R_failsafe_static_margin], m->acc.a_max, box, box_n};
+    *fs = f;
+}
+
 /* The verified fail-safe before a command (*V, *tg) is sent from pose p (nsb_fs_decide:
  * the command with a verified stop after it, else a verified stop now, else the held one,
  * else emergency braking, reported). Returns the mode it imposes (4, 5) or 0. */
@@ -111,22 +136,10 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
 {
     ModelData *m = &s->m;
     const double dt = s->r[R_dt], t = s->t_start + (double)s->steps * dt;
-    nsb_reach_spec sp;
+    nsb_fs_spec fs;
     nsb_iv x0[3];
-    monitor_setup(m, p, &sp, x0);
-    for (int j = 0; j < 3; j++) { /* the true state: within the initial box and n */
-        x0[j] = iv_add(x0[j], iv(-sp.n_bound[j], sp.n_bound[j]));
-    }
     nsb_pt box[NSB_MAX_BOX];
-    const int box_n = s->b[B_failsafe_junction_box] ? s->i[I_box_count] : 0;
-    for (int k = 0; k < box_n; k++) {
-        box[k].x = s->r[R_BOX_X(k)];
-        box[k].y = s->r[R_BOX_Y(k)];
-    }
-    const nsb_fs_spec fs = {m->lim, sp.fp, dt, {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
-                            isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
-                            s->r[R_obs_a_max], s->r[R_failsafe_hold],
-                            s->r[R_failsafe_static_margin], m->acc.a_max, box, box_n};
+    fs_setup(s, p, &fs, x0, box);
     Env env;
     gather(s, &env);
     const int was = m->fs.mode;

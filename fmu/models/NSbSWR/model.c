@@ -51,7 +51,11 @@ static void read_parameters(ModelState *s)
         w->c_T = 0.0;
         w->E_d = s->r[R_WP_ED(k)];
         w->E_angle = s->r[R_WP_EA(k)];
+        m->lane_off[0][k] = s->r[R_WP_LL(k)];
+        m->lane_off[1][k] = s->r[R_WP_LR(k)];
     }
+    m->lane_on = s->b[B_lane_change_mode] != 0;
+    m->lane_ahead = s->r[R_lane_change_lookahead];
 }
 
 static void write_outputs(ModelState *s, const nsb_control_out *o)
@@ -71,6 +75,8 @@ static void write_outputs(ModelState *s, const nsb_control_out *o)
     s->r[R_e_theta] = o->e_th;
     s->r[R_e_VT] = o->e_VT;
     s->b[B_steer_saturated] = o->steer_sat;
+    s->i[I_lane] = m->lane;
+    s->i[I_lane_changes] = m->lane_changes;
 }
 
 /* The law's command for this sample (or the verified orbit's, or a stop), at the set-point
@@ -180,8 +186,13 @@ static void sample(Instance *inst, ModelState *s)
         m->avoid_dir = 0; /* a new target: choose the obstacle and the orbit afresh */
         m->avoid_cleared = 0;
     }
+    const int lane_event = lane_update(inst, s, &p);
+    if (lane_event) {
+        m->avoid_dir = 0; /* the way ahead changed: the orbit too */
+    }
     const int avoid_event = avoid_update(inst, s, &p);
     if (m->cur != before || m->analyses == 0 || avoid_event != 0 || m->fs_resumed ||
+        lane_event ||
         (m->rerun > 0 && s->steps - m->last_analysis >= m->rerun) ||
         ((m->speed_factor < 1.0 || m->avoid_dir != 0) &&
          s->steps - m->last_analysis >= m->slow_recheck)) {
@@ -216,6 +227,7 @@ nsb_status model_start(Instance *inst, ModelState *s)
                 k, k + 1, m->wp[k].x, m->wp[k].y, k);
         return NSB_ERROR;
     }
+    memcpy(m->base, m->wp, sizeof(nsb_waypoint) * (size_t)m->n);
     read_monitor(s);
     if (m->reach.mode != NSB_REACH_OFF) {
         char why[160];
@@ -292,12 +304,20 @@ const char *model_state_check(const ModelState *s)
         m->avoid_slot >= NSB_MAX_OBS) {
         return "the avoidance direction or obstacle slot is not one of its values";
     }
+    if (m->lane < -1 || m->lane > 1 || m->lane_changes < 0 || m->lane_wait < 0 ||
+        !isfinite(m->lane_ahead + m->lane_ox + m->lane_oy + m->lane_olen)) {
+        return "the lane-change state is not one of its values or not finite";
+    }
     if (!(m->speed_factor >= 0.0 && m->speed_factor <= 1.0)) {
         return "the speed factor is outside [0, 1]";
     }
     for (int k = 0; k < m->n; k++) {
         const nsb_waypoint *w = &m->wp[k];
-        if (!isfinite(w->x + w->y + w->th + w->V_T + w->E_d + w->E_angle)) {
+        const nsb_waypoint *b = &m->base[k];
+        if (!isfinite(w->x + w->y + w->th + w->V_T + w->E_d + w->E_angle) ||
+            !isfinite(b->x + b->y + b->th + b->V_T + b->E_d + b->E_angle) ||
+            !(m->lane_off[0][k] >= 0.0) || !(m->lane_off[1][k] >= 0.0) ||
+            !isfinite(m->lane_off[0][k] + m->lane_off[1][k])) {
             return "a waypoint is not finite";
         }
     }

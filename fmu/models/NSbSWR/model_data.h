@@ -45,6 +45,14 @@ typedef struct {
     int fs_resumed;     /* left fail-safe braking: the monitor runs again */
     double fs_margin;
     nsb_fs_state fs;    /* its held plan and the last command sent (fs.V_prev, fs.tg_prev) */
+    int lane_on;        /* verified lane changes */
+    double lane_ahead;  /* how far ahead an obstructing static obstacle starts one [m] */
+    nsb_waypoint base[NSB_MAX_WP]; /* the waypoints as given (wp: where they are now) */
+    double lane_off[2][NSB_MAX_WP]; /* metres to the adjacent lane's centre: left, right */
+    int lane;           /* the lane the waypoints ahead are in: 0 own, +1 left, -1 right */
+    int lane_changes;
+    int lane_wait;      /* samples until the next try */
+    double lane_ox, lane_oy, lane_olen; /* the static obstacle a change passes */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;

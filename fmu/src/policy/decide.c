@@ -15,7 +15,7 @@
  * within 60 degrees of its heading, from behind it). When it is not, r says so: not
  * verified, held_up, the obstacle met. */
 #define HOLD_BLOCKS 8
-static int hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs, int no,
+int nsb_fs_hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs, int no,
                       nsb_fs_result *r)
 {
     if (!(sp->hold > 0.0)) {
@@ -117,7 +117,7 @@ static int through_ok(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit
     const fs_world traffic = {NULL, NULL, 0, 0, w->obs, w->no};
     return nsb_fs_make_through(sp, nav, orbit, c, V0, tg0, scratch) >= 0 &&
            plan_ok(sp, x0, c, scratch, &traffic, r) &&
-           hold_clear(sp, r->t_stop, w->obs, w->no, r) && !nsb_fs_ends_in_box(sp, r);
+           nsb_fs_hold_clear(sp, r->t_stop, w->obs, w->no, r) && !nsb_fs_ends_in_box(sp, r);
 }
 
 /* The command (V0, tg0) followed by a verified stop that the moving obstacles leave alone
@@ -129,7 +129,7 @@ static int command_ok(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit
 {
     *through = 0;
     if (nsb_fs_make(nav, orbit, c, V0, tg0, sp->b, sp->dt, scratch) < 0 ||
-        !plan_ok(sp, x0, c, scratch, w, r) || !hold_clear(sp, r->t_stop, w->obs, w->no, r)) {
+        !plan_ok(sp, x0, c, scratch, w, r) || !nsb_fs_hold_clear(sp, r->t_stop, w->obs, w->no, r)) {
         return 0;
     }
     if (!nsb_fs_ends_in_box(sp, r)) {

@@ -90,6 +90,14 @@ int nsb_fs_make(const nsb_nav *nav, const nsb_orbit *orbit, const nsb_pose *p, d
 int nsb_fs_make_through(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *orbit,
                         const nsb_pose *p, double V0, double tg0, nsb_fs_plan *plan);
 
+/* The plan of a manoeuvre from pose p (a lane change, lanes.h): the first command (V0,
+ * the law's steering at p), then the law's steering and speed (within sp->a and sp->b, at
+ * least creeping at 1 m/s) until `dist` metres are driven, then braking at sp->b to a
+ * stand-still. Returns the number of samples, or -1 when it takes more than NSB_FS_MAX
+ * samples or an argument is bad. */
+int nsb_fs_make_drive(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_pose *p, double V0,
+                      double dist, nsb_fs_plan *plan);
+
 /* Whether the footprints of the stand-still box r->end meet the junction box (0 without
  * one; 1 when the end's heading range is too wide for a footprint). */
 int nsb_fs_ends_in_box(const nsb_fs_spec *sp, const nsb_fs_result *r);

@@ -22,4 +22,10 @@ int nsb_fs_check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
                       const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                       nsb_fs_result *res);
 
+/* Whether standing in r->end from t0 [s] on for sp->hold seconds is clear of every moving
+ * obstacle that does not follow the vehicle (else r says not verified, held_up, and the
+ * obstacle met). */
+int nsb_fs_hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs, int no,
+                      nsb_fs_result *r);
+
 #endif

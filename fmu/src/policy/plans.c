@@ -107,6 +107,36 @@ int nsb_fs_make_through(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orb
     return n;
 }
 
+int nsb_fs_make_drive(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_pose *p, double V0,
+                      double dist, nsb_fs_plan *plan)
+{
+    if (!sp || !nav || !p || !plan || !(sp->b > 0.0) || !(sp->a > 0.0) || !(sp->dt > 0.0) ||
+        !(V0 >= 0.0) || !(V0 <= nav->lim.V_max) || !isfinite(p->x + p->y + p->th) ||
+        !(dist >= 0.0) || !isfinite(dist)) {
+        return -1;
+    }
+    nsb_nav nv = *nav;
+    nsb_pose q = *p;
+    double V = V0, s = 0.0;
+    int n = 0;
+    while (V > 0.0 || s < dist) {
+        if (n == NSB_FS_MAX) {
+            return -1;
+        }
+        double V_law = 0.0;
+        const double tg = plan_tg(&nv, NULL, &q, NAN, &V_law);
+        plan->V[n] = V;
+        plan->tg[n] = tg;
+        nsb_plant_step(&nav->lim, &q, V, atan(tg), NULL, sp->dt, NULL, NULL);
+        n++;
+        s += V * sp->dt;
+        const double want = s >= dist ? 0.0 : fmax(V_law, 1.0);
+        V = nsb_speed_follow(V, want, sp->a, sp->b, nav->lim.V_max, sp->dt);
+    }
+    plan->n = n;
+    return n;
+}
+
 int nsb_fs_ends_in_box(const nsb_fs_spec *sp, const nsb_fs_result *r)
 {
     if (!sp || !r || sp->box_n < 3 || !sp->box) {

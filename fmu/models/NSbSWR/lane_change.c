@@ -1,0 +1,163 @@
+/* NSbSWR.fmu's verified lane changes (lanes.h): when a static obstacle obstructs the
+ * waypoints' lane ahead, the waypoints from the current target on move to an adjacent lane
+ * of their direction if the manoeuvre verifies against the traffic there; once past the
+ * obstacle, back, as verified. Part of the model's single translation unit (all.c). */
+#include "fmu_model.h"
+
+#include <string.h>
+
+#include "lanes.h"
+
+#define LANE_RETRY 10      /* samples between tries */
+#define LANE_PLAN_MIN 6.0  /* m: the manoeuvre driven before its stop, at least */
+#define LANE_PLAN_MAX 15.0 /* m: at the most (then a stop in the new lane) */
+#define LANE_PAST 1.0      /* m: the rear this far past the obstacle's end: passed */
+#define LANE_BETTER 10.0   /* m: a lane obstructed no nearer than this past the own one's */
+
+/* The fixed-heading flags of the waypoints (nsb_wp_headings). */
+static void lane_fixed(const ModelState *s, int *fixed)
+{
+    for (int k = 0; k < s->m.n; k++) {
+        fixed[k] = s->b[B_WP_FIXED(k)] != 0 || s->m.n == 1;
+    }
+}
+
+/* How close beside the waypoints' path a static obstacle's side may come before it
+ * obstructs the lane: half the footprint and the fail-safe's berth of static obstacles (a
+ * car parked at the kerb of a wide lane leaves the way free). */
+static double lane_half(const ModelState *s)
+{
+    const double berth = s->r[R_failsafe_static_margin] > s->m.fs_margin
+                             ? s->r[R_failsafe_static_margin] : s->m.fs_margin;
+    return 0.5 * s->m.reach.fp.width + berth;
+}
+
+/* The static obstacle the fail-safe braked for this sample, when it stands on the way
+ * ahead (a car parked too close for the berth): its index in env, its distance in *s. */
+static int lane_held_by(const ModelState *s, const Env *env, const nsb_pose *p, double *s_obs)
+{
+    const int slot = s->i[I_failsafe_obstacle];
+    if (s->i[I_mode] < 4 || s->i[I_failsafe_kind] != NSB_RISK_OBSTACLE || slot < 0) {
+        return -1;
+    }
+    for (int j = 0; j < env->no; j++) {
+        const nsb_obstacle *o = &env->obs[j];
+        if (env->slot[j] == slot && !NSB_MOVING(o)) {
+            const double along = (o->x - p->x) * cos(p->th) + (o->y - p->y) * sin(p->th);
+            if (along > 0.0) {
+                *s_obs = along;
+                return j;
+            }
+        }
+    }
+    return -1;
+}
+
+/* Move the waypoints ahead to lane `side` (0: the own one) if that lane is freer (no static
+ * obstacle obstructs it before s_obs + LANE_BETTER metres) and the manoeuvre there verifies
+ * (nsb_lane_verify over dist metres); returns 1 when they moved. */
+static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env *env, int side,
+                    double s_obs, double dist)
+{
+    ModelData *m = &s->m;
+    int fixed[NSB_MAX_WP];
+    nsb_waypoint moved[NSB_MAX_WP];
+    lane_fixed(s, fixed);
+    const int k = nsb_lane_shift(m->base, m->n, m->cur, side, m->lane_off[0], m->lane_off[1],
+                                 fixed, moved);
+    if (k < 0 || (side != 0 && k == 0)) {
+        return 0;
+    }
+    double s_new;
+    if (side != 0 && nsb_lane_obstructed(moved, m->n, m->cur, p, env->obs, env->no,
+                                         lane_half(s), m->lane_ahead, &s_new) >= 0 &&
+        s_new < s_obs + LANE_BETTER) {
+        return 0; /* no freer there */
+    }
+    const nsb_nav nav = {moved, m->n, m->gains, m->lim, m->cur};
+    nsb_nav probe = nav;
+    nsb_control_out out;
+    nsb_nav_sample(&probe, p, &out);
+    const double V0 = nsb_speed_follow(m->fs.V_prev, out.V, m->acc.a_max, m->acc.b_max,
+                                       m->lim.V_max, s->r[R_dt]);
+    nsb_fs_spec fs;
+    nsb_iv x0[3];
+    nsb_pt box[NSB_MAX_BOX];
+    fs_setup(s, p, &fs, x0, box);
+    fs.box_n = 0; /* the junction box's rule stays with each command's own check */
+    nsb_fs_result res;
+    if (nsb_lane_verify(&fs, &nav, x0, p, V0, dist, env->obs, env->no,
+                        &nsb_scratch(inst)->plan, &res) != 1) {
+        return 0;
+    }
+    memcpy(m->wp, moved, sizeof(nsb_waypoint) * (size_t)m->n);
+    static const char *const WHERE[3] = {"the lane on its right", "its own lane",
+                                         "the lane on its left"};
+    nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: lane change from wp[%d] on to %s: "
+            "verified over %.1f m and a stop against the traffic (clearance %.3g m)",
+            s->t_start + (double)s->steps * s->r[R_dt], m->cur, WHERE[side + 1], dist,
+            res.clearance);
+    m->lane = side;
+    m->lane_changes++;
+    return 1;
+}
+
+/* Whether the static obstacle a change passes is behind the vehicle's rear. */
+static int lane_passed(const ModelData *m, const nsb_pose *p)
+{
+    const double along = (m->lane_ox - p->x) * cos(p->th) + (m->lane_oy - p->y) * sin(p->th);
+    return along < -(m->reach.fp.rear + 0.5 * m->lane_olen + LANE_PAST);
+}
+
+/* The lane decision of this sample, before avoidance and the monitor: returns 1 when the
+ * waypoints moved (the monitor then analyses the new segment). */
+static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
+{
+    ModelData *m = &s->m;
+    if (!m->lane_on || !m->fs_on || m->cur >= m->n || m->avoid_dir != 0) {
+        return 0;
+    }
+    if (m->lane != 0 && m->wp[m->cur].x == m->base[m->cur].x &&
+        m->wp[m->cur].y == m->base[m->cur].y) {
+        m->lane = 0; /* the lane ended (or a junction came): the waypoints are back */
+        memcpy(m->wp, m->base, sizeof(nsb_waypoint) * (size_t)m->n);
+        return 0;
+    }
+    if (m->lane_wait > 0) {
+        m->lane_wait--;
+        return 0;
+    }
+    Env env;
+    gather(s, &env);
+    const double half = lane_half(s);
+    double s_obs;
+    if (m->lane == 0) {
+        int j = nsb_lane_obstructed(m->wp, m->n, m->cur, p, env.obs, env.no, half,
+                                    m->lane_ahead, &s_obs);
+        if (j < 0) {
+            j = lane_held_by(s, &env, p, &s_obs);
+        }
+        if (j < 0) {
+            return 0;
+        }
+        m->lane_wait = LANE_RETRY;
+        const double dist = fmin(fmax(s_obs, LANE_PLAN_MIN), LANE_PLAN_MAX);
+        for (int side = 1; side >= -1; side -= 2) {
+            if (lane_try(inst, s, p, &env, side, s_obs, dist)) {
+                m->lane_ox = env.obs[j].x;
+                m->lane_oy = env.obs[j].y;
+                m->lane_olen = env.obs[j].length;
+                return 1;
+            }
+        }
+        return 0;
+    }
+    /* in the other lane: back once past the obstacle, if the own lane is free ahead */
+    if (!lane_passed(m, p) ||
+        nsb_lane_obstructed(m->base, m->n, m->cur, p, env.obs, env.no, half, m->lane_ahead,
+                            &s_obs) >= 0) {
+        return 0;
+    }
+    m->lane_wait = LANE_RETRY;
+    return lane_try(inst, s, p, &env, 0, INFINITY, LANE_PLAN_MAX);
+}

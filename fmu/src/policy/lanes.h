@@ -1,0 +1,43 @@
+/* Verified lane changes (docs/method.md, "Lane changes"): the waypoints ahead moved to an
+ * adjacent lane of their direction, whether a static obstacle obstructs the lane ahead, and
+ * the manoeuvre's check: the law driven into the new lane, then a stop, enclosed as the
+ * fail-safe's plans are and checked against the traffic's occupancy at the same time
+ * (gap acceptance), the stand-still at its end clear for the fail-safe's hold. */
+#ifndef NSB_LANES_H
+#define NSB_LANES_H
+
+#include "assign.h"
+#include "failsafe.h"
+#include "types.h"
+
+/* Waypoints from..n-1 of base moved to the lane on side (+1 left, -1 right, 0 none): each
+ * by its offset (off_left[k] or off_right[k], metres to that lane's centre) along the
+ * normal of its path (the mean direction of the base segments into and out of it), up to
+ * the first one without that lane (offset 0), from which on all stay where they are (the
+ * lane ends, or a junction comes: back in the own lane); the others copied. Headings by
+ * Eq. 9 again (fixed: as nsb_wp_headings). Returns the number moved, or -1 when a move
+ * makes two waypoints coincide (out then undefined). */
+int nsb_lane_shift(const nsb_waypoint *base, int n, int from, int side, const double *off_left,
+                   const double *off_right, const int *fixed, nsb_waypoint *out);
+
+/* The nearest static obstacle (|speed| <= 0.1 m/s) whose centre lies within `half` plus
+ * half its width of the path from pose p through wp[cur], wp[cur + 1], ... and ahead of p,
+ * at most `ahead` metres along that path: its index (-1: none) and its distance along the
+ * path in *s. */
+int nsb_lane_obstructed(const nsb_waypoint *wp, int n, int cur, const nsb_pose *p,
+                        const nsb_obstacle *obs, int no, double half, double ahead, double *s);
+
+/* Whether the manoeuvre from pose c (the state in box x0 about it) verifies: the first
+ * command V0 with the law's steering to nav's targets, the law for `dist` metres
+ * (nsb_fs_make_drive), then a stop at sp->b; its swept space clear of the obstacles (static
+ * ones with their berth, moving ones by their occupancy at the same time, sp->margin) and
+ * the stand-still after it clear of the moving ones but the followers for sp->hold
+ * (nsb_fs_hold_clear). Not against the road borders: the law keeps the vehicle on its
+ * path, while an open-loop enclosure over tens of metres grows by the heading disturbance
+ * times the distance; each command's own stop is checked against them by the fail-safe.
+ * Returns 1 verified, 0 not, -1 bad input; res gets the check. */
+int nsb_lane_verify(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
+                    const nsb_pose *c, double V0, double dist, const nsb_obstacle *obs, int no,
+                    nsb_fs_plan *plan, nsb_fs_result *res);
+
+#endif
