@@ -197,6 +197,9 @@ def _monitor_parameters(sz: dict[str, int]) -> list[Var]:
         real("veh.rear", "parameter", "Rear overhang behind the reference point", 0.7, "m", 0.0),
         real("LD", "parameter", "Safety distance to road boundaries and obstacles", 1.0, "m",
              0.0),
+        real("LD.moving", "parameter", "Safety distance of the reachable space to moving "
+             "obstacles' predicted occupancy (which holds their motion: the RSS lateral "
+             "margin, not the kerb's LD)", 0.3, "m", 0.0),
         real("obs.a_max", "parameter", "Bound of a moving obstacle's acceleration for its "
              "predicted occupancy", 3.0, "m/s2", 0.0),
     ]
@@ -224,6 +227,13 @@ def _policy_parameters(sz: dict[str, int]) -> list[Var]:
              "must stay clear of the moving obstacles' occupancy (those following the vehicle "
              "aside): the vehicle does not drive on into a place where crossing or turning "
              "traffic may come while it stands (0: not checked)", 0.0, "s", 0.0, 30.0),
+        real("failsafe.follower_reaction", "parameter", "Reaction time of a vehicle following "
+             "this one (behind it, driving its way): it reacts within this time at up to "
+             "obs.a_max, then brakes (failsafe.follower_braking)", 1.0, "s", 0.0, 10.0),
+        real("failsafe.follower_braking", "parameter", "Braking of a follower once it reacts: "
+             "its occupancy goes no further than it takes to stop (the RSS rear distance; the "
+             "follower answers for running into this vehicle); 0: any behaviour", 4.0, "m/s2",
+             0.0, 100.0),
         boolean("lane_change.mode", "parameter", "Verified lane changes: when a static "
                 "obstacle obstructs the waypoints' lane within lane_change.lookahead, move the "
                 "waypoints ahead to an adjacent lane (wp[k].lane_left / lane_right) if driving "

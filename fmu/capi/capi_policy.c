@@ -2,6 +2,7 @@
  * 3's gain table, the verified fail-safe and its per-sample decision, and whether a
  * prediction acts. */
 #include "capi_int.h"
+#include "lanes.h"
 
 API int nsb_risk_api(const double *hull, int n, const double *left, int nl, const double *right,
                      int nr, const double *obs, int no, double LD, const double *apriori,
@@ -16,7 +17,7 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
         const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5], 0.0, 0.0, 0.0};
         o[j] = v;
     }
-    nsb_motion mv = {apriori, steps, dt, {4.0, 1.8, 0.7}, a_max};
+    nsb_motion mv = {apriori, steps, dt, {4.0, 1.8, 0.7}, a_max, -1.0};
     if (fp) {
         mv.fp.length = fp[0], mv.fp.width = fp[1], mv.fp.rear = fp[2];
     }
@@ -165,7 +166,7 @@ API int nsb_policy_acts_api(const double *hull, int n, const double *left, int n
         free(env);
         return NSB_E_NULL;
     }
-    env->nl = nl, env->nr = nr, env->no = no, env->LD = LD;
+    env->nl = nl, env->nr = nr, env->no = no, env->LD = LD, env->LD_moving = LD;
     for (int j = 0; j < no; j++) {
         env->slot[j] = j;
     }
@@ -173,7 +174,7 @@ API int nsb_policy_acts_api(const double *hull, int n, const double *left, int n
     memset(&res, 0, sizeof res);
     res.hull_n = n;
     memcpy(res.hull, hull, sizeof(nsb_pt) * (size_t)n);
-    const nsb_motion mv = {NULL, 0, 0.02, {4.0, 1.8, 0.7}, 0.0};
+    const nsb_motion mv = {NULL, 0, 0.02, {4.0, 1.8, 0.7}, 0.0, -1.0};
     nsb_risk rk;
     nsb_policy_check(env, &res, &mv, &rk);
     const int a = nsb_policy_acts(env, &res, &mv, &rk);
@@ -182,4 +183,33 @@ API int nsb_policy_acts_api(const double *hull, int n, const double *left, int n
     }
     free(env);
     return a;
+}
+
+API int nsb_lane_verify_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
+                            int n_wp, int cur, const double p[3], const double x0[6], double V0,
+                            double dist, const double *obstacles, int no, nsb_fs_result *res,
+                            int *verified)
+{
+    nsb_obstacle O[NSB_MAX_OBS];
+    if (!spec || !g || !wp || !p || !x0 || !res || !verified ||
+        !fs_inputs(NULL, 0, NULL, 0, obstacles, no, NULL, NULL, O)) {
+        return NSB_E_NULL;
+    }
+    if (n_wp < 1 || n_wp > NSB_MAX_WP || cur < 0 || cur > n_wp) {
+        return NSB_E_WAYPOINT;
+    }
+    nsb_fs_plan *pl = malloc(sizeof *pl);
+    if (!pl) {
+        return NSB_E_RANGE;
+    }
+    const nsb_nav nav = {wp, n_wp, *g, spec->lim, cur};
+    const nsb_pose c = {p[0], p[1], p[2]};
+    const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
+    const int v = nsb_lane_verify(spec, &nav, b, &c, V0, dist, O, no, pl, res);
+    free(pl);
+    if (v < 0) {
+        return NSB_E_RANGE;
+    }
+    *verified = v;
+    return NSB_OK;
 }

@@ -117,6 +117,15 @@ int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_wayp
                      double tg, const double *left, int nl, const double *right, int nr,
                      const double *obstacles, int no, nsb_fs_result *res, nsb_fs_plan *plan);
 
+/* Whether a lane change verifies (lanes.h, nsb_lane_verify): from pose p with the box x0
+ * about it, the first command V0, then the law towards wp[cur..n_wp) (the waypoints in the
+ * new lane) for dist metres, then a stop, against the obstacles (rows as for
+ * nsb_failsafe_api); *verified 1 or 0, res the check. */
+int nsb_lane_verify_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
+                        int n_wp, int cur, const double p[3], const double x0[6], double V0,
+                        double dist, const double *obstacles, int no, nsb_fs_result *res,
+                        int *verified);
+
 /* One sample's fail-safe decision (failsafe.h, nsb_fs_decide) for the command (V, tg) from
  * pose p with the box x0 [x_lo, x_hi, ...] about it; st carries the held plan between
  * calls (zero it before the first). Borders and obstacles as for nsb_failsafe_api. */

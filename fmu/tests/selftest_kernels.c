@@ -287,7 +287,7 @@ static void check_rate_limit_and_failsafe(void)
         CHECK(rr.status == NSB_RS_ERROR);
         /* the fail-safe: clear on an empty road, not verified with a car just ahead */
         const nsb_fs_spec fs = {fast, {4.0, 1.8, 0.7}, 0.02, {0.05, 0.05, 0.01}, 4.5, 0.2, 3.0, 0.0,
-                                0.0, INFINITY, NULL, 0};
+                                0.0, INFINITY, NULL, 0, 0.0, 0.0};
         const double p0[3] = {0.0, 0.0, 0.0};
         const double bx[6] = {-0.1, 0.1, -0.1, 0.1, -0.01, 0.01};
         const nsb_waypoint far = {60.0, 0.0, 0.0, 8.0, 0.0, 1.0, 15 * D};

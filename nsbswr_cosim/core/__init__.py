@@ -12,6 +12,7 @@ from .failsafe import (  # noqa: F401
     FS_MODES,
     FailSafe,
     failsafe,
+    lane_change,
 )
 from .geometry import (  # noqa: F401
     RISK_KINDS,

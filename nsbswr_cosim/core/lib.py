@@ -94,7 +94,8 @@ class CFsSpec(C.Structure):
                 ("w_bound", C.c_double * 3), ("b", C.c_double), ("margin", C.c_double),
                 ("obs_a_max", C.c_double), ("hold", C.c_double),
                 ("static_margin", C.c_double), ("a", C.c_double),
-                ("box", C.c_void_p), ("box_n", C.c_int)]
+                ("box", C.c_void_p), ("box_n", C.c_int), ("follow_react", C.c_double),
+                ("follow_b", C.c_double)]
 
 
 class CFsResult(C.Structure):
@@ -118,8 +119,8 @@ class CFsPlan(C.Structure):
 
 
 class CFsState(C.Structure):
-    _fields_ = [("held", CFsPlan), ("from_", C.c_int), ("V_prev", C.c_double),
-                ("tg_prev", C.c_double), ("mode", C.c_int)]
+    _fields_ = [("held", CFsPlan), ("from_", C.c_int), ("through", C.c_int),
+                ("V_prev", C.c_double), ("tg_prev", C.c_double), ("mode", C.c_int)]
 
 
 class CFsDecision(C.Structure):
@@ -144,6 +145,29 @@ class CoreMismatch(ImportError):
 
 
 @functools.cache
+def _policy_types(lib: C.CDLL) -> None:
+    """The argument types of the policy's calls: the fail-safe, the lane change, the acts
+    rule."""
+    lib.nsb_failsafe_api.argtypes = [C.POINTER(CFsSpec), C.POINTER(CGains),
+                                     C.POINTER(CWaypoint), C.c_int, C.c_int,
+                                     C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double,
+                                     C.c_double, C.c_void_p, C.c_int, C.c_void_p, C.c_int,
+                                     C.c_void_p, C.c_int, C.POINTER(CFsResult),
+                                     C.POINTER(CFsPlan)]
+    lib.nsb_lane_verify_api.argtypes = [
+        C.POINTER(CFsSpec), C.POINTER(CGains), C.POINTER(CWaypoint), C.c_int, C.c_int,
+        C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double, C.c_double, C.c_void_p,
+        C.c_int, C.POINTER(CFsResult), C.POINTER(C.c_int)]
+    lib.nsb_failsafe_decide_api.argtypes = [
+        C.POINTER(CFsSpec), C.POINTER(CGains), C.POINTER(CWaypoint), C.c_int, C.c_int,
+        C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double, C.c_double, C.c_double,
+        C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.POINTER(CFsState),
+        C.POINTER(CFsDecision)]
+    lib.nsb_policy_acts_api.argtypes = [C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p,
+                                        C.c_int, C.c_void_p, C.c_int, C.c_double,
+                                        C.POINTER(CRisk)]
+
+
 def library() -> C.CDLL:
     """Load the C API once and check the struct layouts."""
     path = core_library()
@@ -180,20 +204,7 @@ def library() -> C.CDLL:
                                     C.c_int, C.POINTER(C.c_double), C.c_int, C.c_void_p,
                                     C.POINTER(C.c_double)]
     P = C.POINTER(C.c_double)
-    lib.nsb_failsafe_api.argtypes = [C.POINTER(CFsSpec), C.POINTER(CGains),
-                                     C.POINTER(CWaypoint), C.c_int, C.c_int,
-                                     C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double,
-                                     C.c_double, C.c_void_p, C.c_int, C.c_void_p, C.c_int,
-                                     C.c_void_p, C.c_int, C.POINTER(CFsResult),
-                                     C.POINTER(CFsPlan)]
-    lib.nsb_failsafe_decide_api.argtypes = [
-        C.POINTER(CFsSpec), C.POINTER(CGains), C.POINTER(CWaypoint), C.c_int, C.c_int,
-        C.POINTER(C.c_double), C.POINTER(C.c_double), C.c_double, C.c_double, C.c_double,
-        C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.POINTER(CFsState),
-        C.POINTER(CFsDecision)]
-    lib.nsb_policy_acts_api.argtypes = [C.c_void_p, C.c_int, C.c_void_p, C.c_int, C.c_void_p,
-                                        C.c_int, C.c_void_p, C.c_int, C.c_double,
-                                        C.POINTER(CRisk)]
+    _policy_types(lib)
     lib.nsb_geo_hull.argtypes = [P, C.c_int, P]
     lib.nsb_geo_acc_hull.argtypes = [P, C.c_int, C.c_int, P]
     lib.nsb_geo_hull_enclosing.argtypes = [P, C.c_int, C.c_int, P]

@@ -37,6 +37,8 @@ def nsbswr_parameters(scn: Scenario, lanes: list[tuple[float, float]] | None = N
         "failsafe.static_margin": scn.failsafe.static_margin,
         "failsafe.hold": scn.failsafe.hold,
         "failsafe.junction_box": scn.failsafe.junction_box,
+        "failsafe.follower_reaction": scn.failsafe.follower_reaction,
+        "failsafe.follower_braking": scn.failsafe.follower_braking,
         "lane_change.mode": scn.lanes.change, "lane_change.lookahead": scn.lanes.lookahead,
     }
     for i, (left, right) in enumerate(lanes or []):
@@ -49,7 +51,7 @@ def nsbswr_parameters(scn: Scenario, lanes: list[tuple[float, float]] | None = N
             p.update({f"wp[{i}].unc.x": ux, f"wp[{i}].unc.y": uy, f"wp[{i}].unc.theta": ut})
     m = scn.monitor
     p.update({"reach.mode": MONITOR_MODES[m.mode], "adapt.mode": ADAPT_MODES[m.adapt],
-              "LD": scn.LD, "reach.order": m.order,
+              "LD": scn.LD, "LD.moving": scn.LD_moving, "reach.order": m.order,
               "reach.generators": m.generators, "reach.pieces": m.pieces,
               "reach.horizon": m.horizon,
               "reach.rerun": m.rerun, "adapt.early_stop": m.early_stop,

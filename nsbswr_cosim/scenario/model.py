@@ -238,7 +238,11 @@ class Failsafe:
     stop must stay clear of the moving vehicles' predicted occupancy (those following the
     ego aside); a run whose ego makes less than 0.5 m of progress in ``blocked_after`` [s],
     held by the fail-safe or a stop, ends ``blocked``; ``junction_box``: no stand-still in
-    a junction of the route, entered only when a plan through it verifies (experimental)."""
+    a junction of the route, entered only when a plan through it verifies (experimental);
+    ``follower_reaction`` [s] and ``follower_braking`` [m/s^2]: a vehicle behind the ego
+    driving its way reacts within that time and then brakes at least that hard, so its
+    predicted occupancy ends where it would stop (the RSS rear distance; 0 braking: any
+    behaviour)."""
 
     enabled: bool = True
     margin: float = 0.2
@@ -246,6 +250,8 @@ class Failsafe:
     hold: float = 3.0
     static_margin: float = 0.2
     junction_box: bool = False
+    follower_reaction: float = 1.0
+    follower_braking: float = 4.0
 
 
 @dataclass(frozen=True)
@@ -296,3 +302,4 @@ class Scenario:
     failsafe: Failsafe = Failsafe()
     lanes: Lanes = Lanes()
     LD: float = 1.0  # m, the safety distance ([risk] LD, else [road] LD)
+    LD_moving: float = 0.3  # m, to moving vehicles' predicted occupancy ([risk] LD_moving)

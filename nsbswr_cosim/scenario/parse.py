@@ -53,7 +53,9 @@ def _failsafe(t: Table | None) -> Failsafe:
                     t.num("blocked_after", d.blocked_after, lo=0.0, strict=True),
                     t.num("hold", d.hold, lo=0.0, hi=30.0),
                     t.num("static_margin", d.static_margin, lo=0.0, hi=100.0),
-                    t.boolean("junction_box", d.junction_box))
+                    t.boolean("junction_box", d.junction_box),
+                    t.num("follower_reaction", d.follower_reaction, lo=0.0, hi=10.0),
+                    t.num("follower_braking", d.follower_braking, lo=0.0, hi=100.0))
 
 
 def _lanes(t: Table | None) -> Lanes:
@@ -308,7 +310,8 @@ def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network |
         monitor=_monitor(top.table("monitor", optional=True)),
         sumo=sumo, raw=data, avoidance=_avoidance(top.table("avoidance", optional=True)),
         failsafe=_failsafe(top.table("failsafe", optional=True)),
-        lanes=_lanes(top.table("lanes", optional=True)), LD=LD)
+        lanes=_lanes(top.table("lanes", optional=True)), LD=LD,
+        LD_moving=_risk_LD_moving(top))
 
 
 def _risk_LD(top: Table, road_t: Table | None) -> float:
@@ -321,12 +324,18 @@ def _risk_LD(top: Table, road_t: Table | None) -> float:
         return road_LD if road_LD is not None else 1.0
     for k in list(risk.data):
         risk.read(k)
-        if k != "LD":
-            raise risk.fail(k, "unknown key (the [risk] table has LD)")
+        if k not in ("LD", "LD_moving"):
+            raise risk.fail(k, "unknown key (the [risk] table has LD and LD_moving)")
     LD = risk.num("LD", 1.0, lo=0.0)
     if road_LD is not None and "LD" in road_t.data and road_LD != LD:
         raise risk.fail("LD", f"{LD} differs from road.LD = {road_LD}: give it in one place")
     return LD
+
+
+def _risk_LD_moving(top: Table) -> float:
+    """``[risk] LD_moving`` [m]: the margin to moving vehicles' predicted occupancy (0.3)."""
+    risk = top.table("risk", optional=True)
+    return risk.num("LD_moving", 0.3, lo=0.0, hi=100.0) if risk is not None else 0.3
 
 
 def _start(top: Table, sumo: SumoSetup | None, net: Network | None) -> Pose:

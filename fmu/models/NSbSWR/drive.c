@@ -12,6 +12,10 @@
 #include "policy.h"
 #include "risk.h"
 
+/* lane_change.c: the room a lane change that waits for its gap keeps short of the
+ * obstacle, in the obstacles the fail-safe checks. */
+static void lane_room_apply(const ModelData *m, const nsb_pose *p, Env *env);
+
 /* Where avoidance looks: the first waypoint from the current one at least avoid.activation
  * from p (else the last), so that an obstacle past a near waypoint still obstructs the way
  * (with waypoints a few metres apart the current one is often short of it). */
@@ -124,7 +128,8 @@ static void fs_setup(ModelState *s, const nsb_pose *p, nsb_fs_spec *fs, nsb_iv x
                            {sp.w_bound[0], sp.w_bound[1], sp.w_bound[2]},
                            isfinite(m->acc.b_max) ? m->acc.b_max : 1e12, m->fs_margin,
                            s->r[R_obs_a_max], s->r[R_failsafe_hold],
-                           s->r[R_failsafe_static_margin], m->acc.a_max, box, box_n};
+                           s->r[R_failsafe_static_margin], m->acc.a_max, box, box_n,
+                           s->r[R_failsafe_follower_reaction], s->r[R_failsafe_follower_braking]};
     *fs = f;
 }
 
@@ -142,6 +147,7 @@ static int failsafe(Instance *inst, ModelState *s, const nsb_pose *p, const nsb_
     fs_setup(s, p, &fs, x0, box);
     Env env;
     gather(s, &env);
+    lane_room_apply(m, p, &env);
     const int was = m->fs.mode;
     nsb_fs_decision d;
     const int mode = nsb_fs_decide(&fs, nav, orbit, x0, p, *V, *tg, m->acc.b_emergency, env.left,

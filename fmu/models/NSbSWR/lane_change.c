@@ -9,8 +9,9 @@
 #include "lanes.h"
 
 #define LANE_RETRY 10      /* samples between tries */
-#define LANE_PLAN_MIN 6.0  /* m: the manoeuvre driven before its stop, at least */
-#define LANE_PLAN_MAX 15.0 /* m: at the most (then a stop in the new lane) */
+#define LANE_PLAN 15.0     /* m: the manoeuvre driven before its stop (in the new lane) */
+#define LANE_TARGET 10.0   /* m: the first target in the new lane at least this far ahead */
+#define LANE_ROOM 8.0      /* m: waiting for a gap, stop this far short of the obstacle */
 #define LANE_PAST 1.0      /* m: the rear this far past the obstacle's end: passed */
 #define LANE_BETTER 10.0   /* m: a lane obstructed no nearer than this past the own one's */
 
@@ -57,7 +58,7 @@ static int lane_held_by(const ModelState *s, const Env *env, const nsb_pose *p, 
  * obstacle obstructs it before s_obs + LANE_BETTER metres) and the manoeuvre there verifies
  * (nsb_lane_verify over dist metres); returns 1 when they moved. */
 static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env *env, int side,
-                    double s_obs, double dist)
+                    double s_obs, double dist, nsb_fs_result *res)
 {
     ModelData *m = &s->m;
     int fixed[NSB_MAX_WP];
@@ -65,16 +66,26 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
     lane_fixed(s, fixed);
     const int k = nsb_lane_shift(m->base, m->n, m->cur, side, m->lane_off[0], m->lane_off[1],
                                  fixed, moved);
+    nsb_fs_not_verified(res);
+    res->kind = NSB_RISK_NONE;
     if (k < 0 || (side != 0 && k == 0)) {
-        return 0;
+        return 0; /* no lane there */
     }
     double s_new;
     if (side != 0 && nsb_lane_obstructed(moved, m->n, m->cur, p, env->obs, env->no,
                                          lane_half(s), m->lane_ahead, &s_new) >= 0 &&
         s_new < s_obs + LANE_BETTER) {
-        return 0; /* no freer there */
+        return 0; /* no freer there (res: nothing met) */
     }
-    const nsb_nav nav = {moved, m->n, m->gains, m->lim, m->cur};
+    /* the first target far enough ahead for a gentle move across (the nearer ones are
+     * passed beside) */
+    int cur = m->cur;
+    while (side != 0 && cur + 1 < m->n &&
+           (moved[cur].x - p->x) * cos(p->th) + (moved[cur].y - p->y) * sin(p->th) <
+               LANE_TARGET) {
+        cur++;
+    }
+    const nsb_nav nav = {moved, m->n, m->gains, m->lim, cur};
     nsb_nav probe = nav;
     nsb_control_out out;
     nsb_nav_sample(&probe, p, &out);
@@ -85,21 +96,64 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
     nsb_pt box[NSB_MAX_BOX];
     fs_setup(s, p, &fs, x0, box);
     fs.box_n = 0; /* the junction box's rule stays with each command's own check */
-    nsb_fs_result res;
     if (nsb_lane_verify(&fs, &nav, x0, p, V0, dist, env->obs, env->no,
-                        &nsb_scratch(inst)->plan, &res) != 1) {
+                        &nsb_scratch(inst)->plan, res) != 1) {
         return 0;
     }
     memcpy(m->wp, moved, sizeof(nsb_waypoint) * (size_t)m->n);
+    m->cur = cur;
+    m->lane_room = 0.0;
+    m->lane_wants = 0;
     static const char *const WHERE[3] = {"the lane on its right", "its own lane",
                                          "the lane on its left"};
     nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: lane change from wp[%d] on to %s: "
             "verified over %.1f m and a stop against the traffic (clearance %.3g m)",
             s->t_start + (double)s->steps * s->r[R_dt], m->cur, WHERE[side + 1], dist,
-            res.clearance);
+            res->clearance);
     m->lane = side;
     m->lane_changes++;
     return 1;
+}
+
+/* A change that waits for its gap: the first time (returns 1), the room the fail-safe keeps
+ * short of obstacle o (s_obs ahead) so that the vehicle can still pull out, as much of
+ * LANE_ROOM as a comfortable stop from the speed now leaves (never a sudden stop). */
+static int lane_hold_back(ModelState *s, const nsb_obstacle *o, double s_obs)
+{
+    ModelData *m = &s->m;
+    if (m->lane_wants && hypot(o->x - m->lane_ox, o->y - m->lane_oy) < 0.5) {
+        return 0; /* the same obstacle: the room chosen stays */
+    }
+    m->lane_wants = 1;
+    const double b = isfinite(m->acc.b_max) ? m->acc.b_max : 1e12;
+    const double V = m->fs.V_prev;
+    const double gap = s_obs - 0.5 * o->length - (m->reach.fp.length - m->reach.fp.rear);
+    const double room = gap - V * V / (2.0 * b) - 2.0 * V * s->r[R_dt] - 1.0;
+    m->lane_room = room > LANE_ROOM ? LANE_ROOM : (room > 0.0 ? room : 0.0);
+    m->lane_ox = o->x;
+    m->lane_oy = o->y;
+    m->lane_olen = o->length;
+    return 1;
+}
+
+/* The obstacles the fail-safe checks, with the room kept short of the one a change waits
+ * to pass: its rectangle longer by lane_room on the vehicle's side. */
+static void lane_room_apply(const ModelData *m, const nsb_pose *p, Env *env)
+{
+    if (!m->lane_wants || !(m->lane_room > 0.0) || m->lane != 0) {
+        return;
+    }
+    for (int j = 0; j < env->no; j++) {
+        nsb_obstacle *o = &env->obs[j];
+        if (!NSB_MOVING(o) && hypot(o->x - m->lane_ox, o->y - m->lane_oy) < 0.5) {
+            const double c = cos(o->th), sn = sin(o->th);
+            const double toward = (p->x - o->x) * c + (p->y - o->y) * sn < 0.0 ? -1.0 : 1.0;
+            o->x += toward * 0.5 * m->lane_room * c;
+            o->y += toward * 0.5 * m->lane_room * sn;
+            o->length += m->lane_room;
+            return;
+        }
+    }
 }
 
 /* Whether the static obstacle a change passes is behind the vehicle's rear. */
@@ -137,18 +191,29 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
         if (j < 0) {
             j = lane_held_by(s, &env, p, &s_obs);
         }
-        if (j < 0) {
+        if (j < 0 || !(m->lane_off[0][m->cur] > 0.0 || m->lane_off[1][m->cur] > 0.0)) {
+            m->lane_room = 0.0; /* nothing in the way, or no lane to change to here */
+            m->lane_wants = 0;
             return 0;
         }
         m->lane_wait = LANE_RETRY;
-        const double dist = fmin(fmax(s_obs, LANE_PLAN_MIN), LANE_PLAN_MAX);
+        nsb_fs_result res[2];
         for (int side = 1; side >= -1; side -= 2) {
-            if (lane_try(inst, s, p, &env, side, s_obs, dist)) {
+            if (lane_try(inst, s, p, &env, side, s_obs, LANE_PLAN, &res[side > 0])) {
                 m->lane_ox = env.obs[j].x;
                 m->lane_oy = env.obs[j].y;
                 m->lane_olen = env.obs[j].length;
                 return 1;
             }
+        }
+        if (!m->avoid_on && lane_hold_back(s, &env.obs[j], s_obs)) {
+            nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: obstacle slot %d obstructs the lane "
+                    "%.1f m ahead; no lane change verifies yet (left: %s %d, right: %s %d): "
+                    "waiting for a gap %.1f m short of it", s->t_start + (double)s->steps *
+                    s->r[R_dt], env.slot[j], s_obs, nsb_policy_what(res[1].kind),
+                    res[1].obstacle >= 0 ? env.slot[res[1].obstacle] : -1,
+                    nsb_policy_what(res[0].kind),
+                    res[0].obstacle >= 0 ? env.slot[res[0].obstacle] : -1, m->lane_room);
         }
         return 0;
     }
@@ -159,5 +224,6 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
         return 0;
     }
     m->lane_wait = LANE_RETRY;
-    return lane_try(inst, s, p, &env, 0, INFINITY, LANE_PLAN_MAX);
+    nsb_fs_result res;
+    return lane_try(inst, s, p, &env, 0, INFINITY, LANE_PLAN, &res);
 }

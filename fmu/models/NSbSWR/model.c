@@ -305,7 +305,9 @@ const char *model_state_check(const ModelState *s)
         return "the avoidance direction or obstacle slot is not one of its values";
     }
     if (m->lane < -1 || m->lane > 1 || m->lane_changes < 0 || m->lane_wait < 0 ||
-        !isfinite(m->lane_ahead + m->lane_ox + m->lane_oy + m->lane_olen)) {
+        (m->lane_wants != 0 && m->lane_wants != 1) ||
+        !isfinite(m->lane_ahead + m->lane_ox + m->lane_oy + m->lane_olen) ||
+        !(m->lane_room >= 0.0 && m->lane_room <= 100.0)) {
         return "the lane-change state is not one of its values or not finite";
     }
     if (!(m->speed_factor >= 0.0 && m->speed_factor <= 1.0)) {

@@ -52,7 +52,11 @@ typedef struct {
     int lane;           /* the lane the waypoints ahead are in: 0 own, +1 left, -1 right */
     int lane_changes;
     int lane_wait;      /* samples until the next try */
-    double lane_ox, lane_oy, lane_olen; /* the static obstacle a change passes */
+    double lane_ox, lane_oy, lane_olen; /* the static obstacle a change passes (or waits
+                                         * to pass) */
+    int lane_wants;     /* a change waits for its gap (past lane_ox, lane_oy) */
+    double lane_room;   /* the fail-safe stops this much short of that obstacle meanwhile,
+                         * room to pull out [m] */
     int table_n; /* table mode: the offline K_theta -> rotation table */
     double table_K[34], table_rot[34];
 } ModelData;

@@ -92,6 +92,22 @@ static void gather(const ModelState *s, Env *e)
         e->obs[e->no++] = o;
     }
     e->LD = s->r[R_LD];
+    e->LD_moving = s->r[R_LD_moving];
+}
+
+/* The followers as the monitor predicts them, their part left to them as the fail-safe
+ * does (failsafe.h follow_b): one behind the vehicle at pose p, driving its way, where it
+ * stands (a prediction of it closing in would slow the vehicle down, the wrong answer). */
+static void followers_stand(const ModelState *s, const nsb_pose *p, Env *e)
+{
+    if (!(s->r[R_failsafe_follower_braking] > 0.0)) {
+        return;
+    }
+    for (int j = 0; j < e->no; j++) {
+        if (NSB_MOVING(&e->obs[j]) && nsb_fs_follows(p, &e->obs[j])) {
+            e->obs[j].s_max = 1e-9;
+        }
+    }
 }
 
 static void write_monitor(Instance *inst, ModelState *s, const nsb_reach_result *res,
@@ -242,6 +258,7 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
     const double t = s->t_start + (double)s->steps * s->r[R_dt];
     Env env;
     gather(s, &env);
+    followers_stand(s, p, &env);
     ModelScratch *scr = nsb_scratch(inst);
     if (m->avoid_dir != 0) {
         monitor_avoid(inst, s, &sp, x0, &env, t);

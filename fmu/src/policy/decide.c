@@ -200,7 +200,7 @@ int nsb_fs_decide(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *or
         return -1;
     }
     nsb_obstacle buf[NSB_MAX_OBS]; /* static ones with their wider berth, if asked */
-    obs = nsb_fs_widened(sp, obs, no, buf);
+    obs = nsb_fs_widened(sp, c, obs, no, 0, buf);
     if (!obs && no != 0) {
         return -1;
     }

@@ -21,6 +21,8 @@ int nsb_fs_spec_ok(const nsb_fs_spec *sp)
              sp->fp.rear >= 0.0 && sp->fp.rear < sp->fp.length && sp->hold >= 0.0 &&
              isfinite(sp->hold) && sp->static_margin >= 0.0 && isfinite(sp->static_margin) &&
              sp->a > 0.0 && sp->box_n >= 0 && sp->box_n <= NSB_MAX_BOX &&
+             sp->follow_react >= 0.0 && isfinite(sp->follow_react) && sp->follow_b >= 0.0 &&
+             isfinite(sp->follow_b) &&
              (sp->box_n < 3 || sp->box != NULL);
     for (int i = 0; i < sp->box_n && i < NSB_MAX_BOX && sp->box && ok; i++) {
         ok = isfinite(sp->box[i].x) && isfinite(sp->box[i].y);
@@ -135,28 +137,52 @@ static void place(const nsb_iv x0[3], nsb_iv cA, nsb_iv sA, nsb_iv Dx, nsb_iv Dy
     B[2] = iv_add(iv_add(x0[2], TH), iv(-e[2], e[2]));
 }
 
-/* The obstacles as the fail-safe checks them: obs itself, or, when static_margin asks more
- * than margin, a copy in buf whose static ones are wider and longer by twice the difference
- * (the rectangle grown by margin then holds the obstacle grown by static_margin, its
- * rounded corners included). NULL: more than NSB_MAX_OBS, or none given for no > 0. */
-const nsb_obstacle *nsb_fs_widened(const nsb_fs_spec *sp, const nsb_obstacle *obs, int no,
+/* The obstacles as the fail-safe checks them from pose c: obs itself, or a copy in buf
+ * when static_margin asks more than margin (the static ones wider and longer by twice the
+ * difference: the rectangle grown by margin then holds the obstacle grown by
+ * static_margin, its rounded corners included) or when follow_b leaves the followers their
+ * part: then a follower is checked where it stands (s_max a hair: keeping its distance is
+ * its part), or, for a manoeuvre that cuts in front of it (cut_in), as far as it goes when
+ * it reacts and stops (nsb_fs_follower_reach). NULL: more than NSB_MAX_OBS, or none given
+ * for no > 0. */
+const nsb_obstacle *nsb_fs_widened(const nsb_fs_spec *sp, const nsb_pose *c,
+                                   const nsb_obstacle *obs, int no, int cut_in,
                                    nsb_obstacle *buf)
 {
     if (no < 0 || no > NSB_MAX_OBS || (no > 0 && !obs)) {
         return NULL;
     }
     const double e = sp->static_margin > sp->margin ? sp->static_margin - sp->margin : 0.0;
-    if (!(e > 0.0)) {
-        return obs; /* the default: nothing to copy each sample */
+    const int follow = sp->follow_b > 0.0 && c != NULL;
+    if (!(e > 0.0) && !follow) {
+        return obs; /* nothing to copy each sample */
     }
     for (int j = 0; j < no; j++) {
         buf[j] = obs[j];
         if (!NSB_MOVING(&obs[j])) {
             buf[j].length += 2.0 * e;
             buf[j].width += 2.0 * e;
+        } else if (follow && nsb_fs_follows(c, &obs[j])) {
+            const double r = cut_in ? nsb_fs_follower_reach(sp, obs[j].speed) : 1e-9;
+            buf[j].s_max = buf[j].s_max > 0.0 ? fmin(buf[j].s_max, r) : r;
         }
     }
     return buf;
+}
+
+int nsb_fs_follows(const nsb_pose *c, const nsb_obstacle *o)
+{
+    const double ch = cos(c->th), sh = sin(c->th);
+    return o->speed > 0.0 && cos(o->th - c->th) > 0.5 &&
+           (o->x - c->x) * ch + (o->y - c->y) * sh < 0.0;
+}
+
+double nsb_fs_follower_reach(const nsb_fs_spec *sp, double v)
+{
+    const double r = sp->follow_react, vr = v + sp->obs_a_max * r;
+    /* rounded up a hair: a bound of how far it goes */
+    return (v * r + 0.5 * sp->obs_a_max * r * r + vr * vr / (2.0 * sp->follow_b)) *
+               (1.0 + 1e-12) + 1e-9;
 }
 
 /* The swept space of a plan, block by block: each block's footprint hull points and its
@@ -164,6 +190,7 @@ const nsb_obstacle *nsb_fs_widened(const nsb_fs_spec *sp, const nsb_obstacle *ob
 typedef struct {
     double apriori[NSB_FS_BLOCKS * 6];
     nsb_pt pts[(NSB_FS_BLOCKS + 1) * 12];
+    int off[NSB_FS_BLOCKS + 2]; /* block b's points: pts[off[b]] .. pts[off[b + 1] - 1] */
     int np, blocks, per; /* points, blocks, samples per block */
 } fs_sweep;
 
@@ -236,7 +263,9 @@ static int sweep_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
         if (m == 0) {
             return 0; /* a heading range too wide for the footprint: not verified */
         }
+        w->off[w->blocks] = w->np;
         w->np += m;
+        w->off[w->blocks + 1] = w->np;
         for (int i = 0; i < 3; i++) {
             w->apriori[6 * w->blocks + 2 * i] = B[i].lo;
             w->apriori[6 * w->blocks + 2 * i + 1] = B[i].hi;
@@ -254,6 +283,8 @@ static int sweep_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
             w->apriori[2 * i + 1] = x0[i].hi;
         }
         w->blocks = 1;
+        w->off[0] = 0;
+        w->off[1] = m;
     }
     res->samples = n;
     res->t_stop = n * sp->dt;
@@ -344,8 +375,78 @@ int nsb_fs_check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
     }
     memcpy(res->hull, w.pts, (size_t)h * sizeof *w.pts);
     res->hull_n = h;
-    const nsb_motion mv = {w.apriori, w.blocks, w.per * sp->dt, sp->fp, sp->obs_a_max};
+    const nsb_motion mv = {w.apriori, w.blocks, w.per * sp->dt, sp->fp, sp->obs_a_max,
+                           -1.0};
     return check_swept(sp, w.pts, h, &mv, left, nl, right, nr, obs, no, res);
+}
+
+int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
+                      const nsb_fs_plan *plan, const nsb_obstacle *obs, int no,
+                      nsb_fs_result *res)
+{
+    if (!res) {
+        return -1;
+    }
+    nsb_fs_not_verified(res);
+    if (!sp || !x0 || !c || !plan || !nsb_fs_spec_ok(sp) || plan->n < 0 ||
+        plan->n > NSB_FS_MAX || (no > 0 && !obs) || no < 0 || no > NSB_MAX_OBS ||
+        !iv_is_finite(x0[0]) || !iv_is_finite(x0[1]) || !iv_is_finite(x0[2]) ||
+        !isfinite(c->x + c->y + c->th)) {
+        return -1;
+    }
+    nsb_obstacle moving[NSB_MAX_OBS], still[NSB_MAX_OBS];
+    int nm = 0, ns = 0, im[NSB_MAX_OBS], is[NSB_MAX_OBS];
+    for (int j = 0; j < no; j++) {
+        if (NSB_MOVING(&obs[j])) {
+            im[nm] = j, moving[nm++] = obs[j];
+        } else {
+            is[ns] = j, still[ns++] = obs[j];
+        }
+    }
+    fs_sweep w;
+    if (!sweep_plan(sp, x0, c, plan, 0, plan->n, &w, res)) {
+        return 0;
+    }
+    nsb_pt tmp[2 * (NSB_FS_BLOCKS + 1) * 12], all[(NSB_FS_BLOCKS + 1) * 12];
+    memcpy(all, w.pts, (size_t)w.np * sizeof *w.pts);
+    int h = geo_convex_hull(all, w.np, tmp);
+    if (h > 32) {
+        h = geo_hull_reduce(all, h, 32);
+    }
+    memcpy(res->hull, all, (size_t)h * sizeof *all);
+    res->hull_n = h;
+    /* the moving ones block by block against their occupancy (the hull bounds the rest) */
+    const nsb_motion mv = {w.apriori, w.blocks, w.per * sp->dt, sp->fp, sp->obs_a_max,
+                           -1.0};
+    if (check_swept(sp, all, h, &mv, NULL, 0, NULL, 0, moving, nm, res) != 0) {
+        return -1;
+    }
+    if (res->obstacle >= 0) {
+        res->obstacle = im[res->obstacle];
+    }
+    /* the static ones against each block's own hull (a bend's hull would cut its corner) */
+    for (int b = 0; b < w.blocks && res->verified; b++) {
+        nsb_pt blk[12 * 2];
+        const int nb = w.off[b + 1] - w.off[b];
+        memcpy(blk, w.pts + w.off[b], (size_t)nb * sizeof *blk);
+        const int hb = geo_convex_hull(blk, nb, tmp);
+        nsb_risk rk;
+        if (hb < 3 || nsb_risk_check(blk, hb, NULL, 0, NULL, 0, still, ns, sp->margin, NULL,
+                                     &rk) != 0) {
+            nsb_fs_not_verified(res);
+            return hb < 3 ? 0 : -1;
+        }
+        if (rk.risk) {
+            res->verified = 0;
+            res->kind = rk.kind;
+            res->obstacle = rk.obstacle >= 0 && rk.obstacle < ns ? is[rk.obstacle] : -1;
+            res->depth = rk.depth;
+        }
+        if (!isnan(rk.clear[2]) && rk.clear[2] < res->clearance) {
+            res->clearance = rk.clear[2];
+        }
+    }
+    return 0;
 }
 
 int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
@@ -354,7 +455,7 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                   nsb_fs_result *res)
 {
     nsb_obstacle buf[NSB_MAX_OBS];
-    const nsb_obstacle *checked_obs = sp ? nsb_fs_widened(sp, obs, no, buf) : NULL;
+    const nsb_obstacle *checked_obs = sp && c ? nsb_fs_widened(sp, c, obs, no, 0, buf) : NULL;
     if (!checked_obs && no != 0) {
         if (res) {
             nsb_fs_not_verified(res);

@@ -57,6 +57,15 @@ typedef struct {
     const nsb_pt *box;    /* the junction box ahead: a convex polygon, counter-clockwise,
                            * where the vehicle must not come to a stand-still (NULL: none) */
     int box_n;            /* its vertices (fewer than 3: none), at most NSB_MAX_BOX */
+    double follow_react;  /* a follower's reaction time [s], >= 0 (see follow_b) */
+    double follow_b;      /* a follower's braking [m/s^2] once it reacts (> 0: followers
+                           * keep their distance). A follower, a moving obstacle behind the
+                           * vehicle driving its way (within 60 degrees of its heading),
+                           * answers for running into it from behind (RSS): the fail-safe's
+                           * stops check it where it stands; a lane change, which cuts in
+                           * front of it, as far as it goes reacting for follow_react at up
+                           * to obs_a_max, then braking at follow_b to a stand-still.
+                           * 0: a follower as any other obstacle (any behaviour) */
 } nsb_fs_spec;
 
 typedef struct {
@@ -110,6 +119,10 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                  const nsb_fs_plan *plan, int from, const nsb_pt *left, int nl,
                  const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                  nsb_fs_result *res);
+
+/* Whether moving obstacle o follows the vehicle at pose c: it drives its way (within 60
+ * degrees of its heading) with its centre behind c. */
+int nsb_fs_follows(const nsb_pose *c, const nsb_obstacle *o);
 
 /* The fail-safe's memory between samples: the last verified plan (executed from `from`
  * on when it has to), the last command sent and what the fail-safe imposed then. */

@@ -84,13 +84,20 @@ int nsb_lane_verify(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3
         }
         return -1;
     }
+    /* the manoeuvre as the law drives it: without the derivative disturbance, which the
+     * closed loop corrects while an open-loop replay of five seconds would let it turn the
+     * heading and grow the box by metres (the fail-safe and the monitor check what is
+     * driven, sample by sample) */
+    nsb_fs_spec nominal = *sp;
+    nominal.w_bound[0] = nominal.w_bound[1] = nominal.w_bound[2] = 0.0;
+    sp = &nominal;
     nsb_obstacle buf[NSB_MAX_OBS];
-    const nsb_obstacle *w = nsb_fs_widened(sp, obs, no, buf);
+    const nsb_obstacle *w = nsb_fs_widened(sp, c, obs, no, 1, buf);
     if ((!w && no != 0) || nsb_fs_make_drive(sp, nav, c, V0, dist, plan) < 0) {
         nsb_fs_not_verified(res);
         return w || no == 0 ? 0 : -1;
     }
-    if (nsb_fs_check_plan(sp, x0, c, plan, 0, NULL, 0, NULL, 0, w, no, res) != 0) {
+    if (nsb_fs_check_long(sp, x0, c, plan, w, no, res) != 0) {
         return -1;
     }
     return res->verified && nsb_fs_hold_clear(sp, res->t_stop, w, no, res);

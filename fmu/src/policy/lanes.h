@@ -27,15 +27,18 @@ int nsb_lane_shift(const nsb_waypoint *base, int n, int from, int side, const do
 int nsb_lane_obstructed(const nsb_waypoint *wp, int n, int cur, const nsb_pose *p,
                         const nsb_obstacle *obs, int no, double half, double ahead, double *s);
 
-/* Whether the manoeuvre from pose c (the state in box x0 about it) verifies: the first
- * command V0 with the law's steering to nav's targets, the law for `dist` metres
- * (nsb_fs_make_drive), then a stop at sp->b; its swept space clear of the obstacles (static
- * ones with their berth, moving ones by their occupancy at the same time, sp->margin) and
- * the stand-still after it clear of the moving ones but the followers for sp->hold
- * (nsb_fs_hold_clear). Not against the road borders: the law keeps the vehicle on its
- * path, while an open-loop enclosure over tens of metres grows by the heading disturbance
- * times the distance; each command's own stop is checked against them by the fail-safe.
- * Returns 1 verified, 0 not, -1 bad input; res gets the check. */
+/* Whether a lane change may start (its gap acceptance): the manoeuvre from pose c (the
+ * state in box x0 about it), the first command V0 with the law's steering to nav's targets,
+ * the law for `dist` metres (nsb_fs_make_drive), then a stop at sp->b, as the law drives
+ * it (no derivative disturbance: the closed loop corrects it, while an open-loop replay of
+ * five seconds would turn the heading and grow the box by metres). Its swept space must
+ * keep clear of the obstacles (static ones with their berth, each block's footprints
+ * against them; moving ones by their occupancy at the same time, sp->margin; a follower as
+ * far as it goes reacting and stopping, the cut-in's RSS rule), and the stand-still after
+ * it of the moving ones but the followers for sp->hold (nsb_fs_hold_clear). Not against
+ * the road borders. The gate is not the safety proof: each command driven is still checked
+ * by the fail-safe, and the new segment by the monitor. Returns 1 clear, 0 not, -1 bad
+ * input; res gets the check. */
 int nsb_lane_verify(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
                     const nsb_pose *c, double V0, double dist, const nsb_obstacle *obs, int no,
                     nsb_fs_plan *plan, nsb_fs_result *res);

@@ -81,7 +81,7 @@ int nsb_policy_check_avoid(const nsb_env *e, const nsb_reach_result *res,
         int f, l;
         double cl;
         nsb_pt a, b;
-        if (nsb_risk_moving(&mj, &o, e->LD, &f, &l, &cl, &a, &b) > 0) {
+        if (nsb_risk_moving(&mj, &o, moving ? e->LD_moving : e->LD, &f, &l, &cl, &a, &b) > 0) {
             if (!rk->risk || -cl > rk->depth) {
                 rk->kind = NSB_RISK_OBSTACLE;
                 rk->depth = -cl;
@@ -325,7 +325,7 @@ static void stop_for_moving(assess_t *a)
     double cl;
     nsb_pt pa, pb;
     const nsb_obstacle *o = &a->env->obs[a->best_rk.obstacle];
-    const int overl = nsb_risk_moving(&stopped, o, a->env->LD, &f, &l, &cl, &pa, &pb);
+    const int overl = nsb_risk_moving(&stopped, o, a->env->LD_moving, &f, &l, &cl, &pa, &pb);
     a->out->speed_factor = 0.0;
     a->mitigated = overl == 0;
     say(a->log, "logRisk", "t = %.3f s: wp[%d]: stop for obstacle slot %d: %s (clearance "
@@ -385,7 +385,7 @@ int nsb_policy_assess(const nsb_policy *pol, const nsb_reach_spec *spec, const n
                   .out = out};
     const double K_nom = pol->gains.K_th;
     a.sp.gains.K_th = K_nom;
-    a.mv = (nsb_motion){apriori, 0, a.sp.dt, a.sp.fp, obs_a_max};
+    a.mv = (nsb_motion){apriori, 0, a.sp.dt, a.sp.fp, obs_a_max, env->LD_moving};
     nsb_reach(&a.sp, t, x0, acc, &a.res, NULL, apriori);
     nsb_policy_check(env, &a.res, &a.mv, &a.rk);
     out->analyses = 1;
@@ -424,7 +424,7 @@ int nsb_policy_avoid(const nsb_reach_spec *sp, const nsb_waypoint *t, nsb_orbit 
         return -1;
     }
     memset(out, 0, sizeof *out);
-    const nsb_motion mv = {apriori, 0, sp->dt, sp->fp, obs_a_max};
+    const nsb_motion mv = {apriori, 0, sp->dt, sp->fp, obs_a_max, env->LD_moving};
     nsb_reach_result res;
     nsb_risk rk;
     nsb_reach(sp, t, x0, acc, &res, NULL, apriori);

@@ -267,7 +267,7 @@ int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const 
         double d;
         int f = -1, l = -1;
         if (mv && mv->apriori && NSB_MOVING(o)) {
-            nsb_risk_moving(mv, o, LD, &f, &l, &d, &a, &b);
+            nsb_risk_moving(mv, o, mv->LD >= 0.0 ? mv->LD : LD, &f, &l, &d, &a, &b);
         } else {
             geo_rect(o->x, o->y, o->th, o->length, o->width, LD, r);
             d = rect_clearance(hull, n, r, &a, &b);

@@ -44,6 +44,7 @@ typedef struct {
     double dt;
     nsb_footprint fp;
     double a_max;
+    double LD; /* the margin to the moving obstacles in nsb_risk_check (< 0: its LD) */
 } nsb_motion;
 
 /* Check a counter-clockwise hull (n >= 1) against the left and right boundary polylines
