@@ -198,8 +198,8 @@ def _monitor_parameters(sz: dict[str, int]) -> list[Var]:
         real("LD", "parameter", "Safety distance to road boundaries and obstacles", 1.0, "m",
              0.0),
         real("LD.moving", "parameter", "Safety distance of the reachable space to moving "
-             "obstacles' predicted occupancy (which holds their motion: the RSS lateral "
-             "margin, not the kerb's LD)", 0.3, "m", 0.0),
+             "obstacles' predicted occupancy (LD applies to the borders and the static "
+             "ones)", 1.0, "m", 0.0),
         real("obs.a_max", "parameter", "Bound of a moving obstacle's acceleration for its "
              "predicted occupancy", 3.0, "m/s2", 0.0),
     ]

@@ -228,6 +228,9 @@ ego = "ego"
 V_T = {V_T:.2f}
 generate = {{ route = true, spacing = 8.0, lane = "right", start = 2.0, end = {end:.1f} }}
 
+[risk]
+LD = {LD:.2f}            # m, fitted to the route's narrowest lane (as `new` writes it)
+
 [disturbance]          # realistic bounds (Table 3 scale), truncated Gaussian per sample
 w_x = 0.05
 w_y = 0.05
@@ -263,7 +266,10 @@ def generate(folder: Path, spec: Spec) -> Path:
         "  </input>\n</configuration>\n")
     length = sum(net.getEdge(e).getLength() for e in route)
     end = max(30.0, length - 12.0)
+    from .sumo.network import fitted_LD, route_lane_width
+
     (folder / "scenario.toml").write_text(SCENARIO.format(
+        LD=fitted_LD(route_lane_width(net_file, route)),
         name=spec.name, kind=spec.kind, lanes=spec.lanes, seed=spec.seed,
         duration=2.5 * length / spec.V_T + 30.0, route="[" + ", ".join(f'"{e}"' for e in route)
         + "]", V_T=spec.V_T, end=end))

@@ -112,3 +112,19 @@ def test_without_avoidance_a_lane_change_passes_the_blocking_car(tmp_path: Path)
     df = pd.read_parquet(tmp_path / "steps.parquet")
     assert set(df["lane"]) == {0, 1} and "stop" not in set(df["mode"])
     assert (df["V_applied"] > 0.5).iloc[200:].all()
+
+
+def test_new_fits_LD_to_the_lanes(tmp_path: Path) -> None:
+    """LD is what an ego at its lane's centre keeps to the lane's edges less 0.2 m, within
+    [0.2, 1]: 0.5 m for 3.2 m lanes, the paper's 1 m for wide ones; `new` writes it for the
+    route's narrowest lane."""
+    from nsbswr_cosim import cli
+    from nsbswr_cosim.sumo.network import fitted_LD
+
+    assert [fitted_LD(w) for w in (2.5, 3.2, 3.5, 5.0, math.inf)] == [0.2, 0.5, 0.65, 1.0,
+                                                                        1.0]
+    net = REPO / "sumo_nets" / "lane_change" / "lane_change.net.xml"
+    folder = tmp_path / "mine"
+    assert cli.main(["new", str(folder), "--net", str(net), "--from", "road", "--to",
+                     "road"]) == 0
+    assert loader.load(str(folder)).LD == 0.5

@@ -205,7 +205,7 @@ API int nsb_lane_verify_api(const nsb_fs_spec *spec, const nsb_gains *g, const n
     const nsb_nav nav = {wp, n_wp, *g, spec->lim, cur};
     const nsb_pose c = {p[0], p[1], p[2]};
     const nsb_iv b[3] = {iv(x0[0], x0[1]), iv(x0[2], x0[3]), iv(x0[4], x0[5])};
-    const int v = nsb_lane_verify(spec, &nav, b, &c, V0, dist, O, no, pl, res);
+    const int v = nsb_lane_verify(spec, &nav, b, &c, V0, dist, NULL, 0, NULL, 0, O, no, pl, res);
     free(pl);
     if (v < 0) {
         return NSB_E_RANGE;

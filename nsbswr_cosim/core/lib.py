@@ -144,7 +144,6 @@ class CoreMismatch(ImportError):
     """The C core found is not the one this Python package was built with."""
 
 
-@functools.cache
 def _policy_types(lib: C.CDLL) -> None:
     """The argument types of the policy's calls: the fail-safe, the lane change, the acts
     rule."""
@@ -168,6 +167,7 @@ def _policy_types(lib: C.CDLL) -> None:
                                         C.POINTER(CRisk)]
 
 
+@functools.cache
 def library() -> C.CDLL:
     """Load the C API once and check the struct layouts."""
     path = core_library()

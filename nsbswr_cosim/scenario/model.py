@@ -302,4 +302,4 @@ class Scenario:
     failsafe: Failsafe = Failsafe()
     lanes: Lanes = Lanes()
     LD: float = 1.0  # m, the safety distance ([risk] LD, else [road] LD)
-    LD_moving: float = 0.3  # m, to moving vehicles' predicted occupancy ([risk] LD_moving)
+    LD_moving: float = 1.0  # m, to moving vehicles' predicted occupancy ([risk] LD_moving)

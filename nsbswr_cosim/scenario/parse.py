@@ -333,9 +333,9 @@ def _risk_LD(top: Table, road_t: Table | None) -> float:
 
 
 def _risk_LD_moving(top: Table) -> float:
-    """``[risk] LD_moving`` [m]: the margin to moving vehicles' predicted occupancy (0.3)."""
+    """``[risk] LD_moving`` [m]: the margin to moving vehicles' predicted occupancy (1.0)."""
     risk = top.table("risk", optional=True)
-    return risk.num("LD_moving", 0.3, lo=0.0, hi=100.0) if risk is not None else 0.3
+    return risk.num("LD_moving", 1.0, lo=0.0, hi=100.0) if risk is not None else 1.0
 
 
 def _start(top: Table, sumo: SumoSetup | None, net: Network | None) -> Pose:

@@ -314,6 +314,21 @@ def priority_junctions(net_file: Path, edges: list[str]) -> frozenset[str]:
     return frozenset(out)
 
 
+def fitted_LD(lane_width: float, vehicle_width: float = 1.8) -> float:
+    """The safety distance LD [m] for a route whose narrowest lane is ``lane_width`` wide:
+    what an ego of ``vehicle_width`` at the lane's centre keeps to the lane's edges, less
+    0.2 m of play (the law's overshoot as it turns into a lane, the localisation error), in
+    [0.2, 1.0] (the paper's 1 m where lanes allow it), rounded down to 5 cm. With 3.2 m
+    lanes: 0.5 m; LD = 1 m there would put a lane change to the leftmost lane, and a car
+    parked in the next lane, inside every prediction."""
+    import math
+
+    if not math.isfinite(lane_width):
+        return 1.0
+    ld = min(1.0, max(0.2, 0.5 * (lane_width - vehicle_width) - 0.2))
+    return math.floor(ld * 20.0 + 1e-9) / 20.0
+
+
 def route_lane_width(net_file: Path, edges: list[str]) -> float:
     """The narrowest lane of the route's edges [m] (inf without lanes)."""
     net = read_net(net_file)

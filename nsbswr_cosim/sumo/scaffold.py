@@ -45,6 +45,9 @@ b_emergency = 9.0
 
 [avoidance]
 enabled = true              # go round parked cars on a verified limit cycle
+
+[risk]
+LD = {LD:.2f}                   # m, to kerbs and parked cars: fitted to the route's narrowest lane
 """
 
 
@@ -189,7 +192,10 @@ def _write(out: Path, src: Path, net: Path | None, sumocfg: Path | None,
         + (f'    <route-files value="{",".join(r.name for r in routes)}"/>\n' if routes else "")
         + "  </input>\n</configuration>\n")
     length = sum(sumo_net.getEdge(e).getLength() for e in route)
+    from .network import fitted_LD, route_lane_width
+
     text = SCENARIO.format(source=src.name, name=name, duration=2.5 * length / V_T + 30.0,
-                           route="[" + ", ".join(f'"{e}"' for e in route) + "]", V_T=V_T)
+                           route="[" + ", ".join(f'"{e}"' for e in route) + "]", V_T=V_T,
+                           LD=fitted_LD(route_lane_width(net_file, route)))
     (out / "scenario.toml").write_text(text)
     return out / "scenario.toml"

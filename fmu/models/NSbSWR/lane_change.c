@@ -10,8 +10,13 @@
 
 #define LANE_RETRY 10      /* samples between tries */
 #define LANE_PLAN 15.0     /* m: the manoeuvre driven before its stop (in the new lane) */
-#define LANE_TARGET 10.0   /* m: the first target in the new lane at least this far ahead */
+/* m: the first target in the new lane at least this far ahead: the farther first (a
+ * gentler move across, less overshoot), the nearer when that one does not clear */
+static const double LANE_TARGET[2] = {20.0, 12.0};
 #define LANE_ROOM 8.0      /* m: waiting for a gap, stop this far short of the obstacle */
+#define LANE_SHY 0.3       /* m: aim this much short of the new lane's centre: the law
+                            * overshoots by 0.19-0.33 m as it turns into a lane 3.2 m over
+                            * (measured at 3 and 7 m/s), its front corner swinging out more */
 #define LANE_PAST 1.0      /* m: the rear this far past the obstacle's end: passed */
 #define LANE_BETTER 10.0   /* m: a lane obstructed no nearer than this past the own one's */
 
@@ -54,22 +59,43 @@ static int lane_held_by(const ModelState *s, const Env *env, const nsb_pose *p, 
     return -1;
 }
 
-/* Move the waypoints ahead to lane `side` (0: the own one) if that lane is freer (no static
- * obstacle obstructs it before s_obs + LANE_BETTER metres) and the manoeuvre there verifies
- * (nsb_lane_verify over dist metres); returns 1 when they moved. */
+/* Whether waypoint w lies a vehicle length past obstacle o's front, along o's heading (the
+ * last one moved: from there the way back clears it). */
+static int lane_beyond(const ModelData *m, const nsb_waypoint *w, const nsb_obstacle *o)
+{
+    const double along = fabs((w->x - o->x) * cos(o->th) + (w->y - o->y) * sin(o->th));
+    const double ahead = (w->x - o->x) * cos(w->th) + (w->y - o->y) * sin(w->th);
+    return ahead > 0.0 && along > 0.5 * o->length + m->reach.fp.length;
+}
+
+/* Move the waypoints ahead to lane `side` (0: the own one) if that lane goes on past
+ * obstacle o (when given), is freer (no static obstacle obstructs it before s_obs +
+ * LANE_BETTER metres) and the manoeuvre there clears the traffic (nsb_lane_verify over
+ * dist metres); returns 1 when they moved. */
 static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env *env, int side,
-                    double s_obs, double dist, nsb_fs_result *res)
+                    const nsb_obstacle *o, double s_obs, double dist, nsb_fs_result *res)
 {
     ModelData *m = &s->m;
     int fixed[NSB_MAX_WP];
     nsb_waypoint moved[NSB_MAX_WP];
     lane_fixed(s, fixed);
-    const int k = nsb_lane_shift(m->base, m->n, m->cur, side, m->lane_off[0], m->lane_off[1],
-                                 fixed, moved);
+    /* there: the lane's offsets less the overshoot; back: the overshoot's worth short of
+     * the own lane's centre, on the side it comes from (no more than the lane moved) */
+    double shy_back[NSB_MAX_WP];
+    for (int j = 0; j < m->n && side == 0; j++) {
+        shy_back[j] = fmin(LANE_SHY, 0.5 * m->lane_off[m->lane > 0 ? 0 : 1][j]);
+    }
+    const int k = side != 0 ? nsb_lane_shift(m->base, m->n, m->cur, side, m->lane_off[0],
+                                             m->lane_off[1], LANE_SHY, fixed, moved)
+                            : nsb_lane_shift(m->base, m->n, m->cur, m->lane, shy_back,
+                                             shy_back, 0.0, fixed, moved);
     nsb_fs_not_verified(res);
     res->kind = NSB_RISK_NONE;
     if (k < 0 || (side != 0 && k == 0)) {
-        return 0; /* no lane there */
+        return 0; /* no lane there (back: none moved, the own lane's centre) */
+    }
+    if (o && m->cur + k < m->n && !lane_beyond(m, &moved[m->cur + k - 1], o)) {
+        return 0; /* the lane ends (or a junction comes) before the obstacle is passed */
     }
     double s_new;
     if (side != 0 && nsb_lane_obstructed(moved, m->n, m->cur, p, env->obs, env->no,
@@ -77,27 +103,29 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
         s_new < s_obs + LANE_BETTER) {
         return 0; /* no freer there (res: nothing met) */
     }
-    /* the first target far enough ahead for a gentle move across (the nearer ones are
-     * passed beside) */
-    int cur = m->cur;
-    while (side != 0 && cur + 1 < m->n &&
-           (moved[cur].x - p->x) * cos(p->th) + (moved[cur].y - p->y) * sin(p->th) <
-               LANE_TARGET) {
-        cur++;
-    }
-    const nsb_nav nav = {moved, m->n, m->gains, m->lim, cur};
-    nsb_nav probe = nav;
-    nsb_control_out out;
-    nsb_nav_sample(&probe, p, &out);
-    const double V0 = nsb_speed_follow(m->fs.V_prev, out.V, m->acc.a_max, m->acc.b_max,
-                                       m->lim.V_max, s->r[R_dt]);
     nsb_fs_spec fs;
     nsb_iv x0[3];
     nsb_pt box[NSB_MAX_BOX];
     fs_setup(s, p, &fs, x0, box);
     fs.box_n = 0; /* the junction box's rule stays with each command's own check */
-    if (nsb_lane_verify(&fs, &nav, x0, p, V0, dist, env->obs, env->no,
-                        &nsb_scratch(inst)->plan, res) != 1) {
+    int cur = m->cur, ok = 0;
+    for (int c = 0; c < 2 && !ok; c++) {
+        /* the first target far enough ahead (the nearer ones are passed beside) */
+        cur = m->cur;
+        while (cur + 1 < m->n && (moved[cur].x - p->x) * cos(p->th) +
+                                         (moved[cur].y - p->y) * sin(p->th) < LANE_TARGET[c]) {
+            cur++;
+        }
+        const nsb_nav nav = {moved, m->n, m->gains, m->lim, cur};
+        nsb_nav probe = nav;
+        nsb_control_out out;
+        nsb_nav_sample(&probe, p, &out);
+        const double V0 = nsb_speed_follow(m->fs.V_prev, out.V, m->acc.a_max, m->acc.b_max,
+                                           m->lim.V_max, s->r[R_dt]);
+        ok = nsb_lane_verify(&fs, &nav, x0, p, V0, dist, env->left, env->nl, env->right,
+                             env->nr, env->obs, env->no, &nsb_scratch(inst)->plan, res) == 1;
+    }
+    if (!ok) {
         return 0;
     }
     memcpy(m->wp, moved, sizeof(nsb_waypoint) * (size_t)m->n);
@@ -107,7 +135,7 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
     static const char *const WHERE[3] = {"the lane on its right", "its own lane",
                                          "the lane on its left"};
     nsb_log(inst, NSB_OK, "logEvents", "t = %.3f s: lane change from wp[%d] on to %s: "
-            "verified over %.1f m and a stop against the traffic (clearance %.3g m)",
+            "its manoeuvre over %.1f m and a stop clears the traffic (clearance %.3g m)",
             s->t_start + (double)s->steps * s->r[R_dt], m->cur, WHERE[side + 1], dist,
             res->clearance);
     m->lane = side;
@@ -199,7 +227,7 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
         m->lane_wait = LANE_RETRY;
         nsb_fs_result res[2];
         for (int side = 1; side >= -1; side -= 2) {
-            if (lane_try(inst, s, p, &env, side, s_obs, LANE_PLAN, &res[side > 0])) {
+            if (lane_try(inst, s, p, &env, side, &env.obs[j], s_obs, LANE_PLAN, &res[side > 0])) {
                 m->lane_ox = env.obs[j].x;
                 m->lane_oy = env.obs[j].y;
                 m->lane_olen = env.obs[j].length;
@@ -225,5 +253,5 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
     }
     m->lane_wait = LANE_RETRY;
     nsb_fs_result res;
-    return lane_try(inst, s, p, &env, 0, INFINITY, LANE_PLAN, &res);
+    return lane_try(inst, s, p, &env, 0, NULL, INFINITY, LANE_PLAN, &res);
 }

@@ -381,8 +381,8 @@ int nsb_fs_check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
 }
 
 int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
-                      const nsb_fs_plan *plan, const nsb_obstacle *obs, int no,
-                      nsb_fs_result *res)
+                      const nsb_fs_plan *plan, const nsb_pt *left, int nl, const nsb_pt *right,
+                      int nr, const nsb_obstacle *obs, int no, nsb_fs_result *res)
 {
     if (!res) {
         return -1;
@@ -424,26 +424,31 @@ int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
     if (res->obstacle >= 0) {
         res->obstacle = im[res->obstacle];
     }
-    /* the static ones against each block's own hull (a bend's hull would cut its corner) */
+    /* the borders and the static ones against each block's own hull (a bend's hull would
+     * cut across its inner corner) */
+    const nsb_pt *L = nl >= 2 ? left : NULL, *R = nr >= 2 ? right : NULL;
     for (int b = 0; b < w.blocks && res->verified; b++) {
         nsb_pt blk[12 * 2];
         const int nb = w.off[b + 1] - w.off[b];
         memcpy(blk, w.pts + w.off[b], (size_t)nb * sizeof *blk);
         const int hb = geo_convex_hull(blk, nb, tmp);
         nsb_risk rk;
-        if (hb < 3 || nsb_risk_check(blk, hb, NULL, 0, NULL, 0, still, ns, sp->margin, NULL,
-                                     &rk) != 0) {
+        if (hb < 3 || nsb_risk_check(blk, hb, L, L ? nl : 0, R, R ? nr : 0, still, ns,
+                                     sp->margin, NULL, &rk) != 0) {
             nsb_fs_not_verified(res);
             return hb < 3 ? 0 : -1;
         }
         if (rk.risk) {
             res->verified = 0;
             res->kind = rk.kind;
-            res->obstacle = rk.obstacle >= 0 && rk.obstacle < ns ? is[rk.obstacle] : -1;
+            res->obstacle = rk.kind == NSB_RISK_OBSTACLE && rk.obstacle >= 0 && rk.obstacle < ns
+                                ? is[rk.obstacle] : -1;
             res->depth = rk.depth;
         }
-        if (!isnan(rk.clear[2]) && rk.clear[2] < res->clearance) {
-            res->clearance = rk.clear[2];
+        for (int k = 0; k < 3; k++) {
+            if (!isnan(rk.clear[k]) && rk.clear[k] < res->clearance) {
+                res->clearance = rk.clear[k];
+            }
         }
     }
     return 0;

@@ -8,9 +8,10 @@
 #include "geometry.h"
 
 int nsb_lane_shift(const nsb_waypoint *base, int n, int from, int side, const double *off_left,
-                   const double *off_right, const int *fixed, nsb_waypoint *out)
+                   const double *off_right, double shy, const int *fixed, nsb_waypoint *out)
 {
     if (!base || !out || n < 0 || n > NSB_MAX_WP || from < 0 || side < -1 || side > 1 ||
+        !(shy >= 0.0) || !isfinite(shy) ||
         (side != 0 && (!off_left || !off_right))) {
         return -1;
     }
@@ -29,8 +30,9 @@ int nsb_lane_shift(const nsb_waypoint *base, int n, int from, int side, const do
         } else {
             nx /= len, ny /= len;
         }
-        out[k].x = base[k].x + side * d * nx;
-        out[k].y = base[k].y + side * d * ny;
+        const double move = d > shy ? d - shy : 0.0;
+        out[k].x = base[k].x + side * move * nx;
+        out[k].y = base[k].y + side * move * ny;
         moved++;
     }
     return nsb_wp_headings(out, n, fixed) < 0 ? -1 : moved;
@@ -75,7 +77,8 @@ int nsb_lane_obstructed(const nsb_waypoint *wp, int n, int cur, const nsb_pose *
 }
 
 int nsb_lane_verify(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3],
-                    const nsb_pose *c, double V0, double dist, const nsb_obstacle *obs, int no,
+                    const nsb_pose *c, double V0, double dist, const nsb_pt *left, int nl,
+                    const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                     nsb_fs_plan *plan, nsb_fs_result *res)
 {
     if (!sp || !nav || !x0 || !c || !plan || !res || !nsb_fs_spec_ok(sp)) {
@@ -97,7 +100,7 @@ int nsb_lane_verify(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_iv x0[3
         nsb_fs_not_verified(res);
         return w || no == 0 ? 0 : -1;
     }
-    if (nsb_fs_check_long(sp, x0, c, plan, w, no, res) != 0) {
+    if (nsb_fs_check_long(sp, x0, c, plan, left, nl, right, nr, w, no, res) != 0) {
         return -1;
     }
     return res->verified && nsb_fs_hold_clear(sp, res->t_stop, w, no, res);

@@ -20,8 +20,8 @@ typedef struct {
     nsb_obstacle obs[NSB_MAX_OBS];
     int slot[NSB_MAX_OBS], no;
     double LD;
-    double LD_moving; /* the margin kept from moving obstacles (their occupancy holds their
-                       * motion; RSS's lateral fluctuation margin, not the kerb's LD) */
+    double LD_moving; /* the margin kept from moving obstacles' occupancy (LD: from the
+                       * borders and the static ones) */
 } nsb_env;
 
 /* An analysis' hull (and, for moving obstacles, its inter-sample boxes in mv) against the
