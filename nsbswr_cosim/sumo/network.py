@@ -336,7 +336,7 @@ def route_lane_width(net_file: Path, edges: list[str]) -> float:
     return min(widths, default=float("inf"))
 
 
-LANE_KEEP = 25.0  # m before an edge's end where only a lane that leads on along the route counts
+LANE_KEEP = 10.0  # m before an edge's end where only a lane that leads on along the route counts
 
 
 def lane_offsets(net_file: Path, edges: list[str], points: list[tuple[float, float]]

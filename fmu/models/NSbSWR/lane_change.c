@@ -9,6 +9,7 @@
 #include "lanes.h"
 
 #define LANE_RETRY 10      /* samples between tries */
+#define LANE_LOOK 4        /* samples between looks for an obstruction (0.1 s at 50 Hz) */
 #define LANE_PLAN 15.0     /* m: the manoeuvre driven before its stop (in the new lane) */
 /* m: the first target in the new lane at least this far ahead: the farther first (a
  * gentler move across, less overshoot), the nearer when that one does not clear */
@@ -59,13 +60,14 @@ static int lane_held_by(const ModelState *s, const Env *env, const nsb_pose *p, 
     return -1;
 }
 
-/* Whether waypoint w lies a vehicle length past obstacle o's front, along o's heading (the
- * last one moved: from there the way back clears it). */
+/* Whether waypoint w lies past obstacle o's front, along o's heading (the last one moved:
+ * the lane does not end beside the obstacle). */
 static int lane_beyond(const ModelData *m, const nsb_waypoint *w, const nsb_obstacle *o)
 {
     const double along = fabs((w->x - o->x) * cos(o->th) + (w->y - o->y) * sin(o->th));
     const double ahead = (w->x - o->x) * cos(w->th) + (w->y - o->y) * sin(w->th);
-    return ahead > 0.0 && along > 0.5 * o->length + m->reach.fp.length;
+    (void)m;
+    return ahead > 0.0 && along > 0.5 * o->length;
 }
 
 /* Move the waypoints ahead to lane `side` (0: the own one) if that lane goes on past
@@ -138,6 +140,8 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
             "its manoeuvre over %.1f m and a stop clears the traffic (clearance %.3g m)",
             s->t_start + (double)s->steps * s->r[R_dt], m->cur, WHERE[side + 1], dist,
             res->clearance);
+    m->lane_back = side == 0;
+    m->gains.K_th = m->K_nom; /* the move across with the nominal gain (the monitor's next) */
     m->lane = side;
     m->lane_changes++;
     return 1;
@@ -196,7 +200,8 @@ static int lane_passed(const ModelData *m, const nsb_pose *p)
 static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
 {
     ModelData *m = &s->m;
-    if (!m->lane_on || !m->fs_on || m->cur >= m->n || m->avoid_dir != 0) {
+    if (!m->lane_on || !m->fs_on || m->cur >= m->n || m->avoid_dir != 0 ||
+        (m->lane == 0 && s->i[I_obs_count] == 0)) {
         return 0;
     }
     if (m->lane != 0 && m->wp[m->cur].x == m->base[m->cur].x &&
@@ -222,6 +227,7 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
         if (j < 0 || !(m->lane_off[0][m->cur] > 0.0 || m->lane_off[1][m->cur] > 0.0)) {
             m->lane_room = 0.0; /* nothing in the way, or no lane to change to here */
             m->lane_wants = 0;
+            m->lane_wait = LANE_LOOK; /* look again in a while */
             return 0;
         }
         m->lane_wait = LANE_RETRY;

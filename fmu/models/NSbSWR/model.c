@@ -306,6 +306,7 @@ const char *model_state_check(const ModelState *s)
     }
     if (m->lane < -1 || m->lane > 1 || m->lane_changes < 0 || m->lane_wait < 0 ||
         (m->lane_wants != 0 && m->lane_wants != 1) ||
+        (m->lane_back != 0 && m->lane_back != 1) ||
         !isfinite(m->lane_ahead + m->lane_ox + m->lane_oy + m->lane_olen) ||
         !(m->lane_room >= 0.0 && m->lane_room <= 100.0)) {
         return "the lane-change state is not one of its values or not finite";

@@ -55,6 +55,7 @@ typedef struct {
     double lane_ox, lane_oy, lane_olen; /* the static obstacle a change passes (or waits
                                          * to pass) */
     int lane_wants;     /* a change waits for its gap (past lane_ox, lane_oy) */
+    int lane_back;      /* just moved back: the next analysis keeps the nominal K_theta */
     double lane_room;   /* the fail-safe stops this much short of that obstacle meanwhile,
                          * room to pull out [m] */
     int table_n; /* table mode: the offline K_theta -> rotation table */

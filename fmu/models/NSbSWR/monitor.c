@@ -264,7 +264,11 @@ static void monitor_run(Instance *inst, ModelState *s, const nsb_pose *p)
         monitor_avoid(inst, s, &sp, x0, &env, t);
         return;
     }
-    const nsb_policy pol = {m->gains, m->lim, m->adapt_mode, m->adapt_margin, m->adapt_tries,
+    /* in another lane (a verified lane change) the nominal K_theta: adapted for a border's
+     * LD band, it turned the move across so slowly that the ego stayed beside the car */
+    const int adapt = m->lane != 0 || m->lane_back ? 0 : m->adapt_mode;
+    m->lane_back = 0;
+    const nsb_policy pol = {m->gains, m->lim, adapt, m->adapt_margin, m->adapt_tries,
                             m->adapt_early_stop, m->slow_on, m->slow_static, m->slow_recheck,
                             m->table_n, m->table_K, m->table_rot};
     nsb_msgs log;

@@ -432,11 +432,16 @@ int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
         const int nb = w.off[b + 1] - w.off[b];
         memcpy(blk, w.pts + w.off[b], (size_t)nb * sizeof *blk);
         const int hb = geo_convex_hull(blk, nb, tmp);
-        nsb_risk rk;
-        if (hb < 3 || nsb_risk_check(blk, hb, L, L ? nl : 0, R, R ? nr : 0, still, ns,
-                                     sp->margin, NULL, &rk) != 0) {
+        nsb_risk rk, rb;
+        if (hb < 3 || nsb_risk_check(blk, hb, NULL, 0, NULL, 0, still, ns, sp->margin, NULL,
+                                     &rk) != 0 ||
+            nsb_risk_check(blk, hb, L, L ? nl : 0, R, R ? nr : 0, NULL, 0, 0.0, NULL, &rb) !=
+                0) {
             nsb_fs_not_verified(res);
             return hb < 3 ? 0 : -1;
+        }
+        if (!rk.risk && rb.risk) { /* the border itself (its margin is each command's) */
+            rk = rb;
         }
         if (rk.risk) {
             res->verified = 0;
@@ -446,8 +451,9 @@ int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
             res->depth = rk.depth;
         }
         for (int k = 0; k < 3; k++) {
-            if (!isnan(rk.clear[k]) && rk.clear[k] < res->clearance) {
-                res->clearance = rk.clear[k];
+            const double cl = k < 2 ? rb.clear[k] : rk.clear[k];
+            if (!isnan(cl) && cl < res->clearance) {
+                res->clearance = cl;
             }
         }
     }

@@ -29,10 +29,11 @@ int nsb_fs_check_plan(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
                       const nsb_pt *right, int nr, const nsb_obstacle *obs, int no,
                       nsb_fs_result *res);
 
-/* A long plan (a lane change) from sample 0 against the borders (fewer than 2 points: not
- * given) and the obstacles as given (already widened): the moving ones by their occupancy
- * block by block, the borders and the static ones against each block's own footprint hull
- * (the hull of a whole S-bend would cut across its inner corner). Returns 0, or -1 for bad
+/* A long plan (a lane change) from sample 0 against the borders themselves (fewer than 2
+ * points: not given; their margin is each command's own check) and the obstacles as given
+ * (already widened): the moving ones by their occupancy block by block, the borders and
+ * the static ones against each block's own footprint hull (the hull of a whole S-bend
+ * would cut across its inner corner). Returns 0, or -1 for bad
  * arguments (then res says not verified). */
 int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
                       const nsb_fs_plan *plan, const nsb_pt *left, int nl, const nsb_pt *right,

@@ -35,7 +35,7 @@ int nsb_lane_obstructed(const nsb_waypoint *wp, int n, int cur, const nsb_pose *
  * keep clear of the obstacles (static ones with their berth, each block's footprints
  * against them; moving ones by their occupancy at the same time, sp->margin; a follower as
  * far as it goes reacting and stopping, the cut-in's RSS rule) and of the road borders
- * (fewer than 2 points: not given; each block against them), and the stand-still after
+ * themselves (fewer than 2 points: not given; each block against them), and the stand-still after
  * it of the moving ones but the followers for sp->hold (nsb_fs_hold_clear). The gate is
  * not the safety proof: each command driven is still checked
  * by the fail-safe, and the new segment by the monitor. Returns 1 clear, 0 not, -1 bad
