@@ -21,14 +21,6 @@ static const double LANE_TARGET[2] = {20.0, 12.0};
 #define LANE_PAST 1.0      /* m: the rear this far past the obstacle's end: passed */
 #define LANE_BETTER 10.0   /* m: a lane obstructed no nearer than this past the own one's */
 
-/* The fixed-heading flags of the waypoints (nsb_wp_headings). */
-static void lane_fixed(const ModelState *s, int *fixed)
-{
-    for (int k = 0; k < s->m.n; k++) {
-        fixed[k] = s->b[B_WP_FIXED(k)] != 0 || s->m.n == 1;
-    }
-}
-
 /* How close beside the waypoints' path a static obstacle's side may come before it
  * obstructs the lane: half the footprint and the fail-safe's berth of static obstacles (a
  * car parked at the kerb of a wide lane leaves the way free). */
@@ -62,11 +54,10 @@ static int lane_held_by(const ModelState *s, const Env *env, const nsb_pose *p, 
 
 /* Whether waypoint w lies past obstacle o's front, along o's heading (the last one moved:
  * the lane does not end beside the obstacle). */
-static int lane_beyond(const ModelData *m, const nsb_waypoint *w, const nsb_obstacle *o)
+static int lane_beyond(const nsb_waypoint *w, const nsb_obstacle *o)
 {
     const double along = fabs((w->x - o->x) * cos(o->th) + (w->y - o->y) * sin(o->th));
     const double ahead = (w->x - o->x) * cos(w->th) + (w->y - o->y) * sin(w->th);
-    (void)m;
     return ahead > 0.0 && along > 0.5 * o->length;
 }
 
@@ -80,7 +71,7 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
     ModelData *m = &s->m;
     int fixed[NSB_MAX_WP];
     nsb_waypoint moved[NSB_MAX_WP];
-    lane_fixed(s, fixed);
+    wp_fixed(s, fixed);
     /* there: the lane's offsets less the overshoot; back: the overshoot's worth short of
      * the own lane's centre, on the side it comes from (no more than the lane moved) */
     double shy_back[NSB_MAX_WP];
@@ -91,12 +82,11 @@ static int lane_try(Instance *inst, ModelState *s, const nsb_pose *p, const Env 
                                              m->lane_off[1], LANE_SHY, fixed, moved)
                             : nsb_lane_shift(m->base, m->n, m->cur, m->lane, shy_back,
                                              shy_back, 0.0, fixed, moved);
-    nsb_fs_not_verified(res);
-    res->kind = NSB_RISK_NONE;
+    nsb_fs_not_verified(res); /* (kind: nothing met) */
     if (k < 0 || (side != 0 && k == 0)) {
         return 0; /* no lane there (back: none moved, the own lane's centre) */
     }
-    if (o && m->cur + k < m->n && !lane_beyond(m, &moved[m->cur + k - 1], o)) {
+    if (o && m->cur + k < m->n && !lane_beyond(&moved[m->cur + k - 1], o)) {
         return 0; /* the lane ends (or a junction comes) before the obstacle is passed */
     }
     double s_new;
@@ -214,6 +204,9 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
         m->lane_wait--;
         return 0;
     }
+    if (m->lane != 0 && !lane_passed(m, p)) {
+        return 0; /* in the other lane until past the obstacle (no inputs needed) */
+    }
     Env env;
     gather(s, &env);
     const double half = lane_half(s);
@@ -251,9 +244,8 @@ static int lane_update(Instance *inst, ModelState *s, const nsb_pose *p)
         }
         return 0;
     }
-    /* in the other lane: back once past the obstacle, if the own lane is free ahead */
-    if (!lane_passed(m, p) ||
-        nsb_lane_obstructed(m->base, m->n, m->cur, p, env.obs, env.no, half, m->lane_ahead,
+    /* in the other lane, past the obstacle: back if the own lane is free ahead */
+    if (nsb_lane_obstructed(m->base, m->n, m->cur, p, env.obs, env.no, half, m->lane_ahead,
                             &s_obs) >= 0) {
         return 0;
     }

@@ -215,9 +215,7 @@ nsb_status model_start(Instance *inst, ModelState *s)
     memset(m, 0, sizeof *m);
     read_parameters(s);
     int fixed[NSB_MAX_WP];
-    for (int k = 0; k < m->n; k++) {
-        fixed[k] = s->b[B_WP_FIXED(k)] != 0 || m->n == 1;
-    }
+    wp_fixed(s, fixed);
     const int rc = nsb_wp_headings(m->wp, m->n, fixed);
     if (rc < 0) {
         const int k = -1 - rc;

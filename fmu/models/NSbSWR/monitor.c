@@ -65,6 +65,15 @@ static void read_monitor(ModelState *s)
     r->fp.rear = s->r[R_veh_rear];
 }
 
+/* The fixed-heading flags of the waypoints (nsb_wp_headings): the parameter, or a single
+ * waypoint's own heading. */
+static void wp_fixed(const ModelState *s, int *fixed)
+{
+    for (int k = 0; k < s->m.n; k++) {
+        fixed[k] = s->b[B_WP_FIXED(k)] != 0 || s->m.n == 1;
+    }
+}
+
 /* The surroundings from the inputs (policy.h's nsb_env). */
 typedef nsb_env Env;
 
@@ -105,7 +114,7 @@ static void followers_stand(const ModelState *s, const nsb_pose *p, Env *e)
     }
     for (int j = 0; j < e->no; j++) {
         if (NSB_MOVING(&e->obs[j]) && nsb_fs_follows(p, &e->obs[j])) {
-            e->obs[j].s_max = 1e-9;
+            e->obs[j].s_max = NSB_FS_STANDS;
         }
     }
 }

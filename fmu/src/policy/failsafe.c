@@ -163,7 +163,7 @@ const nsb_obstacle *nsb_fs_widened(const nsb_fs_spec *sp, const nsb_pose *c,
             buf[j].length += 2.0 * e;
             buf[j].width += 2.0 * e;
         } else if (follow && nsb_fs_follows(c, &obs[j])) {
-            const double r = cut_in ? nsb_fs_follower_reach(sp, obs[j].speed) : 1e-9;
+            const double r = cut_in ? nsb_fs_follower_reach(sp, obs[j].speed) : NSB_FS_STANDS;
             buf[j].s_max = buf[j].s_max > 0.0 ? fmin(buf[j].s_max, r) : r;
         }
     }
@@ -426,7 +426,6 @@ int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
     }
     /* the borders and the static ones against each block's own hull (a bend's hull would
      * cut across its inner corner) */
-    const nsb_pt *L = nl >= 2 ? left : NULL, *R = nr >= 2 ? right : NULL;
     for (int b = 0; b < w.blocks && res->verified; b++) {
         nsb_pt blk[12 * 2];
         const int nb = w.off[b + 1] - w.off[b];
@@ -435,8 +434,7 @@ int nsb_fs_check_long(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose 
         nsb_risk rk, rb;
         if (hb < 3 || nsb_risk_check(blk, hb, NULL, 0, NULL, 0, still, ns, sp->margin, NULL,
                                      &rk) != 0 ||
-            nsb_risk_check(blk, hb, L, L ? nl : 0, R, R ? nr : 0, NULL, 0, 0.0, NULL, &rb) !=
-                0) {
+            nsb_risk_check(blk, hb, left, nl, right, nr, NULL, 0, 0.0, NULL, &rb) != 0) {
             nsb_fs_not_verified(res);
             return hb < 3 ? 0 : -1;
         }

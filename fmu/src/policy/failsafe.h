@@ -124,6 +124,9 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
  * degrees of its heading) with its centre behind c. */
 int nsb_fs_follows(const nsb_pose *c, const nsb_obstacle *o);
 
+/* The s_max of a follower checked where it stands (keeping its distance is its part). */
+#define NSB_FS_STANDS 1e-9
+
 /* The fail-safe's memory between samples: the last verified plan (executed from `from`
  * on when it has to), the last command sent and what the fail-safe imposed then. */
 typedef struct {

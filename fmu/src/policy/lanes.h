@@ -12,8 +12,9 @@
 
 /* Waypoints from..n-1 of base moved to the lane on side (+1 left, -1 right, 0 none): each
  * by its offset (off_left[k] or off_right[k], metres to that lane's centre) less `shy`
- * (the law's overshoot as it turns into the lane, >= 0) along the normal of its path (the mean direction of the base segments into and out of it), up to
- * the first one without that lane (offset 0), from which on all stay where they are (the
+ * (the law's overshoot as it turns into the lane, >= 0) along the normal of its path (the
+ * mean direction of the base segments into and out of it), up to the first one without
+ * that lane (offset 0), from which on all stay where they are (the
  * lane ends, or a junction comes: back in the own lane); the others copied. Headings by
  * Eq. 9 again (fixed: as nsb_wp_headings). Returns the number moved, or -1 when a move
  * makes two waypoints coincide (out then undefined). */
