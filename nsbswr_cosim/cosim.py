@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import math
 import signal
 import threading
 import time
@@ -147,6 +148,7 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
             world = (SumoWorld(scn, _seed(scn, seed), gui, out_dir / "sumo.log",
                                out_dir / "collisions.xml") if sumo else ScenarioWorld(scn))
         _fit_warning(scn, world, trace)
+        _model_warning(scn, trace)
         junctions = getattr(world, "junctions", list)()
         # the junction box goes to the FMU only for its rule: no footprint test per sample else
         ahead = JunctionAhead(junctions if scn.failsafe.junction_box else [], scn.vehicle)
@@ -220,6 +222,18 @@ def _fit_warning(scn: Scenario, world: World, trace: Trace) -> None:
         trace.events.append({"step": 0, "t": 0.0, "event": "lane_too_narrow", "lane": lane,
                              "needed": need})
         trace.warnings.append(msg)
+
+
+def _model_warning(scn: Scenario, trace: Trace) -> None:
+    """A warning when the vehicle has no speed limits (the paper's instantaneous model, as
+    two_bends keeps it to reproduce Section 4.2): its accelerations are then steps of the
+    command, not what a car does, and SUMO sees them too."""
+    if math.isinf(scn.vehicle.a_max) or math.isinf(scn.vehicle.b_max):
+        trace.warnings.append(
+            "the vehicle has no acceleration limits ([vehicle] a_max/b_max = inf: the paper's "
+            "instantaneous speed model, kept to reproduce its results): max_acceleration and "
+            "max_braking are steps of the speed command, not a car's; set a_max = 2.6 and "
+            "b_max = 4.5 for a passenger car")
 
 
 def _seed(scn: Scenario, seed: int | None) -> int:

@@ -56,37 +56,37 @@ def _cmd_run(args: argparse.Namespace) -> int:
     default = Path("runs") / scn.id / ("no-sumo" if args.no_sumo else "sumo") / str(seed)
     out = run_folder(Path(args.out) if args.out else default, args.out is None, args.overwrite)
 
-    import pandas as pd
-
-    from .. import batch, cosim, plots
+    from .. import batch, cosim
+    from ..report import figures
 
     res = cosim.run(scn, out, seed=args.seed, progress=not args.no_progress,
                     sumo=not args.no_sumo, gui=args.gui)
-    df = pd.read_parquet(out / "steps.parquet")
-    if not df.empty:
-        (out / "plots").mkdir(exist_ok=True)
-        analyses = json.loads((out / "reach.json").read_text())
-        geom = None
-        if not args.no_sumo and scn.sumo is not None:
-            from ..sumo.network import route_geometry
-
-            geom = route_geometry(scn.sumo.net, list(scn.sumo.route),
-                                  scn.LD)
-        obstacles = pd.read_csv(out / "obstacles.csv")
-        plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,
-                         geom=geom, obstacles=obstacles,
-                         stopped=None if res.stop_reason == "done" else res.stop_reason)
-        plots.errors(scn, df, out / "plots" / "errors.png")
-        plots.avoidance_run(scn, df, obstacles, out / "plots" / "avoidance.png", geom=geom)
+    try:
+        report, unwritten = figures.make(scn, out, sumo=not args.no_sumo), ""
+    except OSError as exc:  # a full disk: the logs stand, the figures are not all there
+        report, unwritten = None, f"figures and report.html not written: {exc}"
     print(f"{scn.id} ({res.extra.get('world')}): {res.stop_reason} after {res.sim_time:.2f} s "
           f"simulated ({res.switches}/{res.waypoints} waypoints, {res.wall_time:.2f} s wall)")
+    first = ("verdict", "verdict_reasons", "warnings")
+    print(f"  verdict: {res.extra.get('verdict')}"
+          + "".join(f"\n    {r}" for r in res.extra.get("verdict_reasons", [])))
+    for w in res.extra.get("warnings", []):
+        print(f"  warning: {w}")
+    print(f"  predictions: {res.extra.get('predicted_intersections', 0)} predicted "
+          f"intersections, {res.extra.get('mitigated', 0)} cleared by the risk management, "
+          f"{res.extra.get('unmitigated', 0)} left to the fail-safe (it sends only commands "
+          "whose stop verifies clear)")
     for k, v in res.extra.items():
-        print(f"  {k}: {v}")
+        if k not in first:
+            print(f"  {k}: {v}")
     if res.error:
         print(f"  error: {res.error}", file=sys.stderr)
     print(f"  outputs in {out}/ (steps.parquet, steps.csv, summary.json, reach.json, "
           "events.json, fmu.log, plots/)")
+    if report is not None:
+        print(f"  report: {report} (open it in a browser)")
     failure = batch.judge(scn, json.loads((out / "summary.json").read_text()))
+    failure = "; ".join(f for f in (failure, unwritten) if f)
     if failure:  # judged as batch judges a run: its [expected], else every waypoint
         print(f"nsbswr-cosim run: FAIL: {failure}", file=sys.stderr)
     return 1 if failure else 0
@@ -96,7 +96,8 @@ def add_run(sub: argparse._SubParsersAction) -> None:
     r = sub.add_parser("run", help="run a scenario: NSbSWR.fmu and Vehicle.fmu against SUMO",
                        description="Run a scenario against SUMO (or, with --no-sumo, its own "
                        "road): writes steps.parquet/.csv, schema.json, summary.json, "
-                       "reach.json, events.json, fmu.log, effective_config.toml, plots/*.png.")
+                       "reach.json, events.json, fmu.log, effective_config.toml, plots/*.png, "
+                       "report.html.")
     r.add_argument("scenario", nargs="?", default="two_bends",
                    help="scenario id under sumo_nets/, a folder or a scenario.toml "
                    "(default: two_bends)")

@@ -1,0 +1,40 @@
+"""Every figure of a finished run folder, then its page: what ``run`` leaves beside the logs
+(``plots/*.png``, ``report.html``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from .. import logs, plots
+from ..scenario import Scenario
+from . import page
+
+
+def make(scn: Scenario, out: Path, sumo: bool) -> Path | None:
+    """The run's figures in ``out/plots/`` and ``out/report.html``; None when the run left
+    no summary or no sample to show."""
+    if not (out / "summary.json").is_file():
+        return None
+    summary = json.loads((out / "summary.json").read_text())
+    df = logs.read_steps(out)
+    if df.empty:
+        return None
+    import pandas as pd
+
+    (out / "plots").mkdir(exist_ok=True)
+    analyses = json.loads((out / "reach.json").read_text())
+    geom = None
+    if sumo and scn.sumo is not None:
+        from ..sumo.network import route_geometry
+
+        geom = route_geometry(scn.sumo.net, list(scn.sumo.route), scn.LD)
+    obstacles = pd.read_csv(out / "obstacles.csv")
+    stopped = None if summary["stop_reason"] == "done" else summary["stop_reason"]
+    plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,
+                     geom=geom, obstacles=obstacles, stopped=stopped)
+    plots.errors(scn, df, out / "plots" / "errors.png")
+    plots.avoidance_run(scn, df, obstacles, out / "plots" / "avoidance.png", geom=geom)
+    world = summary.get("extra", {}).get("world", "sumo" if sumo else "no-sumo")
+    return page.write(out, f"{scn.id} ({world}): {summary['stop_reason']} after "
+                      f"{summary['sim_time']:.2f} s", scn.dt)

@@ -1,0 +1,67 @@
+"""The run report: ``run`` leaves ``report.html`` with the verdict and every figure inlined
+(no network), and the page shows them in a real browser (Debian's chromium, driven headless
+by Playwright; skipped with the reason where none is installed)."""
+
+from __future__ import annotations
+
+import base64
+import re
+import shutil
+from pathlib import Path
+
+import pytest
+
+from nsbswr_cosim import cli
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory) -> dict[str, Path]:
+    """two_bends run to its end (pass), and cut at 3 s (a timeout: fail, stopped)."""
+    base = tmp_path_factory.mktemp("report")
+    assert cli.main(["run", "two_bends", "--out", str(base / "done"), "--no-progress"]) == 0
+    assert cli.main(["run", "two_bends", "--out", str(base / "cut"), "--no-progress",
+                     "--set", "scenario.duration=3.0"]) == 1
+    return {"done": base / "done", "cut": base / "cut"}
+
+
+def test_report_inlines_every_figure_and_needs_no_network(runs) -> None:
+    page = (runs["done"] / "report.html").read_text()
+    figs = re.findall(r'data-figure="(\w+)"', page)
+    assert figs == ["trajectory", "timeline", "errors"]  # two_bends never avoids
+    assert not re.search(r'(src|href)="(https?:)?//', page)  # nothing fetched
+    for data in re.findall(r'src="data:image/png;base64,([^"]+)"', page):
+        assert base64.b64decode(data)[:8] == b"\x89PNG\r\n\x1a\n"
+    assert 'id="verdict" class="pass"' in page
+    assert "parked0" in page  # the predictions that acted name their obstacle by SUMO id
+    assert "instantaneous speed model" in page  # the paper's model is said, not hidden
+
+
+def test_a_cut_run_reports_its_failure_and_where_it_stopped(runs) -> None:
+    page = (runs["cut"] / "report.html").read_text()
+    assert 'id="verdict" class="fail"' in page and "timeout" in page
+    assert (runs["cut"] / "plots" / "timeline.png").stat().st_size > 10_000
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="no chromium installed (apt-get install "
+                    "chromium): the page is not opened in a browser")
+def test_report_opens_in_a_real_browser(runs) -> None:
+    sync = pytest.importorskip("playwright.sync_api", reason="playwright not installed")
+    with sync.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
+        try:
+            tab = browser.new_page(viewport={"width": 1200, "height": 900})
+            tab.goto((runs["done"] / "report.html").as_uri())
+            assert tab.inner_text("#verdict").startswith("verdict: pass")
+            shown = tab.eval_on_selector_all(
+                "figure[data-figure] img",
+                "imgs => imgs.map(i => [i.closest('figure').dataset.figure, i.naturalWidth])")
+            assert [f for f, _ in shown] == ["trajectory", "timeline", "errors"]
+            assert all(w > 500 for _, w in shown), shown  # each decoded as a real picture
+            tab.goto((runs["cut"] / "report.html").as_uri())
+            assert tab.inner_text("#verdict").startswith("verdict: fail")
+        finally:
+            browser.close()
