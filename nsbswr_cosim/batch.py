@@ -5,8 +5,8 @@ crash of one run must not take the others with it): a local process pool by defa
 Dask cluster when one machine is not enough (``scheduler``: a scheduler address, or
 ``"local"`` for a Dask LocalCluster on this machine). Every finished run is judged against
 its scenario's ``[expected]`` table and appended to ``results.csv`` as it completes (so an
-interrupted batch keeps its rows); at the end ``results.parquet`` and ``junit.xml`` (one
-test case per run, for CI) are written. With ``resume`` a run whose ``summary.json`` is
+interrupted batch keeps its rows); at the end ``results.parquet``, ``report.html`` (the
+table as a page) and ``junit.xml`` (one test case per run, for CI) are written. With ``resume`` a run whose ``summary.json`` is
 already in the output folder is judged from it instead of being run again.
 """
 
@@ -411,6 +411,9 @@ def run_batch(tasks: list[Task], out_root: Path, workers: int | None = None,
         _rewrite_csv(outcomes, out_root / "results.csv")
     _write_parquet(outcomes, out_root / "results.parquet")
     write_junit(outcomes, out_root / "junit.xml")
+    from .report import batch_page
+
+    batch_page.write([asdict(o) for o in outcomes], out_root, baseline is not None)
     return outcomes
 
 

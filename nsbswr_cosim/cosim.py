@@ -146,7 +146,8 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
     try:
         if world is None:
             world = (SumoWorld(scn, _seed(scn, seed), gui, out_dir / "sumo.log",
-                               out_dir / "collisions.xml") if sumo else ScenarioWorld(scn))
+                               out_dir / "collisions.xml", out_dir / "fcd.xml.gz")
+                     if sumo else ScenarioWorld(scn))
         _fit_warning(scn, world, trace)
         _model_warning(scn, trace)
         junctions = getattr(world, "junctions", list)()

@@ -50,9 +50,9 @@ def trajectory(scn: Scenario, df: pd.DataFrame, path: Path, footprint_every: flo
     _draw_analyses(ax, analyses or [])
     g = geom if geom is not None else (road.geometry(scn.road) if scn.road is not None else None)
     if g is not None:
-        _draw_road(ax, g)
+        draw_road(ax, g)
     _draw_obstacles(ax, scn, obstacles)
-    _draw_waypoints(ax, scn)
+    draw_waypoints(ax, scn)
     every = max(1, int(round(footprint_every / scn.dt)))
     for _, r in df.iloc[::every].iterrows():
         xs, ys = road.footprint(scn.vehicle, r.x, r.y, r.theta).exterior.xy
@@ -90,7 +90,7 @@ def _draw_analyses(ax, analyses: list[dict]) -> None:
                 ax.plot([x0], [y0], "x", color="tab:red", ms=7, mew=2)
 
 
-def _draw_road(ax, g: road.RoadGeometry) -> None:
+def draw_road(ax, g: road.RoadGeometry) -> None:
     """The road borders, the LD lines and the centre line."""
     for line in (g.left, g.right):
         ax.plot(line[:, 0], line[:, 1], color="0.45", lw=2)
@@ -116,7 +116,7 @@ def _draw_obstacles(ax, scn: Scenario, obstacles: pd.DataFrame | None) -> None:
         ax.fill(xs, ys, color="tab:red", alpha=0.5, label=f"{o.kind} obstacle")
 
 
-def _draw_waypoints(ax, scn: Scenario) -> None:
+def draw_waypoints(ax, scn: Scenario) -> None:
     """The waypoints with their error circles, Eq. 9 headings and names."""
     th = core.headings(core.waypoint_array(scn.waypoints))
     for w, h in zip(scn.waypoints, th):

@@ -119,7 +119,8 @@ class SumoWorld:
     name = "sumo"
 
     def __init__(self, scn: Scenario, seed: int, gui: bool = False,
-                 log_file: Path | None = None, collision_file: Path | None = None):
+                 log_file: Path | None = None, collision_file: Path | None = None,
+                 fcd_file: Path | None = None):
         from .sumo.network import route_geometry
         from .sumo.session import SumoSession
 
@@ -132,7 +133,9 @@ class SumoWorld:
         self.session = SumoSession(self.cfg.config, self.cfg.ego, seed=seed, step_length=scn.dt,
                                    lateral_resolution=self.cfg.lateral_resolution, gui=gui,
                                    log_file=log_file, ego_spec=ego_spec(scn),
-                                   collision_file=collision_file)
+                                   collision_file=collision_file,
+                                   fcd=(fcd_file, self.cfg.fcd_period)
+                                   if fcd_file and self.cfg.fcd_period > 0 else None)
         self._road = route_geometry(self.cfg.net, list(self.cfg.route),
                                     scn.LD)
         from .sumo.network import priority_junctions

@@ -54,6 +54,9 @@ def test_local_batch_judges_runs_and_writes_table_and_junit(tmp_path: Path) -> N
     fails = [c for c in suite.iter("testcase") if c.find("failure") is not None]
     assert {c.get("classname") for c in fails} == {"lane_blocked_wrong"}
     assert "99 waypoints" in fails[0].find("failure").get("message")
+    page = (out / "report.html").read_text()  # the table as a page, each run linked
+    assert "2 of 4 runs passed" in page and page.count('<tr class="fail">') == 2
+    assert 'href="lane_blocked/1"' in page and "expected 99 waypoints, reached 13" in page
 
 
 def test_resume_runs_only_what_is_missing(tmp_path: Path) -> None:
@@ -117,5 +120,8 @@ def test_a_baseline_catches_a_changed_gain(tmp_path, capsys) -> None:
     assert len(msgs) == 2 and all(m.startswith("baseline: finish_time 12.6 -> ") and
                                   "(tolerance 0.05 s)" in m for m in msgs), msgs
     assert not any(r["passed"] for r in batch.read_results(tmp_path / "c"))
+    page = (tmp_path / "c" / "report.html").read_text()
+    assert "0 of 2 runs passed, judged against a baseline as well" in page
+    assert "baseline: finish_time 12.6 -&gt; " in page
     out = capsys.readouterr().out
     assert "compared with the baseline" in out and "without a baseline row" not in out

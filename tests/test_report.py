@@ -65,3 +65,42 @@ def test_report_opens_in_a_real_browser(runs) -> None:
             assert tab.inner_text("#verdict").startswith("verdict: fail")
         finally:
             browser.close()
+
+
+def test_replay_gif_has_a_frame_every_tenth_of_a_second(runs, tmp_path) -> None:
+    from PIL import Image
+
+    out = tmp_path / "r.gif"
+    assert cli.main(["replay", str(runs["done"]), "--out", str(out), "--no-progress"]) == 0
+    with Image.open(out) as im:
+        assert im.size == (512, 384) and im.n_frames == 127  # 12.60 s at 0.1 s, and the end
+
+
+def test_sumo_replays_the_runs_fcd_output_where_it_was(runs, tmp_path) -> None:
+    """The sumo-gui command, run headless with sumo: every vehicle of the run's fcd output is
+    replayed at the positions logged (the ego's type, the tool's own, comes with it)."""
+    import gzip
+    import subprocess
+    import xml.etree.ElementTree as ET
+
+    from nsbswr_cosim.report import replay
+
+    again = tmp_path / "again.xml"
+    cmd = replay.sumo_gui(runs["done"], gui="sumo") + ["--fcd-output", str(again)]
+    subprocess.run(cmd, check=True, capture_output=True)
+
+    def at(root, t: str) -> dict[str, tuple[str, str]]:
+        step = root.find(f"./timestep[@time='{t}']")
+        return {v.get("id"): (v.get("x"), v.get("y")) for v in step.iter("vehicle")}
+
+    with gzip.open(runs["done"] / "fcd.xml.gz") as f:
+        first = ET.parse(f).getroot()
+    second = ET.parse(again).getroot()
+    for t in ("2.00", "6.00", "12.00"):
+        assert set(at(first, t)) == {"ego", "parked0"}
+        assert at(second, t) == at(first, t)
+
+
+def test_replay_of_a_folder_that_is_no_run_is_a_usage_error(tmp_path, capsys) -> None:
+    assert cli.main(["replay", str(tmp_path)]) == 2
+    assert "no summary.json" in capsys.readouterr().err

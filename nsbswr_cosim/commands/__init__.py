@@ -3,10 +3,11 @@ lists each command's ``add_*`` in the order ``--help`` shows them."""
 
 from __future__ import annotations
 
-from . import batches, build, monitor, run
+from . import batches, build, monitor, replay, run
 
 PARSERS = (
     run.add_run,
+    replay.add_replay,
     batches.add_new,
     batches.add_stress,
     batches.add_batch,

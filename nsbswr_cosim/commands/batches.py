@@ -122,9 +122,8 @@ def add_stress(sub: argparse._SubParsersAction) -> None:
                         "route, waypoints along it, parked, slow, oncoming and flowing "
                         "traffic), run each per seed with avoidance off and on (a process per "
                         "run) and judge every run by the exact footprints, every sample, and by "
-                        "SUMO's own collision output. Writes "
-                        "results.csv, results.parquet, junit.xml, stress.json and the "
-                        "scenario folders. Exit code 1 on any ego contact or collision, or run "
+                        "SUMO's own collision output. Writes results.csv, results.parquet, "
+                        "junit.xml, report.html, stress.json and the scenario folders. Exit code 1 on any ego contact or collision, or run "
                         "error.")
     st.add_argument("--count", type=int, default=20, help="scenarios to generate (default 20)")
     st.add_argument("--first", type=int, default=1, help="seed of the first scenario "
@@ -192,7 +191,7 @@ def _cmd_batch(args: argparse.Namespace) -> int:
     resumed = sum(o.resumed for o in outcomes)
     print(f"{len(outcomes) - len(failed)}/{len(outcomes)} runs passed"
           + (f" ({resumed} resumed)" if resumed else "")
-          + f"; results in {out}/ (results.csv, results.parquet, junit.xml)")
+          + f"; results in {out}/ (results.csv, results.parquet, junit.xml, report.html)")
     for o in failed:
         print(f"  FAIL {o.scenario}{' ' + o.label if o.label else ''} seed {o.seed}: "
               f"{o.failure}")

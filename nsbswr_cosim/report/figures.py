@@ -6,9 +6,19 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .. import logs, plots
+from .. import logs, plots, road
 from ..scenario import Scenario
 from . import page
+
+
+def road_of(scn: Scenario, sumo: bool) -> road.RoadGeometry | None:
+    """The road the run drove: its SUMO route's borders and LD lines, else the scenario's own
+    road (None: a SUMO run's road is drawn from its network only)."""
+    if sumo and scn.sumo is not None:
+        from ..sumo.network import route_geometry
+
+        return route_geometry(scn.sumo.net, list(scn.sumo.route), scn.LD)
+    return road.geometry(scn.road) if scn.road is not None else None
 
 
 def make(scn: Scenario, out: Path, sumo: bool) -> Path | None:
@@ -24,11 +34,7 @@ def make(scn: Scenario, out: Path, sumo: bool) -> Path | None:
 
     (out / "plots").mkdir(exist_ok=True)
     analyses = json.loads((out / "reach.json").read_text())
-    geom = None
-    if sumo and scn.sumo is not None:
-        from ..sumo.network import route_geometry
-
-        geom = route_geometry(scn.sumo.net, list(scn.sumo.route), scn.LD)
+    geom = road_of(scn, sumo)
     obstacles = pd.read_csv(out / "obstacles.csv")
     stopped = None if summary["stop_reason"] == "done" else summary["stop_reason"]
     plots.trajectory(scn, df, out / "plots" / "trajectory.png", analyses=analyses,

@@ -258,7 +258,8 @@ class Failsafe:
 class SumoSetup:
     """How the scenario runs in SUMO: the configuration (and its net file), the ego
     vehicle id, the edges of its route (for the road boundaries), the radius within which
-    vehicles are fed to the FMU as obstacles [m], the sublane resolution [m]."""
+    vehicles are fed to the FMU as obstacles [m], the sublane resolution [m], the period of
+    SUMO's fcd output kept in the run folder [s] (0: none)."""
 
     config: Path
     net: Path
@@ -266,6 +267,7 @@ class SumoSetup:
     route: tuple[str, ...]
     radius: float
     lateral_resolution: float
+    fcd_period: float = 0.1
 
 
 @dataclass(frozen=True)

@@ -118,10 +118,12 @@ class SumoSession:
     def __init__(self, config: Path, ego: str, seed: int = 1, step_length: float = 0.02,
                  lateral_resolution: float = 0.1, gui: bool = False,
                  log_file: Path | None = None, ego_spec: EgoSpec | None = None,
-                 collision_file: Path | None = None, driven: bool = False):
+                 collision_file: Path | None = None, driven: bool = False,
+                 fcd: tuple[Path, float] | None = None):
         self.config, self.ego = Path(config), ego
         self.driven = driven  # SUMO's own driver drives the ego (no placement by the master)
         self.log_file, self.collision_file = log_file, collision_file
+        self.fcd = fcd  # (file, period [s]): SUMO's fcd output, for a replay in sumo-gui
         self.ego_spec = ego_spec
         self.inserted = False  # the ego was inserted by the tool (not in the routes)
         self._edge = ""
@@ -160,6 +162,9 @@ class SumoSession:
             args += ["--log", str(self.log_file)]
         if self.collision_file:
             args += ["--collision-output", str(self.collision_file)]
+        if self.fcd:
+            args += ["--fcd-output", str(self.fcd[0]), "--device.fcd.period", repr(self.fcd[1]),
+                     "--fcd-output.geo", "false"]
         self._quiet()
         try:
             ls.start(args)
