@@ -6,8 +6,9 @@ Dask cluster when one machine is not enough (``scheduler``: a scheduler address,
 ``"local"`` for a Dask LocalCluster on this machine). Every finished run is judged against
 its scenario's ``[expected]`` table and appended to ``results.csv`` as it completes (so an
 interrupted batch keeps its rows); at the end ``results.parquet``, ``report.html`` (the
-table as a page) and ``junit.xml`` (one test case per run, for CI) are written. With ``resume`` a run whose ``summary.json`` is
-already in the output folder is judged from it instead of being run again.
+table as a page) and ``junit.xml`` (one test case per run, for CI) are written. With
+``resume`` a run whose ``summary.json`` is already in the output folder is judged from it
+instead of being run again.
 """
 
 from __future__ import annotations

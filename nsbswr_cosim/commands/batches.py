@@ -123,8 +123,8 @@ def add_stress(sub: argparse._SubParsersAction) -> None:
                         "traffic), run each per seed with avoidance off and on (a process per "
                         "run) and judge every run by the exact footprints, every sample, and by "
                         "SUMO's own collision output. Writes results.csv, results.parquet, "
-                        "junit.xml, report.html, stress.json and the scenario folders. Exit code 1 on any ego contact or collision, or run "
-                        "error.")
+                        "junit.xml, report.html, stress.json and the scenario folders. Exit code "
+                        "1 on any ego contact or collision, or run error.")
     st.add_argument("--count", type=int, default=20, help="scenarios to generate (default 20)")
     st.add_argument("--first", type=int, default=1, help="seed of the first scenario "
                     "(default 1; scenario k is drawn from seed k)")
