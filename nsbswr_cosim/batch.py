@@ -338,6 +338,25 @@ def _local(tasks: list[Task], out_root: Path, workers: int) -> Iterable[dict[str
                 w.proc.join()
 
 
+SCHEDULER_FILE_WAIT = 60.0  # s: how long a scheduler file may take to appear
+
+
+def _address(scheduler: str) -> str:
+    """A scheduler's address as given, or the one in a scheduler file (``dask scheduler
+    --scheduler-file F`` writes it once the scheduler is up: it is waited for)."""
+    if not scheduler.endswith(".json"):
+        return scheduler
+    path, t0 = Path(scheduler), time.monotonic()
+    while True:
+        try:
+            return str(json.loads(path.read_text())["address"])
+        except (OSError, ValueError, KeyError) as exc:  # not there yet, or half-written
+            if time.monotonic() - t0 > SCHEDULER_FILE_WAIT:
+                raise RuntimeError(f"--scheduler {scheduler}: no scheduler address in it "
+                                   f"after {SCHEDULER_FILE_WAIT:g} s ({exc})") from None
+            time.sleep(0.2)
+
+
 def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
           ) -> Iterable[dict[str, Any]]:
     """The tasks on Dask: a LocalCluster here (``local``) or the scheduler at an address.
@@ -358,7 +377,7 @@ def _dask(tasks: list[Task], out_root: Path, workers: int, scheduler: str
         client = Client(cluster)
     else:
         try:
-            client = Client(scheduler, timeout=30)
+            client = Client(_address(scheduler), timeout=30)
         except OSError as exc:
             raise RuntimeError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
     try:

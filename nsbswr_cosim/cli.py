@@ -24,10 +24,32 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+# Options whose value may start with "-": netconvert names an OpenDRIVE road's edges "-4.0.00"
+# and the like, which argparse takes for an option unless written --from=-4.0.00.
+DASHED_VALUES = ("--from", "--to", "--via", "--route")
+
+
+def _join_dashed(argv: list[str]) -> list[str]:
+    """``--from -4.0.00`` as ``--from=-4.0.00`` (for the options in DASHED_VALUES)."""
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if a in DASHED_VALUES and i + 1 < len(argv) and argv[i + 1].startswith("-") \
+                and not argv[i + 1].startswith("--"):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     from .scenario import ScenarioError
 
-    args = build_parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args = build_parser().parse_args(_join_dashed(argv) if argv[:1] == ["new"] else argv)
     try:
         return int(args.func(args))
     except ScenarioError as exc:

@@ -1,5 +1,9 @@
 """The docs' worked examples run as written: every ```python block of the FMU guide
-(docs/fmu-interface.md) is executed, and what it prints is checked."""
+(docs/fmu-interface.md) is executed and what it prints is checked, and every ```bash block
+of the README and docs/ runs in bash, in a scratch folder beside the repository's
+sumo_nets/, ending with the exit code its text says (a comment ``<!-- in the suite: exit 1
+-->`` before the block; 0 otherwise). The README's quick start and test command are what
+``.ci/run`` runs: that they are there, as written, is checked here."""
 
 from __future__ import annotations
 
@@ -8,7 +12,25 @@ import io
 import re
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
+
+
+DOCS = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
+SHELL = re.compile(r"(?:<!-- in the suite: exit (\d+) -->\n)?```bash\n(.*?)```", re.S)
+CI = ('pip install ".[test]"', "pytest")  # the quick start's install and the test command
+
+
+def shell_blocks() -> list[tuple[str, str, int]]:
+    """(where, script, exit code) of every ```bash block in the README and docs/."""
+    out = []
+    for md in DOCS:
+        text = md.read_text()
+        for m in SHELL.finditer(text):
+            line = text[: m.start(2)].count("\n") + 1
+            out.append((f"{md.name}:{line}", m.group(2), int(m.group(1) or 0)))
+    return out
 
 
 def blocks(md: Path) -> list[str]:
@@ -42,8 +64,6 @@ def test_fmu_guide_fmi3_example_runs_like_the_fmi2_one(tmp_path, monkeypatch) ->
 
 
 def test_fmu_guide_ssp_example_runs(tmp_path, monkeypatch) -> None:
-    import zipfile
-
     import numpy as np
 
     from nsbswr_cosim import cli
@@ -53,8 +73,6 @@ def test_fmu_guide_ssp_example_runs(tmp_path, monkeypatch) -> None:
     monkeypatch.chdir(tmp_path)
     assert cli.main(["build-fmu", "--out", ".", "--ssp-scenario",
                      str(REPO / "sumo_nets" / "two_bends")]) == 0
-    with zipfile.ZipFile("NSbSWR-system.ssp") as z:  # "extracted from the archive"
-        z.extract("resources/two_bends.ssv")
     env: dict = {}
     exec(compile(code[0], "docs/fmu-interface.md", "exec"), env)  # noqa: S102
     r = env["r"]
@@ -78,3 +96,31 @@ def test_user_guide_sumo_driver_example_runs(tmp_path, monkeypatch) -> None:
     assert cli.main(shlex.split(cmds[0])[1:] + ["--no-progress"]) == 0
     r = pd.read_csv(tmp_path / "runs" / "vs-driver" / "results.csv")
     assert list(r.versus) == ["both done"] and r.time_ratio.iloc[0] > 1.0
+
+
+def test_the_quick_start_and_test_command_are_what_ci_runs() -> None:
+    quick = [b for w, b, _ in shell_blocks() if w.startswith("README.md")]
+    assert quick[0].strip() == f"{CI[0]} && nsbswr-cosim run" and quick[1].strip() == CI[1]
+    ci = (REPO / ".ci" / "run").read_text().splitlines()
+    assert 'python3 -m pip install --quiet ".[test]"' in ci and ci[-1] == "pytest"
+
+
+@pytest.mark.parametrize("where,script,code", [b for b in shell_blocks()
+                                               if b[1].strip() != CI[1]],
+                         ids=lambda v: v if isinstance(v, str) and ":" in v else "")
+def test_every_shell_example_runs_as_written(where, script, code, tmp_path) -> None:
+    """The block in bash (the quick start without its install, which .ci/run makes), from a
+    scratch folder that holds a link to sumo_nets/ as the repository's folder does."""
+    import os
+    import subprocess
+    import sys
+
+    if script.startswith(CI[0]):
+        script = script.split("&&", 1)[1]
+    (tmp_path / "sumo_nets").symlink_to(REPO / "sumo_nets")
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}:{os.environ['PATH']}")
+    env.pop("DISPLAY", None)
+    res = subprocess.run(["bash", "-c", script + "\n"], cwd=tmp_path, env=env, text=True,
+                         capture_output=True, timeout=900)
+    assert res.returncode == code, f"{where}: exit {res.returncode}\n{res.stdout[-3000:]}" \
+        f"\n{res.stderr[-3000:]}"

@@ -30,6 +30,10 @@ def _cmd_new(args: argparse.Namespace) -> int:
         print("nsbswr-cosim new: --from and --to go together (--via between them)",
               file=sys.stderr)
         return 2
+    if args.net and Path(args.net).suffix in (".sumocfg", ".xodr"):  # the file says what it is
+        args.sumocfg, args.opendrive = ((args.net, None) if args.net.endswith(".sumocfg")
+                                        else (None, args.net))
+        args.net = None
     try:
         toml = scaffold(Path(args.dir), net=args.net and Path(args.net),
                         sumocfg=args.sumocfg and Path(args.sumocfg),
@@ -70,10 +74,12 @@ def add_new(sub: argparse._SubParsersAction) -> None:
     nw.add_argument("dir", help="the scenario folder to write (new or empty); its name is "
                     "the scenario id")
     src = nw.add_mutually_exclusive_group(required=True)
-    src.add_argument("--net", help="a SUMO .net.xml")
+    src.add_argument("--net", help="a SUMO .net.xml (a .sumocfg or .xodr given here is taken "
+                     "as --sumocfg or --opendrive)")
     src.add_argument("--sumocfg", help="a .sumocfg (its net and routes are copied untouched)")
     src.add_argument("--opendrive", help="an OpenDRIVE .xodr road (converted by netconvert)")
-    nw.add_argument("--from", dest="from_edge", help="the route's first edge")
+    nw.add_argument("--from", dest="from_edge", help="the route's first edge (an id that "
+                    "starts with '-', as netconvert's OpenDRIVE edges do, is fine)")
     nw.add_argument("--to", dest="to_edge", help="the route's last edge")
     nw.add_argument("--via", action="append", default=[], metavar="EDGE",
                     help="an edge the route passes, in order (repeatable)")
@@ -219,7 +225,8 @@ def add_batch(sub: argparse._SubParsersAction) -> None:
     b.add_argument("--workers", type=int, help="worker processes (default: one per core, at "
                    "most one per run)")
     b.add_argument("--scheduler", help="run on Dask: a scheduler address (tcp://host:8786), "
-                   "or 'local' for a Dask LocalCluster here")
+                   "a scheduler file (the .json of dask scheduler --scheduler-file, waited "
+                   "for), or 'local' for a Dask LocalCluster here")
     b.add_argument("--resume", action="store_true",
                    help="judge runs already finished in --out (a summary.json whose logs "
                    "match its row counts and digests) instead of running them again")
