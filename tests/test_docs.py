@@ -124,3 +124,23 @@ def test_every_shell_example_runs_as_written(where, script, code, tmp_path) -> N
                          capture_output=True, timeout=900)
     assert res.returncode == code, f"{where}: exit {res.returncode}\n{res.stdout[-3000:]}" \
         f"\n{res.stderr[-3000:]}"
+
+
+def test_the_hand_written_scenario_runs(tmp_path) -> None:
+    """The user guide's hand-written scenario: its .sumocfg and scenario.toml as written,
+    beside the crossroads' net and routes, run to the end."""
+    import shutil
+
+    from nsbswr_cosim import cli
+
+    text = (REPO / "docs" / "user-guide.md").read_text()
+    xml = re.findall(r"```xml\n(.*?)```", text, re.S)
+    toml = re.findall(r"```toml\n(.*?)```", text, re.S)
+    assert len(xml) == 1 and len(toml) == 1
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    for f in ("junction.net.xml", "junction.rou.xml"):
+        shutil.copy(REPO / "sumo_nets" / "junction" / f, mine / f)
+    (mine / "mine.sumocfg").write_text(xml[0])
+    (mine / "scenario.toml").write_text(toml[0])
+    assert cli.main(["run", str(mine), "--out", str(tmp_path / "out"), "--no-progress"]) == 0
