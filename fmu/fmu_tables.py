@@ -304,6 +304,27 @@ def _inputs(sz: dict[str, int]) -> list[Var]:
         real("s_max", "input", "The furthest a moving obstacle may travel along its path: the "
              "distance to the stop line where it must yield to the vehicle (0: no bound)", 0.0,
              "m", 0.0, 1e9, cname="R_OBS_SMAX"),
+        real("turn_lo", "input", "How far a moving obstacle's heading may turn to the right "
+             "from now along its path (its lanes ahead turn it no further; 0 with turn_hi 0: "
+             "not given, the curvature bounds alone)", 0.0, "rad", -3.141592653589793, 0.0,
+             cname="R_OBS_TLO"),
+        real("turn_hi", "input", "How far a moving obstacle's heading may turn to the left "
+             "from now along its path", 0.0, "rad", 0.0, 3.141592653589793, cname="R_OBS_THI"),
+        integer("path_n", "input", "Points of a moving obstacle's path ahead (fewer than 2: "
+                "none, the kinematic occupancy): the centre line of the lanes it may use, from "
+                "its footprint centre on; its occupancy then follows that path", 0, 0,
+                sz["NSB_OBS_PATH"], cname="I_OBS_PATHN"),
+        real("lat", "input", "How far a moving obstacle's centre may stray from its path "
+             "ahead now (it strays further at 1 m/s at the most)", 0.0, "m", 0.0, 20.0,
+             cname="R_OBS_LAT"),
+        real("lat_max", "input", "How far a moving obstacle's centre may stray from its path "
+             "at the most (the lanes beside it it may change to)", 0.0, "m", 0.0, 20.0,
+             cname="R_OBS_LATMAX"),
+        real("head", "input", "How far a moving obstacle's heading may stray from its "
+             "path's", 0.0, "rad", 0.0, 1.5707963267948966, cname="R_OBS_HEAD"),
+        *[real(f"p{a}{k}", "input", f"Point {k} of a moving obstacle's path ahead, {a}",
+               0.0, "m", cname=f"R_OBS_P{a.upper()}{k}")
+          for a in ("x", "y") for k in range(sz["NSB_OBS_PATH"])],
         boolean("valid", "input", "The slot holds an obstacle", False, cname="B_OBS_VALID"),
     ])
     for side in ("left", "right"):

@@ -107,7 +107,19 @@ OUTPUT_SCHEMAS: dict[str, tuple[Column, ...]] = {
         C("width", "float64", "m", "width"),
         C("speed", "float64", "m/s", "speed along its heading (<= 0.1: standing)"),
         C("s_max", "float64", "m", "how far it may go along its path: its stop line, where it "
-          "must yield to the ego (0: no bound)")),
+          "must yield to the ego (0: no bound)"),
+        C("kappa_lo", "float64", "1/m", "the least curvature of its predicted path (its "
+          "lanes ahead; 0, 0: it keeps its heading)"),
+        C("kappa_hi", "float64", "1/m", "the greatest curvature of its predicted path"),
+        C("turn_lo", "float64", "rad", "how far its heading may turn right from now along "
+          "its predicted path (0 with turn_hi 0: not bounded but by the curvature)"),
+        C("turn_hi", "float64", "rad", "how far its heading may turn left from now"),
+        C("lat", "float64", "m", "how far its centre may stray from its path now"),
+        C("lat_max", "float64", "m", "how far it may stray at the most (lane changes)"),
+        C("head", "float64", "rad", "how far its heading may stray from its path's"),
+        C("path", "str", "m", "its path ahead (the lane model of its occupancy): 'x y' "
+          "points joined by ';' (empty: none, the kinematic model)"),
+        C("lane", "str", "", "the world's lane it is on (SUMO's lane id)")),
     "reach.json": (  # a list, one object per analysis
         C("step", "int32", "", "sample at which the analysis ran"),
         C("t", "float64", "s", "its time"), C("target", "int32", "", "waypoint index analysed"),
@@ -320,14 +332,15 @@ class StepLog(_TableLog):
 OBSTACLE_COLUMNS: tuple[tuple[str, str], ...] = (
     ("step", "int32"), ("t", "float64"), ("id", "str"), ("x", "float64"), ("y", "float64"),
     ("theta", "float64"), ("length", "float64"), ("width", "float64"), ("speed", "float64"),
-    ("s_max", "float64"))
+    ("s_max", "float64"), ("kappa_lo", "float64"), ("kappa_hi", "float64"),
+    ("turn_lo", "float64"), ("turn_hi", "float64"), ("lat", "float64"),
+    ("lat_max", "float64"), ("head", "float64"), ("path", "str"), ("lane", "str"))
 
 
 class ObstacleLog(_TableLog):
-    """``obstacles.csv``: every obstacle the world reports at every sample (step, t, id,
-    centre x, y, heading theta, length, width, speed, s_max), rows given as tuples in that
-    order,
-    streamed like the step log (the csv module cost the two_bends loop ~10 ms per run)."""
+    """``obstacles.csv``: every obstacle the world reports at every sample (the columns of
+    OBSTACLE_COLUMNS), rows given as tuples in that order, streamed like the step log (the
+    csv module cost the two_bends loop ~10 ms per run)."""
 
     def __init__(self, path: Path, flush_every: int = 250):
         schema = pa.schema([pa.field(n, _PA[t]) for n, t in OBSTACLE_COLUMNS])

@@ -141,11 +141,12 @@ def test_obstacle_log_keeps_every_digit_and_odd_ids(tmp_path: Path) -> None:
     quotes survive, and rows are on disk after each flush, before close."""
     import csv
 
-    vals = [1 / 3, 0.1 + 0.2, 1e-300, 123456.78901234567, -2.5e-7, 16.449290176334042, 7.25]
+    vals = [1 / 3, 0.1 + 0.2, 1e-300, 123456.78901234567, -2.5e-7, 16.449290176334042, 7.25,
+            -0.0625, 1 / 9, -0.25, 1.75]
     log = logs.ObstacleLog(tmp_path / "obstacles.csv", flush_every=2)
     ids = ["car,1", 'say "hi"', "plain"]
     for k in range(3):
-        log.append((k, 0.02 * k, ids[k], *vals))
+        log.append((k, 0.02 * k, ids[k], *vals, 0.5, 3.7, 0.1, "1.5 2.25;3.0 -4.125", "e_0"))
     rows = list(csv.reader(open(tmp_path / "obstacles.csv", newline="")))
     assert len(rows) == 3  # header + the first flush of 2 rows
     log.close()
@@ -153,7 +154,7 @@ def test_obstacle_log_keeps_every_digit_and_odd_ids(tmp_path: Path) -> None:
     assert rows[0] == [n for n, _ in logs.OBSTACLE_COLUMNS] and len(rows) == 4
     for k, r in enumerate(rows[1:]):
         assert int(r[0]) == k and r[2] == ids[k]
-        assert [float(v) for v in r[3:10]] == vals
+        assert [float(v) for v in r[3:14]] == vals and r[-2] == "1.5 2.25;3.0 -4.125"
 
 
 def test_reach_command_writes_the_segment_plot(tmp_path: Path, capsys) -> None:

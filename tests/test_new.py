@@ -178,3 +178,16 @@ def test_truncated_net_is_one_line_exit_2(scaffolded, tmp_path, capsys) -> None:
     assert rc == 2 and len(err.splitlines()) == 1, err
     assert net.name in err and "sumo.route" in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_more_waypoints_than_the_fmu_has_slots_is_a_clear_error(tmp_path, capsys) -> None:
+    """A route generated at a spacing that needs more than NSbSWR.fmu's waypoint slots: one
+    line naming the key and the limit, exit 2 (not a traceback from the FMU's variables)."""
+    from nsbswr_cosim import cli, core
+    from nsbswr_cosim.scenario.parse import MAX_WAYPOINTS
+
+    assert MAX_WAYPOINTS == core.max_waypoints()
+    rc = cli.main(["run", "lane_change", "--out", str(tmp_path / "o"), "--no-progress",
+                   "--set", 'waypoints.generate={route=true,spacing=1.0,lane="right"}'])
+    err = capsys.readouterr().err
+    assert rc == 2 and "generate" in err and "more than NSbSWR.fmu's 64 slots" in err, err

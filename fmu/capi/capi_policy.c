@@ -14,8 +14,9 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
     nsb_obstacle o[NSB_MAX_OBS];
     for (int j = 0; j < no && j < NSB_MAX_OBS; j++) {
         const double *r = obs + 6 * j;
-        const nsb_obstacle v = {r[0], r[1], r[2], r[3], r[4], r[5], 0.0, 0.0, 0.0};
-        o[j] = v;
+        double row[NSB_OBS_ROW] = {0.0};
+        memcpy(row, r, 6 * sizeof *r);
+        o[j] = obstacle_row(row);
     }
     nsb_motion mv = {apriori, steps, dt, {4.0, 1.8, 0.7}, a_max, -1.0};
     if (fp) {
@@ -25,24 +26,24 @@ API int nsb_risk_api(const double *hull, int n, const double *left, int nl, cons
                           nr, o, no, LD, apriori ? &mv : NULL, out) == 0 ? NSB_OK : NSB_E_RANGE;
 }
 
-API int nsb_occupancy_api(const double o[9], double t0, double t1, double a_max, double LD,
-                          double r[8])
+API int nsb_occupancy_api(const double *o, double t0, double t1, double a_max, double LD,
+                          double *r, int *pieces)
 {
-    if (!o || !r) {
+    if (!o || !r || !pieces) {
         return NSB_E_NULL;
     }
-    for (int k = 0; k < 9; k++) {
+    for (int k = 0; k < NSB_OBS_ROW; k++) {
         if (!isfinite(o[k])) {
             return NSB_E_RANGE;
         }
     }
     if (!(o[3] > 0.0) || !(o[4] > 0.0) || !(t0 >= 0.0) || !(t1 >= t0) || !isfinite(t1) ||
         !(a_max >= 0.0) || !isfinite(a_max) || !(LD >= 0.0) || !isfinite(LD) ||
-        o[6] > o[7]) {
+        o[6] > o[7] || !(o[11] >= 0.0)) {
         return NSB_E_RANGE;
     }
-    const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8]};
-    nsb_occupancy(&ob, t0, t1, a_max, LD, (nsb_pt *)r);
+    const nsb_obstacle ob = obstacle_row(o);
+    *pieces = nsb_occupancy_pieces(&ob, t0, t1, a_max, LD, (nsb_pt(*)[4])r);
     return NSB_OK;
 }
 
@@ -66,8 +67,8 @@ API int nsb_gain_table_api(const nsb_gains *g, const nsb_limits *lim, const nsb_
 }
 
 /* The border and obstacle arrays of the fail-safe calls as kernel types (an obstacle: x, y,
- * heading, length, width, speed, kappa_lo, kappa_hi, s_max); 0 when bad. */
-#define FS_OBS_COLUMNS 9
+ * NSB_OBS_ROW row); 0 when bad. */
+#define FS_OBS_COLUMNS NSB_OBS_ROW
 static int fs_inputs(const double *left, int nl, const double *right, int nr,
                      const double *obstacles, int no, nsb_pt *L, nsb_pt *R, nsb_obstacle *O)
 {
@@ -85,8 +86,7 @@ static int fs_inputs(const double *left, int nl, const double *right, int nr,
     }
     for (int k = 0; k < no; k++) {
         const double *o = obstacles + FS_OBS_COLUMNS * k;
-        const nsb_obstacle ob = {o[0], o[1], o[2], o[3], o[4], o[5], o[6], o[7], o[8]};
-        O[k] = ob;
+        O[k] = obstacle_row(o);
     }
     return 1;
 }

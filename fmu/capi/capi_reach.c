@@ -58,8 +58,10 @@ API int nsb_orbit_api(const double obstacle[5], double q, double mu, double K_h,
     if (!obstacle || !o) {
         return NSB_E_NULL;
     }
-    const nsb_obstacle ob = {obstacle[0], obstacle[1], obstacle[2], obstacle[3], obstacle[4],
-                             0.0,         0.0,         0.0,         0.0};
+    nsb_obstacle ob;
+    memset(&ob, 0, sizeof ob);
+    ob.x = obstacle[0], ob.y = obstacle[1], ob.th = obstacle[2];
+    ob.length = obstacle[3], ob.width = obstacle[4];
     nsb_orbit_make(o, &ob, q, mu, K_h, V);
     o->dir = dir;
     return NSB_OK;

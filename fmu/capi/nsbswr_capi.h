@@ -16,6 +16,11 @@
 
 #define NSB_API_VERSION 1
 
+/* An obstacle as the API's callers give it: x, y, heading, length, width, speed, kappa_lo,
+ * kappa_hi, s_max, turn_lo, turn_hi, lat, lat_max, head, path_n, path_x[NSB_OBS_PATH],
+ * path_y[...]. */
+#define NSB_OBS_ROW (15 + 2 * NSB_OBS_PATH)
+
 enum {
     NSB_OK = 0,
     NSB_E_NULL = -1,     /* a required pointer was NULL */
@@ -110,7 +115,10 @@ int nsb_adversarial(const nsb_sim_spec *spec, const nsb_waypoint *t, const nsb_p
  * (V, tg), tg NaN for the law's; then braking at spec->b steering by the law towards
  * wp[cur..n_wp)), checked from box x0 [x_lo, x_hi, y_lo, y_hi, th_lo, th_hi] about p;
  * borders as point lists [x0, y0, ...] (nl, nr points; fewer than 2: none), obstacles as
- * [x, y, heading, length, width, speed, kappa_lo, kappa_hi, s_max] rows (nsb_obstacle). The
+ * rows of NSB_OBS_ROW (nsb_obstacle: x, y, heading, length, width, speed, kappa_lo,
+ * kappa_hi, s_max, turn_lo, turn_hi, lat, lat_max, head, path_n, then NSB_OBS_PATH path x
+ * and as many y).
+ * The
  * plan goes to *plan (may be NULL). */
 int nsb_failsafe_api(const nsb_fs_spec *spec, const nsb_gains *g, const nsb_waypoint *wp,
                      int n_wp, int cur, const double p[3], const double x0[6], double V,
@@ -159,10 +167,11 @@ double nsb_geo_convex_dist(const double *P, int n, const double *Q, int m, doubl
 double nsb_geo_polyline_side(const double *line, int n, const double p[2]);
 /* The polyline offset by d to its left (mitred joints), n points into out. */
 int nsb_geo_polyline_offset(const double *line, int n, double d, double *out);
-/* A moving obstacle's occupancy over [t0, t1] (nsb_occupancy, risk.h): o = [x, y, th,
- * length, width, speed, kappa_lo, kappa_hi, s_max], the rectangle's 4 corners into r. */
-int nsb_occupancy_api(const double o[9], double t0, double t1, double a_max, double LD,
-                      double r[8]);
+/* A moving obstacle's occupancy over [t0, t1] (occupancy.h): o one NSB_OBS_ROW row; its
+ * rectangles' 4 corners each into r (up to 6 of them: NSB_OCC_PIECES), their number into
+ * *pieces. */
+int nsb_occupancy_api(const double *o, double t0, double t1, double a_max, double LD,
+                      double *r, int *pieces);
 /* Risk check of a hull against boundaries and obstacles (see risk.h); obstacles as
  * [x, y, th, length, width, speed] rows; apriori (steps x 6, or NULL: every obstacle
  * static) with dt, fp = [length, width, rear] and a_max for moving obstacles. */

@@ -296,7 +296,7 @@ static void check_rate_limit_and_failsafe(void)
         CHECK(nsb_failsafe_api(&fs, &g, &far, 1, 0, p0, bx, 8.0, NAN, NULL, 0, NULL, 0, NULL,
                                0, &fr, &plan) == NSB_OK);
         CHECK(fr.verified == 1 && fr.samples > 80 && fr.dist > 7.0 && plan.n == fr.samples);
-        const double car[9] = {12.0, 0.0, 0.0, 4.5, 1.8, 0.0, 0.0, 0.0, 0.0};
+        const double car[NSB_OBS_ROW] = {12.0, 0.0, 0.0, 4.5, 1.8}; /* an API row, 0 after */
         CHECK(nsb_failsafe_api(&fs, &g, &far, 1, 0, p0, bx, 8.0, NAN, NULL, 0, NULL, 0, car, 1,
                                &fr, NULL) == NSB_OK);
         CHECK(fr.verified == 0 && fr.obstacle == 0);
@@ -355,7 +355,7 @@ static void check_early_stop(void)
         const nsb_pt sq[4] = {{0.0, 0.0}, {2.0, 0.0}, {2.0, 2.0}, {0.0, 2.0}};
         const nsb_pt right[2] = {{-5.0, 0.5}, {5.0, 0.5}};
         CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, right, 2, NULL, 0, 0.0) - 0.5) < 1e-12);
-        const nsb_obstacle car = {1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0};
+        const nsb_obstacle car = {.x = 1.0, .y = 1.0, .length = 1.0, .width = 1.0};
         CHECK(fabs(nsb_risk_entry_depth(sq, 4, NULL, 0, NULL, 0, &car, 1, 0.0) - 1.5) < 1e-12);
     }
 }
@@ -418,7 +418,7 @@ static void check_avoidance(void)
      * clipped, and the monitor's avoidance analysis runs (fixed horizon) and rejects a bad
      * orbit. */
     const nsb_pose q0 = {0.0, 0.0, 0.0};
-    const nsb_obstacle parked = {30.0, 0.4, 0.0, 4.5, 1.8, 0.0, 0.0, 0.0, 0.0};
+    const nsb_obstacle parked = {.x = 30.0, .y = 0.4, .length = 4.5, .width = 1.8};
     nsb_orbit ob;
     nsb_orbit_make(&ob, &parked, 2.2, 0.5, 2.0, 4.0);
     CHECK(ob.a > ob.b && fabs(ob.b - 1.1 * 3.1) < 1e-12);

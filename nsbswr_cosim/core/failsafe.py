@@ -9,6 +9,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .geometry import OBS_PATH, obstacle_row
 from .lib import (
     CFootprint,
     CFsDecision,
@@ -27,10 +28,11 @@ FS_MODES = {0: "nominal", 4: "brake", 5: "emergency"}
 
 
 def _obstacle_rows(obstacles: Sequence[Sequence[float]]) -> np.ndarray:
-    """Obstacles as the C API's rows: (x, y, heading, length, width, speed[, kappa_lo,
-    kappa_hi[, s_max]]), the ones left out 0 (straight on, no stop line)."""
-    rows = [list(o) + [0.0] * (9 - len(o)) for o in obstacles]
-    return np.ascontiguousarray(np.asarray(rows, dtype=float).reshape(-1, 9))
+    """Obstacles as the C API's rows (:func:`obstacle_row`): (x, y, heading, length, width,
+    speed[, kappa_lo, kappa_hi[, s_max[, turn_lo, turn_hi[, lat, lat_max, head]]]]), the
+    ones left out 0 (straight on, no stop line, no turn bounds, no path)."""
+    rows = [obstacle_row(o) for o in obstacles]
+    return np.ascontiguousarray(np.asarray(rows, dtype=float).reshape(-1, 15 + 2 * OBS_PATH))
 
 
 class FailSafe:

@@ -117,15 +117,41 @@ def risk_check(hull, left=(), right=(), obstacles=(), LD: float = 1.0,
     return out
 
 
+OBS_PATH = 12  # points of an obstacle's path ahead (NSB_OBS_PATH, fmu/src/base/sizes.h)
+OCC_PIECES = 6  # rectangles of one occupancy at the most (NSB_OCC_PIECES, occupancy.h)
+
+
+def obstacle_row(obstacle: Sequence[float], path: Sequence[Sequence[float]] = ()) -> list:
+    """The C API's obstacle row (NSB_OBS_ROW): obstacle = (x, y, heading, length, width,
+    speed[, kappa_lo, kappa_hi[, s_max[, turn_lo, turn_hi[, lat, lat_max, head]]]]), the
+    ones left out 0, and its path ahead (at most OBS_PATH points)."""
+    head = list(obstacle)[:14] + [0.0] * (14 - min(len(obstacle), 14))
+    pts = list(path)[:OBS_PATH]
+    pad = [0.0] * (OBS_PATH - len(pts))
+    return [*head, float(len(pts)), *[p[0] for p in pts], *pad, *[p[1] for p in pts], *pad]
+
+
+def occupancy_pieces(obstacle: Sequence[float], t0: float, t1: float, a_max: float = 3.0,
+                     LD: float = 0.0, path: Sequence[Sequence[float]] = ()) -> np.ndarray:
+    """A moving obstacle's occupancy over [t0, t1] s, the FMU's own rectangles (n, 4, 2):
+    with a path ahead (its lanes' centre line from its footprint centre on), rectangles
+    along it (the lane model); else the kinematic model's one (see :func:`occupancy`)."""
+    row = obstacle_row(obstacle, path)
+    o = (C.c_double * len(row))(*row)
+    r = (C.c_double * (8 * OCC_PIECES))()
+    n = C.c_int()
+    _check(library().nsb_occupancy_api(o, t0, t1, a_max, LD, r, C.byref(n)))
+    return np.array(r[: 8 * n.value], dtype=float).reshape(n.value, 4, 2)
+
+
 def occupancy(obstacle: Sequence[float], t0: float, t1: float, a_max: float = 3.0,
               LD: float = 0.0) -> np.ndarray:
-    """A moving obstacle's occupancy over [t0, t1] s (the FMU's own rectangle, (4, 2)):
-    obstacle = (x, y, heading, length, width, speed, kappa_lo, kappa_hi[, s_max]) (s_max:
-    the furthest it may travel along its path, its stop line; 0 or left out: no bound)."""
-    o = (C.c_double * 9)(*obstacle, *([0.0] * (9 - len(obstacle))))
-    r = (C.c_double * 8)()
-    _check(library().nsb_occupancy_api(o, t0, t1, a_max, LD, r))
-    return np.array(r[:], dtype=float).reshape(4, 2)
+    """A moving obstacle's occupancy over [t0, t1] s by the kinematic model (the FMU's own
+    rectangle, (4, 2)): obstacle = (x, y, heading, length, width, speed, kappa_lo,
+    kappa_hi[, s_max[, turn_lo, turn_hi]]) (s_max: the furthest it may travel along its
+    path, its stop line; 0 or left out: no bound; turn_lo, turn_hi [rad]: how far its
+    heading may turn right and left from now, 0, 0 or left out: not given)."""
+    return occupancy_pieces(list(obstacle)[:11], t0, t1, a_max, LD)[0]
 
 
 def policy_acts(hull, left=(), right=(), obstacles=(), LD: float = 1.0) -> tuple[bool, CRisk]:

@@ -230,7 +230,8 @@ def library() -> C.CDLL:
     lib.nsb_risk_api.argtypes = [P, C.c_int, P, C.c_int, P, C.c_int, P, C.c_int, C.c_double,
                                  C.c_void_p, C.c_int, C.c_double, P, C.c_double,
                                  C.POINTER(CRisk)]
-    lib.nsb_occupancy_api.argtypes = [P, C.c_double, C.c_double, C.c_double, C.c_double, P]
+    lib.nsb_occupancy_api.argtypes = [P, C.c_double, C.c_double, C.c_double, C.c_double, P,
+                                      C.POINTER(C.c_int)]
     lib.nsb_iv_eval.argtypes = [C.c_int, C.POINTER(C.c_double), C.POINTER(C.c_double),
                                 C.POINTER(C.c_double)]
     return lib

@@ -9,6 +9,7 @@ import math
 import numpy as np
 
 from .. import road
+from ..core.geometry import OBS_PATH
 from ..fmu import FMU, Channel
 from ..road import RoadGeometry
 from ..world import Obstacle
@@ -23,12 +24,14 @@ class ControllerInputs:
     """The obstacle and road-boundary inputs of NSbSWR.fmu, resolved once."""
 
     OBS_FIELDS = ("x", "y", "theta", "length", "width", "speed", "kappa_lo", "kappa_hi",
-                  "s_max")
+                  "s_max", "turn_lo", "turn_hi", "lat", "lat_max", "head",
+                  *[f"p{a}{k}" for a in ("x", "y") for k in range(OBS_PATH)])
 
     def __init__(self, ctrl: FMU):
         # one channel per slot count in use (only the used slots are written each step)
         self._ctrl = ctrl
         self._obs_real: dict[int, Channel] = {}
+        self._obs_int: dict[int, Channel] = {}  # the paths' point counts
         self.obs_valid = ctrl.channel([f"obs[{j}].valid" for j in range(NSB_MAX_OBS)])
         self._last: list[tuple[float, ...]] | None = None
         self.counts = ctrl.channel(["obs.count", "bnd_left.count", "bnd_right.count"])
@@ -49,7 +52,7 @@ class ControllerInputs:
         change: parked cars)."""
         obs = nearest_obstacles(obs, x, y)
         rows = [(o.x, o.y, o.theta, o.length, o.width, o.speed, o.kappa_lo, o.kappa_hi,
-                 o.s_max) for o in obs]
+                 o.s_max, o.turn_lo, o.turn_hi, o.lat, o.lat_max, o.head, o.path) for o in obs]
         if rows == self._last:
             return
         n = len(rows)
@@ -58,7 +61,14 @@ class ControllerInputs:
             if ch is None:
                 ch = self._obs_real[n] = self._ctrl.channel(
                     [f"obs[{j}].{f}" for j in range(n) for f in self.OBS_FIELDS])
-            ch.set([v for r in rows for v in r])
+                self._obs_int[n] = self._ctrl.channel([f"obs[{j}].path_n" for j in range(n)])
+            vals: list[float] = []
+            for r in rows:
+                pts = r[14]
+                pad = [0.0] * (OBS_PATH - len(pts))
+                vals += [*r[:14], *[p[0] for p in pts], *pad, *[p[1] for p in pts], *pad]
+            ch.set(vals)
+            self._obs_int[n].set([len(r[14]) for r in rows])
         if self._last is None or len(self._last) != n:
             self.obs_valid.set([j < n for j in range(NSB_MAX_OBS)])
             self.n_obs = n

@@ -179,7 +179,9 @@ def read_world(world: World, pose: Pose, k: int, t: float, trace: Trace,
                              "seen": len(obs), "slots": NSB_MAX_OBS})
     for o in obs:
         obs_log.append((k, round(t, 6), o.id, o.x, o.y, o.theta, o.length, o.width, o.speed,
-                        o.s_max))
+                        o.s_max, o.kappa_lo, o.kappa_hi, o.turn_lo, o.turn_hi, o.lat,
+                        o.lat_max, o.head, ";".join(f"{x!r} {y!r}" for x, y in o.path),
+                        o.lane))
         trace.obs_rows.append((k, o.x, o.y, o.theta, o.length, o.width))
     return ev, obs
 

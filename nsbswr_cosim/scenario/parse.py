@@ -145,6 +145,9 @@ def _generate(gen: Table, sumo: SumoSetup | None, net: Network | None
     return xy
 
 
+MAX_WAYPOINTS = 64  # NSbSWR.fmu's waypoint slots (NSB_MAX_WP, fmu/src/base/sizes.h)
+
+
 def _waypoints(t: Table, sumo: SumoSetup | None, net: Network | None
                ) -> tuple[Waypoint, ...]:
     V_T = t.num("V_T", lo=0.0, strict=True)
@@ -160,6 +163,10 @@ def _waypoints(t: Table, sumo: SumoSetup | None, net: Network | None
         pts = t.array("points")
     if not pts:
         raise t.fail("points", "expected at least one waypoint")
+    if len(pts) > MAX_WAYPOINTS:
+        where = "generate" if gen is not None else "points"
+        raise t.fail(where, f"{len(pts)} waypoints, more than NSbSWR.fmu's {MAX_WAYPOINTS} "
+                     "slots" + (" (a larger spacing, or a shorter route)" if gen else ""))
     out = []
     for i, item in enumerate(pts):
         p = t.child(f"points[{i}]", item)

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 from shapely.geometry import LineString, Point
+from shapely.ops import substring
 
 from ..road import RoadGeometry
 from ..scenario import NetworkLookupError
@@ -224,8 +225,10 @@ def _route_geometry(net_file: str, mtime_ns: int, edges: tuple[str, ...],
         if k > 0:  # through the junction from the previous edge
             J = e.getFromNode().getShape()
             r_end, l_end = right[-1][-1], left[-1][-1]
-            right.append(_junction_arc(J, r_end, R[0], [l_end, L[0]]))
-            left.append(_junction_arc(J, l_end, L[0], [r_end, R[0]]))
+            r_arc = _junction_arc(J, r_end, R[0], [l_end, L[0]])
+            l_arc = _junction_arc(J, l_end, L[0], [r_end, R[0]])
+            right.append(_lane_kept(r_arc, _via_border(net, es[k - 1], e, -1), r_end, R[0]))
+            left.append(_lane_kept(l_arc, _via_border(net, es[k - 1], e, 1), l_end, L[0]))
         right.append(R)
         left.append(L)
         c0, c1 = np.array(lo.getShape()), np.array(hi.getShape())
@@ -239,6 +242,55 @@ def _route_geometry(net_file: str, mtime_ns: int, edges: tuple[str, ...],
 
     L, R, C = join(left, 0.0), join(right, 0.0), np.vstack(centre)
     return RoadGeometry(C, L, R, join(left, -LD), join(right, LD))
+
+
+def _via_border(net, a, b, side: int):  # noqa: ANN001, ANN202  (sumolib edges)
+    """The border on one side (-1: right, 1: left) of the internal lanes of the connection
+    from edge a to edge b by its rightmost (right) or leftmost (left) lane: its centre line
+    and that centre line offset by half the lane's width; None without internal lanes."""
+    conns = a.getConnections(b)
+    if not conns:
+        return None
+    c = (min if side < 0 else max)(conns, key=lambda c: c.getFromLane().getIndex())
+    via = c.getViaLaneID()
+    if not via:
+        return None
+    pts: list[tuple[float, float]] = []
+    lane = net.getLane(via)
+    for _ in range(4):  # a connection through an internal junction has two internal lanes
+        pts += [tuple(p) for p in lane.getShape()]
+        nxt = [o.getToLane() for o in lane.getOutgoing()]
+        if not nxt or not nxt[0].getID().startswith(":"):
+            break
+        lane = nxt[0]
+    centre = np.array(pts, dtype=float)
+    keep = np.r_[True, np.hypot(*np.diff(centre, axis=0).T) > 1e-6]
+    centre = centre[keep]
+    if len(centre) < 2:
+        return None
+    half = 0.5 * lane.getWidth()
+    return centre, _offset(list(map(tuple, centre)), side * half), half
+
+
+VIA_TOLERANCE = 0.05  # m: an outline this much inside a connection's lane cuts into it
+
+
+def _lane_kept(arc: np.ndarray, via, a: np.ndarray, b: np.ndarray) -> np.ndarray:  # noqa: ANN001
+    """A junction border: SUMO's junction outline between the two edges, unless it cuts into
+    the lane of the connection the route takes (a tight corner whose outline runs inside
+    the internal lane, where SUMO's own vehicles drive); then that lane's border, from the
+    incoming edge's border end a to the outgoing one's start b (projected onto it: it does
+    not step back)."""
+    if via is None:
+        return arc
+    centre, border, half = via
+    if len(arc) >= 2 and LineString(arc).distance(LineString(centre)) >= half - VIA_TOLERANCE:
+        return arc
+    line = LineString(border)
+    u0, u1 = line.project(Point(a)), line.project(Point(b))
+    if u1 - u0 < 1e-6:
+        return arc
+    return np.asarray(substring(line, u0, u1).coords, dtype=float)
 
 
 def route_points(net_file: Path, edges: list[str], lane: str | int, start: float, end: float,

@@ -23,14 +23,28 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import numpy as np
+
 from .. import frames
 from ..traffic import Obstacle
+from .paths import (
+    CHANGE_HEAD,
+    HEAD_SLACK,
+    OBS_PATH,
+    PATH_AHEAD,
+    PATH_SLACK,
+    chain_line,
+    heading_error,
+    project,
+    simplified,
+)
 
 MOVING = 0.1  # m/s: slower is standing (the FMU's own rule: |speed| <= 0.1 is static)
 TURN_AHEAD = 80.0  # m of a moving vehicle's path ahead whose turns bound its curvature
 TURN_MIN = 2.0  # m: a turn closer than this counts as made over this distance
 JUMP = 2.0  # m: a footprint centre this far from its lane near the last box moved away
 TURN_OFFSET = 0.02  # rad: a vehicle this close to its lane's direction is along it
+TURN_SLACK = 0.15  # rad: how far a vehicle's heading may stray from its lanes' (sublanes)
 # SUMO link states of a vehicle that must let the ego pass: minor, stop, red
 YIELD_STATES = ("m", "s", "r")
 YIELD_DECEL = 9.0  # m/s^2, emergency braking: a yielding vehicle that cannot stop by then may go
@@ -119,7 +133,7 @@ class SumoSession:
                  lateral_resolution: float = 0.1, gui: bool = False,
                  log_file: Path | None = None, ego_spec: EgoSpec | None = None,
                  collision_file: Path | None = None, driven: bool = False,
-                 fcd: tuple[Path, float] | None = None):
+                 fcd: tuple[Path, float] | None = None, lane_paths: bool = True):
         self.config, self.ego = Path(config), ego
         self.driven = driven  # SUMO's own driver drives the ego (no placement by the master)
         self.log_file, self.collision_file = log_file, collision_file
@@ -135,6 +149,8 @@ class SumoSession:
         self._shapes: dict[str, LaneShape] = {}  # lane polylines
         self._chains: dict[tuple[str, ...], tuple[list[float], list[float], list[float],
                                                   list[float]]] = {}  # lane chains ahead
+        self._lines: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self.lane_paths = lane_paths  # moving vehicles' occupancy follows their lanes
         # the vehicle ids after the last step (they change only there): the step's presence
         # check and the obstacle reading share one getIDList; None: ask SUMO
         self._ids: tuple[str, ...] | None = None
@@ -344,9 +360,15 @@ class SumoSession:
             cx, cy = frames.centre_from_front(fx, fy, th, dims[0])
             if math.hypot(cx - x, cy - y) <= radius:
                 v = ls.vehicle.getSpeed(vid)
-                k_lo, k_hi = self._turning(vid, th) if v > MOVING else (0.0, 0.0)
+                k_lo, k_hi, t_lo, t_hi = (self._turning(vid, th) if v > MOVING
+                                          else (0.0, 0.0, 0.0, 0.0))
+                path, lat, lat_max, head = (self._path(vid, cx, cy, th, dims)
+                                            if v > MOVING and self.lane_paths
+                                            else ((), 0.0, 0.0, 0.0))
                 s_max = self._stop_line(vid, v, priority_at) if priority_at else 0.0
-                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi, s_max))
+                out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi, s_max,
+                                    t_lo, t_hi, lat, lat_max, head, path,
+                                    ls.vehicle.getLaneID(vid)))
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
 
@@ -427,7 +449,7 @@ class SumoSession:
             got = self._chains[lanes] = (heads, starts, ends, joints)
         return got
 
-    def _turning(self, vid: str, theta: float) -> tuple[float, float]:
+    def _turning(self, vid: str, theta: float) -> tuple[float, float, float, float]:
         """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO: its lane from its
         place on, then the junction's internal lane and the next lanes of its route, up to
         TURN_AHEAD metres. Each joint of that polyline turns the heading by its angle over
@@ -436,11 +458,15 @@ class SumoSession:
         difference over TURN_MIN metres. The bounds are the least and greatest of these:
         0, 0 on a straight road (its heading, as before), one sign on a curve (the straight
         path off the curve is not predicted), both through a junction that may turn either
-        way. The FMU's occupancy of the vehicle covers every path within them."""
+        way. The FMU's occupancy of the vehicle covers every path within them. The turn
+        bounds [rad] are how far the heading of that polyline turns from the vehicle's right
+        and left, each widened by TURN_SLACK (0, 0: none, when it turns by nearly pi either
+        way): the vehicle's lanes turn it no further, so a car on a roundabout's ring is
+        not predicted to curl off it into the road that leads in."""
         ls = self.ls
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
-            return 0.0, 0.0
+            return 0.0, 0.0, 0.0, 0.0
         lanes = [lane]
         for link in ls.vehicle.getNextLinks(vid)[:3]:
             lanes += [ln for ln in (link[4], link[0]) if ln]  # via (internal), then next
@@ -449,14 +475,67 @@ class SumoSession:
         first = bisect.bisect_right(ends, pos)  # the segment the vehicle is on
         stop = bisect.bisect_right(starts, pos + TURN_AHEAD)  # the last one within reach
         if first >= stop:
-            return 0.0, 0.0
+            return 0.0, 0.0, 0.0, 0.0
         off = math.remainder(heads[first] - theta, math.tau)  # its heading against its lane's
         kappas = joints[first + 1:stop]
         if abs(off) > TURN_OFFSET:  # not along its lane: it turns onto it
             kappas = [off / TURN_MIN, *kappas]
         if not kappas:
-            return 0.0, 0.0
-        return max(min(kappas), -1.0), min(max(kappas), 1.0)
+            return 0.0, 0.0, 0.0, 0.0
+        turn = lo = hi = off  # the lanes' heading from here, against the vehicle's
+        for a, b in zip(heads[first:stop], heads[first + 1:stop]):
+            turn += math.remainder(b - a, math.tau)
+            lo, hi = min(lo, turn), max(hi, turn)
+        t_lo, t_hi = min(lo, 0.0) - TURN_SLACK, max(hi, 0.0) + TURN_SLACK
+        if t_lo < -math.pi or t_hi > math.pi:  # nearly round: not bounded but by curvature
+            t_lo = t_hi = 0.0
+        return max(min(kappas), -1.0), min(max(kappas), 1.0), t_lo, t_hi
+
+    def _path(self, vid: str, cx: float, cy: float, theta: float, dims: tuple[float, float]
+              ) -> tuple[tuple[tuple[float, float], ...], float, float, float]:
+        """A moving vehicle's path ahead for the lane model of its occupancy: the centre line
+        of its lanes (its lane from its footprint centre's place on, then the junction's
+        internal lane and the next lanes of its route, PATH_AHEAD metres), from its centre,
+        in at most OBS_PATH points (simplified: the tolerance counts into lat). ``lat``: its
+        centre's offset from its lane's centre line now, with that tolerance and
+        PATH_SLACK. It keeps its lane (a lane change into another's lane is its own to make
+        safely: it yields to that lane's traffic), so ``lat_max`` is lat, unless it is
+        changing lanes now (its heading off its lane's by more than TURN_OFFSET): then a
+        lane's width more. ``head``: how far its heading is off its lane's now, with the
+        simplified path's own heading error, HEAD_SLACK and, while it changes lanes,
+        CHANGE_HEAD. No path (empty) when its lane is not known."""
+        ls = self.ls
+        lane = ls.vehicle.getLaneID(vid)
+        if not lane:
+            return (), 0.0, 0.0, 0.0
+        lanes = [lane]
+        for link in ls.vehicle.getNextLinks(vid)[:3]:
+            lanes += [ln for ln in (link[4], link[0]) if ln]
+        line, cum = self._chain_line(tuple(lanes))
+        u0, gap = project(line, cum, cx, cy)  # its centre's place along its lanes
+        u1 = min(cum[-1], u0 + PATH_AHEAD)
+        if u1 - u0 < 1.0:
+            return (), 0.0, 0.0, 0.0
+        inner = (cum > u0) & (cum < u1)
+        xs = np.r_[cx, line[inner, 0], np.interp(u1, cum, line[:, 0])]
+        ys = np.r_[cy, line[inner, 1], np.interp(u1, cum, line[:, 1])]
+        pts, tol = simplified(xs, ys, OBS_PATH)
+        lat = gap + tol + PATH_SLACK
+        k = max(0, int(np.searchsorted(cum, u0, side="right")) - 1)  # its lane's direction
+        k = min(k, len(line) - 2)
+        along = math.atan2(line[k + 1, 1] - line[k, 1], line[k + 1, 0] - line[k, 0])
+        off = abs(math.remainder(along - theta, math.tau))
+        changing = off > TURN_OFFSET
+        head = (heading_error(np.c_[xs, ys], np.asarray(pts)) + off + HEAD_SLACK
+                + (CHANGE_HEAD if changing else 0.0))
+        return pts, lat, lat + (ls.lane.getWidth(lane) if changing else 0.0), min(head, 1.5)
+
+    def _chain_line(self, lanes: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+        """A lane chain's centre line and each point's arc length along it (read once)."""
+        got = self._lines.get(lanes)
+        if got is None:
+            got = self._lines[lanes] = chain_line([self.ls.lane.getShape(ln) for ln in lanes])
+        return got
 
     def draw_polygon(self, pid: str, points: list[tuple[float, float]], red: bool) -> None:
         """Show a reachable-space hull in SUMO (sumo-gui draws it; headless keeps it)."""

@@ -20,6 +20,7 @@
 #include "reach_pieces.c"
 #include "reach.c"
 #include "reach_avoid.c"
+#include "occupancy.c"
 #include "risk.c"
 #include "adapt.c"
 #include "plans.c"

@@ -94,11 +94,23 @@ static void gather(const ModelState *s, Env *e)
         if (!s->b[B_OBS_VALID(j)]) {
             continue; /* a disabled slot is ignored */
         }
-        const nsb_obstacle o = {s->r[R_OBS_X(j)],   s->r[R_OBS_Y(j)],   s->r[R_OBS_TH(j)],
-                                s->r[R_OBS_L(j)],   s->r[R_OBS_W(j)],   s->r[R_OBS_V(j)],
-                                s->r[R_OBS_KLO(j)], s->r[R_OBS_KHI(j)], s->r[R_OBS_SMAX(j)]};
-        e->slot[e->no] = j;
-        e->obs[e->no++] = o;
+        nsb_obstacle *o = &e->obs[e->no];
+        o->x = s->r[R_OBS_X(j)], o->y = s->r[R_OBS_Y(j)], o->th = s->r[R_OBS_TH(j)];
+        o->length = s->r[R_OBS_L(j)], o->width = s->r[R_OBS_W(j)], o->speed = s->r[R_OBS_V(j)];
+        o->kappa_lo = s->r[R_OBS_KLO(j)], o->kappa_hi = s->r[R_OBS_KHI(j)];
+        o->s_max = s->r[R_OBS_SMAX(j)];
+        o->turn_lo = s->r[R_OBS_TLO(j)], o->turn_hi = s->r[R_OBS_THI(j)];
+        o->lat = s->r[R_OBS_LAT(j)], o->lat_max = s->r[R_OBS_LATMAX(j)];
+        o->head = s->r[R_OBS_HEAD(j)];
+        o->path_n = s->i[I_OBS_PATHN(j)];
+        _Static_assert(R_OBS_PX1(0) == R_OBS_PX0(0) + NSB_MAX_OBS &&
+                           R_OBS_PY1(0) == R_OBS_PY0(0) + NSB_MAX_OBS,
+                       "a path point's field is the block of slots after the one before");
+        for (int k = 0; k < o->path_n; k++) { /* each point's field is a block of the slots */
+            o->path_x[k] = s->r[R_OBS_PX0(j) + k * NSB_MAX_OBS];
+            o->path_y[k] = s->r[R_OBS_PY0(j) + k * NSB_MAX_OBS];
+        }
+        e->slot[e->no++] = j;
     }
     e->LD = s->r[R_LD];
     e->LD_moving = s->r[R_LD_moving];

@@ -2,6 +2,8 @@
 #ifndef NSB_TYPES_H
 #define NSB_TYPES_H
 
+#include "sizes.h"
+
 /* Vehicle pose: rear-axle midpoint [m], heading [rad] counter-clockwise from +x. */
 typedef struct {
     double x, y, th;
@@ -39,6 +41,16 @@ typedef struct {
     double kappa_lo, kappa_hi;
     double s_max; /* > 0: the furthest it may travel along its path [m] (its stop line where
                    * it must yield to the vehicle); <= 0: no bound */
+    double turn_lo, turn_hi; /* bounds of how far its heading turns from now along its path
+                              * [rad] (-pi <= turn_lo <= 0 <= turn_hi <= pi: its lanes ahead
+                              * turn it no further); 0, 0: not given (the curvature alone) */
+    int path_n; /* points of its path ahead (fewer than 2: none): the centre line of the
+                 * lanes it may use, from its footprint centre on [m] */
+    double path_x[NSB_OBS_PATH], path_y[NSB_OBS_PATH];
+    double lat;     /* how far its centre may stray from that path now [m] */
+    double lat_max; /* how far it may stray at the most [m] (>= lat: the lanes beside it it
+                     * may change to; it strays further at NSB_LAT_RATE at the most) */
+    double head;    /* how far its heading may stray from its path's [rad], in [0, pi/2] */
 } nsb_obstacle;
 
 /* Everything one evaluation of the control law computes. */

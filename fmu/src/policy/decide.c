@@ -10,10 +10,24 @@
 #include "controller.h"
 #include "plant.h"
 
+/* Whether moving obstacle o, turning as its turn bounds allow (given: not both 0), comes to
+ * drive within 60 degrees of heading th. */
+static int follows_after_turning(const nsb_obstacle *o, double th)
+{
+    if (o->turn_lo == 0.0 && o->turn_hi == 0.0) {
+        return 0;
+    }
+    const double d = remainder(th - o->th, 2.0 * 3.14159265358979323846); /* the turn asked */
+    return cos(d - fmin(fmax(d, o->turn_lo), o->turn_hi)) > 0.5;
+}
+
 /* Whether standing in box end from t0 on for sp->hold seconds is clear (sp->margin) of the
  * occupancy of every moving obstacle that does not follow the vehicle (one driving its way,
- * within 60 degrees of its heading, from behind it). When it is not, r says so: not
- * verified, held_up, the obstacle met. */
+ * within 60 degrees of its heading, from behind it). One behind it whose lanes turn it in
+ * behind the vehicle (a car on the ring of a roundabout the vehicle enters) counts as far
+ * as it goes reacting and stopping (with follow_b; nsb_fs_follower_reach): the vehicle
+ * has cut in front of it. When it is not clear, r says so: not verified, held_up, the
+ * obstacle met. */
 #define HOLD_BLOCKS 8
 int nsb_fs_hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs, int no,
                       nsb_fs_result *r)
@@ -34,18 +48,30 @@ int nsb_fs_hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs,
     const double th = 0.5 * (E[2].lo + E[2].hi);
     const double cx = 0.5 * (E[0].lo + E[0].hi), cy = 0.5 * (E[1].lo + E[1].hi);
     for (int j = 0; j < no; j++) {
-        const nsb_obstacle *o = &obs[j];
-        if (!NSB_MOVING(o)) {
+        nsb_obstacle o = obs[j];
+        if (!NSB_MOVING(&o)) {
             continue;
         }
-        if (cos(o->th - th) > 0.5 && (o->x - cx) * cos(th) + (o->y - cy) * sin(th) < 0.0) {
+        const int behind = (o.x - cx) * cos(th) + (o.y - cy) * sin(th) < 0.0;
+        if (cos(o.th - th) > 0.5 && behind) {
             continue; /* a follower */
         }
+        if (behind && sp->follow_b > 0.0 && follows_after_turning(&o, th)) {
+            /* its lanes turn it in behind the stand-still: the vehicle will have cut in
+             * front of it, so it has room to react and stop (RSS), no more */
+            const double reach = nsb_fs_follower_reach(sp, o.speed);
+            o.s_max = o.s_max > 0.0 ? fmin(o.s_max, reach) : reach;
+        }
         for (int k = 0; k < HOLD_BLOCKS; k++) {
-            nsb_pt rect[4];
+            nsb_pt rect[NSB_OCC_PIECES][4];
             const double ta = t0 + k * sp->hold / HOLD_BLOCKS;
-            nsb_occupancy(o, ta, ta + sp->hold / HOLD_BLOCKS, sp->obs_a_max, sp->margin, rect);
-            if (geo_convex_intersect(hull, h, rect, 4)) {
+            const int nr = nsb_occupancy_pieces(&o, ta, ta + sp->hold / HOLD_BLOCKS, sp->obs_a_max,
+                                                sp->margin, rect);
+            int meets = 0;
+            for (int p = 0; p < nr && !meets; p++) {
+                meets = geo_convex_intersect(hull, h, rect[p], 4);
+            }
+            if (meets) {
                 r->verified = 0;
                 r->held_up = 1;
                 r->kind = NSB_RISK_OBSTACLE;

@@ -96,117 +96,12 @@ static void side(const nsb_pt *hull, int n, const nsb_pt *line, int nl, double L
     *clear = best;
 }
 
-/* The lowest x of a path of length s whose heading deviation stays within [-m s', m s']
- * (m > 0): the integral of cos(m s') while m s' <= pi, then cos = -1. */
-static double path_x_min(double m, double s)
-{
-    const double pi = 3.14159265358979323846;
-    return m * s <= pi ? sin(m * s) / m : -(s - pi / m);
-}
-
-/* The furthest lateral offset to one side of a path of length s whose heading deviation
- * stays within [-a s', b s'] (a, b >= 0; b towards that side): the integral of the largest
- * sine, sin(b s') up to pi/2 and 1 beyond, while the other way has not turned past pi
- * (a s' <= pi, where its sines are <= 0); after that, 1. */
-static double path_y_max(double b, double a, double s)
-{
-    const double pi = 3.14159265358979323846, half_pi = 0.5 * pi;
-    const double s_turn = a > 0.0 ? fmin(s, pi / a) : s; /* the other way turned past pi */
-    double y = s - s_turn;
-    if (b > 0.0) {
-        y += b * s_turn <= half_pi ? (1.0 - cos(b * s_turn)) / b
-                                   : 1.0 / b + (s_turn - half_pi / b);
-    }
-    return y;
-}
-
-/* nsb_occupancy with the heading's cosine c and sine s given (a caller checking many time
- * blocks of one obstacle computes them once). */
-static void occupancy(const nsb_obstacle *o, double c, double s, double t0, double t1,
-                      double a_max, double LD, nsb_pt r[4])
-{
-    double s0 = o->speed * t0 - 0.5 * a_max * t0 * t0;
-    double s1 = o->speed * t1 + 0.5 * a_max * t1 * t1;
-    if (o->speed >= 0.0 && a_max > 0.0 && t0 * a_max > o->speed) {
-        s0 = 0.5 * o->speed * o->speed / a_max; /* stopped by then: it does not reverse */
-    }
-    if (o->speed >= 0.0 && s0 < 0.0) {
-        s0 = 0.0;
-    }
-    if (o->s_max > 0.0 && o->speed >= 0.0) { /* it stops at its stop line: no further */
-        s1 = fmin(s1, o->s_max);
-        s0 = fmin(s0, s1);
-    }
-    const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
-    if (lo == 0.0 && hi == 0.0) { /* its footprint swept along its heading */
-        const double mid = 0.5 * (s0 + s1), ext = s1 - s0;
-        geo_rect(o->x + c * mid, o->y + s * mid, o->th, o->length + ext, o->width, LD, r);
-        return;
-    }
-    const double half_pi = 0.5 * 3.14159265358979323846;
-    const double L2 = 0.5 * o->length, W2 = 0.5 * o->width, R = hypot(L2, W2);
-    if (o->speed >= 0.0 && s0 >= 0.0 && (o->kappa_lo > 0.0 || o->kappa_hi < 0.0) &&
-        fmax(fabs(o->kappa_lo), fabs(o->kappa_hi)) * s1 <= half_pi) {
-        /* a path that turns one way only (curvature within [a, b], 0 < a <= b, mirrored
-         * for a right turn), by less than pi/2: its heading deviation phi(s') lies in
-         * [a s', b s'] within [0, pi/2], where cos falls and sin rises with phi, so each
-         * coordinate of its centre lies between those of the two arcs of curvature a and b
-         * (both increase with s there) */
-        const double sg = o->kappa_lo > 0.0 ? 1.0 : -1.0;
-        const double a = sg > 0.0 ? o->kappa_lo : -o->kappa_hi;
-        const double b = sg > 0.0 ? o->kappa_hi : -o->kappa_lo;
-        const double x_lo = sin(b * s0) / b, x_hi = sin(a * s1) / a;
-        const double y_lo = (1.0 - cos(a * s0)) / a, y_hi = (1.0 - cos(b * s1)) / b;
-        const double p0 = a * s0, p1 = b * s1; /* the footprint's heading deviations */
-        const double tx = atan2(W2, L2), ty = atan2(L2, W2);
-        const double hx = (p0 <= tx && tx <= p1) ? R
-                          : fmax(L2 * cos(p0) + W2 * sin(p0), L2 * cos(p1) + W2 * sin(p1));
-        const double hy = (p0 <= ty && ty <= p1) ? R
-                          : fmax(L2 * sin(p0) + W2 * cos(p0), L2 * sin(p1) + W2 * cos(p1));
-        const double mx = 0.5 * (x_lo + x_hi), my = sg * 0.5 * (y_lo + y_hi);
-        const double len = (x_hi - x_lo) + 2.0 * hx, wid = (y_hi - y_lo) + 2.0 * hy;
-        geo_rect(o->x + c * mx - s * my, o->y + s * mx + c * my, o->th,
-                 len * (1.0 + 1e-12) + 1e-9, wid * (1.0 + 1e-12) + 1e-9, LD, r);
-        return;
-    }
-    /* in the obstacle's frame: where its centre can be (x along its heading, y to its
-     * left), then its footprint turned by up to the largest heading deviation */
-    const double m = fmax(-lo, hi);
-    double x_lo, x_hi, S;
-    if (o->speed < 0.0 || s0 < 0.0) { /* reversing: either way */
-        S = fmax(fabs(s0), fabs(s1));
-        x_lo = -S, x_hi = S;
-    } else {
-        S = s1;
-        x_lo = fmin(path_x_min(m, s0), path_x_min(m, s1)), x_hi = s1;
-    }
-    const double y_hi = path_y_max(hi, -lo, S), y_lo = -path_y_max(-lo, hi, S);
-    const double phi = m * S; /* the largest heading deviation */
-    double hx = R, hy = R;
-    if (phi < half_pi) {
-        hx = phi >= atan2(W2, L2) ? R : L2 * cos(phi) + W2 * sin(phi);
-        hy = phi >= atan2(L2, W2) ? R : L2 * sin(phi) + W2 * cos(phi);
-    }
-    const double mx = 0.5 * (x_lo + x_hi), my = 0.5 * (y_lo + y_hi);
-    /* a hair more than the exact extent covers the rounding of the terms above */
-    const double len = (x_hi - x_lo) + 2.0 * hx, wid = (y_hi - y_lo) + 2.0 * hy;
-    geo_rect(o->x + c * mx - s * my, o->y + s * mx + c * my, o->th, len * (1.0 + 1e-12) + 1e-9,
-             wid * (1.0 + 1e-12) + 1e-9, LD, r);
-}
-
-void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
-                   nsb_pt r[4])
-{
-    occupancy(o, cos(o->th), sin(o->th), t0, t1, a_max, LD, r);
-}
-
 int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int *first,
                     int *last, double *clear, nsb_pt *pa, nsb_pt *pb)
 {
     int count = 0;
     *first = *last = -1;
     *clear = INFINITY;
-    const double c = cos(o->th), s = sin(o->th);
     for (int k = 0; k < mv->steps; k++) {
         const double *A = mv->apriori + 6 * k;
         nsb_pt pts[12];
@@ -216,9 +111,16 @@ int nsb_risk_moving(const nsb_motion *mv, const nsb_obstacle *o, double LD, int 
             continue;
         }
         /* the obstacle's occupancy over [t0, t1] with |acceleration| <= a_max */
-        nsb_pt r[4], a, b;
-        occupancy(o, c, s, k * mv->dt, (k + 1) * mv->dt, mv->a_max, LD, r);
-        const double d = rect_clearance(pts, np, r, &a, &b);
+        nsb_pt r[NSB_OCC_PIECES][4], a = {0.0, 0.0}, b = {0.0, 0.0};
+        const int nr = nsb_occupancy_pieces(o, k * mv->dt, (k + 1) * mv->dt, mv->a_max, LD, r);
+        double d = INFINITY;
+        for (int p = 0; p < nr; p++) {
+            nsb_pt pa, pb;
+            const double dp = rect_clearance(pts, np, r[p], &pa, &pb);
+            if (dp < d) {
+                d = dp, a = pa, b = pb;
+            }
+        }
         if (d <= 0.0) {
             count++;
             *first = *first < 0 ? k : *first;

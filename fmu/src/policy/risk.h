@@ -8,6 +8,7 @@
 #include <math.h>
 
 #include "geometry.h"
+#include "occupancy.h"
 #include "sizes.h"
 #include "types.h"
 
@@ -53,15 +54,6 @@ typedef struct {
 int nsb_risk_check(const nsb_pt *hull, int n, const nsb_pt *left, int nl, const nsb_pt *right,
                    int nr, const nsb_obstacle *obs, int no, double LD, const nsb_motion *mv,
                    nsb_risk *out);
-
-/* The occupancy of a moving obstacle over [t0, t1] s from now, grown by LD: a rectangle
- * (counter-clockwise) holding its footprint at every speed profile with |acceleration| <=
- * a_max that does not reverse (a reversing one: either way along the path) and every path
- * whose heading stays within the curvature bounds, no further along its path than s_max
- * when that is given (a vehicle that must yield stops at its stop line). Straight (both
- * bounds 0): its footprint swept along its heading. */
-void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
-                   nsb_pt r[4]);
 
 /* One moving obstacle against the per-step footprints: the number of overlapping steps,
  * the first and last of them (-1 if none), the smallest clearance (<= 0: minus the
