@@ -152,7 +152,8 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
         _model_warning(scn, trace)
         junctions = getattr(world, "junctions", list)()
         # the junction box goes to the FMU only for its rule: no footprint test per sample else
-        ahead = JunctionAhead(junctions if scn.failsafe.junction_box else [], scn.vehicle)
+        boxes = getattr(world, "conflict_areas", list)() if scn.failsafe.junction_box else []
+        ahead = JunctionAhead(boxes, scn.vehicle)
         ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus, ahead)
         referee = Judge(scn, junctions)
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)

@@ -38,6 +38,7 @@ class World(Protocol):
     def place_ego(self, x: float, y: float, theta: float, speed: float) -> None: ...
     def draw_hull(self, name: str, hull: list[list[float]], risk: bool) -> None: ...
     def junctions(self) -> list[list[tuple[float, float]]]: ...
+    def conflict_areas(self) -> list[list[tuple[float, float]]]: ...
     def lane_offsets(self, points: list[tuple[float, float]]
                      ) -> list[tuple[float, float]]: ...
     def close(self) -> None: ...
@@ -78,6 +79,9 @@ class ScenarioWorld:
         pass
 
     def junctions(self) -> list[list[tuple[float, float]]]:
+        return []
+
+    def conflict_areas(self) -> list[list[tuple[float, float]]]:
         return []
 
     def lane_offsets(self, points: list[tuple[float, float]]
@@ -142,6 +146,10 @@ class SumoWorld:
 
         # the junctions of the route the ego enters with priority (others there yield)
         self._priority = priority_junctions(self.cfg.net, list(self.cfg.route))
+        from shapely.geometry import Polygon
+
+        # a vehicle creeping into the ego's junction box there yields short of it
+        self.session.conflicts = [Polygon(b) for b in self.conflict_areas()]
 
     def start(self, x: float, y: float, theta: float) -> None:
         self.session.start()
@@ -178,6 +186,12 @@ class SumoWorld:
         from .sumo.network import route_junctions
 
         return route_junctions(self.cfg.net, list(self.cfg.route))
+
+    def conflict_areas(self) -> list[list[tuple[float, float]]]:
+        """Where the ego's path crosses each junction of its route (the junction box)."""
+        from .sumo.network import route_conflict_areas
+
+        return route_conflict_areas(self.cfg.net, list(self.cfg.route))
 
     def lane_offsets(self, points: list[tuple[float, float]]
                      ) -> list[tuple[float, float]]:

@@ -278,9 +278,9 @@ VIA_TOLERANCE = 0.05  # m: an outline this much inside a connection's lane cuts 
 def _lane_kept(arc: np.ndarray, via, a: np.ndarray, b: np.ndarray) -> np.ndarray:  # noqa: ANN001
     """A junction border: SUMO's junction outline between the two edges, unless it cuts into
     the lane of the connection the route takes (a tight corner whose outline runs inside
-    the internal lane, where SUMO's own vehicles drive); then that lane's border, from the
-    incoming edge's border end a to the outgoing one's start b (projected onto it: it does
-    not step back)."""
+    the internal lane, where SUMO's own vehicles drive); then that lane's border between the
+    projections of the incoming edge's border end a and the outgoing one's start b, joined
+    to a and b themselves (no step back or sideways where they meet)."""
     if via is None:
         return arc
     centre, border, half = via
@@ -290,7 +290,9 @@ def _lane_kept(arc: np.ndarray, via, a: np.ndarray, b: np.ndarray) -> np.ndarray
     u0, u1 = line.project(Point(a)), line.project(Point(b))
     if u1 - u0 < 1e-6:
         return arc
-    return np.asarray(substring(line, u0, u1).coords, dtype=float)
+    pts = np.asarray(substring(line, u0, u1).coords, dtype=float)
+    pts[0], pts[-1] = a, b  # joined to the edges' own borders, without a step sideways
+    return pts
 
 
 def route_points(net_file: Path, edges: list[str], lane: str | int, start: float, end: float,
@@ -336,6 +338,51 @@ def lane_points(net_file: Path, lane: str, start: float, end: float, spacing: fl
     end = min(end, line.length)
     n = int(np.floor((end - start) / spacing + 1e-9)) + 1
     return [(p.x, p.y) for p in (line.interpolate(start + i * spacing) for i in range(n))]
+
+
+CORRIDOR = 1.0  # m: the ego's corridor through a junction reaches this far past its lane
+ROUND_ENTRY = 12.0  # m of the path into a roundabout's junction that its box covers
+
+
+def route_conflict_areas(net_file: Path, edges: list[str]) -> list[list[tuple[float, float]]]:
+    """Where the route's path crosses each junction it passes through: the junction's
+    shape within the route's corridor (its lane chain, as wide as its widest lane and
+    CORRIDOR more a side), as the convex hull of that (the junction box the ego must not
+    stop in). A roundabout's junctions follow one another round the ring: there the box
+    covers the first ROUND_ENTRY metres of the path into the junction (where it meets the
+    ring's traffic), so that the ego may stop on the ring beyond it, as in a queue."""
+    from shapely.geometry import Polygon
+
+    net = read_net(net_file)
+    line, widths = lane_chain(net_file, edges, "right")
+    path = LineString(line)
+    half = 0.5 * max(widths) + CORRIDOR
+    ring = {n for r in net.getRoundabouts() for n in r.getNodes()}  # node ids
+    out = []
+    for e in _edges(net, net_file, edges)[:-1]:
+        node = e.getToNode()
+        shape = node.getShape()
+        if len(shape) < 3:
+            continue
+        junction = Polygon([(x, y) for x, y, *_ in shape]).buffer(0)
+        inside = path.intersection(junction)
+        if inside.is_empty:
+            continue
+        u0 = min(path.project(Point(p)) for p in _coords(inside))
+        u1 = max(path.project(Point(p)) for p in _coords(inside))
+        if node.getID() in ring:  # a roundabout's: its entry, not the ring round to the next
+            u1 = min(u1, u0 + ROUND_ENTRY)
+        area = substring(path, u0, u1).buffer(half, cap_style="flat").intersection(junction)
+        if area.is_empty or area.area < 1e-6:
+            continue
+        out.append([(float(x), float(y)) for x, y in area.convex_hull.exterior.coords[:-1]])
+    return out
+
+
+def _coords(geom) -> list[tuple[float, float]]:  # noqa: ANN001  (a shapely geometry)
+    """Every vertex of a (multi-part) geometry."""
+    parts = getattr(geom, "geoms", [geom])
+    return [c for g in parts for c in g.coords]
 
 
 def route_junctions(net_file: Path, edges: list[str]) -> list[list[tuple[float, float]]]:

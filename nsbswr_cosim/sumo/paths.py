@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from shapely.geometry import LineString
+from shapely.geometry import LineString, Point
 
 PATH_AHEAD = 80.0  # m of a moving vehicle's lanes ahead given as its path
 PATH_SLACK = 0.2  # m: how far a vehicle's centre may stray beyond its offset now
@@ -45,15 +45,43 @@ def simplified(xs: np.ndarray, ys: np.ndarray, most: int
     return tuple((float(x), float(y)) for x, y in coords), tol
 
 
-def chain_line(shapes: list) -> tuple[np.ndarray, np.ndarray]:
-    """Lane shapes joined into one centre line (points repeated at the joints dropped), and
-    each point's arc length along it."""
+def yield_bound(path, conflicts: list, speed: float, length: float, decel: float,
+                lane: str, junction: str, yielding: bool) -> float:  # noqa: ANN001
+    """How far a vehicle that must yield to the ego at the junction where the ego has
+    priority may go along its path (an s_max): up to where its front would enter the ego's
+    junction box, if it can still stop there at ``decel``. It yields on its way there
+    (``yielding``: its next link's state) or inside that junction already: SUMO's drivers
+    creep past their stop line up to the conflict. 0 (no bound) otherwise, when its path
+    meets no box, or when it is too fast to stop short of it."""
+    inside = lane.startswith(":") and lane[1:].rsplit("_", 2)[0] == junction
+    if not (yielding or inside) or len(path) < 2:
+        return 0.0
+    line = LineString(path)
+    best = math.inf
+    for box in conflicts:
+        cut = line.intersection(box)
+        if not cut.is_empty:
+            parts = getattr(cut, "geoms", [cut])
+            best = min(best, min(line.project(Point(c)) for g in parts for c in g.coords))
+    d = best - 0.5 * length
+    if not math.isfinite(best) or d <= 0.0 or speed * speed > 2.0 * decel * d:
+        return 0.0
+    return d
+
+
+def chain_line(shapes: list, back: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Lane shapes joined into one centre line (points repeated at the joints dropped),
+    reaching ``back`` metres behind its start along its first segment, and each point's arc
+    length along it."""
     pts: list[tuple[float, float]] = []
     for shape in shapes:
         for p in shape:
             if not pts or math.hypot(p[0] - pts[-1][0], p[1] - pts[-1][1]) > 1e-6:
                 pts.append((p[0], p[1]))
     line = np.array(pts, dtype=float)
+    if back > 0.0 and len(line) >= 2:
+        d = line[1] - line[0]
+        line = np.vstack([line[0] - back * d / max(float(np.hypot(*d)), 1e-12), line])
     return line, np.r_[0.0, np.cumsum(np.hypot(*np.diff(line, axis=0).T))]
 
 

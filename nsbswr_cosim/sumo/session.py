@@ -27,17 +27,7 @@ import numpy as np
 
 from .. import frames
 from ..traffic import Obstacle
-from .paths import (
-    CHANGE_HEAD,
-    HEAD_SLACK,
-    OBS_PATH,
-    PATH_AHEAD,
-    PATH_SLACK,
-    chain_line,
-    heading_error,
-    project,
-    simplified,
-)
+from . import paths
 
 MOVING = 0.1  # m/s: slower is standing (the FMU's own rule: |speed| <= 0.1 is static)
 TURN_AHEAD = 80.0  # m of a moving vehicle's path ahead whose turns bound its curvature
@@ -149,8 +139,9 @@ class SumoSession:
         self._shapes: dict[str, LaneShape] = {}  # lane polylines
         self._chains: dict[tuple[str, ...], tuple[list[float], list[float], list[float],
                                                   list[float]]] = {}  # lane chains ahead
-        self._lines: dict[tuple[str, ...], tuple[np.ndarray, np.ndarray]] = {}
+        self._lines: dict[tuple[tuple[str, ...], float], tuple[np.ndarray, np.ndarray]] = {}
         self.lane_paths = lane_paths  # moving vehicles' occupancy follows their lanes
+        self.conflicts: list = []  # the ego's junction boxes (shapely), set by the world
         # the vehicle ids after the last step (they change only there): the step's presence
         # check and the obstacle reading share one getIDList; None: ask SUMO
         self._ids: tuple[str, ...] | None = None
@@ -342,10 +333,9 @@ class SumoSession:
 
     def obstacles(self, x: float, y: float, radius: float, priority_at: str | None = None
                   ) -> list[Obstacle]:
-        """Vehicles other than the ego whose centre is within radius of (x, y), nearest
-        first. ``priority_at``: the junction the ego enters with priority, where a vehicle
-        whose next link into it must yield (and that can still stop) gets its stop line
-        as the bound of how far it goes (``Obstacle.s_max``)."""
+        """Vehicles but the ego with their centre within radius of (x, y), nearest first.
+        ``priority_at``: the junction the ego enters with priority, where a vehicle that must
+        yield gets its stop line, or its path's entry into the ego's box, as s_max."""
         ls = self.ls
         out = []
         ids = self._ids if self._ids is not None else ls.vehicle.getIDList()
@@ -366,6 +356,10 @@ class SumoSession:
                                             if v > MOVING and self.lane_paths
                                             else ((), 0.0, 0.0, 0.0))
                 s_max = self._stop_line(vid, v, priority_at) if priority_at else 0.0
+                if priority_at and path and self.conflicts:  # SUMO's drivers creep past it
+                    s_max = paths.yield_bound(path, self.conflicts, v, dims[0], YIELD_DECEL,
+                                              ls.vehicle.getLaneID(vid), priority_at,
+                                              s_max > 0.0) or s_max
                 out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi, s_max,
                                     t_lo, t_hi, lat, lat_max, head, path,
                                     ls.vehicle.getLaneID(vid)))
@@ -373,10 +367,9 @@ class SumoSession:
         return out
 
     def _stop_line(self, vid: str, speed: float, junction: str) -> float:
-        """How far a vehicle may go when its next link is into ``junction`` and must yield
-        there (minor, stop or red; SUMO's link state): to its stop line (the end of its
-        lane) [m], if it can still stop there at YIELD_DECEL; else 0 (no bound: a vehicle
-        already in a junction, on a link with priority, or too fast to stop, may go on)."""
+        """How far a vehicle whose next link is into ``junction`` and must yield there
+        (minor, stop, red) may go: to its stop line [m], if it can still stop there at
+        YIELD_DECEL; else 0 (no bound: in a junction, with priority, or too fast)."""
         ls = self.ls
         lane = ls.vehicle.getLaneID(vid)
         if not lane or lane.startswith(":"):
@@ -450,19 +443,14 @@ class SumoSession:
         return got
 
     def _turning(self, vid: str, theta: float) -> tuple[float, float, float, float]:
-        """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO: its lane from its
-        place on, then the junction's internal lane and the next lanes of its route, up to
-        TURN_AHEAD metres. Each joint of that polyline turns the heading by its angle over
-        the mean of the two segments beside it (the local curvature of the arc the shape
-        samples); a vehicle more than TURN_OFFSET off its lane's direction turns by the
-        difference over TURN_MIN metres. The bounds are the least and greatest of these:
-        0, 0 on a straight road (its heading, as before), one sign on a curve (the straight
-        path off the curve is not predicted), both through a junction that may turn either
-        way. The FMU's occupancy of the vehicle covers every path within them. The turn
-        bounds [rad] are how far the heading of that polyline turns from the vehicle's right
-        and left, each widened by TURN_SLACK (0, 0: none, when it turns by nearly pi either
-        way): the vehicle's lanes turn it no further, so a car on a roundabout's ring is
-        not predicted to curl off it into the road that leads in."""
+        """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO (its lane from its
+        place on, the junction's internal lane, the next lanes of its route, TURN_AHEAD m):
+        each joint's turn over the mean of the segments beside it; a vehicle more than
+        TURN_OFFSET off its lane's direction turns by the difference over TURN_MIN metres.
+        0, 0 on a straight road, one sign on a curve, both through a junction that may turn
+        either way. The turn bounds [rad]: how far that polyline turns it right and left,
+        widened by TURN_SLACK (0, 0: none, when nearly pi either way), so that a car on a
+        roundabout's ring is not predicted to curl off it into the road that leads in."""
         ls = self.ls
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
@@ -498,12 +486,10 @@ class SumoSession:
         internal lane and the next lanes of its route, PATH_AHEAD metres), from its centre,
         in at most OBS_PATH points (simplified: the tolerance counts into lat). ``lat``: its
         centre's offset from its lane's centre line now, with that tolerance and
-        PATH_SLACK. It keeps its lane (a lane change into another's lane is its own to make
-        safely: it yields to that lane's traffic), so ``lat_max`` is lat, unless it is
-        changing lanes now (its heading off its lane's by more than TURN_OFFSET): then a
-        lane's width more. ``head``: how far its heading is off its lane's now, with the
-        simplified path's own heading error, HEAD_SLACK and, while it changes lanes,
-        CHANGE_HEAD. No path (empty) when its lane is not known."""
+        PATH_SLACK. It keeps its lane (a lane change is its own to make safely), so
+        ``lat_max`` is lat, or a lane's width more while it changes lanes (its heading off
+        its lane's by TURN_OFFSET); ``head``: that offset, the path's own heading error,
+        HEAD_SLACK and CHANGE_HEAD while it changes lanes. Empty when its lane is unknown."""
         ls = self.ls
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
@@ -511,30 +497,32 @@ class SumoSession:
         lanes = [lane]
         for link in ls.vehicle.getNextLinks(vid)[:3]:
             lanes += [ln for ln in (link[4], link[0]) if ln]
-        line, cum = self._chain_line(tuple(lanes))
-        u0, gap = project(line, cum, cx, cy)  # its centre's place along its lanes
-        u1 = min(cum[-1], u0 + PATH_AHEAD)
+        line, cum = self._chain_line(tuple(lanes), dims[0])
+        u0, gap = paths.project(line, cum, cx, cy)  # its centre's place along its lanes
+        u1 = min(cum[-1], u0 + paths.PATH_AHEAD)
         if u1 - u0 < 1.0:
             return (), 0.0, 0.0, 0.0
         inner = (cum > u0) & (cum < u1)
         xs = np.r_[cx, line[inner, 0], np.interp(u1, cum, line[:, 0])]
         ys = np.r_[cy, line[inner, 1], np.interp(u1, cum, line[:, 1])]
-        pts, tol = simplified(xs, ys, OBS_PATH)
-        lat = gap + tol + PATH_SLACK
+        pts, tol = paths.simplified(xs, ys, paths.OBS_PATH)
+        lat = gap + tol + paths.PATH_SLACK
         k = max(0, int(np.searchsorted(cum, u0, side="right")) - 1)  # its lane's direction
         k = min(k, len(line) - 2)
         along = math.atan2(line[k + 1, 1] - line[k, 1], line[k + 1, 0] - line[k, 0])
         off = abs(math.remainder(along - theta, math.tau))
         changing = off > TURN_OFFSET
-        head = (heading_error(np.c_[xs, ys], np.asarray(pts)) + off + HEAD_SLACK
-                + (CHANGE_HEAD if changing else 0.0))
+        head = (paths.heading_error(np.c_[xs, ys], np.asarray(pts)) + off + paths.HEAD_SLACK
+                + (paths.CHANGE_HEAD if changing else 0.0))
         return pts, lat, lat + (ls.lane.getWidth(lane) if changing else 0.0), min(head, 1.5)
 
-    def _chain_line(self, lanes: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
-        """A lane chain's centre line and each point's arc length along it (read once)."""
-        got = self._lines.get(lanes)
+    def _chain_line(self, lanes: tuple[str, ...], back: float
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """:func:`paths.chain_line` of a lane chain, read once."""
+        got = self._lines.get((lanes, back))
         if got is None:
-            got = self._lines[lanes] = chain_line([self.ls.lane.getShape(ln) for ln in lanes])
+            shapes = [self.ls.lane.getShape(ln) for ln in lanes]
+            got = self._lines[(lanes, back)] = paths.chain_line(shapes, back)
         return got
 
     def draw_polygon(self, pid: str, points: list[tuple[float, float]], red: bool) -> None:

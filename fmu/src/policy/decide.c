@@ -21,6 +21,13 @@ static int follows_after_turning(const nsb_obstacle *o, double th)
     return cos(d - fmin(fmax(d, o->turn_lo), o->turn_hi)) > 0.5;
 }
 
+int nsb_fs_follows_lanes(const nsb_pose *e, const nsb_obstacle *o)
+{
+    const int behind = (o->x - e->x) * cos(e->th) + (o->y - e->y) * sin(e->th) < 0.0;
+    return behind && o->speed > 0.0 &&
+           (cos(o->th - e->th) > 0.5 || follows_after_turning(o, e->th));
+}
+
 /* Whether standing in box end from t0 on for sp->hold seconds is clear (sp->margin) of the
  * occupancy of every moving obstacle that does not follow the vehicle (one driving its way,
  * within 60 degrees of its heading, from behind it). One behind it whose lanes turn it in
@@ -129,6 +136,51 @@ static int plan_ok(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
            no_closer(sp, x0, c, w->left, w->nl, w->right, w->nr, w->obs, w->no, r);
 }
 
+/* The nominal pose where a plan from c ends (its commands integrated, arc by arc). */
+static nsb_pose plan_end(const nsb_pose *c, const nsb_fs_plan *plan, double l_b, double dt)
+{
+    nsb_pose p = *c;
+    for (int j = 0; j < plan->n; j++) {
+        const double ds = plan->V[j] * dt, k = plan->tg[j] / l_b;
+        if (fabs(k * ds) < 1e-9) {
+            p.x += ds * cos(p.th), p.y += ds * sin(p.th);
+        } else {
+            const double th = p.th + k * ds;
+            p.x += (sin(th) - sin(p.th)) / k, p.y -= (cos(th) - cos(p.th)) / k;
+            p.th = th;
+        }
+    }
+    return p;
+}
+
+/* The obstacles for a plan through the junction box that merges into a stream (a
+ * roundabout's ring, a priority road): a moving one that the plan's end leaves behind the
+ * vehicle, driving its way there (now, or once its lanes turn it: follows_after_turning),
+ * and that is not following it already, has the vehicle cut in front of it: it is checked
+ * as far as it goes reacting and stopping (nsb_fs_follower_reach, as a lane change's
+ * follower is), no further. The others as given. In buf when any changes. */
+static const nsb_obstacle *cut_in_at_end(const nsb_fs_spec *sp, const nsb_pose *c,
+                                         const nsb_fs_plan *plan, double l_b,
+                                         const nsb_obstacle *obs, int no, nsb_obstacle *buf)
+{
+    if (!(sp->follow_b > 0.0) || no <= 0) {
+        return obs;
+    }
+    const nsb_pose e = plan_end(c, plan, l_b, sp->dt);
+    int changed = 0;
+    for (int j = 0; j < no; j++) {
+        buf[j] = obs[j];
+        const nsb_obstacle *o = &obs[j];
+        if (!NSB_MOVING(o) || nsb_fs_follows(c, o) || !nsb_fs_follows_lanes(&e, o)) {
+            continue;
+        }
+        const double reach = nsb_fs_follower_reach(sp, o->speed);
+        buf[j].s_max = o->s_max > 0.0 ? fmin(o->s_max, reach) : reach;
+        changed = 1;
+    }
+    return changed ? buf : obs;
+}
+
 /* A plan through the junction box from the command (V0, tg0) to a stop beyond it, clear of
  * the obstacles (moving ones by their occupancy) with the stand-still after it clear for
  * sp->hold: the way out is free of the traffic. Not of the road borders: an open-loop
@@ -140,28 +192,46 @@ static int through_ok(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit
                       const nsb_iv x0[3], const nsb_pose *c, double V0, double tg0,
                       const fs_world *w, nsb_fs_plan *scratch, nsb_fs_result *r)
 {
-    const fs_world traffic = {NULL, NULL, 0, 0, w->obs, w->no};
-    return nsb_fs_make_through(sp, nav, orbit, c, V0, tg0, scratch) >= 0 &&
-           plan_ok(sp, x0, c, scratch, &traffic, r) &&
-           nsb_fs_hold_clear(sp, r->t_stop, w->obs, w->no, r) && !nsb_fs_ends_in_box(sp, r);
+    if (nsb_fs_make_through(sp, nav, orbit, c, V0, tg0, scratch) < 0) {
+        return 0;
+    }
+    nsb_obstacle buf[NSB_MAX_OBS];
+    const nsb_obstacle *obs = cut_in_at_end(sp, c, scratch, nav->lim.l_b, w->obs, w->no, buf);
+    const fs_world traffic = {NULL, NULL, 0, 0, obs, w->no};
+    return plan_ok(sp, x0, c, scratch, &traffic, r) &&
+           nsb_fs_hold_clear(sp, r->t_stop, obs, w->no, r) && !nsb_fs_ends_in_box(sp, r);
 }
 
 /* The command (V0, tg0) followed by a verified stop that the moving obstacles leave alone
- * for sp->hold (A); a stop that would end in the junction box does not count: then the
- * command goes only if a plan through the box verifies (the way out clear). */
+ * for sp->hold (A); a stop that would end in the junction box, or one that traffic may come
+ * to while it stands there, does not count: then, with a junction box ahead, the command
+ * goes only if a plan through the box verifies (the way out clear). */
 static int command_ok(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit *orbit,
                       const nsb_iv x0[3], const nsb_pose *c, double V0, double tg0,
                       const fs_world *w, nsb_fs_plan *scratch, nsb_fs_result *r, int *through)
 {
     *through = 0;
     if (nsb_fs_make(nav, orbit, c, V0, tg0, sp->b, sp->dt, scratch) < 0 ||
-        !plan_ok(sp, x0, c, scratch, w, r) || !nsb_fs_hold_clear(sp, r->t_stop, w->obs, w->no, r)) {
+        !plan_ok(sp, x0, c, scratch, w, r)) {
         return 0;
     }
-    if (!nsb_fs_ends_in_box(sp, r)) {
+    const int clear = nsb_fs_hold_clear(sp, r->t_stop, w->obs, w->no, r);
+    if (clear && !nsb_fs_ends_in_box(sp, r)) {
         return 1;
     }
-    return *through = through_ok(sp, nav, orbit, x0, c, V0, tg0, w, scratch, r);
+    if (!clear && !(sp->box && sp->box_n >= 3)) {
+        return 0;
+    }
+    /* a stop in the junction box, or one where crossing traffic may come (at a
+     * roundabout's entry): the command goes if a plan through the box verifies */
+    const nsb_fs_result stopped = *r;
+    if (through_ok(sp, nav, orbit, x0, c, V0, tg0, w, scratch, r)) {
+        return *through = 1;
+    }
+    if (!clear) {
+        *r = stopped; /* what held it up: the stop's */
+    }
+    return 0;
 }
 
 /* B: braking now along the law's path from speed Vb, when it verifies and does not end in
