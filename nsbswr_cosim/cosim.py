@@ -150,12 +150,12 @@ def _run(scn: Scenario, out_dir: Path, seed: int | None, progress: bool,
                      if sumo else ScenarioWorld(scn))
         _fit_warning(scn, world, trace)
         _model_warning(scn, trace)
-        junctions = getattr(world, "junctions", list)()
-        # the junction box goes to the FMU only for its rule: no footprint test per sample else
-        boxes = getattr(world, "conflict_areas", list)() if scn.failsafe.junction_box else []
-        ahead = JunctionAhead(boxes, scn.vehicle)
+        # where the ego's path crosses each junction of its route: the box the FMU must not
+        # stop in (given only for its rule), and where the judge times its standing
+        boxes = getattr(world, "conflict_areas", list)()
+        ahead = JunctionAhead(boxes if scn.failsafe.junction_box else [], scn.vehicle)
         ch, inputs, geom, pose, plant = _start(scn, seed, world, sink, fmus, ahead)
-        referee = Judge(scn, junctions)
+        referee = Judge(scn, boxes)
         bar = tqdm(total=n_steps, desc=scn.id, unit="step", disable=not progress, leave=False)
         for k in range(n_steps + 1):
             t = k * scn.dt

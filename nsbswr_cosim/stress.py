@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-KINDS = ("grid", "spider", "rand")
+KINDS = ("grid", "spider", "rand")  # netgenerate's; and "roundabout" (every tenth seed)
 
 
 @dataclass(frozen=True)
@@ -50,9 +50,56 @@ def _sumo_bin(tool: str) -> Path:
     return exe
 
 
+def roundabout(lanes: int, seed: int, out: Path) -> Path:
+    """Write a roundabout network with netconvert: a ring of random radius (14-22 m, one or
+    two lanes, 4.5 or 4 m each) with 3-5 two-way arms of 3.5-4 m lanes at random angles,
+    rounded corners (12-16 m); the ring is SUMO's roundabout (priority to the ring)."""
+    from .sumo.netbuild import netconvert
+
+    rng = np.random.default_rng(seed + 2000)
+    R, n = float(rng.uniform(14.0, 22.0)), int(rng.integers(3, 6))
+    ring_lanes = 1 if lanes < 3 else 2
+    angles = np.sort((np.arange(n) + rng.uniform(-0.25, 0.25, n)) * 2 * math.pi / n)
+    arm_w, radius = float(rng.uniform(3.5, 4.0)), float(rng.uniform(12.0, 16.0))
+    nodes, edges = ET.Element("nodes"), ET.Element("edges")
+    for k, a in enumerate(angles):
+        L = float(rng.uniform(100.0, 150.0))
+        ET.SubElement(nodes, "node", id=f"r{k}", x=f"{R * math.cos(a):.2f}",
+                      y=f"{R * math.sin(a):.2f}", type="priority", radius=f"{radius:.1f}")
+        ET.SubElement(nodes, "node", id=f"a{k}", x=f"{(R + L) * math.cos(a):.2f}",
+                      y=f"{(R + L) * math.sin(a):.2f}", type="dead_end")
+        for eid, fr, to in ((f"in{k}", f"a{k}", f"r{k}"), (f"out{k}", f"r{k}", f"a{k}")):
+            ET.SubElement(edges, "edge", id=eid, attrib={"from": fr, "to": to},
+                          numLanes=str(max(1, min(lanes, 2))), speed="13.89",
+                          width=f"{arm_w:.2f}")
+        b = angles[(k + 1) % n] + (2 * math.pi if k + 1 == n else 0.0)
+        arc = [(R * math.cos(a + (b - a) * i / 12), R * math.sin(a + (b - a) * i / 12))
+               for i in range(13)]
+        ET.SubElement(edges, "edge", id=f"ring{k}", attrib={"from": f"r{k}",
+                      "to": f"r{(k + 1) % n}"}, numLanes=str(ring_lanes), speed="8.33",
+                      width="4.50" if ring_lanes == 1 else "4.00",
+                      shape=" ".join(f"{x:.2f},{y:.2f}" for x, y in arc))
+    ET.SubElement(edges, "roundabout", nodes=" ".join(f"r{k}" for k in range(n)),
+                  edges=" ".join(f"ring{k}" for k in range(n)))
+    nod, edg = out.with_suffix(".nod.xml"), out.with_suffix(".edg.xml")
+    ET.ElementTree(nodes).write(nod)
+    ET.ElementTree(edges).write(edg)
+    res = subprocess.run([str(netconvert()), "--node-files", str(nod), "--edge-files", str(edg),
+                          "-o", str(out), "--no-turnarounds", "true", "--no-warnings", "true",
+                          "--offset.disable-normalization", "true"],
+                         capture_output=True, text=True)
+    if res.returncode != 0 or not out.is_file():
+        raise RuntimeError(f"netconvert roundabout failed: {res.stdout}{res.stderr}")
+    return out
+
+
 def netgenerate(kind: str, lanes: int, seed: int, out: Path) -> Path:
-    """Write a network with SUMO's netgenerate (no turnarounds, rounded junction corners)."""
+    """Write a network with SUMO's netgenerate (no turnarounds, rounded junction corners),
+    or a roundabout (:func:`roundabout`)."""
     import os
+
+    if kind == "roundabout":
+        return roundabout(lanes, seed, out)
 
     import sumo
 
@@ -241,10 +288,11 @@ w_theta_deg = 0.5
 def draw(name: str, seed: int) -> Spec:
     """The make-up of scenario ``name`` from its seed."""
     rng = np.random.default_rng(seed)
-    return Spec(name, KINDS[seed % 3], int(rng.integers(1, 4)), seed,
+    kind = "roundabout" if seed % 10 == 9 else KINDS[seed % 3]
+    return Spec(name, kind, int(rng.integers(1, 4)), seed,
                 float(rng.uniform(3.0, 8.0)), int(rng.integers(0, 3)), int(rng.integers(0, 3)),
                 bool(rng.random() < 0.4), int(rng.integers(0, 3)),
-                float(rng.choice([0.0, 0.0, 6.0, 10.0])))
+                float(rng.choice([0.0, 0.0, 6.0, 10.0])) or (8.0 if kind == "roundabout" else 0.0))
 
 
 def generate(folder: Path, spec: Spec) -> Path:

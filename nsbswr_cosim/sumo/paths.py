@@ -13,6 +13,7 @@ PATH_AHEAD = 80.0  # m of a moving vehicle's lanes ahead given as its path
 PATH_SLACK = 0.2  # m: how far a vehicle's centre may stray beyond its offset now
 HEAD_SLACK = 0.05  # rad: how far its heading may stray beyond its offset from its lane's
 CHANGE_HEAD = 0.3  # rad: and how far more while it changes lanes
+CHANGE_OFFSET = 0.1  # rad: a vehicle this far off its lane's direction changes lanes
 OBS_PATH = 12  # points of a path (NSbSWR.fmu's obs[j].px0..11, NSB_OBS_PATH)
 
 
@@ -103,3 +104,22 @@ def heading_error(fine: np.ndarray, coarse: np.ndarray) -> float:
     seg = np.argmin(gap, axis=1)
     cdir = np.arctan2(e[seg, 1], e[seg, 0])
     return float(np.max(np.abs(np.remainder(dirs - cdir + math.pi, 2 * math.pi) - math.pi)))
+
+
+def stop_line(ls, vid: str, speed: float, junction: str, states: tuple[str, ...],  # noqa: ANN001
+              decel: float) -> float:
+    """How far a vehicle whose next link is into ``junction`` and must yield there
+    (minor, stop, red) may go: to its stop line [m], if it can still stop there at
+    decel; else 0 (no bound: in a junction, with priority, or too fast)."""
+    lane = ls.vehicle.getLaneID(vid)
+    if not lane or lane.startswith(":"):
+        return 0.0
+    links = ls.vehicle.getNextLinks(vid)
+    if not links or links[0][5] not in states:
+        return 0.0
+    if ls.edge.getToJunction(ls.lane.getEdgeID(lane)) != junction:
+        return 0.0
+    dist = ls.lane.getLength(lane) - ls.vehicle.getLanePosition(vid)
+    if speed * speed > 2.0 * decel * dist:
+        return 0.0
+    return max(dist, 1e-3)

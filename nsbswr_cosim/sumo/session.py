@@ -352,10 +352,12 @@ class SumoSession:
                 v = ls.vehicle.getSpeed(vid)
                 k_lo, k_hi, t_lo, t_hi = (self._turning(vid, th) if v > MOVING
                                           else (0.0, 0.0, 0.0, 0.0))
-                path, lat, lat_max, head = (self._path(vid, cx, cy, th, dims)
+                path, lat, lat_max, head = (self._path(vid, cx, cy, th, dims,
+                                                       max(-k_lo, k_hi))
                                             if v > MOVING and self.lane_paths
                                             else ((), 0.0, 0.0, 0.0))
-                s_max = self._stop_line(vid, v, priority_at) if priority_at else 0.0
+                s_max = (paths.stop_line(ls, vid, v, priority_at, YIELD_STATES, YIELD_DECEL)
+                         if priority_at else 0.0)
                 if priority_at and path and self.conflicts:  # SUMO's drivers creep past it
                     s_max = paths.yield_bound(path, self.conflicts, v, dims[0], YIELD_DECEL,
                                               ls.vehicle.getLaneID(vid), priority_at,
@@ -365,24 +367,6 @@ class SumoSession:
                                     ls.vehicle.getLaneID(vid)))
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
-
-    def _stop_line(self, vid: str, speed: float, junction: str) -> float:
-        """How far a vehicle whose next link is into ``junction`` and must yield there
-        (minor, stop, red) may go: to its stop line [m], if it can still stop there at
-        YIELD_DECEL; else 0 (no bound: in a junction, with priority, or too fast)."""
-        ls = self.ls
-        lane = ls.vehicle.getLaneID(vid)
-        if not lane or lane.startswith(":"):
-            return 0.0
-        links = ls.vehicle.getNextLinks(vid)
-        if not links or links[0][5] not in YIELD_STATES:
-            return 0.0
-        if ls.edge.getToJunction(ls.lane.getEdgeID(lane)) != junction:
-            return 0.0
-        dist = ls.lane.getLength(lane) - ls.vehicle.getLanePosition(vid)
-        if speed * speed > 2.0 * YIELD_DECEL * dist:
-            return 0.0
-        return max(dist, 1e-3)
 
     def ego_junction(self) -> str:
         """The junction the ego is in or heading for on its lane ("" when unknown)."""
@@ -455,10 +439,7 @@ class SumoSession:
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
             return 0.0, 0.0, 0.0, 0.0
-        lanes = [lane]
-        for link in ls.vehicle.getNextLinks(vid)[:3]:
-            lanes += [ln for ln in (link[4], link[0]) if ln]  # via (internal), then next
-        heads, starts, ends, joints = self._chain(tuple(lanes))
+        heads, starts, ends, joints = self._chain(self._lanes_ahead(vid, lane))
         pos = ls.vehicle.getLanePosition(vid)
         first = bisect.bisect_right(ends, pos)  # the segment the vehicle is on
         stop = bisect.bisect_right(starts, pos + TURN_AHEAD)  # the last one within reach
@@ -479,8 +460,8 @@ class SumoSession:
             t_lo = t_hi = 0.0
         return max(min(kappas), -1.0), min(max(kappas), 1.0), t_lo, t_hi
 
-    def _path(self, vid: str, cx: float, cy: float, theta: float, dims: tuple[float, float]
-              ) -> tuple[tuple[tuple[float, float], ...], float, float, float]:
+    def _path(self, vid: str, cx: float, cy: float, theta: float, dims: tuple[float, float],
+              kappa: float) -> tuple[tuple[tuple[float, float], ...], float, float, float]:
         """A moving vehicle's path ahead for the lane model of its occupancy: the centre line
         of its lanes (its lane from its footprint centre's place on, then the junction's
         internal lane and the next lanes of its route, PATH_AHEAD metres), from its centre,
@@ -494,10 +475,7 @@ class SumoSession:
         lane = ls.vehicle.getLaneID(vid)
         if not lane:
             return (), 0.0, 0.0, 0.0
-        lanes = [lane]
-        for link in ls.vehicle.getNextLinks(vid)[:3]:
-            lanes += [ln for ln in (link[4], link[0]) if ln]
-        line, cum = self._chain_line(tuple(lanes), dims[0])
+        line, cum = self._chain_line(self._lanes_ahead(vid, lane), dims[0])
         u0, gap = paths.project(line, cum, cx, cy)  # its centre's place along its lanes
         u1 = min(cum[-1], u0 + paths.PATH_AHEAD)
         if u1 - u0 < 1.0:
@@ -506,15 +484,27 @@ class SumoSession:
         xs = np.r_[cx, line[inner, 0], np.interp(u1, cum, line[:, 0])]
         ys = np.r_[cy, line[inner, 1], np.interp(u1, cum, line[:, 1])]
         pts, tol = paths.simplified(xs, ys, paths.OBS_PATH)
-        lat = gap + tol + paths.PATH_SLACK
-        k = max(0, int(np.searchsorted(cum, u0, side="right")) - 1)  # its lane's direction
+        lat = gap + tol + paths.PATH_SLACK + dims[0] ** 2 * kappa / 8.0  # cuts inside a curve
+        # its lane's direction at its front (SUMO's angle of a vehicle is its lane's there)
+        k = max(0, int(np.searchsorted(cum, u0 + 0.5 * dims[0], side="right")) - 1)
         k = min(k, len(line) - 2)
         along = math.atan2(line[k + 1, 1] - line[k, 1], line[k + 1, 0] - line[k, 0])
         off = abs(math.remainder(along - theta, math.tau))
-        changing = off > TURN_OFFSET
+        changing = off > paths.CHANGE_OFFSET
         head = (paths.heading_error(np.c_[xs, ys], np.asarray(pts)) + off + paths.HEAD_SLACK
                 + (paths.CHANGE_HEAD if changing else 0.0))
         return pts, lat, lat + (ls.lane.getWidth(lane) if changing else 0.0), min(head, 1.5)
+
+    def _lanes_ahead(self, vid: str, lane: str) -> tuple[str, ...]:
+        """A vehicle's lane, the lane an internal one leads to, then the junctions' internal
+        lanes and the next lanes of its route (three links)."""
+        ls = self.ls
+        lanes = [lane]
+        if lane.startswith(":"):  # its next links start after the lane it leads to
+            lanes += [ln[0] for ln in ls.lane.getLinks(lane)[:1]]
+        for link in ls.vehicle.getNextLinks(vid)[:3]:
+            lanes += [ln for ln in (link[4], link[0]) if ln and ln not in lanes]
+        return tuple(lanes)
 
     def _chain_line(self, lanes: tuple[str, ...], back: float
                     ) -> tuple[np.ndarray, np.ndarray]:
