@@ -305,7 +305,9 @@ def generate(folder: Path, spec: Spec) -> Path:
     netgenerate(spec.kind, spec.lanes, spec.seed, net_file)
     net = read_net(net_file)
     rng = np.random.default_rng(spec.seed + 1000)
-    route = pick_route(net, rng)
+    # a roundabout's entry turns tighter than a grid's corners: down to what the vehicle
+    # turns (6.9 m)
+    route = pick_route(net, rng, min_radius=7.0 if spec.kind == "roundabout" else 10.0)
     write_routes(folder / f"{spec.name}.rou.xml", net, route, spec, rng)
     (folder / f"{spec.name}.sumocfg").write_text(
         "<configuration>\n  <input>\n"

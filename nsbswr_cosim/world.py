@@ -139,7 +139,8 @@ class SumoWorld:
                                    log_file=log_file, ego_spec=ego_spec(scn),
                                    collision_file=collision_file,
                                    fcd=(fcd_file, self.cfg.fcd_period)
-                                   if fcd_file and self.cfg.fcd_period > 0 else None)
+                                   if fcd_file and self.cfg.fcd_period > 0 else None,
+                                   lane_paths=self.cfg.lane_model)
         self._road = route_geometry(self.cfg.net, list(self.cfg.route),
                                     scn.LD)
         from .sumo.network import priority_junctions

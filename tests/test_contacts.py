@@ -106,9 +106,8 @@ def test_sumo_driver_beside_the_ego(tmp_path) -> None:
     assert row.passed and row.driver_stop_reason == "done" and row.driver_contacts == 0
     assert row.versus == "both done" and row.time_ratio > 1.0  # the ego is the slower
     assert row.driver_finish_time == pytest.approx(row.finish_time / row.time_ratio)
-    # how smoothly each drove: neither stands at the junction (the crossing cars yield, and
-    # the ego's occupancy of them stops short of its box)
-    assert row.time_stopped_s < 0.5 and row.driver_time_stopped_s == 0.0
+    # how smoothly each drove: the ego stands at the junction, SUMO's driver does not
+    assert row.time_stopped_s > 1.0 and row.driver_time_stopped_s == 0.0
     assert row.accel_sign_changes > 0 and row.driver_accel_sign_changes > 0
     assert row.peak_jerk > 0.0 and row.driver_peak_jerk > 0.0
     d = json.loads((batch.run_dir(tmp_path / "b", task) / "sumo_driver.json").read_text())

@@ -259,7 +259,8 @@ class SumoSetup:
     """How the scenario runs in SUMO: the configuration (and its net file), the ego
     vehicle id, the edges of its route (for the road boundaries), the radius within which
     vehicles are fed to the FMU as obstacles [m], the sublane resolution [m], the period of
-    SUMO's fcd output kept in the run folder [s] (0: none)."""
+    SUMO's fcd output kept in the run folder [s] (0: none), whether moving vehicles are
+    predicted along their lanes (the lane model; else the kinematic one)."""
 
     config: Path
     net: Path
@@ -268,6 +269,7 @@ class SumoSetup:
     radius: float
     lateral_resolution: float
     fcd_period: float = 0.1
+    lane_model: bool = False
 
 
 @dataclass(frozen=True)

@@ -252,7 +252,7 @@ def _sumo(t: Table | None, net: Network | None) -> SumoSetup | None:
     return SumoSetup(cfg, net_file, t.string("ego", "ego"), tuple(route),
                      t.num("radius", 60.0, lo=0.0, strict=True),
                      t.num("lateral_resolution", 0.1, lo=0.0, strict=True),
-                     t.num("fcd_period", 0.1, lo=0.0))
+                     t.num("fcd_period", 0.1, lo=0.0), t.boolean("lane_model", False))
 
 
 def parse(data: dict[str, Any], path: Path, scenario_id: str, network: Network | None = None,
