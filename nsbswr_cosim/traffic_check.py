@@ -47,7 +47,8 @@ def _path(text: object) -> list[tuple[float, float]]:
 
 
 def _changed_lane(rows: pd.DataFrame) -> bool:
-    """Whether a vehicle changed lanes in these samples: the master saw it changing (its
+    """Whether a vehicle changed lanes in these samples (the check's, and 3 s after: the
+    heading tells a lane change a little after it starts): the master saw it changing (its
     heading off its lane's: lat_max above lat), or it moved to another lane of the same edge
     (internal lanes of junctions aside)."""
     if bool((rows.lat_max > rows.lat + 1e-9).any()):
@@ -76,6 +77,7 @@ def check_run(run: Path, horizons: tuple[float, ...] = HORIZONS, every: float = 
         dt = float(np.median(ts / steps)) if len(ts) else 0.02
     res = CheckResult()
     stride = max(1, round(every / dt))
+    lag = round(3.0 / dt)  # a lane change is told by its heading a little after it starts
     for vid, g in obs.groupby("id"):
         g = g.set_index("step")
         for k in g.index[g.index % stride == 0]:
@@ -102,7 +104,7 @@ def check_run(run: Path, horizons: tuple[float, ...] = HORIZONS, every: float = 
                 if out > 1e-6:
                     res.breaches.append(Breach(str(vid), float(r.t), h, float(out),
                                                "lane" if len(path) >= 2 else "kinematic",
-                                               _changed_lane(g.loc[k:j])))
+                                               _changed_lane(g.loc[k:j + lag])))
     return res
 
 
