@@ -40,8 +40,12 @@ def sumo_alone(scn: scenario.Scenario, path: list[tuple[float, float, float, flo
     """SUMO's part of the loop: the ego placed along a logged run's path (x, y, theta, V)
     every step (on the road, where moveToXY's lane matching costs what it costs in the
     loop; a path off the road is ~3x cheaper), the obstacles read around it."""
+    import os
+
     v = scn.vehicle
-    with SumoSession(scn.sumo.config, scn.sumo.ego) as s:
+    # SUMO's warnings go to a log file, as in a run (its view of the instantaneous-speed
+    # ego's braking and jumps is no news here)
+    with SumoSession(scn.sumo.config, scn.sumo.ego, log_file=Path(os.devnull)) as s:
         for x, y, th, V in path:
             s.place_ego(x, y, th, v.length, v.rear_overhang, V)
             s.step()
