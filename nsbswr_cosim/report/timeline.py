@@ -43,22 +43,23 @@ def _shade(axs, df: pd.DataFrame, dt: float) -> None:
 def _predictions(ax, analyses: list[dict]) -> None:
     """One marker per analysis that predicted an intersection, at its time and depth: the
     colour says with what (hollow: it still stands after the risk management); a
-    mitigated one is a green dot at depth 0 with the gain that cleared it (``reach.json``
-    keeps what remains after the risk management, so its first kind is not there)."""
+    mitigated one is a green dot at depth 0 (``reach.json`` keeps what remains after the
+    risk management, so its first kind is not there)."""
     shown = set()
     for a in analyses:
         if not (a.get("predicted") or a.get("risk")):
             continue
-        if a.get("mitigated"):
-            key, c, depth = "mitigated", "tab:green", 0.0
-            note = f"cleared by K_theta {a.get('K_theta', 0.0):.3g}"
+        if a.get("mitigated"):  # (unlabelled: they come in bursts while a lever acts)
+            key, c, depth, note = "mitigated", "tab:green", 0.0, ""
         else:
             key = a.get("risk_kind") or "obstacle"
             c, depth = KIND_COLOURS.get(key, "black"), a.get("risk_depth") or 0.0
             note = f"{key}{' ' + a['risk_obstacle'] if a.get('risk_obstacle') else ''}"
         ax.plot([a["t"]], [depth], "o", ms=7, color=c, mfc=c if key == "mitigated" else "white",
                 label=None if key in shown else key)
-        ax.annotate(note, (a["t"], depth), fontsize=6, xytext=(3, 3), textcoords="offset points")
+        if note:
+            ax.annotate(note, (a["t"], depth), fontsize=6, xytext=(3, 3),
+                        textcoords="offset points")
         shown.add(key)
     ax.set_ylabel("predicted\ndepth [m]")
     if shown:
