@@ -4,12 +4,11 @@ sumo-gui from SUMO's fcd output of the run."""
 from __future__ import annotations
 
 import argparse
-import os
 import shlex
 import subprocess
 from pathlib import Path
 
-from .common import UsageError
+from .common import UsageError, has_display
 
 
 def _cmd_replay(args: argparse.Namespace) -> int:
@@ -20,7 +19,7 @@ def _cmd_replay(args: argparse.Namespace) -> int:
         raise UsageError("--every, --fps and --window must be positive")
     try:
         if args.sumo_gui:
-            if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+            if not has_display():
                 raise UsageError("--sumo-gui needs a display (DISPLAY is not set); without "
                                  "it, replay writes the GIF and prints the sumo-gui command")
             return subprocess.call(replay.sumo_gui(run))

@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from .. import loader
-from .common import UsageError
+from .common import UsageError, has_display
 
 RUN_FILES = ("summary.json", "effective_config.toml", "steps.csv", "fmu.log")
 
@@ -42,12 +42,10 @@ def run_folder(out: Path, default: bool, overwrite: bool) -> Path:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    import os
-
     scn = loader.load(args.scenario, args.set, sumo=not args.no_sumo)
     if args.gui and args.no_sumo:
         raise UsageError("--gui shows SUMO: it does not go with --no-sumo")
-    if args.gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+    if args.gui and not has_display():
         raise UsageError("--gui needs a display (DISPLAY is not set): run without --gui, or "
                          "from a desktop session")
     if not args.no_sumo and scn.sumo is None:

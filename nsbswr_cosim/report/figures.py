@@ -9,6 +9,7 @@ from pathlib import Path
 from .. import logs, plots, road
 from ..scenario import Scenario
 from . import page
+from .timeline import timeline
 
 
 def road_of(scn: Scenario, sumo: bool) -> road.RoadGeometry | None:
@@ -42,5 +43,6 @@ def make(scn: Scenario, out: Path, sumo: bool) -> Path | None:
     plots.errors(scn, df, out / "plots" / "errors.png")
     plots.avoidance_run(scn, df, obstacles, out / "plots" / "avoidance.png", geom=geom)
     world = summary.get("extra", {}).get("world", "sumo" if sumo else "no-sumo")
-    return page.write(out, f"{scn.id} ({world}): {summary['stop_reason']} after "
-                      f"{summary['sim_time']:.2f} s", scn.dt)
+    title = f"{scn.id} ({world}): {summary['stop_reason']} after {summary['sim_time']:.2f} s"
+    timeline(df, analyses, out / "plots" / "timeline.png", scn.dt, title, stopped)
+    return page.write(out, title, summary, analyses)

@@ -12,9 +12,6 @@ import json
 from pathlib import Path
 from typing import Any
 
-from .. import logs
-from .timeline import timeline
-
 FIRST = ("stop_reason", "sim_time", "finish_time", "waypoints", "switches", "wall_time")
 FIGURES = (("trajectory.png", "The trajectory", "road, LD lines, obstacles, waypoints, "
             "footprints and the reachable space of each analysis"),
@@ -62,18 +59,12 @@ def _acted(analyses: list[dict]) -> str:
                             "depth [m]", "K_theta tried", "mitigated", "K_theta used")))
 
 
-def write(out: Path, title: str, dt: float) -> Path:
-    """Write ``out/report.html`` (and ``out/plots/timeline.png``, which it shows) from the
-    run folder ``out``; figures that the run did not make are left out."""
-    summary = json.loads((out / "summary.json").read_text())
-    analyses = json.loads((out / "reach.json").read_text())
+def write(out: Path, title: str, summary: dict, analyses: list[dict]) -> Path:
+    """Write ``out/report.html`` from the run folder ``out`` (its summary and analyses as
+    read by the caller, its events, its figures in ``plots/``; figures that the run did not
+    make are left out)."""
     events = json.loads((out / "events.json").read_text())
     extra = summary.get("extra", {})
-    df = logs.read_steps(out)
-    (out / "plots").mkdir(exist_ok=True)
-    stopped = None if summary["stop_reason"] == "done" else summary["stop_reason"]
-    if len(df):
-        timeline(df, analyses, out / "plots" / "timeline.png", dt, title, stopped)
     verdict = extra.get("verdict", "fail")
     reasons = extra.get("verdict_reasons", [])
     why = ": " + html.escape("; ".join(reasons)) if reasons else ""

@@ -106,15 +106,13 @@ def heading_error(fine: np.ndarray, coarse: np.ndarray) -> float:
     return float(np.max(np.abs(np.remainder(dirs - cdir + math.pi, 2 * math.pi) - math.pi)))
 
 
-def stop_line(ls, vid: str, speed: float, junction: str, states: tuple[str, ...],  # noqa: ANN001
-              decel: float) -> float:
-    """How far a vehicle whose next link is into ``junction`` and must yield there
-    (minor, stop, red) may go: to its stop line [m], if it can still stop there at
-    decel; else 0 (no bound: in a junction, with priority, or too fast)."""
-    lane = ls.vehicle.getLaneID(vid)
+def stop_line(ls, vid: str, lane: str, links, speed: float, junction: str,  # noqa: ANN001
+              states: tuple[str, ...], decel: float) -> float:
+    """How far a vehicle on ``lane`` whose next link (of its ``links``) is into ``junction``
+    and must yield there (minor, stop, red) may go: to its stop line [m], if it can still
+    stop there at decel; else 0 (no bound: in a junction, with priority, or too fast)."""
     if not lane or lane.startswith(":"):
         return 0.0
-    links = ls.vehicle.getNextLinks(vid)
     if not links or links[0][5] not in states:
         return 0.0
     if ls.edge.getToJunction(ls.lane.getEdgeID(lane)) != junction:

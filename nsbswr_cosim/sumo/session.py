@@ -350,21 +350,22 @@ class SumoSession:
             cx, cy = frames.centre_from_front(fx, fy, th, dims[0])
             if math.hypot(cx - x, cy - y) <= radius:
                 v = ls.vehicle.getSpeed(vid)
-                k_lo, k_hi, t_lo, t_hi = (self._turning(vid, th) if v > MOVING
+                lane = ls.vehicle.getLaneID(vid)  # each read once a vehicle and step
+                links = ls.vehicle.getNextLinks(vid) if v > MOVING or priority_at else ()
+                ahead = self._lanes_ahead(lane, links) if v > MOVING and lane else ()
+                k_lo, k_hi, t_lo, t_hi = (self._turning(vid, th, ahead) if ahead
                                           else (0.0, 0.0, 0.0, 0.0))
-                path, lat, lat_max, head = (self._path(vid, cx, cy, th, dims,
+                path, lat, lat_max, head = (self._path(ahead, cx, cy, th, dims,
                                                        max(-k_lo, k_hi))
-                                            if v > MOVING and self.lane_paths
+                                            if ahead and self.lane_paths
                                             else ((), 0.0, 0.0, 0.0))
-                s_max = (paths.stop_line(ls, vid, v, priority_at, YIELD_STATES, YIELD_DECEL)
-                         if priority_at else 0.0)
+                s_max = (paths.stop_line(ls, vid, lane, links, v, priority_at, YIELD_STATES,
+                                         YIELD_DECEL) if priority_at else 0.0)
                 if priority_at and path and self.conflicts:  # SUMO's drivers creep past it
                     s_max = paths.yield_bound(path, self.conflicts, v, dims[0], YIELD_DECEL,
-                                              ls.vehicle.getLaneID(vid), priority_at,
-                                              s_max > 0.0) or s_max
+                                              lane, priority_at, s_max > 0.0) or s_max
                 out.append(Obstacle(vid, cx, cy, th, dims[0], dims[1], v, k_lo, k_hi, s_max,
-                                    t_lo, t_hi, lat, lat_max, head, path,
-                                    ls.vehicle.getLaneID(vid)))
+                                    t_lo, t_hi, lat, lat_max, head, path, lane))
         out.sort(key=lambda o: math.hypot(o.x - x, o.y - y))
         return out
 
@@ -426,7 +427,8 @@ class SumoSession:
             got = self._chains[lanes] = (heads, starts, ends, joints)
         return got
 
-    def _turning(self, vid: str, theta: float) -> tuple[float, float, float, float]:
+    def _turning(self, vid: str, theta: float, ahead: tuple[str, ...]
+                 ) -> tuple[float, float, float, float]:
         """Curvature bounds [1/m] of a moving vehicle's path ahead in SUMO (its lane from its
         place on, the junction's internal lane, the next lanes of its route, TURN_AHEAD m):
         each joint's turn over the mean of the segments beside it; a vehicle more than
@@ -435,12 +437,8 @@ class SumoSession:
         either way. The turn bounds [rad]: how far that polyline turns it right and left,
         widened by TURN_SLACK (0, 0: none, when nearly pi either way), so that a car on a
         roundabout's ring is not predicted to curl off it into the road that leads in."""
-        ls = self.ls
-        lane = ls.vehicle.getLaneID(vid)
-        if not lane:
-            return 0.0, 0.0, 0.0, 0.0
-        heads, starts, ends, joints = self._chain(self._lanes_ahead(vid, lane))
-        pos = ls.vehicle.getLanePosition(vid)
+        heads, starts, ends, joints = self._chain(ahead)
+        pos = self.ls.vehicle.getLanePosition(vid)
         first = bisect.bisect_right(ends, pos)  # the segment the vehicle is on
         stop = bisect.bisect_right(starts, pos + TURN_AHEAD)  # the last one within reach
         if first >= stop:
@@ -460,8 +458,9 @@ class SumoSession:
             t_lo = t_hi = 0.0
         return max(min(kappas), -1.0), min(max(kappas), 1.0), t_lo, t_hi
 
-    def _path(self, vid: str, cx: float, cy: float, theta: float, dims: tuple[float, float],
-              kappa: float) -> tuple[tuple[tuple[float, float], ...], float, float, float]:
+    def _path(self, ahead: tuple[str, ...], cx: float, cy: float, theta: float,
+              dims: tuple[float, float], kappa: float
+              ) -> tuple[tuple[tuple[float, float], ...], float, float, float]:
         """A moving vehicle's path ahead for the lane model of its occupancy: the centre line
         of its lanes (its lane from its footprint centre's place on, then the junction's
         internal lane and the next lanes of its route, PATH_AHEAD metres), from its centre,
@@ -470,12 +469,9 @@ class SumoSession:
         PATH_SLACK. It keeps its lane (a lane change is its own to make safely), so
         ``lat_max`` is lat, or a lane's width more while it changes lanes (its heading off
         its lane's by TURN_OFFSET); ``head``: that offset, the path's own heading error,
-        HEAD_SLACK and CHANGE_HEAD while it changes lanes. Empty when its lane is unknown."""
-        ls = self.ls
-        lane = ls.vehicle.getLaneID(vid)
-        if not lane:
-            return (), 0.0, 0.0, 0.0
-        line, cum = self._chain_line(self._lanes_ahead(vid, lane), dims[0])
+        HEAD_SLACK and CHANGE_HEAD while it changes lanes (``ahead``: its lanes, its own
+        first)."""
+        line, cum = self._chain_line(ahead, dims[0])
         u0, gap = paths.project(line, cum, cx, cy)  # its centre's place along its lanes
         u1 = min(cum[-1], u0 + paths.PATH_AHEAD)
         if u1 - u0 < 1.0:
@@ -493,16 +489,16 @@ class SumoSession:
         changing = off > paths.CHANGE_OFFSET
         head = (paths.heading_error(np.c_[xs, ys], np.asarray(pts)) + off + paths.HEAD_SLACK
                 + (paths.CHANGE_HEAD if changing else 0.0))
-        return pts, lat, lat + (ls.lane.getWidth(lane) if changing else 0.0), min(head, 1.5)
+        lat_max = lat + (self.ls.lane.getWidth(ahead[0]) if changing else 0.0)
+        return pts, lat, lat_max, min(head, 1.5)
 
-    def _lanes_ahead(self, vid: str, lane: str) -> tuple[str, ...]:
+    def _lanes_ahead(self, lane: str, links) -> tuple[str, ...]:  # noqa: ANN001
         """A vehicle's lane, the lane an internal one leads to, then the junctions' internal
-        lanes and the next lanes of its route (three links)."""
-        ls = self.ls
+        lanes and the next lanes of its route (three of its next ``links``)."""
         lanes = [lane]
         if lane.startswith(":"):  # its next links start after the lane it leads to
-            lanes += [ln[0] for ln in ls.lane.getLinks(lane)[:1]]
-        for link in ls.vehicle.getNextLinks(vid)[:3]:
+            lanes += [ln[0] for ln in self.ls.lane.getLinks(lane)[:1]]
+        for link in links[:3]:
             lanes += [ln for ln in (link[4], link[0]) if ln and ln not in lanes]
         return tuple(lanes)
 

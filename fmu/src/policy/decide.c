@@ -21,7 +21,9 @@ static int follows_after_turning(const nsb_obstacle *o, double th)
     return cos(d - fmin(fmax(d, o->turn_lo), o->turn_hi)) > 0.5;
 }
 
-int nsb_fs_follows_lanes(const nsb_pose *e, const nsb_obstacle *o)
+/* Whether moving obstacle o will follow a vehicle standing at pose e: its centre behind e,
+ * driving e's way now or once its lanes turn it (its turn bounds, when given). */
+static int follows_lanes(const nsb_pose *e, const nsb_obstacle *o)
 {
     const int behind = (o->x - e->x) * cos(e->th) + (o->y - e->y) * sin(e->th) < 0.0;
     return behind && o->speed > 0.0 &&
@@ -59,11 +61,11 @@ int nsb_fs_hold_clear(const nsb_fs_spec *sp, double t0, const nsb_obstacle *obs,
         if (!NSB_MOVING(&o)) {
             continue;
         }
-        const int behind = (o.x - cx) * cos(th) + (o.y - cy) * sin(th) < 0.0;
-        if (cos(o.th - th) > 0.5 && behind) {
+        const nsb_pose e = {cx, cy, th};
+        if (cos(o.th - th) > 0.5 && (o.x - cx) * cos(th) + (o.y - cy) * sin(th) < 0.0) {
             continue; /* a follower */
         }
-        if (behind && sp->follow_b > 0.0 && follows_after_turning(&o, th)) {
+        if (sp->follow_b > 0.0 && follows_lanes(&e, &o)) {
             /* its lanes turn it in behind the stand-still: the vehicle will have cut in
              * front of it, so it has room to react and stop (RSS), no more */
             const double reach = nsb_fs_follower_reach(sp, o.speed);
@@ -136,19 +138,13 @@ static int plan_ok(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
            no_closer(sp, x0, c, w->left, w->nl, w->right, w->nr, w->obs, w->no, r);
 }
 
-/* The nominal pose where a plan from c ends (its commands integrated, arc by arc). */
-static nsb_pose plan_end(const nsb_pose *c, const nsb_fs_plan *plan, double l_b, double dt)
+/* The nominal pose where a plan from c ends (its commands driven by the plant). */
+static nsb_pose plan_end(const nsb_pose *c, const nsb_fs_plan *plan, const nsb_limits *lim,
+                         double dt)
 {
     nsb_pose p = *c;
     for (int j = 0; j < plan->n; j++) {
-        const double ds = plan->V[j] * dt, k = plan->tg[j] / l_b;
-        if (fabs(k * ds) < 1e-9) {
-            p.x += ds * cos(p.th), p.y += ds * sin(p.th);
-        } else {
-            const double th = p.th + k * ds;
-            p.x += (sin(th) - sin(p.th)) / k, p.y -= (cos(th) - cos(p.th)) / k;
-            p.th = th;
-        }
+        nsb_plant_step(lim, &p, plan->V[j], atan(plan->tg[j]), NULL, dt, NULL, NULL);
     }
     return p;
 }
@@ -160,18 +156,18 @@ static nsb_pose plan_end(const nsb_pose *c, const nsb_fs_plan *plan, double l_b,
  * as far as it goes reacting and stopping (nsb_fs_follower_reach, as a lane change's
  * follower is), no further. The others as given. In buf when any changes. */
 static const nsb_obstacle *cut_in_at_end(const nsb_fs_spec *sp, const nsb_pose *c,
-                                         const nsb_fs_plan *plan, double l_b,
+                                         const nsb_fs_plan *plan, const nsb_limits *lim,
                                          const nsb_obstacle *obs, int no, nsb_obstacle *buf)
 {
     if (!(sp->follow_b > 0.0) || no <= 0) {
         return obs;
     }
-    const nsb_pose e = plan_end(c, plan, l_b, sp->dt);
+    const nsb_pose e = plan_end(c, plan, lim, sp->dt);
     int changed = 0;
     for (int j = 0; j < no; j++) {
         buf[j] = obs[j];
         const nsb_obstacle *o = &obs[j];
-        if (!NSB_MOVING(o) || nsb_fs_follows(c, o) || !nsb_fs_follows_lanes(&e, o)) {
+        if (!NSB_MOVING(o) || nsb_fs_follows(c, o) || !follows_lanes(&e, o)) {
             continue;
         }
         const double reach = nsb_fs_follower_reach(sp, o->speed);
@@ -196,7 +192,7 @@ static int through_ok(const nsb_fs_spec *sp, const nsb_nav *nav, const nsb_orbit
         return 0;
     }
     nsb_obstacle buf[NSB_MAX_OBS];
-    const nsb_obstacle *obs = cut_in_at_end(sp, c, scratch, nav->lim.l_b, w->obs, w->no, buf);
+    const nsb_obstacle *obs = cut_in_at_end(sp, c, scratch, &nav->lim, w->obs, w->no, buf);
     const fs_world traffic = {NULL, NULL, 0, 0, obs, w->no};
     return plan_ok(sp, x0, c, scratch, &traffic, r) &&
            nsb_fs_hold_clear(sp, r->t_stop, obs, w->no, r) && !nsb_fs_ends_in_box(sp, r);

@@ -124,10 +124,6 @@ int nsb_fs_check(const nsb_fs_spec *sp, const nsb_iv x0[3], const nsb_pose *c,
  * degrees of its heading) with its centre behind c. */
 int nsb_fs_follows(const nsb_pose *c, const nsb_obstacle *o);
 
-/* Whether moving obstacle o will follow a vehicle standing at pose e: its centre behind e,
- * driving e's way now or once its lanes turn it (its turn bounds, when given). */
-int nsb_fs_follows_lanes(const nsb_pose *e, const nsb_obstacle *o);
-
 /* The s_max of a follower checked where it stands (keeping its distance is its part). */
 #define NSB_FS_STANDS 1e-9
 

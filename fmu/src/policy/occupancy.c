@@ -75,10 +75,11 @@ static double path_y_max(double b, double a, double s)
     return y;
 }
 
-/* The kinematic occupancy (nsb_occupancy) with the heading's cosine c and sine s given. */
-static void kinematic(const nsb_obstacle *o, double c, double s, double t0, double t1,
-                      double a_max, double LD, nsb_pt r[4])
+/* The kinematic model's rectangle (counter-clockwise). */
+static void kinematic(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
+                      nsb_pt r[4])
 {
+    const double c = cos(o->th), s = sin(o->th);
     double s0, s1;
     travel(o, t0, t1, a_max, &s0, &s1);
     const double lo = fmin(o->kappa_lo, 0.0), hi = fmax(o->kappa_hi, 0.0);
@@ -154,11 +155,6 @@ static void kinematic(const nsb_obstacle *o, double c, double s, double t0, doub
              wid * (1.0 + 1e-12) + 1e-9, LD, r);
 }
 
-void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
-                   nsb_pt r[4])
-{
-    kinematic(o, cos(o->th), sin(o->th), t0, t1, a_max, LD, r);
-}
 
 
 /* The extent of a footprint (half length L2, half width W2) turned by up to phi from an
@@ -233,8 +229,10 @@ static void stretch(const nsb_obstacle *o, const nsb_pt *q, int n, double lat, d
              L * (1.0 + 1e-12) + 1e-9, W * (1.0 + 1e-12) + 1e-9, LD, r);
 }
 
-int nsb_occupancy_pieces(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
-                         nsb_pt r[][4])
+/* The lane model's rectangles into r, their number; 0 where it does not hold (no path, a
+ * reversing vehicle, a path too tight for its lateral bound, a stretch past its end). */
+static int along_path(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
+                      nsb_pt r[][4])
 {
     double s0, s1;
     travel(o, t0, t1, a_max, &s0, &s1);
@@ -242,8 +240,7 @@ int nsb_occupancy_pieces(const nsb_obstacle *o, double t0, double t1, double a_m
     const double lat = fmin(o->lat + NSB_LAT_RATE * t1, fmax(o->lat_max, o->lat));
     if (n < 2 || n > NSB_OBS_PATH || o->speed < 0.0 || s0 < 0.0 || !(o->lat >= 0.0) ||
         !isfinite(lat) || !(o->head >= 0.0 && o->head <= 1.5707963267948966)) {
-        kinematic(o, cos(o->th), sin(o->th), t0, t1, a_max, LD, r[0]);
-        return 1;
+        return 0;
     }
     /* arc lengths of the path's points; a centre up to lat off a curve of curvature k
      * travels up to 1 / (1 - lat k) times farther or nearer than the path's arc length */
@@ -262,14 +259,12 @@ int nsb_occupancy_pieces(const nsb_obstacle *o, double t0, double t1, double a_m
         }
     }
     const double shrink = lat * kmax;
-    if (!(shrink < 0.5)) { /* a path too tight for its lateral bound: the kinematic model */
-        kinematic(o, cos(o->th), sin(o->th), t0, t1, a_max, LD, r[0]);
-        return 1;
+    if (!(shrink < 0.5)) { /* a path too tight for its lateral bound */
+        return 0;
     }
     const double u0 = s0 * (1.0 - shrink), u1 = s1 / (1.0 - shrink);
-    if (u1 > cum[n - 1]) { /* past the path given: the kinematic model */
-        kinematic(o, cos(o->th), sin(o->th), t0, t1, a_max, LD, r[0]);
-        return 1;
+    if (u1 > cum[n - 1]) { /* past the path given */
+        return 0;
     }
     /* the stretch [u0, u1] of the path: its end points and the vertices between, cut into
      * at most NSB_OCC_PIECES runs of consecutive vertices */
@@ -288,4 +283,15 @@ int nsb_occupancy_pieces(const nsb_obstacle *o, double t0, double t1, double a_m
         stretch(o, q + a, b - a + 1, lat, LD, r[p]);
     }
     return pieces;
+}
+
+int nsb_occupancy_pieces(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
+                         nsb_pt r[][4])
+{
+    const int n = along_path(o, t0, t1, a_max, LD, r);
+    if (n > 0) {
+        return n;
+    }
+    kinematic(o, t0, t1, a_max, LD, r[0]);
+    return 1;
 }

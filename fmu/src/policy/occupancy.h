@@ -1,7 +1,7 @@
 /* A moving obstacle's predicted occupancy: where its footprint may be over a time interval
  * [t0, t1] s from now, grown by LD.
  *
- * The kinematic model (nsb_occupancy): a rectangle holding its footprint at every speed
+ * The kinematic model: a rectangle holding its footprint at every speed
  * profile accelerating by at most a_max and braking by at most max(a_max, NSB_OBS_BRAKE)
  * that does not reverse (a reversing one: either way
  * along the path) and every path whose heading stays within the curvature bounds (and the
@@ -29,10 +29,6 @@
                                 * when the acceleration bound a_max given is less */
 #define NSB_OBS_SLIP 0.005     /* m: how much less it may travel than braking at that (a
                                 * simulator's step that stops it: SUMO's Euler update) */
-
-/* The kinematic model's rectangle (counter-clockwise). */
-void nsb_occupancy(const nsb_obstacle *o, double t0, double t1, double a_max, double LD,
-                   nsb_pt r[4]);
 
 /* The lane model's rectangles when the obstacle has a path, else the kinematic one: their
  * number (>= 1) into r. Their union holds the footprint over [t0, t1]. */
